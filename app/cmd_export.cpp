@@ -1,0 +1,56 @@
+#include <iostream>
+
+#include "app/cli.hpp"
+#include "geometry/errors.hpp"
+#include "geometry/export.hpp"
+#include "geometry/snapshot.hpp"
+#include "geometry/validate.hpp"
+
+namespace froth::cli {
+
+int cmd_export(const std::vector<std::string>& args) {
+  std::string file, format, out;
+  ExportOptions eo;
+  po::options_description o("export options");
+  o.add_options()
+      ("file", po::value<std::string>(&file)->required(), "froth snapshot (HDF5)")
+      ("format,f", po::value<std::string>(&format)->required(),
+       "svg (picture), vtp (ParaView), arr (CGAL Arrangement_2 text), fe (Surface Evolver)")
+      ("output,o", po::value<std::string>(&out)->required(), "output file")
+      ("tolerance", po::value<double>(&eo.tolerance)->default_value(0.0),
+       "chordal tolerance for arcs subdivided into segments (vtp, arr, fe); 0 means "
+       "1e-4 * sqrt(mean area)")
+      ("width", po::value<int>(&eo.svg_width)->default_value(900), "svg: pixels across the box")
+      ("force", "overwrite the output file if it exists")
+      ("help,h", "this help");
+  po::positional_options_description pos;
+  pos.add("file", 1);
+  po::variables_map vm;
+  if (!parse(args, o, pos, vm,
+             "usage: froth export FILE --format svg|vtp|arr|fe -o OUT\n"
+             "Writes the froth for inspection in a browser, ParaView, CGAL or Surface Evolver."))
+    return kOk;
+  if (format != "svg" && format != "vtp" && format != "arr" && format != "fe")
+    throw InputError("unknown --format '" + format + "' (choose svg, vtp, arr or fe)");
+  if (eo.tolerance < 0.0) throw InputError("--tolerance must be >= 0");
+  if (eo.svg_width < 16) throw InputError("--width must be at least 16 pixels");
+  refuse_overwrite(out, vm.count("force") > 0);
+  const Froth f = read_snapshot(file);
+  // Exporters walk the network; a broken one is reported, not drawn.
+  ValidateOptions vo;
+  vo.exact = false;
+  const ValidationReport r = validate(f, vo);
+  if (!r.valid()) {
+    std::cerr << "froth export: " << file << " is not a valid froth (run froth validate); "
+              << "nothing written\n";
+    return kInvalid;
+  }
+  if (format == "svg") export_svg(f, out, eo);
+  else if (format == "vtp") export_vtp(f, out, eo);
+  else if (format == "arr") export_arr(f, out, eo);
+  else export_fe(f, out, eo);
+  std::cout << "wrote " << out << '\n';
+  return kOk;
+}
+
+}  // namespace froth::cli

@@ -1,0 +1,3 @@
+add_library(froth_dynamics model_params.cpp)
+target_include_directories(froth_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(froth_dynamics PUBLIC froth_geometry PRIVATE froth_warnings)

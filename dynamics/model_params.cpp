@@ -1,0 +1,25 @@
+#include "dynamics/model_params.hpp"
+
+#include <cmath>
+
+#include "geometry/errors.hpp"
+
+namespace froth {
+
+void check_model_params(const ModelParams& p) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError(std::string("model parameter ") + name + " must be positive and finite");
+  };
+  auto non_negative = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw InputError(std::string("model parameter ") + name + " must be >= 0 and finite");
+  };
+  positive(p.sigma, "sigma");
+  positive(p.gamma, "gamma");
+  positive(p.rc, "rc");
+  non_negative(p.Gamma, "Gamma");
+  non_negative(p.D, "D");
+}
+
+}  // namespace froth

@@ -1,0 +1,21 @@
+// Parameters of the force-based vertex model (MODEL.md §3, defaults from the reference setting
+// of MODEL.md §6). The dynamics that use them arrive with the continuous-dynamics issue.
+#pragma once
+
+#include <string>
+
+namespace froth {
+
+struct ModelParams {
+  double sigma = 1.0;   // film tension
+  double gamma = 1.0;   // vertex mobility
+  double Gamma = 0.5;   // curvature mobility
+  double D = 0.2;       // gas diffusion constant
+  double rc = 0.01;     // microscopic length: T1 below rc, T2 below 10 rc^2
+};
+
+// Throws InputError naming the first parameter that is not physical (non-positive sigma,
+// gamma, rc; negative Gamma or D; anything non-finite).
+void check_model_params(const ModelParams& p);
+
+}  // namespace froth

@@ -1,0 +1,88 @@
+#include "geometry/arc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace froth {
+
+double arc_length_ratio(double x) {
+  const double ax = std::fabs(x);
+  if (ax < 1e-4) {
+    // asin(x)/x = 1 + x^2/6 + 3x^4/40 + 5x^6/112 + ...; the x^6 term is below 1e-25 here.
+    const double x2 = x * x;
+    return 1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0));
+  }
+  return std::asin(std::min(ax, 1.0)) / ax;
+}
+
+double segment_area_ratio(double alpha) {
+  // alpha - sin(2 alpha)/2 = sum_{k>=1} (-1)^(k+1) (2 alpha)^(2k+1) / (2 (2k+1)!).
+  // Divided by alpha^3 the k-th term is (-1)^(k+1) 4^k alpha^(2k-2) / (2k+1)!. Below
+  // |alpha| = 0.25 ten terms reach round-off (the 11th is below 1e-23 relative).
+  const double a = std::fabs(alpha);
+  if (a < 0.25) {
+    const double a2 = alpha * alpha;
+    double term = 4.0 / 6.0;  // k = 1: 4 / 3!
+    double sum = term;
+    for (int k = 2; k <= 10; ++k) {
+      term *= -4.0 * a2 / ((2.0 * k) * (2.0 * k + 1.0));
+      sum += term;
+    }
+    return sum;
+  }
+  return (alpha - std::sin(alpha) * std::cos(alpha)) / (alpha * alpha * alpha);
+}
+
+ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle) {
+  ArcGeometry g;
+  g.d = norm(c);
+  g.kappa = kappa;
+  if (beyond_semicircle) *beyond_semicircle = false;
+  if (g.d == 0.0) return g;  // a degenerate film; validate() reports it
+  g.u = (1.0 / g.d) * c;
+  g.n = {g.u.y, -g.u.x};
+  double x = 0.5 * kappa * g.d;  // sin(alpha)
+  if (std::fabs(x) > kSemicircle) {
+    if (beyond_semicircle) *beyond_semicircle = true;
+    x = std::copysign(1.0, x);
+  }
+  const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
+  g.alpha = std::asin(x);
+  const double ratio = arc_length_ratio(x);  // alpha / x
+  g.s = g.d * ratio;
+  // S = (alpha - sin cos) / kappa^2 = (d^2 / 4) (alpha - sin cos) / x^2
+  //   = (d^2 / 4) alpha (alpha / x)^2 * [(alpha - sin cos) / alpha^3]: exact 0 at kappa = 0.
+  g.S = 0.25 * g.d * g.d * g.alpha * ratio * ratio * segment_area_ratio(g.alpha);
+  // (1 - cos alpha) / kappa = (d/2) tan(alpha/2): no cancellation, exact 0 at kappa = 0.
+  g.h = 0.5 * g.d * std::tan(0.5 * g.alpha);
+  g.ta = cosa * g.u + x * g.n;
+  g.tb = (-cosa) * g.u + x * g.n;
+  return g;
+}
+
+Vec2 arc_point(const ArcGeometry& g, double l) {
+  // Turning by phi = kappa l from the tail tangent: l sinc(phi) along t_a and
+  // l (1 - cos phi) / phi = l 2 sin^2(phi/2) / phi towards the centre (left of t_a).
+  const double phi = g.kappa * l;
+  double along = l, across = 0.0;
+  if (phi != 0.0) {
+    const double half = std::sin(0.5 * phi);
+    along = l * std::sin(phi) / phi;
+    across = l * 2.0 * half * half / phi;
+  }
+  const Vec2 left{-g.ta.y, g.ta.x};
+  return along * g.ta + across * left;
+}
+
+int arc_pieces(const ArcGeometry& g, double tol) {
+  if (g.kappa == 0.0 || g.d == 0.0) return 1;
+  // A piece turning by 2 beta has sagitta (1 - cos beta) / |kappa| <= tol.
+  const double c = 1.0 - tol * std::fabs(g.kappa);
+  const double beta = c <= -1.0 ? std::numbers::pi : std::acos(std::max(-1.0, c));
+  if (beta <= 0.0) return 1000;
+  const double m = std::ceil(std::fabs(g.alpha) / beta);
+  return static_cast<int>(std::clamp(m, 1.0, 1000.0));
+}
+
+}  // namespace froth

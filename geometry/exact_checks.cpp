@@ -1,0 +1,243 @@
+// Exact-predicate checks of a froth's embedding: the cyclic order of films at each vertex, and
+// that no two films cross or overlap anywhere on the torus.
+//
+// Candidate pairs come from a periodic grid of film bounding boxes (double precision, with a
+// margin); every candidate is then decided exactly:
+//  - two straight films that are both drawn with their own vertex coordinates (no periodic
+//    shift) use CGAL's filtered exact predicates on those doubles;
+//  - otherwise the films are built in exact rationals: each vertex at its stored double
+//    position plus an integer multiple of (Lx, Ly), so shared vertices coincide exactly; a
+//    curved film is the circular arc through its two vertices and its midpoint (the midpoint
+//    offset from the tail as computed in double, then exact), intersected with CGAL's exact
+//    circular kernel.
+// Two films may meet only at a vertex they share.
+#include <CGAL/Exact_circular_kernel_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "geometry/validate.hpp"
+
+namespace froth {
+namespace {
+
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CK = CGAL::Exact_circular_kernel_2;
+using CPoint = CK::Point_2;
+using FT = CK::FT;
+
+std::string str(int64_t v) { return std::to_string(v); }
+
+struct FilmInfo {
+  int32_t tail, head;
+  int kx, ky;        // head = pos(head) + (kx Lx, ky Ly) in the tail's frame
+  Vec2 c;            // chord
+  Vec2 mid_offset;   // arc midpoint - tail
+  double xmin, xmax, ymin, ymax;  // bounding box in the tail's frame
+  bool straight;
+};
+
+// One end of a film in a pair's frame: a vertex plus an integer lattice shift.
+struct End {
+  int32_t v;
+  int kx, ky;
+  bool operator==(const End& o) const { return v == o.v && kx == o.kx && ky == o.ky; }
+};
+
+class PairChecker {
+ public:
+  explicit PairChecker(const Froth& f) : f_(f) {}
+
+  // True if films i and j (j shifted by (sx, sy) box periods) meet anywhere other than at a
+  // shared end.
+  bool bad(const FilmInfo& a, const FilmInfo& b, int sx, int sy) const {
+    const End a0{a.tail, 0, 0}, a1{a.head, a.kx, a.ky};
+    const End b0{b.tail, sx, sy}, b1{b.head, sx + b.kx, sy + b.ky};
+    const bool shifted = a.kx || a.ky || sx || sy || (sx + b.kx) || (sy + b.ky);
+    if (a.straight && b.straight && !shifted) return bad_segments_double(a0, a1, b0, b1);
+    return bad_exact(a, b, a0, a1, b0, b1);
+  }
+
+ private:
+  Epick::Point_2 dpoint(const End& e) const { return {f_.x[e.v], f_.y[e.v]}; }
+
+  bool bad_segments_double(const End& a0, const End& a1, const End& b0, const End& b1) const {
+    const Epick::Point_2 p0 = dpoint(a0), p1 = dpoint(a1), q0 = dpoint(b0), q1 = dpoint(b1);
+    // Shared end p with other ends u, w: they overlap iff collinear with u, w on the same side.
+    auto overlap_at = [](const Epick::Point_2& p, const Epick::Point_2& u, const Epick::Point_2& w) {
+      return CGAL::collinear(p, u, w) && !CGAL::collinear_are_ordered_along_line(u, p, w);
+    };
+    const bool s00 = a0 == b0, s01 = a0 == b1, s10 = a1 == b0, s11 = a1 == b1;
+    if ((s00 && s11) || (s01 && s10)) return true;  // the same segment twice
+    if (s00) return overlap_at(p0, p1, q1);
+    if (s01) return overlap_at(p0, p1, q0);
+    if (s10) return overlap_at(p1, p0, q1);
+    if (s11) return overlap_at(p1, p0, q0);
+    return CGAL::do_intersect(Epick::Segment_2(p0, p1), Epick::Segment_2(q0, q1));
+  }
+
+  CPoint epoint(const End& e) const {
+    return CPoint(FT(f_.x[e.v]) + FT(f_.box.Lx) * e.kx, FT(f_.y[e.v]) + FT(f_.box.Ly) * e.ky);
+  }
+
+  template <class A, class B>
+  static bool meets_elsewhere(const A& a, const B& b, const std::vector<CPoint>& shared) {
+    using Result = typename CGAL::CK2_Intersection_traits<CK, A, B>::type;
+    std::vector<Result> res;
+    CGAL::intersection(a, b, std::back_inserter(res));
+    for (const Result& r : res) {
+      const auto* pt = boost::get<std::pair<CK::Circular_arc_point_2, unsigned>>(&r);
+      if (!pt) return true;  // the films overlap along an arc or a segment
+      bool at_shared = false;
+      for (const CPoint& s : shared) at_shared |= (pt->first == CK::Circular_arc_point_2(s));
+      if (!at_shared) return true;
+    }
+    return false;
+  }
+
+  bool bad_exact(const FilmInfo& a, const FilmInfo& b, const End& a0, const End& a1,
+                 const End& b0, const End& b1) const {
+    std::vector<CPoint> shared;
+    for (const End& ea : {a0, a1})
+      for (const End& eb : {b0, b1})
+        if (ea == eb) shared.push_back(epoint(ea));
+    if (shared.size() == 2 && a.straight && b.straight) return true;
+    const CPoint pa0 = epoint(a0), pa1 = epoint(a1), pb0 = epoint(b0), pb1 = epoint(b1);
+    auto arc = [](const CPoint& p, const Vec2& mo, const CPoint& q) {
+      const CPoint m(p.x() + FT(mo.x), p.y() + FT(mo.y));
+      if (CGAL::orientation(p, m, q) == CGAL::CLOCKWISE) return CK::Circular_arc_2(q, m, p);
+      return CK::Circular_arc_2(p, m, q);
+    };
+    const bool ca = !a.straight && CGAL::orientation(pa0, CPoint(pa0.x() + FT(a.mid_offset.x),
+                                                                 pa0.y() + FT(a.mid_offset.y)),
+                                                     pa1) != CGAL::COLLINEAR;
+    const bool cb = !b.straight && CGAL::orientation(pb0, CPoint(pb0.x() + FT(b.mid_offset.x),
+                                                                 pb0.y() + FT(b.mid_offset.y)),
+                                                     pb1) != CGAL::COLLINEAR;
+    if (ca && cb)
+      return meets_elsewhere(arc(pa0, a.mid_offset, pa1), arc(pb0, b.mid_offset, pb1), shared);
+    if (ca) return meets_elsewhere(arc(pa0, a.mid_offset, pa1), CK::Line_arc_2(pb0, pb1), shared);
+    if (cb) return meets_elsewhere(CK::Line_arc_2(pa0, pa1), arc(pb0, b.mid_offset, pb1), shared);
+    return meets_elsewhere(CK::Line_arc_2(pa0, pa1), CK::Line_arc_2(pb0, pb1), shared);
+  }
+
+  const Froth& f_;
+};
+
+}  // namespace
+
+void check_vertex_order_exact(const Froth& f, ValidationReport& r) {
+  // The directions are the films' tangents at the vertex as computed in double precision
+  // (the chord for a straight film); their order is decided exactly on those values.
+  for (int32_t v = 0; v < f.num_vertices(); ++v) {
+    Epick::Direction_2 d[3];
+    for (int j = 0; j < 3; ++j) {
+      const ArcGeometry g = f.arc(f.vertex_he[3 * v + j]);
+      d[j] = Epick::Direction_2(g.ta.x, g.ta.y);
+    }
+    // Slots run clockwise, so counter-clockwise the order is d0, d2, d1.
+    const bool distinct = d[0] != d[1] && d[1] != d[2] && d[0] != d[2];
+    if (!distinct || !d[2].counterclockwise_in_between(d[0], d[1]))
+      add_problem(r, "vertex_order", "the films at vertex " + str(v) +
+                  (distinct ? " are not in the cyclic order of the network"
+                            : " leave it in the same direction"),
+                  {v});
+  }
+}
+
+void check_crossings_exact(const Froth& f, ValidationReport& r) {
+  const int32_t E = f.num_films();
+  const Box& box = f.box;
+  std::vector<FilmInfo> films(E);
+  for (int32_t e = 0; e < E; ++e) {
+    FilmInfo& fi = films[e];
+    fi.tail = f.he_origin[2 * e];
+    fi.head = f.he_origin[2 * e + 1];
+    const Vec2 raw = f.pos(fi.head) - f.pos(fi.tail);
+    box.image_shift(raw, fi.kx, fi.ky);
+    fi.c = box.min_image(raw);
+    const ArcGeometry g = arc_geometry(fi.c, f.kappa[e]);
+    fi.straight = f.kappa[e] == 0.0;
+    fi.mid_offset = 0.5 * fi.c + g.h * g.n;
+    const Vec2 a = f.pos(fi.tail), b = a + fi.c, ab = a + g.h * g.n, bb = b + g.h * g.n;
+    fi.xmin = std::min({a.x, b.x, ab.x, bb.x});
+    fi.xmax = std::max({a.x, b.x, ab.x, bb.x});
+    fi.ymin = std::min({a.y, b.y, ab.y, bb.y});
+    fi.ymax = std::max({a.y, b.y, ab.y, bb.y});
+  }
+  // Periodic grid, about two films per cell, cells no smaller than the typical film.
+  const double target = std::sqrt(box.area() / std::max(1, E) * 2.0);
+  const int nx = std::max(1, static_cast<int>(box.Lx / target));
+  const int ny = std::max(1, static_cast<int>(box.Ly / target));
+  const double wx = box.Lx / nx, wy = box.Ly / ny;
+  const double margin = 1e-9 * std::max(box.Lx, box.Ly);
+  auto cell_range = [&](double lo, double hi, double w, int n, int& c0, int& c1) {
+    c0 = static_cast<int>(std::floor((lo - margin) / w));
+    c1 = static_cast<int>(std::floor((hi + margin) / w));
+    if (c1 - c0 >= n) c1 = c0 + n - 1;  // the film spans the whole box in this direction
+  };
+  auto wrapc = [](int c, int n) { return ((c % n) + n) % n; };
+  // Cells of each film's box (with a margin), in a compressed row layout.
+  const size_t ncells = static_cast<size_t>(nx) * ny;
+  std::vector<int32_t> start(ncells + 1, 0), members;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int32_t> fill;
+    if (pass == 1) {
+      for (size_t k = 1; k <= ncells; ++k) start[k] += start[k - 1];
+      members.assign(start.back(), -1);
+      fill.assign(start.begin(), start.end() - 1);
+    }
+    for (int32_t e = 0; e < E; ++e) {
+      int cx0, cx1, cy0, cy1;
+      cell_range(films[e].xmin, films[e].xmax, wx, nx, cx0, cx1);
+      cell_range(films[e].ymin, films[e].ymax, wy, ny, cy0, cy1);
+      for (int cy = cy0; cy <= cy1; ++cy)
+        for (int cx = cx0; cx <= cx1; ++cx) {
+          const size_t cell = static_cast<size_t>(wrapc(cy, ny)) * nx + wrapc(cx, nx);
+          if (pass == 0)
+            ++start[cell + 1];
+          else
+            members[fill[cell]++] = e;
+        }
+    }
+  }
+  // Each overlapping pair is decided once: in the cell holding the lower-left corner of the
+  // overlap of their boxes (in the frame of the lower-numbered film).
+  const PairChecker checker(f);
+  std::vector<std::pair<int32_t, int32_t>> crossing;
+#pragma omp parallel
+  {
+    std::vector<std::pair<int32_t, int32_t>> mine;
+#pragma omp for schedule(dynamic, 256) nowait
+    for (int64_t cell = 0; cell < static_cast<int64_t>(ncells); ++cell) {
+      for (int32_t p = start[cell]; p < start[cell + 1]; ++p) {
+        const FilmInfo& a = films[members[p]];
+        for (int32_t q = p + 1; q < start[cell + 1]; ++q) {
+          const FilmInfo& b = films[members[q]];
+          int sx, sy;
+          box.image_shift(f.pos(b.tail) - f.pos(a.tail), sx, sy);
+          const double ox = sx * box.Lx, oy = sy * box.Ly;
+          const double x0 = std::max(a.xmin, b.xmin + ox), x1 = std::min(a.xmax, b.xmax + ox);
+          const double y0 = std::max(a.ymin, b.ymin + oy), y1 = std::min(a.ymax, b.ymax + oy);
+          if (x0 > x1 + margin || y0 > y1 + margin) continue;
+          const int rx = wrapc(static_cast<int>(std::floor(x0 / wx)), nx);
+          const int ry = wrapc(static_cast<int>(std::floor(y0 / wy)), ny);
+          if (static_cast<int64_t>(ry) * nx + rx != cell) continue;
+          if (checker.bad(a, b, sx, sy)) mine.emplace_back(members[p], members[q]);
+        }
+      }
+    }
+#pragma omp critical
+    crossing.insert(crossing.end(), mine.begin(), mine.end());
+  }
+  std::sort(crossing.begin(), crossing.end());
+  crossing.erase(std::unique(crossing.begin(), crossing.end()), crossing.end());
+  for (const auto& [i, j] : crossing)
+    add_problem(r, "films_cross", "films " + str(i) + " and " + str(j) +
+                " cross or overlap away from a shared vertex", {i, j});
+}
+
+}  // namespace froth

@@ -1,0 +1,28 @@
+// Exports of a froth for inspection in other tools. Every file is written atomically.
+//  - SVG: films as true circular arcs, bubbles filled by side number with a legend, the box.
+//  - VTK XML PolyData (.vtp) for ParaView: films as polylines, bubbles as polygons.
+//  - Surface Evolver string-model datafile on a torus (.fe).
+//  - CGAL Arrangement_2 text file (.arr): the froth cut open along the box edges, exact
+//    rational segments (arrangement.hpp / export_arr.cpp).
+#pragma once
+
+#include <string>
+
+#include "geometry/froth.hpp"
+
+namespace froth {
+
+struct ExportOptions {
+  double tolerance = 0.0;  // chordal tolerance for subdividing arcs; 0 = 1e-4 sqrt(<A>)
+  int svg_width = 900;     // pixels across the box
+};
+
+// Resolves tolerance = 0 to its default for this froth.
+double chordal_tolerance(const Froth& f, const ExportOptions& opt);
+
+void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt = {});
+void export_vtp(const Froth& f, const std::string& path, const ExportOptions& opt = {});
+void export_fe(const Froth& f, const std::string& path, const ExportOptions& opt = {});
+void export_arr(const Froth& f, const std::string& path, const ExportOptions& opt = {});
+
+}  // namespace froth

@@ -1,0 +1,156 @@
+// SVG picture of a froth: bubbles filled by side number, films drawn as true circular arcs
+// (SVG elliptical-arc commands with radius 1/|kappa|), clipped to the periodic box so that
+// bubbles and films crossing the box edge appear on both sides.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "geometry/atomic_file.hpp"
+#include "geometry/export.hpp"
+#include "geometry/stats.hpp"
+
+namespace froth {
+
+double chordal_tolerance(const Froth& f, const ExportOptions& opt) {
+  if (opt.tolerance > 0.0) return opt.tolerance;
+  return 1e-4 * std::sqrt(f.box.area() / std::max(1, f.num_bubbles()));
+}
+
+namespace {
+
+const char* side_colour(int n) {
+  switch (n) {
+    case 3: return "#7f2704";
+    case 4: return "#d94801";
+    case 5: return "#fdae6b";
+    case 6: return "#f2f2f2";
+    case 7: return "#9ecae1";
+    case 8: return "#4292c6";
+    case 9: return "#2171b5";
+    default: return n < 3 ? "#000000" : "#08306b";
+  }
+}
+
+// Appends the path of half-edge h from p (unwrapped) and returns its end.
+Vec2 append_edge(std::ostringstream& d, const Froth& f, int32_t h, Vec2 p) {
+  const Vec2 q = p + f.chord(h);
+  const double k = f.kappa_of(h);
+  if (k == 0.0) {
+    d << " L" << q.x << ',' << q.y;
+  } else {
+    // In the froth's own (y-up) frame, sweep-flag 1 turns counter-clockwise: the film turns
+    // left (centre on its left) when kappa > 0. Arcs are at most semicircles: large-arc 0.
+    d << " A" << 1.0 / std::fabs(k) << ',' << 1.0 / std::fabs(k) << " 0 0 " << (k > 0.0 ? 1 : 0)
+      << ' ' << q.x << ',' << q.y;
+  }
+  return q;
+}
+
+struct Extent {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  void add(Vec2 p, double r) {
+    x0 = std::min(x0, p.x - r);
+    x1 = std::max(x1, p.x + r);
+    y0 = std::min(y0, p.y - r);
+    y1 = std::max(y1, p.y + r);
+  }
+};
+
+// Emits the path once for every periodic image that reaches into the box.
+void emit_images(std::ostringstream& out, const Box& box, const Extent& ext, const std::string& d,
+                 const std::string& attrs) {
+  for (int sy = -1; sy <= 1; ++sy)
+    for (int sx = -1; sx <= 1; ++sx) {
+      const double dx = sx * box.Lx, dy = sy * box.Ly;
+      if (ext.x1 + dx < 0 || ext.x0 + dx > box.Lx || ext.y1 + dy < 0 || ext.y0 + dy > box.Ly)
+        continue;
+      out << "<path d=\"" << d << "\" " << attrs;
+      if (sx || sy) out << " transform=\"translate(" << dx << ',' << dy << ")\"";
+      out << "/>\n";
+    }
+}
+
+}  // namespace
+
+void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt) {
+  const Box& box = f.box;
+  const double W = opt.svg_width, scale = W / box.Lx, H = box.Ly * scale;
+  const double margin = 20.0, legend = 190.0;
+  const double mean_area = box.area() / std::max(1, f.num_bubbles());
+  const double stroke = std::max(0.02 * std::sqrt(mean_area), 0.6 / scale);
+  std::ostringstream out;
+  out.precision(10);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W + 2 * margin + legend
+      << "\" height=\"" << H + 2 * margin << "\" viewBox=\"0 0 " << W + 2 * margin + legend << ' '
+      << H + 2 * margin << "\">\n"
+      << "<title>froth: " << f.num_bubbles() << " bubbles, t = " << f.time << "</title>\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << box.Lx << "\" height=\""
+      << box.Ly << "\"/></clipPath></defs>\n"
+      // Froth coordinates, y up, box at the origin.
+      << "<g transform=\"translate(" << margin << ',' << margin + H << ") scale(" << scale << ','
+      << -scale << ")\">\n<g clip-path=\"url(#box)\">\n<g id=\"bubbles\" stroke=\"none\">\n";
+  std::map<int, int> count;
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+    const int n = f.sides(b);
+    ++count[n];
+    const int32_t start = f.bubble_he[b];
+    Vec2 p = f.pos(f.he_origin[start]);
+    std::ostringstream d;
+    d.precision(12);
+    d << 'M' << p.x << ',' << p.y;
+    Extent ext;
+    int32_t h = start;
+    do {
+      const ArcGeometry g = f.arc(h);
+      ext.add(p, std::fabs(g.h));
+      p = append_edge(d, f, h, p);
+      h = f.he_next[h];
+    } while (h != start);
+    d << " Z";
+    emit_images(out, box, ext, d.str(),
+                std::string("fill=\"") + side_colour(n) + "\" data-bubble=\"" +
+                    std::to_string(f.bubble_id[b]) + "\" data-sides=\"" + std::to_string(n) + "\"");
+  }
+  out << "</g>\n<g id=\"films\" fill=\"none\" stroke=\"#202020\" stroke-width=\"" << stroke
+      << "\" stroke-linecap=\"round\">\n";
+  for (int32_t e = 0; e < f.num_films(); ++e) {
+    const Vec2 a = f.pos(f.he_origin[2 * e]);
+    const ArcGeometry g = f.arc(2 * e);
+    std::ostringstream d;
+    d.precision(12);
+    d << 'M' << a.x << ',' << a.y;
+    const Vec2 b = append_edge(d, f, 2 * e, a);
+    Extent ext;
+    ext.add(a, std::fabs(g.h) + stroke);
+    ext.add(b, std::fabs(g.h) + stroke);
+    emit_images(out, box, ext, d.str(), "data-film=\"" + std::to_string(e) + "\"");
+  }
+  out << "</g>\n</g>\n<rect id=\"periodic-box\" x=\"0\" y=\"0\" width=\"" << box.Lx
+      << "\" height=\"" << box.Ly << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\""
+      << 2 * stroke << "\" stroke-dasharray=\"" << 6 / scale << ',' << 4 / scale << "\"/>\n</g>\n";
+  // Legend: side number, colour, share of bubbles.
+  const FrothStats s = froth_stats(f);
+  const double lx = W + 2 * margin + 10;
+  out << "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"13\">\n"
+      << "<text x=\"" << lx << "\" y=\"" << margin + 12 << "\" font-weight=\"bold\">sides n</text>\n";
+  double ly = margin + 24;
+  for (const auto& [n, c] : count) {
+    out << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"16\" height=\"16\" fill=\""
+        << side_colour(n) << "\" stroke=\"#202020\" stroke-width=\"0.5\"/>"
+        << "<text x=\"" << lx + 22 << "\" y=\"" << ly + 13 << "\">" << n << ": " << c << " ("
+        << std::round(1000.0 * c / f.num_bubbles()) / 10.0 << "%)</text>\n";
+    ly += 20;
+  }
+  out.precision(4);
+  out << "<text x=\"" << lx << "\" y=\"" << ly + 16 << "\">N = " << s.bubbles << "</text>\n"
+      << "<text x=\"" << lx << "\" y=\"" << ly + 34 << "\">mu2 = " << s.mu2 << "</text>\n"
+      << "<text x=\"" << lx << "\" y=\"" << ly + 52 << "\">E/E_hex = " << s.energy_ratio
+      << "</text>\n<text x=\"" << lx << "\" y=\"" << ly + 70 << "\">t = " << f.time
+      << "</text>\n</g>\n</svg>\n";
+  write_text_atomically(path, out.str());
+}
+
+}  // namespace froth

@@ -1,0 +1,76 @@
+// The froth: a half-edge network on a periodic box, stored as flat arrays of int32 ids.
+//
+// Films: film e owns half-edges 2e and 2e+1, twin(h) = h ^ 1. Half-edge 2e runs from the
+// film's tail to its head; its bubble is the film's left bubble, bubble(2e+1) the right one.
+// Half-edge h: origin vertex he_origin[h], next half-edge counter-clockwise around its bubble
+// he_next[h], bubble he_bubble[h] (the bubble on the left of h).
+// Vertices: positions x[v], y[v] in [0, Lx) x [0, Ly); outgoing half-edges in the fixed slots
+// vertex_he[3v + j], j = 0..2, ordered clockwise (vertex_he[3v+j+1] == next(twin(vertex_he[3v+j]))).
+// Film kappa[e] is the signed curvature (MODEL.md §2); chords are minimum images.
+// Bubbles: gas[b] (amount N_b, so P_b = N_b / A_b), one boundary half-edge bubble_he[b] where
+// area walks start, and a stable id bubble_id[b] that is never reused.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "geometry/arc.hpp"
+#include "geometry/box.hpp"
+
+namespace froth {
+
+struct Froth {
+  Box box;
+  double time = 0.0;  // model time t
+
+  std::vector<double> x, y;          // per vertex
+  std::vector<int32_t> vertex_he;    // 3 per vertex
+  std::vector<int32_t> he_origin;    // per half-edge
+  std::vector<int32_t> he_next;      // per half-edge
+  std::vector<int32_t> he_bubble;    // per half-edge
+  std::vector<double> kappa;         // per film
+  std::vector<double> gas;           // per bubble
+  std::vector<int32_t> bubble_he;    // per bubble
+  std::vector<int64_t> bubble_id;    // per bubble
+  int64_t next_bubble_id = 0;
+
+  // How the froth was made and with which parameters (key -> value as text), kept in snapshots.
+  std::map<std::string, std::string> meta;
+
+  int32_t num_vertices() const { return static_cast<int32_t>(x.size()); }
+  int32_t num_films() const { return static_cast<int32_t>(kappa.size()); }
+  int32_t num_halfedges() const { return static_cast<int32_t>(he_origin.size()); }
+  int32_t num_bubbles() const { return static_cast<int32_t>(gas.size()); }
+
+  static int32_t twin(int32_t h) { return h ^ 1; }
+  static int32_t film_of(int32_t h) { return h >> 1; }
+  int32_t head(int32_t h) const { return he_origin[twin(h)]; }
+  Vec2 pos(int32_t v) const { return {x[v], y[v]}; }
+  // Minimum-image chord of half-edge h, from its origin to its head.
+  Vec2 chord(int32_t h) const { return box.min_image(pos(head(h)) - pos(he_origin[h])); }
+  // Curvature as seen from half-edge h: kappa of its film, negated for the odd half-edge
+  // (the arc bulges to the right of h when positive, away from he_bubble[h]).
+  double kappa_of(int32_t h) const { return (h & 1) ? -kappa[film_of(h)] : kappa[film_of(h)]; }
+  ArcGeometry arc(int32_t h) const { return arc_geometry(chord(h), kappa_of(h)); }
+  int32_t sides(int32_t b) const;
+};
+
+// Area of bubble b: the polygon of its minimum-image chords walked from bubble_he[b], plus
+// the segment areas of its films (+S on the left of a film, -S on the right).
+double bubble_area(const Froth& f, int32_t b);
+// Area-weighted centroid of the polygon of bubble b (segments ignored), wrapped into the box.
+Vec2 bubble_centroid(const Froth& f, int32_t b);
+
+// Builds a froth from vertex positions and bubble boundaries. cycles[offsets[b] ..
+// offsets[b+1]) lists the vertices of bubble b counter-clockwise. Films are found by matching
+// the directed boundary edge u->v of one bubble with v->u of another. Every vertex must be
+// three-fold. Films start straight, gas is zero. Throws GeometryError naming what is wrong.
+Froth build_froth(const Box& box, std::vector<double> x, std::vector<double> y,
+                  const std::vector<int32_t>& offsets, const std::vector<int32_t>& cycles);
+
+// Sets every bubble's gas to P0 * A_b.
+void fill_gas(Froth& f, double P0);
+
+}  // namespace froth

@@ -1,0 +1,274 @@
+#include "geometry/snapshot.hpp"
+
+#include <hdf5.h>
+
+#include <cstring>
+#include <filesystem>
+#include <type_traits>
+#include <vector>
+
+#include "geometry/atomic_file.hpp"
+#include "geometry/errors.hpp"
+
+namespace froth {
+namespace {
+
+constexpr const char* kFormat = "froth-snapshot";
+
+// Closes an HDF5 id when it leaves scope.
+struct Hid {
+  hid_t id = -1;
+  herr_t (*close)(hid_t) = nullptr;
+  Hid(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  ~Hid() {
+    if (id >= 0 && close) close(id);
+  }
+  operator hid_t() const { return id; }
+};
+
+void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+template <class T>
+hid_t h5type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
+  else if constexpr (std::is_same_v<T, int32_t>) return H5T_STD_I32LE;
+  else return H5T_STD_I64LE;
+}
+template <class T>
+hid_t memtype() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, int32_t>) return H5T_NATIVE_INT32;
+  else return H5T_NATIVE_INT64;
+}
+
+class Writer {
+ public:
+  explicit Writer(const std::string& path)
+      : fcpl_(H5Pcreate(H5P_FILE_CREATE), H5Pclose),
+        file_(-1, H5Fclose),
+        ocpl_(H5Pcreate(H5P_DATASET_CREATE), H5Pclose),
+        gcpl_(H5Pcreate(H5P_GROUP_CREATE), H5Pclose) {
+    // No modification times in object headers: identical froths give identical bytes.
+    H5Pset_obj_track_times(ocpl_, false);
+    H5Pset_obj_track_times(gcpl_, false);
+    file_.id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl_, H5P_DEFAULT);
+    if (file_.id < 0) throw InputError("cannot create " + path);
+  }
+  hid_t group(const char* name) {
+    groups_.push_back(H5Gcreate2(file_, name, H5P_DEFAULT, gcpl_, H5P_DEFAULT));
+    if (groups_.back() < 0) throw InputError(std::string("cannot create group ") + name);
+    return groups_.back();
+  }
+  ~Writer() {
+    for (hid_t g : groups_) H5Gclose(g);
+  }
+  hid_t file() const { return file_; }
+
+  template <class T>
+  void dataset(hid_t where, const char* name, const std::vector<T>& v, hsize_t cols = 1) {
+    const hsize_t dims[2] = {static_cast<hsize_t>(v.size() / cols), cols};
+    Hid space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose);
+    Hid ds(H5Dcreate2(where, name, h5type<T>(), space, H5P_DEFAULT, ocpl_, H5P_DEFAULT), H5Dclose);
+    if (ds < 0 || H5Dwrite(ds, memtype<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      throw InputError(std::string("cannot write dataset ") + name);
+  }
+  template <class T>
+  void attribute(hid_t where, const char* name, T value) {
+    Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+    Hid at(H5Acreate2(where, name, h5type<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (at < 0 || H5Awrite(at, memtype<T>(), &value) < 0)
+      throw InputError(std::string("cannot write attribute ") + name);
+  }
+  void attribute(hid_t where, const char* name, const std::string& value) {
+    Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type, value.empty() ? 1 : value.size());
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
+    Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+    Hid at(H5Acreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    const std::string padded = value.empty() ? std::string(1, '\0') : value;
+    if (at < 0 || H5Awrite(at, type, padded.data()) < 0)
+      throw InputError(std::string("cannot write attribute ") + name);
+  }
+
+ private:
+  Hid fcpl_, file_, ocpl_, gcpl_;
+  std::vector<hid_t> groups_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& path) : path_(path), file_(-1, H5Fclose) {
+    if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+      throw InputError(path + ": not an HDF5 file (or truncated): expected a froth snapshot");
+    file_.id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file_.id < 0) throw InputError(path + ": cannot open as HDF5 (damaged or truncated file)");
+  }
+  hid_t file() const { return file_; }
+
+  bool has_attribute(hid_t where, const char* name) { return H5Aexists(where, name) > 0; }
+
+  std::string string_attribute(hid_t where, const char* name) {
+    Hid at(H5Aopen(where, name, H5P_DEFAULT), H5Aclose);
+    if (at < 0) damaged(std::string("missing attribute '") + name + "'");
+    Hid type(H5Aget_type(at), H5Tclose);
+    if (H5Tget_class(type) != H5T_STRING) damaged(std::string("attribute '") + name + "' is not text");
+    std::vector<char> buf(H5Tget_size(type) + 1, '\0');
+    Hid mem(H5Tcopy(type), H5Tclose);
+    if (H5Aread(at, mem, buf.data()) < 0) damaged(std::string("cannot read attribute ") + name);
+    return std::string(buf.data());
+  }
+  template <class T>
+  T attribute(hid_t where, const char* name) {
+    Hid at(H5Aopen(where, name, H5P_DEFAULT), H5Aclose);
+    if (at < 0) damaged(std::string("missing attribute '") + name + "'");
+    T v{};
+    if (H5Aread(at, memtype<T>(), &v) < 0) damaged(std::string("cannot read attribute ") + name);
+    return v;
+  }
+  template <class T>
+  std::vector<T> dataset(const char* name, size_t expected, hsize_t cols = 1) {
+    if (H5Lexists(file_, name, H5P_DEFAULT) <= 0) damaged(std::string("missing dataset '") + name + "'");
+    Hid ds(H5Dopen2(file_, name, H5P_DEFAULT), H5Dclose);
+    if (ds < 0) damaged(std::string("cannot open dataset '") + name + "'");
+    Hid space(H5Dget_space(ds), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    if (n < 0 || static_cast<size_t>(n) != expected * cols)
+      damaged(std::string("dataset '") + name + "' has " + std::to_string(n) + " entries, expected " +
+              std::to_string(expected * cols));
+    std::vector<T> v(expected * cols);
+    if (H5Dread(ds, memtype<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      damaged(std::string("cannot read dataset '") + name + "' (truncated file?)");
+    return v;
+  }
+  size_t length(const char* name) {
+    if (H5Lexists(file_, name, H5P_DEFAULT) <= 0) damaged(std::string("missing dataset '") + name + "'");
+    Hid ds(H5Dopen2(file_, name, H5P_DEFAULT), H5Dclose);
+    Hid space(H5Dget_space(ds), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    if (ds < 0 || H5Sget_simple_extent_dims(space, dims, nullptr) < 0)
+      damaged(std::string("cannot read dataset '") + name + "'");
+    return dims[0];
+  }
+  [[noreturn]] void damaged(const std::string& what) {
+    throw InputError(path_ + ": damaged froth snapshot: " + what);
+  }
+
+ private:
+  std::string path_;
+  Hid file_;
+};
+
+}  // namespace
+
+void write_snapshot(const Froth& f, const std::string& path) {
+  quiet_hdf5();
+  write_atomically(path, [&](const std::string& tmp) {
+    Writer w(tmp);
+    const hid_t root = w.file();
+    w.attribute(root, "format", std::string(kFormat));
+    w.attribute(root, "version", static_cast<int32_t>(kSnapshotVersion));
+    w.attribute(root, "Lx", f.box.Lx);
+    w.attribute(root, "Ly", f.box.Ly);
+    w.attribute(root, "time", f.time);
+    w.attribute(root, "next_bubble_id", f.next_bubble_id);
+    const int32_t E = f.num_films();
+    std::vector<int32_t> tail(E), head(E), left(E), right(E);
+    for (int32_t e = 0; e < E; ++e) {
+      tail[e] = f.he_origin[2 * e];
+      head[e] = f.he_origin[2 * e + 1];
+      left[e] = f.he_bubble[2 * e];
+      right[e] = f.he_bubble[2 * e + 1];
+    }
+    const hid_t gv = w.group("vertices");
+    w.dataset(gv, "x", f.x);
+    w.dataset(gv, "y", f.y);
+    w.dataset(gv, "halfedges", f.vertex_he, 3);
+    const hid_t gf = w.group("films");
+    w.dataset(gf, "tail", tail);
+    w.dataset(gf, "head", head);
+    w.dataset(gf, "left", left);
+    w.dataset(gf, "right", right);
+    w.dataset(gf, "kappa", f.kappa);
+    const hid_t gh = w.group("halfedges");
+    w.dataset(gh, "next", f.he_next);
+    const hid_t gb = w.group("bubbles");
+    w.dataset(gb, "id", f.bubble_id);
+    w.dataset(gb, "gas", f.gas);
+    w.dataset(gb, "first_halfedge", f.bubble_he);
+    const hid_t gp = w.group("parameters");
+    for (const auto& [k, v] : f.meta) w.attribute(gp, k.c_str(), v);
+  });
+}
+
+namespace {
+
+herr_t collect_attribute_name(hid_t, const char* name, const H5A_info_t*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+  return 0;
+}
+
+}  // namespace
+
+Froth read_snapshot(const std::string& path) {
+  quiet_hdf5();
+  Reader r(path);
+  const hid_t root = r.file();
+  if (!r.has_attribute(root, "format") || r.string_attribute(root, "format") != kFormat)
+    throw InputError(path + ": an HDF5 file but not a froth snapshot (no 'format' attribute "
+                     "equal to \"froth-snapshot\")");
+  const int32_t version = r.attribute<int32_t>(root, "version");
+  if (version != kSnapshotVersion)
+    throw InputError(path + ": froth snapshot format version " + std::to_string(version) +
+                     " is not supported (this froth reads version " +
+                     std::to_string(kSnapshotVersion) + ")");
+  Froth f;
+  f.box.Lx = r.attribute<double>(root, "Lx");
+  f.box.Ly = r.attribute<double>(root, "Ly");
+  f.time = r.attribute<double>(root, "time");
+  f.next_bubble_id = r.attribute<int64_t>(root, "next_bubble_id");
+  const size_t V = r.length("vertices/x"), E = r.length("films/kappa"), F = r.length("bubbles/gas");
+  f.x = r.dataset<double>("vertices/x", V);
+  f.y = r.dataset<double>("vertices/y", V);
+  f.vertex_he = r.dataset<int32_t>("vertices/halfedges", V, 3);
+  const auto tail = r.dataset<int32_t>("films/tail", E), head = r.dataset<int32_t>("films/head", E),
+             left = r.dataset<int32_t>("films/left", E), right = r.dataset<int32_t>("films/right", E);
+  f.kappa = r.dataset<double>("films/kappa", E);
+  f.he_next = r.dataset<int32_t>("halfedges/next", 2 * E);
+  f.bubble_id = r.dataset<int64_t>("bubbles/id", F);
+  f.gas = r.dataset<double>("bubbles/gas", F);
+  f.bubble_he = r.dataset<int32_t>("bubbles/first_halfedge", F);
+  f.he_origin.resize(2 * E);
+  f.he_bubble.resize(2 * E);
+  for (size_t e = 0; e < E; ++e) {
+    f.he_origin[2 * e] = tail[e];
+    f.he_origin[2 * e + 1] = head[e];
+    f.he_bubble[2 * e] = left[e];
+    f.he_bubble[2 * e + 1] = right[e];
+  }
+  // Ids must point at existing elements before anything follows them.
+  auto check_range = [&](const std::vector<int32_t>& v, size_t n, const char* what) {
+    for (int32_t i : v)
+      if (i < 0 || static_cast<size_t>(i) >= n) r.damaged(std::string(what) + " holds an id out of range");
+  };
+  check_range(tail, V, "films/tail");
+  check_range(head, V, "films/head");
+  check_range(left, F, "films/left");
+  check_range(right, F, "films/right");
+  check_range(f.vertex_he, 2 * E, "vertices/halfedges");
+  check_range(f.he_next, 2 * E, "halfedges/next");
+  check_range(f.bubble_he, 2 * E, "bubbles/first_halfedge");
+  if (!(f.box.Lx > 0.0 && f.box.Ly > 0.0)) r.damaged("box sides must be positive");
+  if (H5Lexists(root, "parameters", H5P_DEFAULT) > 0) {
+    Hid gp(H5Gopen2(root, "parameters", H5P_DEFAULT), H5Gclose);
+    std::vector<std::string> names;
+    hsize_t idx = 0;
+    H5Aiterate2(gp, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attribute_name, &names);
+    for (const std::string& n : names) f.meta[n] = r.string_attribute(gp, n.c_str());
+  }
+  return f;
+}
+
+}  // namespace froth

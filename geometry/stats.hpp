@@ -1,0 +1,26 @@
+// Statistics of one froth (MODEL.md §5): counts, side-number distribution p(n) and its second
+// moment mu2, areas, film energy E = sigma sum_e s_e and E / E_hex with
+// E_hex = N sigma sqrt(2 sqrt(3) <A>), the energy of a hexagonal froth of the same N and <A>.
+#pragma once
+
+#include <cstdint>
+#include <map>
+
+#include "geometry/froth.hpp"
+
+namespace froth {
+
+struct FrothStats {
+  int32_t bubbles = 0, vertices = 0, films = 0;
+  std::map<int, double> p;  // side number -> fraction of bubbles
+  double mean_sides = 0.0;
+  double mu2 = 0.0;        // <n^2> - <n>^2
+  double mean_area = 0.0;  // A_box / N
+  double area_cv = 0.0;    // standard deviation of A_b over its mean
+  double energy = 0.0;     // sigma * total arc length
+  double energy_ratio = 0.0;
+};
+
+FrothStats froth_stats(const Froth& f, double sigma = 1.0);
+
+}  // namespace froth

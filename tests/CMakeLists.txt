@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+add_executable(froth_tests
+  geometry/test_arc.cpp geometry/test_generate.cpp geometry/test_validate.cpp
+  geometry/test_snapshot.cpp geometry/test_export.cpp app/test_cli.cpp)
+target_link_libraries(froth_tests PRIVATE froth_geometry froth_dynamics froth_warnings
+  GTest::gtest_main CGAL::CGAL ${HDF5_C_LIBRARIES})
+target_include_directories(froth_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(froth_tests PRIVATE
+  FROTH_EXE="$<TARGET_FILE:froth>" FROTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(froth_tests froth)
+include(GoogleTest)
+gtest_discover_tests(froth_tests DISCOVERY_TIMEOUT 60)
+
+if(FROTH_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(froth_bench bench/bench_generate.cpp)
+  target_link_libraries(froth_bench PRIVATE froth_geometry benchmark::benchmark)
+endif()
