@@ -40,7 +40,7 @@ ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle) {
   g.kappa = kappa;
   if (beyond_semicircle) *beyond_semicircle = false;
   if (g.d == 0.0) return g;  // a degenerate film; validate() reports it
-  g.u = (1.0 / g.d) * c;
+  g.u = {c.x / g.d, c.y / g.d};  // division, not a reciprocal: exact for exact ratios
   g.n = {g.u.y, -g.u.x};
   double x = 0.5 * kappa * g.d;  // sin(alpha)
   if (std::fabs(x) > kSemicircle) {

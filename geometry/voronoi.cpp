@@ -40,18 +40,29 @@ Froth voronoi_froth(double L, const std::vector<Vec2>& points) {
     input.emplace_back(K::Point_2(p.x, p.y), i);
   }
   Delaunay T(Delaunay::Iso_rectangle(0.0, 0.0, L, L));
-  T.insert(input.begin(), input.end(), /*is_large_point_set=*/n > 64);
+  if (n > 64) {
+    T.insert(input.begin(), input.end(), /*is_large_point_set=*/true);
+  } else {
+    // CGAL 5.5's insert_with_info without the large-set heuristic re-sorts the points it has
+    // already inserted and then skips some: insert small sets one point at a time.
+    for (const auto& [p, i] : input) T.insert(p)->info() = i;
+  }
+  // A small point set may leave CGAL in its 9-sheeted covering; it can be brought back to a
+  // 1-sheeted one only when no vertex would be its own neighbour.
+  if (!T.is_1_cover()) {
+    if (!T.is_triangulation_in_1_sheet())
+      throw GeometryError("too few points (" + std::to_string(n) +
+                          ") for a valid periodic Voronoi tessellation: the periodic Delaunay "
+                          "triangulation is not 1-sheeted (bubbles would border themselves); "
+                          "use more bubbles");
+    T.convert_to_1_sheeted_covering();
+  }
   if (static_cast<int32_t>(T.number_of_vertices()) != n) {
     std::ostringstream msg;
     msg << "duplicate points: " << n - static_cast<int32_t>(T.number_of_vertices())
         << " of the " << n << " points coincide with others";
     throw GeometryError(msg.str());
   }
-  if (!T.is_triangulation_in_1_sheet())
-    throw GeometryError("too few points (" + std::to_string(n) +
-                        ") for a valid periodic Voronoi tessellation: the periodic Delaunay "
-                        "triangulation is not 1-sheeted (bubbles would border themselves); "
-                        "use more bubbles");
 
   // Voronoi vertices: one per Delaunay face, at its circumcentre.
   const Box box{L, L};

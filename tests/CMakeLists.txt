@@ -4,7 +4,7 @@ add_executable(froth_tests
   geometry/test_snapshot.cpp geometry/test_export.cpp app/test_cli.cpp)
 target_link_libraries(froth_tests PRIVATE froth_geometry froth_dynamics froth_warnings
   GTest::gtest_main CGAL::CGAL ${HDF5_C_LIBRARIES})
-target_include_directories(froth_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_include_directories(froth_tests PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(froth_tests PRIVATE
   FROTH_EXE="$<TARGET_FILE:froth>" FROTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(froth_tests froth)

@@ -1,1 +1,126 @@
+// The froth program as a user meets it: help texts, exit statuses, messages for bad input,
+// and no file lost or half-written.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "geometry/snapshot.hpp"
+#include "support.hpp"
+
+using froth::test::ScratchDir;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+Result run(const std::string& args, const ScratchDir& dir) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string(FROTH_EXE) + " " + args + " > " + out + " 2> " + err;
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+}  // namespace
+
+TEST(Cli, HelpExplainsEveryOptionWithItsDefault) {
+  ScratchDir dir("cli_help");
+  EXPECT_EQ(run("--help", dir).status, 0);
+  const Result g = run("generate --help", dir);
+  EXPECT_EQ(g.status, 0);
+  for (const char* opt : {"--bubbles", "--mean-area", "--seed", "--pressure", "--lloyd",
+                          "--lattice", "--output", "--force", "(=1000)", "(=random)", "(=0)"})
+    EXPECT_NE(g.out.find(opt), std::string::npos) << opt;
+  const Result v = run("validate --help", dir);
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.out.find("--json"), std::string::npos);
+  const Result e = run("export --help", dir);
+  EXPECT_EQ(e.status, 0);
+  for (const char* opt : {"--format", "--output", "--tolerance", "--width", "(=900)"})
+    EXPECT_NE(e.out.find(opt), std::string::npos) << opt;
+}
+
+TEST(Cli, GenerateValidateExport) {
+  ScratchDir dir("cli_gve");
+  const std::string f = dir.file("f.h5");
+  EXPECT_EQ(run("generate --bubbles 200 --seed 3 --lloyd 2 -o " + f, dir).status, 0);
+  const Result v = run("validate " + f + " --json", dir);
+  EXPECT_EQ(v.status, 0) << v.err;
+  for (const char* key : {"\"valid\": true", "\"bubbles\": 200", "\"vertices\": 400", "\"films\": 600",
+                          "\"mu2\":", "\"energy\":", "\"energy_ratio\":", "\"mean_area\":",
+                          "\"area_cv\":", "\"p\": {", "\"problems\": []"})
+    EXPECT_NE(v.out.find(key), std::string::npos) << key << " in " << v.out;
+  for (const char* fmt : {"svg", "vtp", "arr", "fe"}) {
+    const std::string out = dir.file(std::string("f.") + fmt);
+    EXPECT_EQ(run("export " + f + " --format " + fmt + " -o " + out, dir).status, 0) << fmt;
+    EXPECT_GT(std::filesystem::file_size(out), 1000u) << fmt;
+  }
+}
+
+TEST(Cli, InvalidFrothExitsOneAndListsTheElements) {
+  ScratchDir dir("cli_invalid");
+  froth::Froth f = froth::test::random_froth(100, 5);
+  f.kappa[42] = 3.0 / froth::norm(f.chord(84));  // beyond a semicircle
+  froth::write_snapshot(f, dir.file("bad.h5"));
+  const Result r = run("validate " + dir.file("bad.h5"), dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("film 42"), std::string::npos) << r.out;
+  const Result j = run("validate --json " + dir.file("bad.h5"), dir);
+  EXPECT_EQ(j.status, 1);
+  EXPECT_NE(j.out.find("\"valid\": false"), std::string::npos);
+  EXPECT_NE(j.out.find("beyond_semicircle"), std::string::npos);
+}
+
+TEST(Cli, BadInputsGiveStatusTwoAndAMessage) {
+  ScratchDir dir("cli_bad");
+  struct Case {
+    std::string args, message;
+  };
+  const std::string f = dir.file("f.h5");
+  ASSERT_EQ(run("generate --bubbles 50 -o " + f, dir).status, 0);
+  const std::string all = slurp(f);
+  std::ofstream(dir.file("trunc.h5"), std::ios::binary) << all.substr(0, all.size() / 2);
+  const Case cases[] = {
+      {"validate " + dir.file("missing.h5"), "no such file"},
+      {"validate " + dir.file("trunc.h5"), "trunc.h5"},
+      {"export " + dir.file("trunc.h5") + " --format svg -o " + dir.file("t.svg"), "trunc.h5"},
+      {"generate --bubbles 0 -o " + dir.file("z.h5"), "--bubbles must be at least 1"},
+      {"generate --bubbles 100 --mean-area -5 -o " + dir.file("z.h5"), "--mean-area"},
+      {"generate --bubbles 100 --lattice square -o " + dir.file("z.h5"), "--lattice"},
+      {"generate --bubbles 7 --lattice hex -o " + dir.file("z.h5"), "factorisation"},
+      {"generate --bubbles 3 -o " + dir.file("z.h5"), "too few"},
+      {"generate --bubbles 100 --bogus 1 -o " + dir.file("z.h5"), "bogus"},
+      {"generate -o " + dir.file("z.h5"), "bubbles"},
+      {"export " + f + " --format png -o " + dir.file("x.png"), "unknown --format"},
+      {"frobnicate", "unknown command"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args, dir);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("z.h5")));
+}
+
+TEST(Cli, ExistingOutputIsKeptWithoutForce) {
+  ScratchDir dir("cli_force");
+  const std::string f = dir.file("f.h5");
+  ASSERT_EQ(run("generate --bubbles 50 -o " + f, dir).status, 0);
+  const std::string before = slurp(f);
+  const Result r = run("generate --bubbles 60 -o " + f, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--force"), std::string::npos);
+  EXPECT_EQ(slurp(f), before);
+  EXPECT_EQ(run("generate --bubbles 60 --force -o " + f, dir).status, 0);
+  EXPECT_NE(slurp(f), before);
+}

@@ -1,1 +1,214 @@
+// Every exporter read back by a real reader: CGAL's arrangement reader for .arr, an XML parser
+// for .svg and .vtp, Surface Evolver itself for .fe.
 #include <gtest/gtest.h>
+
+#include <CGAL/IO/Arr_iostream.h>
+
+#include <boost/property_tree/ptree.hpp>
+#include <boost/property_tree/xml_parser.hpp>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "geometry/arrangement.hpp"
+#include "geometry/arrangement_cgal.hpp"
+#include "geometry/export.hpp"
+#include "geometry/stats.hpp"
+#include "support.hpp"
+
+using namespace froth;
+using boost::property_tree::ptree;
+using froth::test::ScratchDir;
+
+namespace {
+
+ptree parse_xml(const std::string& path) {
+  ptree t;
+  boost::property_tree::read_xml(path, t);
+  return t;
+}
+
+// All descendants named `name`, depth first.
+void collect(const ptree& t, const std::string& name, std::vector<const ptree*>& out) {
+  for (const auto& [k, child] : t) {
+    if (k == name) out.push_back(&child);
+    collect(child, name, out);
+  }
+}
+
+std::vector<double> numbers(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<double> v;
+  double x;
+  while (in >> x) v.push_back(x);
+  return v;
+}
+
+Froth curved_froth() {
+  Froth f = test::random_froth(80, 12, 4);
+  test::curve_films(f, 0.3, 5);
+  fill_gas(f, 1.0);
+  return f;
+}
+
+}  // namespace
+
+TEST(ExportSvg, ParsesAndDrawsEveryBubbleAndFilm) {
+  ScratchDir dir("svg");
+  const Froth f = curved_froth();
+  export_svg(f, dir.file("f.svg"));
+  const ptree t = parse_xml(dir.file("f.svg"));
+  std::vector<const ptree*> paths;
+  collect(t, "path", paths);
+  std::set<std::string> bubbles, films;
+  std::set<std::string> arcs;
+  for (const ptree* p : paths) {
+    if (auto b = p->get_optional<std::string>("<xmlattr>.data-bubble")) bubbles.insert(*b);
+    if (auto e = p->get_optional<std::string>("<xmlattr>.data-film")) {
+      films.insert(*e);
+      if (p->get<std::string>("<xmlattr>.d").find(" A") != std::string::npos) arcs.insert(*e);
+    }
+  }
+  EXPECT_EQ(static_cast<int32_t>(bubbles.size()), f.num_bubbles());
+  EXPECT_EQ(static_cast<int32_t>(films.size()), f.num_films());
+  EXPECT_EQ(static_cast<int32_t>(arcs.size()), f.num_films());  // all films are curved here: drawn as true arcs
+  std::vector<const ptree*> rects;
+  collect(t, "rect", rects);
+  bool box = false;
+  for (const ptree* r : rects) box |= r->get("<xmlattr>.id", std::string()) == "periodic-box";
+  EXPECT_TRUE(box);
+}
+
+TEST(ExportVtp, CountsAndCellDataMatch) {
+  ScratchDir dir("vtp");
+  const Froth f = curved_froth();
+  export_vtp(f, dir.file("f.vtp"));
+  const ptree t = parse_xml(dir.file("f.vtp"));
+  const ptree& piece = t.get_child("VTKFile.PolyData.Piece");
+  EXPECT_EQ(piece.get<int>("<xmlattr>.NumberOfLines"), f.num_films());
+  EXPECT_EQ(piece.get<int>("<xmlattr>.NumberOfPolys"), f.num_bubbles());
+  const size_t npoints = piece.get<size_t>("<xmlattr>.NumberOfPoints");
+  EXPECT_EQ(numbers(piece.get<std::string>("Points.DataArray")).size(), 3 * npoints);
+  std::vector<const ptree*> arrays;
+  collect(piece.get_child("CellData"), "DataArray", arrays);
+  double area_sum = 0.0;
+  for (const ptree* a : arrays) {
+    const std::vector<double> v = numbers(a->data());
+    EXPECT_EQ(static_cast<int32_t>(v.size()), f.num_films() + f.num_bubbles());
+    if (a->get<std::string>("<xmlattr>.Name") == "area")
+      for (double x : v) area_sum += x;
+  }
+  EXPECT_NEAR(area_sum, f.box.area(), 1e-9 * f.box.area());
+  // Connectivity refers only to existing points; offsets end at its length.
+  for (const char* cells : {"Lines", "Polys"}) {
+    std::vector<const ptree*> da;
+    collect(piece.get_child(cells), "DataArray", da);
+    ASSERT_EQ(da.size(), 2u);
+    const std::vector<double> conn = numbers(da[0]->data()), off = numbers(da[1]->data());
+    EXPECT_EQ(off.back(), static_cast<double>(conn.size()));
+    for (double c : conn) EXPECT_LT(c, static_cast<double>(npoints));
+  }
+}
+
+TEST(ExportArr, CgalReadsBackAValidArrangementCoveringTheBox) {
+  ScratchDir dir("arr");
+  for (bool curved : {false, true}) {
+    const Froth f = curved ? curved_froth() : test::random_froth(150, 4);
+    export_arr(f, dir.file("f.arr"));
+    Segment_arrangement arr;
+    std::ifstream in(dir.file("f.arr"));
+    in >> arr;
+    // CGAL's text reader puts EOF back at the end of the file, which sets failbit; a read
+    // error proper sets badbit or leaves the arrangement short (checked by the counts below).
+    ASSERT_FALSE(in.bad()) << "CGAL could not read the arrangement back";
+    EXPECT_TRUE(arr.is_valid());
+    {
+      // Written again by CGAL, the arrangement read back is the same file.
+      std::ofstream again(dir.file("again.arr"));
+      again << arr;
+    }
+    std::ifstream a(dir.file("f.arr")), b(dir.file("again.arr"));
+    EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), std::istreambuf_iterator<char>(),
+                           std::istreambuf_iterator<char>(b), std::istreambuf_iterator<char>()));
+    Segment_arrangement direct;
+    build_segment_arrangement(f, chordal_tolerance(f, {}), direct);
+    EXPECT_EQ(arr.number_of_vertices(), direct.number_of_vertices());
+    EXPECT_EQ(arr.number_of_edges(), direct.number_of_edges());
+    EXPECT_EQ(arr.number_of_faces(), direct.number_of_faces());
+    // Cut open along the box, the bounded faces tile the box: their exact areas sum to Lx*Ly
+    // exactly (rational arithmetic, no tolerance).
+    CGAL::Exact_rational total = 0;
+    size_t bounded = 0;
+    for (auto fh = arr.faces_begin(); fh != arr.faces_end(); ++fh) {
+      if (fh->is_unbounded()) continue;
+      ++bounded;
+      auto c = fh->outer_ccb();
+      const auto start = c;
+      do {
+        const auto& p = c->source()->point();
+        const auto& q = c->target()->point();
+        total += (p.x() * q.y() - q.x() * p.y()) / 2;
+      } while (++c != start);
+    }
+    EXPECT_EQ(total, CGAL::Exact_rational(f.box.Lx) * CGAL::Exact_rational(f.box.Ly));
+    EXPECT_GE(static_cast<int32_t>(bounded), f.num_bubbles());  // bubbles on the edge are cut
+  }
+}
+
+TEST(ExportArr, CircleSegmentArrangementIsExactAndClean) {
+  const Froth f = curved_froth();
+  Circle_arrangement arr;
+  build_circle_segment_arrangement(f, arr);
+  EXPECT_TRUE(arr.is_valid());
+  EXPECT_GE(static_cast<int32_t>(arr.number_of_edges()), f.num_films());
+  const ArrangementSummary s = circle_segment_arrangement_summary(f);
+  EXPECT_EQ(s.stray_vertices, 0);
+}
+
+namespace {
+
+// Runs Surface Evolver on a datafile and returns what it printed.
+std::string run_evolver(const std::string& fe, const std::string& commands, const ScratchDir& dir) {
+  const std::string cmd_file = dir.file("cmds.txt"), out_file = dir.file("evolver.out");
+  std::ofstream(cmd_file) << commands << "\nq\nq\n";
+  const std::string cmd = "evolver -x " + fe + " < " + cmd_file + " > " + out_file + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << "Surface Evolver failed: " << cmd;
+  std::ifstream in(out_file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The number after `tag` at the start of a line (Evolver also echoes the command itself).
+double after(const std::string& text, const std::string& tag) {
+  const size_t p = text.find("\n" + tag);
+  EXPECT_NE(p, std::string::npos) << tag << " not in Evolver output:\n" << text;
+  return p == std::string::npos ? NAN : std::stod(text.substr(p + 1 + tag.size()));
+}
+
+}  // namespace
+
+TEST(ExportFe, SurfaceEvolverLoadsItWithTheSameEnergyAndAreas) {
+  ScratchDir dir("fe");
+  for (bool curved : {false, true}) {
+    const Froth f = curved ? curved_froth() : test::random_froth(120, 6);
+    ExportOptions opt;
+    opt.tolerance = 1e-6 * std::sqrt(f.box.area() / f.num_bubbles());
+    export_fe(f, dir.file("f.fe"), opt);
+    const FrothStats s = froth_stats(f);
+    const std::string out = run_evolver(
+        dir.file("f.fe"),
+        "printf \"ENERGY %.15g\\n\", total_energy\n"
+        "printf \"BODIES %d\\n\", body_count\n"
+        "foreach body bb where id == 7 do printf \"AREA7 %.15g\\n\", bb.volume\n"
+        "printf \"TOTALAREA %.15g\\n\", sum(body, volume)",
+        dir);
+    // Straight films: Evolver's edge lengths are the films' lengths, 15 printed digits.
+    // Curved films: a chain within chordal tolerance tol of the arc is shorter by about
+    // (2/3) tol per piece, far below 1e-6 relative with tol = 1e-6 sqrt(<A>).
+    const double rel = curved ? 1e-6 : 1e-12;
+    EXPECT_NEAR(after(out, "ENERGY "), s.energy, rel * s.energy);
+    EXPECT_EQ(static_cast<int32_t>(after(out, "BODIES ")), f.num_bubbles());
+    EXPECT_NEAR(after(out, "AREA7 "), bubble_area(f, 6), (curved ? 1e-6 : 1e-12) * 1e3);
+    EXPECT_NEAR(after(out, "TOTALAREA "), f.box.area(), 1e-9 * f.box.area());
+  }
+}

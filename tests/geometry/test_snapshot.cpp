@@ -1,1 +1,132 @@
+// HDF5 snapshots: lossless round trip (byte-identical re-write), readable by h5py, and clear
+// errors for missing, truncated, foreign and damaged files.
 #include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "geometry/errors.hpp"
+#include "geometry/snapshot.hpp"
+#include "support.hpp"
+
+using namespace froth;
+using froth::test::ScratchDir;
+
+namespace {
+
+std::string bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    read_snapshot(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Snapshot, RoundTripIsLossless) {
+  ScratchDir dir("snap_rt");
+  Froth f = test::random_froth(500, 21, 1);
+  test::curve_films(f, 0.2, 3);
+  f.time = 123.456789012345678;
+  f.meta["note"] = "round trip";
+  write_snapshot(f, dir.file("a.h5"));
+  const Froth g = read_snapshot(dir.file("a.h5"));
+  EXPECT_EQ(g.box.Lx, f.box.Lx);
+  EXPECT_EQ(g.time, f.time);
+  EXPECT_EQ(g.x, f.x);
+  EXPECT_EQ(g.y, f.y);
+  EXPECT_EQ(g.vertex_he, f.vertex_he);
+  EXPECT_EQ(g.he_origin, f.he_origin);
+  EXPECT_EQ(g.he_next, f.he_next);
+  EXPECT_EQ(g.he_bubble, f.he_bubble);
+  EXPECT_EQ(g.kappa, f.kappa);
+  EXPECT_EQ(g.gas, f.gas);
+  EXPECT_EQ(g.bubble_he, f.bubble_he);
+  EXPECT_EQ(g.bubble_id, f.bubble_id);
+  EXPECT_EQ(g.next_bubble_id, f.next_bubble_id);
+  EXPECT_EQ(g.meta, f.meta);
+  write_snapshot(g, dir.file("b.h5"));
+  EXPECT_EQ(bytes(dir.file("a.h5")), bytes(dir.file("b.h5")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("a.h5.tmp")));
+}
+
+TEST(Snapshot, ReadableWithH5pyAlone) {
+  ScratchDir dir("snap_py");
+  const Froth f = test::random_froth(100, 2);
+  const std::string file = dir.file("f.h5");
+  write_snapshot(f, file);
+  const std::string script = dir.file("read.py");
+  std::ofstream(script) << "import h5py, sys\n"
+                           "f = h5py.File(sys.argv[1], 'r')\n"
+                           "assert f.attrs['format'] == b'froth-snapshot' or f.attrs['format'] == 'froth-snapshot'\n"
+                           "assert f['films/kappa'].shape == (300,)\n"
+                           "assert f['vertices/halfedges'].shape == (200, 3)\n"
+                           "assert len(f['bubbles/gas']) == 100\n"
+                           "assert abs(sum(f['bubbles/gas'][:]) - f.attrs['Lx'] * f.attrs['Ly']) < 1e-6\n";
+  const std::string cmd = "/usr/bin/python3 " + script + " " + file;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+TEST(Snapshot, MissingFileIsNamed) {
+  EXPECT_NE(error_of("/nonexistent/froth.h5").find("no such file"), std::string::npos);
+}
+
+TEST(Snapshot, TruncatedFileIsRefused) {
+  ScratchDir dir("snap_trunc");
+  write_snapshot(test::random_froth(200, 1), dir.file("f.h5"));
+  const std::string all = bytes(dir.file("f.h5"));
+  for (size_t keep : {all.size() / 2, all.size() - 100, size_t{10}}) {
+    std::ofstream(dir.file("t.h5"), std::ios::binary) << all.substr(0, keep);
+    const std::string msg = error_of(dir.file("t.h5"));
+    EXPECT_FALSE(msg.empty()) << "truncated to " << keep << " bytes was accepted";
+  }
+}
+
+TEST(Snapshot, ForeignFilesAreRefused) {
+  ScratchDir dir("snap_foreign");
+  std::ofstream(dir.file("text.h5")) << "this is not HDF5\n";
+  EXPECT_NE(error_of(dir.file("text.h5")).find("not an HDF5 file"), std::string::npos);
+  // A valid HDF5 file that is not a froth snapshot.
+  const hid_t file = H5Fcreate(dir.file("other.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hsize_t n = 4;
+  const hid_t space = H5Screate_simple(1, &n, nullptr);
+  const hid_t ds = H5Dcreate2(file, "data", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dclose(ds);
+  H5Sclose(space);
+  H5Fclose(file);
+  EXPECT_NE(error_of(dir.file("other.h5")).find("not a froth snapshot"), std::string::npos);
+}
+
+TEST(Snapshot, DamagedSnapshotNamesWhatIsWrong) {
+  ScratchDir dir("snap_damaged");
+  write_snapshot(test::random_froth(100, 1), dir.file("f.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("f.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(file, "films/kappa", H5P_DEFAULT);
+    H5Fclose(file);
+  }
+  EXPECT_NE(error_of(dir.file("f.h5")).find("films/kappa"), std::string::npos);
+  write_snapshot(test::random_froth(100, 1), dir.file("g.h5"));
+  {
+    // Overwrite a film's tail with an id that does not exist.
+    const hid_t file = H5Fopen(dir.file("g.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t ds = H5Dopen2(file, "films/tail", H5P_DEFAULT);
+    std::vector<int32_t> tail(300);
+    H5Dread(ds, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tail.data());
+    tail[17] = 999999;
+    H5Dwrite(ds, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tail.data());
+    H5Dclose(ds);
+    H5Fclose(file);
+  }
+  EXPECT_NE(error_of(dir.file("g.h5")).find("out of range"), std::string::npos);
+}
