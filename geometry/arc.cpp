@@ -42,6 +42,12 @@ ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle) {
   if (g.d == 0.0) return g;  // a degenerate film; validate() reports it
   g.u = {c.x / g.d, c.y / g.d};  // division, not a reciprocal: exact for exact ratios
   g.n = {g.u.y, -g.u.x};
+  if (kappa == 0.0) {  // a straight film: the common case, exact and cheap
+    g.s = g.d;
+    g.ta = g.u;
+    g.tb = {-g.u.x, -g.u.y};
+    return g;
+  }
   double x = 0.5 * kappa * g.d;  // sin(alpha)
   if (std::fabs(x) > kSemicircle) {
     if (beyond_semicircle) *beyond_semicircle = true;

@@ -127,24 +127,42 @@ class PairChecker {
   const Froth& f_;
 };
 
+// The directions are the films' tangents at the vertex as computed in double precision
+// (the chord for a straight film); their order is decided exactly on those values.
+bool vertex_order_ok(const Froth& f, int32_t v, bool& distinct) {
+  Epick::Direction_2 d[3];
+  for (int j = 0; j < 3; ++j) {
+    const ArcGeometry g = f.arc(f.vertex_he[3 * v + j]);
+    d[j] = Epick::Direction_2(g.ta.x, g.ta.y);
+  }
+  // Slots run clockwise, so counter-clockwise the order is d0, d2, d1.
+  distinct = d[0] != d[1] && d[1] != d[2] && d[0] != d[2];
+  return distinct && d[2].counterclockwise_in_between(d[0], d[1]);
+}
+
 }  // namespace
 
 void check_vertex_order_exact(const Froth& f, ValidationReport& r) {
-  // The directions are the films' tangents at the vertex as computed in double precision
-  // (the chord for a straight film); their order is decided exactly on those values.
+  std::vector<int32_t> bad;
+#pragma omp parallel
+  {
+    std::vector<int32_t> mine;
+#pragma omp for schedule(static) nowait
   for (int32_t v = 0; v < f.num_vertices(); ++v) {
-    Epick::Direction_2 d[3];
-    for (int j = 0; j < 3; ++j) {
-      const ArcGeometry g = f.arc(f.vertex_he[3 * v + j]);
-      d[j] = Epick::Direction_2(g.ta.x, g.ta.y);
-    }
-    // Slots run clockwise, so counter-clockwise the order is d0, d2, d1.
-    const bool distinct = d[0] != d[1] && d[1] != d[2] && d[0] != d[2];
-    if (!distinct || !d[2].counterclockwise_in_between(d[0], d[1]))
-      add_problem(r, "vertex_order", "the films at vertex " + str(v) +
-                  (distinct ? " are not in the cyclic order of the network"
-                            : " leave it in the same direction"),
-                  {v});
+    bool distinct;
+    if (!vertex_order_ok(f, v, distinct)) mine.push_back(v);
+  }
+#pragma omp critical
+    bad.insert(bad.end(), mine.begin(), mine.end());
+  }
+  std::sort(bad.begin(), bad.end());
+  for (int32_t v : bad) {
+    bool distinct;
+    vertex_order_ok(f, v, distinct);
+    add_problem(r, "vertex_order", "the films at vertex " + str(v) +
+                (distinct ? " are not in the cyclic order of the network"
+                          : " leave it in the same direction"),
+                {v});
   }
 }
 

@@ -25,10 +25,12 @@ double bubble_area(const Froth& f, int32_t b) {
   double twice_poly = 0.0;
   double segments = 0.0;
   do {
-    const ArcGeometry g = f.arc(h);
-    const Vec2 q = p + f.chord(h);
+    const Vec2 c = f.chord(h);
+    const Vec2 q = p + c;
     twice_poly += cross(p, q);
-    segments += g.S;  // arc(h) is signed so that +S always adds to he_bubble[h]
+    // arc_geometry of half-edge h is signed so that +S always adds to he_bubble[h].
+    const double k = f.kappa_of(h);
+    if (k != 0.0) segments += arc_geometry(c, k).S;
     p = q;
     h = f.he_next[h];
   } while (h != start);

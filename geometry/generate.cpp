@@ -1,5 +1,6 @@
 #include "geometry/generate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -84,6 +85,30 @@ std::string text(T v) {
   return s.str();
 }
 
+// Sorts points along a Morton (Z-order) curve on a 2^16 grid, so that bubbles near in space
+// are near in memory (a uniform random order would make every pass over the froth jump).
+// Stable, hence deterministic.
+void spatial_order(std::vector<Vec2>& pts, double L) {
+  auto spread = [](uint32_t v) {
+    uint64_t x = v;
+    x = (x | (x << 16)) & 0x0000FFFF0000FFFFull;
+    x = (x | (x << 8)) & 0x00FF00FF00FF00FFull;
+    x = (x | (x << 4)) & 0x0F0F0F0F0F0F0F0Full;
+    x = (x | (x << 2)) & 0x3333333333333333ull;
+    x = (x | (x << 1)) & 0x5555555555555555ull;
+    return x;
+  };
+  std::vector<std::pair<uint64_t, Vec2>> keyed(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const auto qx = static_cast<uint32_t>(std::min(65535.0, pts[i].x / L * 65536.0));
+    const auto qy = static_cast<uint32_t>(std::min(65535.0, pts[i].y / L * 65536.0));
+    keyed[i] = {spread(qx) | (spread(qy) << 1), pts[i]};
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t i = 0; i < pts.size(); ++i) pts[i] = keyed[i].second;
+}
+
 }  // namespace
 
 Froth generate_froth(const GenerateParams& p) {
@@ -113,6 +138,7 @@ Froth generate_froth(const GenerateParams& p) {
       const double qy = L * uniform01(rng);
       q = box.wrap({qx, qy});
     }
+    spatial_order(pts, L);
     try {
       f = voronoi_froth(L, pts);
       for (int it = 0; it < p.lloyd; ++it) {

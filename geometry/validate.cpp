@@ -1,7 +1,7 @@
 #include "geometry/validate.hpp"
 
 #include <cmath>
-#include <map>
+#include <algorithm>
 #include <sstream>
 
 namespace froth {
@@ -117,15 +117,25 @@ void check_structure(const Froth& f, ValidationReport& r) {
   if (static_cast<int64_t>(V) - E + F != 0)
     add_problem(r, "euler", "V - E + F = " + str(static_cast<int64_t>(V) - E + F) +
                 " (must be 0 on a torus): V = " + str(V) + ", E = " + str(E) + ", F = " + str(F), {});
-  // Stable ids are unique.
-  std::map<int64_t, int32_t> ids;
+  // Stable ids are unique and below next_bubble_id.
+  std::vector<int32_t> owner;
+  const bool ids_in_range = std::all_of(f.bubble_id.begin(), f.bubble_id.end(), [&](int64_t id) {
+    return id >= 0 && id < f.next_bubble_id;
+  });
+  if (!ids_in_range) {
+    for (int32_t b = 0; b < F; ++b)
+      if (f.bubble_id[b] < 0 || f.bubble_id[b] >= f.next_bubble_id)
+        add_problem(r, "bubble_id", "bubble " + str(b) + " has id " + str(f.bubble_id[b]) +
+                    " outside [0, next_bubble_id)", {b});
+    return;
+  }
+  owner.assign(static_cast<size_t>(f.next_bubble_id), -1);
   for (int32_t b = 0; b < F; ++b) {
-    if (f.bubble_id[b] < 0 || f.bubble_id[b] >= f.next_bubble_id)
-      add_problem(r, "bubble_id", "bubble " + str(b) + " has id " + str(f.bubble_id[b]) +
-                  " outside [0, next_bubble_id)", {b});
-    if (!ids.emplace(f.bubble_id[b], b).second)
-      add_problem(r, "bubble_id", "bubbles " + str(ids[f.bubble_id[b]]) + " and " + str(b) +
-                  " share the id " + str(f.bubble_id[b]), {ids[f.bubble_id[b]], b});
+    int32_t& o = owner[static_cast<size_t>(f.bubble_id[b])];
+    if (o >= 0)
+      add_problem(r, "bubble_id", "bubbles " + str(o) + " and " + str(b) + " share the id " +
+                  str(f.bubble_id[b]), {o, b});
+    o = b;
   }
 }
 

@@ -7,6 +7,8 @@
 #include <CGAL/Periodic_2_triangulation_vertex_base_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/spatial_sort.h>
+#include <CGAL/property_map.h>
 
 #include <cmath>
 #include <sstream>
@@ -40,12 +42,19 @@ Froth voronoi_froth(double L, const std::vector<Vec2>& points) {
     input.emplace_back(K::Point_2(p.x, p.y), i);
   }
   Delaunay T(Delaunay::Iso_rectangle(0.0, 0.0, L, L));
-  if (n > 64) {
-    T.insert(input.begin(), input.end(), /*is_large_point_set=*/true);
-  } else {
-    // CGAL 5.5's insert_with_info without the large-set heuristic re-sorts the points it has
-    // already inserted and then skips some: insert small sets one point at a time.
-    for (const auto& [p, i] : input) T.insert(p)->info() = i;
+  // Points in CGAL's spatial order (a multiscale Hilbert sort whose first rounds are spread
+  // over the box, so the triangulation becomes a 1-cover early), each inserted with the last
+  // new vertex's face as the hint. This is several times faster than CGAL's range insertion
+  // with dummy points (1 s instead of 7 s for 1e6 points here). Deterministic: spatial_sort
+  // shuffles with its own fixed-seed generator.
+  using Pair = std::pair<K::Point_2, int32_t>;
+  CGAL::spatial_sort(input.begin(), input.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<Pair>>());
+  Delaunay::Face_handle hint;
+  for (const auto& [p, i] : input) {
+    const Delaunay::Vertex_handle v = T.insert(p, hint);
+    v->info() = i;
+    hint = v->face();
   }
   // A small point set may leave CGAL in its 9-sheeted covering; it can be brought back to a
   // 1-sheeted one only when no vertex would be its own neighbour.
@@ -109,8 +118,22 @@ Froth voronoi_froth(double L, const std::vector<Vec2>& points) {
       }
     }
   }
-  Froth f = build_froth(box, std::move(vx), std::move(vy), offsets, cycles);
-  return f;
+  // Number the vertices in order of first appearance around the bubbles, so that vertices of
+  // nearby bubbles are near in memory when the bubbles are (the caller orders the points).
+  std::vector<int32_t> order(nf, -1);
+  std::vector<double> ox(nf), oy(nf);
+  int32_t next = 0;
+  for (int32_t& v : cycles) {
+    if (order[v] < 0) {
+      order[v] = next;
+      ox[next] = vx[v];
+      oy[next] = vy[v];
+      ++next;
+    }
+    v = order[v];
+  }
+  if (next != nf) throw GeometryError("Voronoi vertices missing from every bubble boundary");
+  return build_froth(box, std::move(ox), std::move(oy), offsets, cycles);
 }
 
 }  // namespace froth
