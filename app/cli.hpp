@@ -13,6 +13,7 @@ namespace po = boost::program_options;
 constexpr int kOk = 0;
 constexpr int kInvalid = 1;   // the froth is not valid (validate), or a check failed
 constexpr int kBadInput = 2;  // unusable input: a file, a flag, a value
+constexpr int kResumable = 3; // a run interrupted or out of budget, with a checkpoint
 
 // Parses args against opts (positional names in pos). Prints help and returns false on
 // --help; throws InputError for unknown or malformed options.
@@ -26,5 +27,6 @@ void refuse_overwrite(const std::string& path, bool force);
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);
+int cmd_run(const std::vector<std::string>& args);
 
 }  // namespace froth::cli

@@ -18,8 +18,10 @@ const char* kUsage =
     "  generate   make a random periodic Voronoi froth or a hexagonal froth (HDF5 snapshot)\n"
     "  validate   check every invariant of a froth and print its statistics\n"
     "  export     write a froth as SVG, VTK PolyData, CGAL arrangement or Surface Evolver file\n"
+    "  run        run the force-based vertex model on a scene into a run directory\n"
     "\n"
-    "exit status: 0 success (valid froth), 1 invalid froth, 2 unusable input";
+    "exit status: 0 success (valid froth), 1 invalid froth or failed run, 2 unusable input,\n"
+    "3 run interrupted (resumable)";
 
 }  // namespace
 
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
     if (cmd == "generate") return cli::cmd_generate(args);
     if (cmd == "validate") return cli::cmd_validate(args);
     if (cmd == "export") return cli::cmd_export(args);
+    if (cmd == "run") return cli::cmd_run(args);
     std::cerr << "froth: unknown command '" << cmd << "'\n\n" << kUsage << '\n';
     return cli::kBadInput;
   } catch (const InputError& e) {

@@ -16,9 +16,9 @@ void check_model_params(const ModelParams& p) {
       throw InputError(std::string("model parameter ") + name + " must be >= 0 and finite");
   };
   positive(p.sigma, "sigma");
-  positive(p.gamma, "gamma");
   positive(p.rc, "rc");
-  non_negative(p.Gamma, "Gamma");
+  non_negative(p.gamma, "gamma");  // 0 holds the vertices fixed
+  non_negative(p.Gamma, "Gamma");  // 0 freezes the curvatures
   non_negative(p.D, "D");
 }
 

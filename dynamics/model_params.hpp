@@ -14,8 +14,9 @@ struct ModelParams {
   double rc = 0.01;     // microscopic length: T1 below rc, T2 below 10 rc^2
 };
 
-// Throws InputError naming the first parameter that is not physical (non-positive sigma,
-// gamma, rc; negative Gamma or D; anything non-finite).
+// Throws InputError naming the first parameter that is not physical (non-positive sigma or
+// rc; negative gamma, Gamma or D; anything non-finite). gamma = 0 holds the vertices fixed,
+// Gamma = 0 freezes the curvatures, D = 0 switches gas diffusion off.
 void check_model_params(const ModelParams& p);
 
 }  // namespace froth

@@ -1,0 +1,330 @@
+// froth run: a scene into a run directory (DESIGN.md "Outputs"):
+//   scene.ini        the scene as resolved (every key written out)
+//   initial.h5       the froth the run started from
+//   timeseries.csv   one row per output time
+//   snapshots/       s0000.h5, ... at output.snapshot_t_tilde (validated)
+//   checkpoint.h5    the latest checkpoint: the froth and, in its parameters, the run state
+//   final.h5         the froth at the end; failure.h5 the froth a failure happened on
+//   summary.json     how the run ended
+// Every file is written to NAME.tmp and renamed.
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "app/cli.hpp"
+#include "app/scene.hpp"
+#include "geometry/atomic_file.hpp"
+#include "geometry/errors.hpp"
+#include "geometry/snapshot.hpp"
+#include "geometry/validate.hpp"
+
+namespace froth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<int> g_signal{0};
+
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+const char* kHeader =
+    "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s";
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string csv_row(const SeriesRow& r) {
+  std::ostringstream o;
+  o << r.step << ',' << num(r.t) << ',' << num(r.t_tilde) << ',' << r.bubbles << ','
+    << num(r.mean_area) << ',' << num(r.energy_ratio) << ',' << num(r.mu2) << ','
+    << num(r.gas_total) << ',' << num(r.area_error) << ',' << num(r.max_speed) << ','
+    << num(r.wall_s);
+  return o.str();
+}
+
+// Run state in a checkpoint's parameters (exact: integers, and %.17g for the wall time).
+void put_state(std::map<std::string, std::string>& m, const RunState& s, bool finished) {
+  m["run.step"] = std::to_string(s.step);
+  m["run.next_row"] = std::to_string(s.next_row);
+  m["run.next_snapshot"] = std::to_string(s.next_snapshot);
+  m["run.rows"] = std::to_string(s.rows);
+  m["run.last_checkpoint_step"] = std::to_string(s.last_checkpoint_step);
+  m["run.last_row_step"] = std::to_string(s.last_row_step);
+  m["run.wall_s"] = num(s.wall_s);
+  m["run.finished"] = finished ? "1" : "0";
+}
+
+RunState get_state(const std::map<std::string, std::string>& m, const std::string& file,
+                   bool& finished) {
+  auto need = [&](const char* k) -> const std::string& {
+    auto it = m.find(k);
+    if (it == m.end()) throw InputError(file + ": not a froth checkpoint (no " + k + ")");
+    return it->second;
+  };
+  RunState s;
+  s.step = std::stoll(need("run.step"));
+  s.next_row = std::stoll(need("run.next_row"));
+  s.next_snapshot = std::stoll(need("run.next_snapshot"));
+  s.rows = std::stoll(need("run.rows"));
+  s.last_checkpoint_step = std::stoll(need("run.last_checkpoint_step"));
+  s.last_row_step = std::stoll(need("run.last_row_step"));
+  s.wall_s = std::stod(need("run.wall_s"));
+  finished = need("run.finished") == "1";
+  return s;
+}
+
+class DirectoryObserver : public RunObserver {
+ public:
+  DirectoryObserver(fs::path dir, std::map<std::string, std::string> meta,
+                    std::vector<std::string> rows, bool show_progress)
+      : dir_(std::move(dir)), meta_(std::move(meta)), rows_(std::move(rows)),
+        progress_(show_progress) {}
+
+  void row(const SeriesRow& r) override {
+    rows_.push_back(csv_row(r));
+    std::string text = std::string(kHeader) + "\n";
+    for (const std::string& line : rows_) text += line + "\n";
+    write_text_atomically((dir_ / "timeseries.csv").string(), text);
+  }
+  void snapshot(const Froth& f, int64_t index) override {
+    Froth g = f;
+    g.meta.insert(meta_.begin(), meta_.end());
+    if (index < 0) {
+      write_snapshot(g, (dir_ / "final.h5").string());
+    } else {
+      char name[32];
+      std::snprintf(name, sizeof name, "s%04lld.h5", static_cast<long long>(index));
+      write_snapshot(g, (dir_ / "snapshots" / name).string());
+    }
+  }
+  void checkpoint(const Froth& f, const RunState& s) override {
+    Froth g = f;
+    g.meta.insert(meta_.begin(), meta_.end());
+    put_state(g.meta, s, finished_next_);
+    write_snapshot(g, (dir_ / "checkpoint.h5").string());
+  }
+  void failure(const Froth& f, const std::string& message) override {
+    Froth g = f;
+    g.meta.insert(meta_.begin(), meta_.end());
+    g.meta["failure"] = message;
+    write_snapshot(g, (dir_ / "failure.h5").string());
+  }
+  void progress(const SeriesRow& r, double rate, double eta) override {
+    if (!progress_) return;
+    std::ostringstream o;
+    o.precision(4);
+    o << "\rt~ " << r.t_tilde << "  bubbles " << r.bubbles << "  " << std::lround(rate)
+      << " steps/s";
+    if (std::isfinite(eta)) {
+      const long s = std::lround(eta);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "  ETA %ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+      o << buf;
+    }
+    o << "    ";
+    std::cerr << o.str() << std::flush;
+  }
+  bool interrupted() override { return g_signal.load() != 0; }
+  void mark_finished_checkpoints() { finished_next_ = true; }
+  void end_progress() {
+    if (progress_) std::cerr << '\n';
+  }
+
+ private:
+  fs::path dir_;
+  std::map<std::string, std::string> meta_;
+  std::vector<std::string> rows_;
+  bool progress_;
+  bool finished_next_ = false;
+};
+
+// Finished-ness of the end checkpoint is known only at the end: an observer that marks the
+// checkpoint written together with the final snapshot.
+class RunningObserver : public DirectoryObserver {
+ public:
+  using DirectoryObserver::DirectoryObserver;
+  void snapshot(const Froth& f, int64_t index) override {
+    if (index < 0) mark_finished_checkpoints();
+    DirectoryObserver::snapshot(f, index);
+  }
+};
+
+void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, bool resumed) {
+  const char* status = r.end == RunEnd::Finished      ? "finished"
+                       : r.end == RunEnd::Interrupted ? "interrupted"
+                       : r.end == RunEnd::WallBudget  ? "wall_budget"
+                                                      : "failed";
+  std::string reason;
+  for (char c : r.reason) {
+    if (c == '"' || c == '\\') reason += '\\';
+    if (c == '\n') {
+      reason += "\\n";
+      continue;
+    }
+    reason += c;
+  }
+  std::ostringstream o;
+  o << "{\n  \"status\": \"" << status << "\",\n  \"reason\": \"" << reason << "\",\n"
+    << "  \"resumed\": " << (resumed ? "true" : "false") << ",\n"
+    << "  \"step\": " << r.step << ",\n  \"t\": " << num(r.last.t) << ",\n"
+    << "  \"t_tilde\": " << num(r.last.t_tilde) << ",\n  \"bubbles\": " << r.last.bubbles << ",\n"
+    << "  \"mean_area\": " << num(r.last.mean_area) << ",\n"
+    << "  \"energy_ratio\": " << num(r.last.energy_ratio) << ",\n  \"mu2\": " << num(r.last.mu2)
+    << ",\n  \"gas_total\": " << num(r.last.gas_total) << ",\n"
+    << "  \"area_error\": " << num(r.last.area_error) << ",\n"
+    << "  \"wall_s\": " << num(r.last.wall_s) << ",\n"
+    << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << num(scene.run.dt)
+    << "\n}\n";
+  write_text_atomically((dir / "summary.json").string(), o.str());
+}
+
+int status_of(RunEnd e) {
+  switch (e) {
+    case RunEnd::Finished: return kOk;
+    case RunEnd::Failed: return kInvalid;
+    default: return kResumable;
+  }
+}
+
+std::vector<std::string> read_rows(const fs::path& csv, int64_t keep) {
+  std::ifstream in(csv);
+  if (!in) throw InputError(csv.string() + ": cannot read the time series");
+  std::string line;
+  std::getline(in, line);
+  if (line != kHeader) throw InputError(csv.string() + ": not a froth time series");
+  std::vector<std::string> rows;
+  while (static_cast<int64_t>(rows.size()) < keep && std::getline(in, line)) rows.push_back(line);
+  if (static_cast<int64_t>(rows.size()) < keep)
+    throw InputError(csv.string() + ": has fewer rows than the checkpoint expects");
+  return rows;
+}
+
+int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
+            std::vector<std::string> rows, bool resumed) {
+#ifdef _OPENMP
+  if (scene.run.threads > 0) omp_set_num_threads(scene.run.threads);
+#endif
+  std::map<std::string, std::string> meta;
+  for (const auto& [k, v] : scene.values) meta["scene." + k] = v;
+  RunningObserver obs(dir, meta, std::move(rows), isatty(STDERR_FILENO) != 0);
+  g_signal.store(0);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  RunResult r;
+  try {
+    r = froth::run(f, scene.model, scene.run, state, obs);
+  } catch (...) {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    throw;
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  obs.end_progress();
+  write_summary(dir, r, scene, resumed);
+  std::ostream& out = r.end == RunEnd::Failed ? std::cerr : std::cout;
+  out << (r.end == RunEnd::Failed ? "froth run: " : "") << dir.string() << ": " << r.reason
+      << " at step " << r.step << " (t~ = " << r.last.t_tilde << ", " << r.last.bubbles
+      << " bubbles, " << r.last.wall_s << " s)\n";
+  if (r.end == RunEnd::Failed) std::cerr << "  the froth it failed on: " << (dir / "failure.h5").string() << '\n';
+  if (r.end == RunEnd::Interrupted || r.end == RunEnd::WallBudget)
+    std::cout << "  resume with: froth run --resume " << dir.string() << '\n';
+  return status_of(r.end);
+}
+
+}  // namespace
+
+int cmd_run(const std::vector<std::string>& args) {
+  std::string scene_file, out, resume;
+  std::vector<std::string> sets;
+  po::options_description o("run options");
+  o.add_options()
+      ("scene", po::value<std::string>(&scene_file), "scene file (INI)")
+      ("output,o", po::value<std::string>(&out), "run directory (default: runs/<scene name>)")
+      ("set", po::value<std::vector<std::string>>(&sets)->composing(),
+       "override a scene key: --set section.key=value (repeatable)")
+      ("resume", po::value<std::string>(&resume), "continue the run in this directory from its "
+       "last checkpoint (with --set: change keys, e.g. a later stop.t_tilde)")
+      ("force", "replace an existing run directory")
+      ("help,h", "this help");
+  po::positional_options_description pos;
+  pos.add("scene", 1);
+  po::variables_map vm;
+  std::string usage =
+      "usage: froth run SCENE.ini [-o RUNDIR] [--set section.key=value ...] [--force]\n"
+      "       froth run --resume RUNDIR [--set section.key=value ...]\n"
+      "Runs the force-based vertex model. Exit status: 0 finished, 1 numerical failure or\n"
+      "invalid froth (a diagnostic snapshot is written), 2 bad input (nothing is changed),\n"
+      "3 interrupted or out of wall-clock budget (checkpoint written; resume it).\n\nscene keys "
+      "(section.key = default):\n";
+  for (const SceneKey& k : scene_keys())
+    usage += std::string("  ") + k.name + " = " + k.value + "\n      " + k.help + "\n";
+  if (!parse(args, o, pos, vm, usage)) return kOk;
+
+  if (!resume.empty()) {
+    if (!scene_file.empty()) throw InputError("give either a scene or --resume RUNDIR, not both");
+    const fs::path dir(resume);
+    if (!fs::exists(dir / "checkpoint.h5") || !fs::exists(dir / "scene.ini"))
+      throw InputError(resume + ": not a run directory with a checkpoint (checkpoint.h5, scene.ini)");
+    Scene scene = load_scene((dir / "scene.ini").string(), sets, /*check_input=*/false);
+    Froth f = read_snapshot((dir / "checkpoint.h5").string());
+    bool finished = false;
+    RunState state = get_state(f.meta, (dir / "checkpoint.h5").string(), finished);
+    if (finished && sets.empty()) {
+      std::cout << resume << ": the run has finished already (use --set to extend it)\n";
+      return kOk;
+    }
+    std::vector<std::string> rows = read_rows(dir / "timeseries.csv", state.rows);
+    for (auto it = f.meta.begin(); it != f.meta.end();)
+      it = (it->first.rfind("run.", 0) == 0 || it->first.rfind("scene.", 0) == 0) ? f.meta.erase(it) : std::next(it);
+    if (!sets.empty()) write_text_atomically((dir / "scene.ini").string(), resolved_ini(scene));
+    return execute(dir, scene, f, state, std::move(rows), true);
+  }
+
+  if (scene_file.empty()) throw InputError("no scene file given (see --help)");
+  Scene scene = load_scene(scene_file, sets);
+  const fs::path dir = out.empty() ? fs::path("runs") / fs::path(scene_file).stem() : fs::path(out);
+  const bool force = vm.count("force") > 0;
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw InputError(dir.string() + " exists and is not a directory");
+  if (fs::exists(dir) && !fs::is_empty(dir) && !force)
+    throw InputError(dir.string() + " exists; use --force to replace that run, or -o another directory");
+  // The initial froth, checked before any file is touched.
+  Froth f = scene.input.empty() ? generate_froth(scene.generate) : read_snapshot(scene.input);
+  const ValidationReport v = validate(f);
+  if (!v.valid())
+    throw InputError("the initial froth is not valid: " + v.problems.front().message +
+                     " (run froth validate on it)");
+  if (force && fs::exists(dir)) {
+    for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "checkpoint.h5",
+                             "final.h5", "failure.h5", "summary.json"})
+      fs::remove(dir / name);
+    fs::remove_all(dir / "snapshots");
+  }
+  fs::create_directories(dir / "snapshots");
+  write_text_atomically((dir / "scene.ini").string(), resolved_ini(scene));
+  f.time = 0.0;
+  write_snapshot(f, (dir / "initial.h5").string());
+  RunState state;
+  return execute(dir, scene, f, state, {}, false);
+}
+
+}  // namespace froth::cli

@@ -1,0 +1,177 @@
+#include "app/scene.hpp"
+
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "geometry/errors.hpp"
+
+namespace froth {
+
+namespace po = boost::program_options;
+
+const std::vector<SceneKey>& scene_keys() {
+  static const std::vector<SceneKey> keys = {
+      {"froth.input", "", "snapshot (HDF5) to start from, relative to the scene file; empty: "
+                          "generate with the keys below"},
+      {"froth.bubbles", "1000", "generate: number of bubbles N0"},
+      {"froth.mean-area", "1000", "generate: mean bubble area A0"},
+      {"froth.seed", "1", "generate: random seed"},
+      {"froth.pressure", "1", "generate: initial pressure P0"},
+      {"froth.lloyd", "0", "generate: Lloyd iterations"},
+      {"froth.lattice", "random", "generate: random or hex"},
+      {"model.sigma", "1", "film tension"},
+      {"model.gamma", "1", "vertex mobility (0 holds vertices fixed)"},
+      {"model.Gamma", "0.5", "curvature mobility"},
+      {"model.D", "0.2", "gas diffusion constant"},
+      {"model.rc", "0.01", "microscopic length: T1 below rc, T2 below 10 rc^2"},
+      {"integrator.method", "euler", "time integrator (euler)"},
+      {"integrator.dt", "0.01", "time step"},
+      {"integrator.threads", "0", "OpenMP threads (0: all)"},
+      {"stop.t_tilde", "10000", "end at this t~ = t D sigma (t if D = 0); 0: no time limit"},
+      {"stop.bubbles", "0", "end when this few bubbles remain; 0: off"},
+      {"stop.wall_seconds", "0", "checkpoint and stop after this much wall time; 0: off"},
+      {"stop.steps", "0", "end after this many steps; 0: off"},
+      {"output.series_per_decade", "10", "time-series rows per decade of t~ (log-spaced)"},
+      {"output.series_first", "0.01", "t~ of the first log-spaced row after t~ = 0"},
+      {"output.series_interval", "0", "if > 0: a row every this much t~ instead"},
+      {"output.snapshot_t_tilde", "", "comma-separated t~ values at which to write snapshots"},
+      {"output.checkpoint_steps", "100000", "checkpoint every this many steps; 0: off"},
+      {"output.checkpoint_seconds", "300", "checkpoint every this many wall seconds; 0: off"},
+      {"output.validate_steps", "0", "full validation every this many steps (0: at outputs)"},
+  };
+  return keys;
+}
+
+namespace {
+
+double to_double(const std::string& key, const std::string& v) {
+  size_t used = 0;
+  double d = 0.0;
+  try {
+    d = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size() || !std::isfinite(d))
+    throw InputError(key + ": '" + v + "' is not a number");
+  return d;
+}
+
+int64_t to_int(const std::string& key, const std::string& v) {
+  const double d = to_double(key, v);
+  if (d != std::floor(d) || std::fabs(d) > 9e15) throw InputError(key + ": '" + v + "' is not a whole number");
+  return static_cast<int64_t>(d);
+}
+
+std::string trim(std::string s) {
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides,
+                 bool check_input) {
+  po::options_description desc;
+  for (const SceneKey& k : scene_keys())
+    desc.add_options()(k.name, po::value<std::string>()->default_value(k.value), k.help);
+  po::variables_map vm;
+  try {
+    // Overrides first: the first value stored for a key wins.
+    for (const std::string& o : overrides) {
+      const auto eq = o.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError("--set takes section.key=value (got '" + o + "')");
+      std::istringstream line(trim(o.substr(0, eq)) + "=" + o.substr(eq + 1) + "\n");
+      po::store(po::parse_config_file(line, desc), vm);
+    }
+    std::ifstream in(path);
+    if (!in) throw InputError(path + ": cannot read the scene file");
+    po::store(po::parse_config_file(in, desc), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  Scene s;
+  auto get = [&](const std::string& key) {
+    const std::string v = trim(vm[key].as<std::string>());
+    s.values.emplace_back(key, v);
+    return v;
+  };
+  const std::string input = get("froth.input");
+  if (!input.empty()) {
+    std::filesystem::path p(input);
+    if (p.is_relative()) p = std::filesystem::absolute(std::filesystem::path(path).parent_path() / p);
+    s.input = p.lexically_normal().string();
+    s.values.back().second = s.input;
+    if (check_input && !std::filesystem::exists(s.input))
+      throw InputError("froth.input: " + s.input + ": no such file");
+  }
+  s.generate.bubbles = to_int("froth.bubbles", get("froth.bubbles"));
+  s.generate.mean_area = to_double("froth.mean-area", get("froth.mean-area"));
+  const int64_t seed = to_int("froth.seed", get("froth.seed"));
+  if (seed < 0) throw InputError("froth.seed must be >= 0");
+  s.generate.seed = static_cast<uint64_t>(seed);
+  s.generate.pressure = to_double("froth.pressure", get("froth.pressure"));
+  s.generate.lloyd = static_cast<int>(to_int("froth.lloyd", get("froth.lloyd")));
+  const std::string lattice = get("froth.lattice");
+  if (lattice == "random") s.generate.lattice = Lattice::Random;
+  else if (lattice == "hex") s.generate.lattice = Lattice::Hex;
+  else throw InputError("froth.lattice must be random or hex (got '" + lattice + "')");
+  s.model.sigma = to_double("model.sigma", get("model.sigma"));
+  s.model.gamma = to_double("model.gamma", get("model.gamma"));
+  s.model.Gamma = to_double("model.Gamma", get("model.Gamma"));
+  s.model.D = to_double("model.D", get("model.D"));
+  s.model.rc = to_double("model.rc", get("model.rc"));
+  s.run.integrator = get("integrator.method");
+  s.run.dt = to_double("integrator.dt", get("integrator.dt"));
+  s.run.threads = static_cast<int>(to_int("integrator.threads", get("integrator.threads")));
+  s.run.t_tilde_end = to_double("stop.t_tilde", get("stop.t_tilde"));
+  s.run.stop_bubbles = to_int("stop.bubbles", get("stop.bubbles"));
+  s.run.wall_seconds = to_double("stop.wall_seconds", get("stop.wall_seconds"));
+  s.run.max_steps = to_int("stop.steps", get("stop.steps"));
+  s.run.series_per_decade = static_cast<int>(to_int("output.series_per_decade", get("output.series_per_decade")));
+  s.run.series_first = to_double("output.series_first", get("output.series_first"));
+  s.run.series_interval = to_double("output.series_interval", get("output.series_interval"));
+  {
+    std::istringstream list(get("output.snapshot_t_tilde"));
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      item = trim(item);
+      if (!item.empty()) s.run.snapshot_times.push_back(to_double("output.snapshot_t_tilde", item));
+    }
+  }
+  s.run.checkpoint_steps = to_int("output.checkpoint_steps", get("output.checkpoint_steps"));
+  s.run.checkpoint_seconds = to_double("output.checkpoint_seconds", get("output.checkpoint_seconds"));
+  s.run.validate_steps = to_int("output.validate_steps", get("output.validate_steps"));
+  check_model_params(s.model);
+  check_run_params(s.run);
+  if (s.input.empty()) {
+    if (s.generate.bubbles < 1) throw InputError("froth.bubbles must be at least 1");
+    if (!(s.generate.mean_area > 0.0)) throw InputError("froth.mean-area must be positive");
+    if (!(s.generate.pressure > 0.0)) throw InputError("froth.pressure must be positive");
+    if (s.generate.lloyd < 0) throw InputError("froth.lloyd must be >= 0");
+  }
+  return s;
+}
+
+std::string resolved_ini(const Scene& s) {
+  std::ostringstream o;
+  o << "# froth scene, resolved: every key with the value this run used.\n";
+  std::string section;
+  for (const auto& [key, value] : s.values) {
+    const auto dot = key.find('.');
+    const std::string sec = key.substr(0, dot);
+    if (sec != section) {
+      o << (section.empty() ? "" : "\n") << '[' << sec << "]\n";
+      section = sec;
+    }
+    o << key.substr(dot + 1) << " = " << value << '\n';
+  }
+  return o.str();
+}
+
+}  // namespace froth

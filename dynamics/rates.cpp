@@ -1,0 +1,201 @@
+#include "dynamics/rates.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace froth {
+namespace {
+
+enum : uint8_t { kShort = 1, kSmall = 2, kBeyond = 4, kBadArea = 8, kNotFinite = 16 };
+
+// alpha / sin(alpha) and (alpha - sin cos) / alpha^3 (see geometry/arc.cpp), inlined here
+// because they are the cost of the film pass.
+inline double length_ratio(double x, double alpha) {
+  return std::fabs(x) < 1e-4 ? 1.0 + x * x * (1.0 / 6.0 + x * x * (3.0 / 40.0)) : alpha / x;
+}
+
+}  // namespace
+
+void Rates::resize(const Froth& f) {
+  vx.resize(f.num_vertices());
+  vy.resize(f.num_vertices());
+  dkappa.resize(f.num_films());
+  dgas.resize(f.num_bubbles());
+}
+
+void RateEvaluator::resize(const Froth& f) {
+  const size_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
+  for (auto* v : {&cx_, &cy_, &d_, &s_, &S_, &tax_, &tay_, &tbx_, &tby_}) v->resize(E);
+  film_flag_.resize(E);
+  area_.resize(F);
+  pressure_.resize(F);
+  sides_.resize(F);
+  bubble_flag_.resize(F);
+  vertex_flag_.resize(V);
+}
+
+void RateEvaluator::evaluate(const Froth& f, Rates& r) {
+  if (d_.size() != static_cast<size_t>(f.num_films()) ||
+      area_.size() != static_cast<size_t>(f.num_bubbles()) ||
+      vertex_flag_.size() != static_cast<size_t>(f.num_vertices()))
+    resize(f);
+  r.resize(f);
+  const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
+  const double Lx = f.box.Lx, Ly = f.box.Ly, iLx = 1.0 / Lx, iLy = 1.0 / Ly;
+  const double rc = p_.rc, small_area = 10.0 * rc * rc;
+  const double sigma = p_.sigma, gamma = p_.gamma, Gamma = p_.Gamma, D = p_.D;
+  const double* X = f.x.data();
+  const double* Y = f.y.data();
+  const int32_t* origin = f.he_origin.data();
+  const int32_t* next = f.he_next.data();
+  const int32_t* hb = f.he_bubble.data();
+  const double* kappa = f.kappa.data();
+  int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0;
+  double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
+
+#pragma omp parallel
+  {
+    // Pass 1, films: chord, arc, tangents, length, segment area.
+#pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, length)
+    for (int32_t e = 0; e < E; ++e) {
+      const int32_t a = origin[2 * e], b = origin[2 * e + 1];
+      double cx = X[b] - X[a], cy = Y[b] - Y[a];
+      cx -= Lx * std::nearbyint(cx * iLx);  // Box::min_image, written out for the hot loop
+      cy -= Ly * std::nearbyint(cy * iLy);
+      const double d = std::sqrt(cx * cx + cy * cy);
+      const double k = kappa[e];
+      uint8_t flag = 0;
+      double x = 0.5 * k * d;
+      if (std::fabs(x) > 1.0) {
+        flag |= kBeyond;
+        x = std::copysign(1.0, x);
+      }
+      if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
+      if (d < rc) flag |= kShort;
+      const double ux = cx / d, uy = cy / d;  // n = (uy, -ux)
+      double s = d, S = 0.0, cosa = 1.0;
+      if (k != 0.0) {
+        const double alpha = std::asin(x);
+        cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
+        const double ratio = length_ratio(x, alpha);
+        s = d * ratio;
+        S = 0.25 * d * d * alpha * ratio * ratio * segment_area_ratio(alpha);
+      }
+      cx_[e] = cx;
+      cy_[e] = cy;
+      d_[e] = d;
+      s_[e] = s;
+      S_[e] = S;
+      tax_[e] = cosa * ux + x * uy;
+      tay_[e] = cosa * uy - x * ux;
+      tbx_[e] = -cosa * ux + x * uy;
+      tby_[e] = -cosa * uy - x * ux;
+      film_flag_[e] = flag;
+      n_short += (flag & kShort) != 0;
+      n_beyond += (flag & kBeyond) != 0;
+      n_nan += (flag & kNotFinite) != 0;
+      length += s;
+    }
+
+    // Pass 2, bubbles: area by walking the boundary (polygon of chords + segments), pressure.
+#pragma omp for schedule(static) reduction(+ : n_small, n_bad, total_area, total_gas)
+    for (int32_t bub = 0; bub < F; ++bub) {
+      const int32_t start = f.bubble_he[bub];
+      int32_t h = start, n = 0;
+      double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
+      do {
+        const int32_t e = h >> 1;
+        const double sign = (h & 1) ? -1.0 : 1.0;
+        const double qx = px + sign * cx_[e], qy = py + sign * cy_[e];
+        poly += px * qy - qx * py;
+        seg += sign * S_[e];
+        px = qx;
+        py = qy;
+        h = next[h];
+        ++n;
+      } while (h != start);
+      const double A = 0.5 * poly + seg;
+      const double N = f.gas[bub];
+      uint8_t flag = 0;
+      if (!(A > 0.0) || !std::isfinite(A)) flag |= kBadArea;
+      if (!std::isfinite(N)) flag |= kNotFinite;
+      if (A < small_area) flag |= kSmall;
+      area_[bub] = A;
+      pressure_[bub] = N / A;
+      sides_[bub] = n;
+      bubble_flag_[bub] = flag;
+      n_small += (flag & kSmall) != 0;
+      n_bad += (flag & (kBadArea | kNotFinite)) != 0;
+      total_area += A;
+      total_gas += N;
+    }
+
+    // Pass 3, films: curvature relaxation toward the Laplace value.
+#pragma omp for schedule(static)
+    for (int32_t e = 0; e < E; ++e)
+      r.dkappa[e] = Gamma * ((pressure_[hb[2 * e]] - pressure_[hb[2 * e + 1]]) - sigma * kappa[e]);
+
+    // Pass 4, bubbles: gas through every film, in proportion to its length and pressure jump.
+    // Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
+#pragma omp for schedule(static)
+    for (int32_t bub = 0; bub < F; ++bub) {
+      const int32_t start = f.bubble_he[bub];
+      const double P = pressure_[bub];
+      double flux = 0.0;
+      int32_t h = start;
+      do {
+        flux += (pressure_[hb[h ^ 1]] - P) * s_[h >> 1];
+        h = next[h];
+      } while (h != start);
+      r.dgas[bub] = D * flux;
+    }
+
+    // Pass 5, vertices: the vector sum of the tensions of the three films.
+#pragma omp for schedule(static) reduction(max : vmax2) reduction(+ : n_nan)
+    for (int32_t v = 0; v < V; ++v) {
+      double sx = 0.0, sy = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const int32_t h = f.vertex_he[3 * v + j], e = h >> 1;
+        sx += (h & 1) ? tbx_[e] : tax_[e];
+        sy += (h & 1) ? tby_[e] : tay_[e];
+      }
+      const double vx = gamma * sigma * sx, vy = gamma * sigma * sy;
+      r.vx[v] = vx;
+      r.vy[v] = vy;
+      vmax2 = std::max(vmax2, vx * vx + vy * vy);
+      const bool bad = !std::isfinite(X[v]) || !std::isfinite(Y[v]);
+      vertex_flag_[v] = bad ? kNotFinite : 0;
+      n_nan += bad;
+    }
+  }
+  flags_ = {n_short, n_small, n_beyond, n_bad, n_nan};
+  total_length_ = length;
+  total_area_ = total_area;
+  total_gas_ = total_gas;
+  max_speed_ = std::sqrt(vmax2);
+}
+
+namespace {
+
+std::vector<int32_t> scan(const std::vector<uint8_t>& flags, uint8_t mask) {
+  std::vector<int32_t> out;
+  for (size_t i = 0; i < flags.size(); ++i)
+    if (flags[i] & mask) out.push_back(static_cast<int32_t>(i));
+  return out;
+}
+
+}  // namespace
+
+std::vector<int32_t> RateEvaluator::short_films() const { return scan(film_flag_, kShort); }
+std::vector<int32_t> RateEvaluator::small_bubbles() const { return scan(bubble_flag_, kSmall); }
+std::vector<int32_t> RateEvaluator::failing_films() const {
+  return scan(film_flag_, kBeyond | kNotFinite);
+}
+std::vector<int32_t> RateEvaluator::failing_bubbles() const {
+  return scan(bubble_flag_, kBadArea | kNotFinite);
+}
+std::vector<int32_t> RateEvaluator::failing_vertices() const {
+  return scan(vertex_flag_, kNotFinite);
+}
+
+}  // namespace froth

@@ -1,0 +1,87 @@
+// One evaluation of the model's derivatives for the whole froth (MODEL.md §3):
+//   vertex velocities  dx_v/dt    = gamma sigma sum_{films at v} t_v(e)
+//   curvature rates    dkappa/dt  = Gamma ((P_left - P_right) - sigma kappa)
+//   gas fluxes         dN_b/dt    = D sum_{films e of b} (P_other - P_b) s_e
+// with areas from the geometry (polygon of chords + circular segments) and P_b = N_b / A_b.
+//
+// The evaluation is five flat passes (films, bubbles, films, bubbles, vertices); each writes
+// only its own outputs, so they run in parallel (OpenMP) without atomics. Every derivative is
+// summed per element in a fixed order, so the trajectory is the same for any thread count;
+// the froth-wide reductions (total area, gas, length) are deterministic for a given thread
+// count. Scratch is sized once per froth size:
+// no allocation in a step. Triggers of topological processes (MODEL.md §4) and numerical
+// failures are flagged in the same passes, not by an extra scan.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dynamics/model_params.hpp"
+#include "geometry/froth.hpp"
+
+namespace froth {
+
+// Derivatives of the integrated state, indexed like the froth's arrays.
+struct Rates {
+  std::vector<double> vx, vy;  // per vertex
+  std::vector<double> dkappa;  // per film
+  std::vector<double> dgas;    // per bubble
+  void resize(const Froth& f);
+};
+
+// What one evaluation found beyond the rates. Counts are exact; the element lists are filled
+// only when a count is non-zero.
+struct EvalFlags {
+  int64_t short_films = 0;        // chord < rc: T1 trigger
+  int64_t small_bubbles = 0;      // area < 10 rc^2: T2 trigger
+  int64_t beyond_semicircle = 0;  // |kappa| d / 2 > 1
+  int64_t bad_area = 0;           // area <= 0 or not finite
+  int64_t not_finite = 0;         // NaN or infinite position, curvature or gas
+  bool triggered() const { return short_films + small_bubbles > 0; }
+  bool failed() const { return beyond_semicircle + bad_area + not_finite > 0; }
+};
+
+class RateEvaluator {
+ public:
+  explicit RateEvaluator(const ModelParams& p) : p_(p) {}
+
+  // Evaluates all derivatives of f into r (resized if the froth changed size).
+  void evaluate(const Froth& f, Rates& r);
+
+  const ModelParams& params() const { return p_; }
+  const EvalFlags& flags() const { return flags_; }
+  // Per-element results of the last evaluation.
+  const std::vector<double>& area() const { return area_; }
+  const std::vector<double>& pressure() const { return pressure_; }
+  const std::vector<double>& arc_length() const { return s_; }
+  const std::vector<double>& chord_length() const { return d_; }
+  const std::vector<int32_t>& sides() const { return sides_; }
+  // Reductions of the last evaluation.
+  double total_area() const { return total_area_; }
+  double total_gas() const { return total_gas_; }
+  double total_length() const { return total_length_; }
+  double max_speed() const { return max_speed_; }
+  // Elements behind the flags (scanned only when asked for, which is rare).
+  std::vector<int32_t> short_films() const;
+  std::vector<int32_t> small_bubbles() const;
+  std::vector<int32_t> failing_films() const;    // beyond a semicircle, or not finite
+  std::vector<int32_t> failing_bubbles() const;  // bad area or gas
+  std::vector<int32_t> failing_vertices() const; // non-finite position
+
+ private:
+  void resize(const Froth& f);
+
+  ModelParams p_;
+  // Films.
+  std::vector<double> cx_, cy_, d_, s_, S_, tax_, tay_, tbx_, tby_;
+  std::vector<uint8_t> film_flag_;
+  // Bubbles.
+  std::vector<double> area_, pressure_;
+  std::vector<int32_t> sides_;
+  std::vector<uint8_t> bubble_flag_;
+  std::vector<uint8_t> vertex_flag_;
+  EvalFlags flags_;
+  double total_area_ = 0, total_gas_ = 0, total_length_ = 0, max_speed_ = 0;
+};
+
+}  // namespace froth

@@ -1,0 +1,231 @@
+#include "dynamics/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "dynamics/integrator.hpp"
+#include "dynamics/rates.hpp"
+#include "geometry/errors.hpp"
+#include "geometry/validate.hpp"
+
+namespace froth {
+
+double run_clock(const ModelParams& m, double t) {
+  const double rate = m.D * m.sigma;
+  return rate > 0.0 ? t * rate : t;
+}
+
+void check_run_params(const RunParams& p) {
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw InputError(what);
+  };
+  need(p.dt > 0.0 && std::isfinite(p.dt), "integrator.dt must be a positive number");
+  need(p.threads >= 0, "integrator.threads must be >= 0 (0 = all)");
+  need(p.t_tilde_end >= 0.0 && std::isfinite(p.t_tilde_end), "stop.t_tilde must be >= 0");
+  need(p.stop_bubbles >= 0, "stop.bubbles must be >= 0");
+  need(p.wall_seconds >= 0.0, "stop.wall_seconds must be >= 0");
+  need(p.max_steps >= 0, "stop.steps must be >= 0");
+  need(p.t_tilde_end > 0.0 || p.max_steps > 0 || p.wall_seconds > 0.0 || p.stop_bubbles > 0,
+       "the run has no end: set stop.t_tilde, stop.steps, stop.wall_seconds or stop.bubbles");
+  need(p.series_per_decade >= 1, "output.series_per_decade must be >= 1");
+  need(p.series_first > 0.0 && std::isfinite(p.series_first), "output.series_first must be > 0");
+  need(p.series_interval >= 0.0, "output.series_interval must be >= 0");
+  for (size_t i = 0; i < p.snapshot_times.size(); ++i) {
+    need(p.snapshot_times[i] >= 0.0, "output.snapshot_t_tilde values must be >= 0");
+    need(i == 0 || p.snapshot_times[i] > p.snapshot_times[i - 1],
+         "output.snapshot_t_tilde must be increasing");
+  }
+  need(p.checkpoint_steps >= 0 && p.checkpoint_seconds >= 0.0,
+       "output.checkpoint_steps and output.checkpoint_seconds must be >= 0");
+  need(p.validate_steps >= 0, "output.validate_steps must be >= 0");
+  make_integrator(p.integrator);  // throws for an unknown name
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Clock value of scheduled row k >= 1 (row 0 is step 0).
+double row_time(const RunParams& p, int64_t k) {
+  if (p.series_interval > 0.0) return p.series_interval * static_cast<double>(k);
+  return p.series_first * std::pow(10.0, static_cast<double>(k - 1) / p.series_per_decade);
+}
+
+template <class T>
+std::string list(const std::vector<T>& ids, const char* what) {
+  std::ostringstream s;
+  s << what;
+  for (size_t i = 0; i < ids.size() && i < 10; ++i) s << (i ? ", " : " ") << ids[i];
+  if (ids.size() > 10) s << " and " << ids.size() - 10 << " more";
+  return s.str();
+}
+
+}  // namespace
+
+RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& s,
+              RunObserver& obs) {
+  check_model_params(model);
+  check_run_params(p);
+  const auto integrator = make_integrator(p.integrator);
+  RateEvaluator eval(model);
+  Rates rates;
+  rates.resize(f);
+  const auto t0 = Clock::now();
+  const double wall_base = s.wall_s;  // wall time of earlier invocations
+  auto wall_now = [&] { return wall_base + seconds_since(t0); };
+  auto last_checkpoint_time = t0, last_progress = t0;
+  int64_t progress_step = s.step;
+  RunResult result;
+
+  auto make_row = [&](double wall) {
+    SeriesRow r;
+    r.step = s.step;
+    r.t = f.time;
+    r.t_tilde = run_clock(model, f.time);
+    r.bubbles = f.num_bubbles();
+    const double N = r.bubbles;
+    r.mean_area = f.box.area() / N;
+    r.energy_ratio =
+        model.sigma * eval.total_length() / (N * model.sigma * std::sqrt(2.0 * std::sqrt(3.0) * r.mean_area));
+    double n1 = 0.0, n2 = 0.0;
+    for (int32_t n : eval.sides()) {
+      n1 += n;
+      n2 += static_cast<double>(n) * n;
+    }
+    r.mu2 = n2 / N - (n1 / N) * (n1 / N);
+    r.gas_total = eval.total_gas();
+    r.area_error = std::fabs(eval.total_area() - f.box.area()) / f.box.area();
+    r.max_speed = eval.max_speed();
+    r.wall_s = wall;
+    return r;
+  };
+  auto fail = [&](const std::string& why) {
+    std::ostringstream m;
+    m.precision(10);
+    m << "step " << s.step << " (t = " << f.time << ", t~ = " << run_clock(model, f.time)
+      << "): " << why;
+    result.end = RunEnd::Failed;
+    result.reason = m.str();
+    obs.failure(f, result.reason);
+  };
+  // Full validation; on failure reports and returns false.
+  auto check = [&](const char* when) {
+    const ValidationReport v = validate(f);
+    if (v.valid()) return true;
+    std::string why = std::string("the froth failed validation ") + when + ":";
+    for (size_t i = 0; i < v.problems.size() && i < 10; ++i) why += "\n  " + v.problems[i].message;
+    if (v.problems_total > 10) why += "\n  and " + std::to_string(v.problems_total - 10) + " more";
+    fail(why);
+    return false;
+  };
+
+  for (;;) {
+    eval.evaluate(f, rates);
+    const EvalFlags& fl = eval.flags();
+    const double clock = run_clock(model, f.time);
+    const double wall = wall_now();
+    if (fl.failed()) {
+      std::string why = "numerical failure:";
+      if (fl.not_finite) why += " " + list(eval.failing_vertices(), "non-finite vertex positions at");
+      if (fl.beyond_semicircle || fl.not_finite)
+        why += " " + list(eval.failing_films(), "films curved beyond a semicircle or not finite:");
+      if (fl.bad_area) why += " " + list(eval.failing_bubbles(), "bubbles with non-positive area or bad gas:");
+      fail(why);
+      break;
+    }
+    if (fl.triggered()) {
+      std::ostringstream why;
+      why.precision(6);
+      why << "a topological process is due:";
+      if (fl.short_films) why << " " << list(eval.short_films(), "films shorter than rc (T1):");
+      if (fl.small_bubbles) why << " " << list(eval.small_bubbles(), "bubbles smaller than 10 rc^2 (T2):");
+      why << ". Topological processes are not implemented yet, so the run stops here";
+      fail(why.str());
+      break;
+    }
+    // Outputs due at this step.
+    bool row_done = false;  // a row for this step written in this iteration
+    if (s.next_row == 0 || clock >= row_time(p, s.next_row)) {
+      obs.row(make_row(wall));
+      ++s.rows;
+      s.last_row_step = s.step;
+      row_done = true;
+      if (s.next_row == 0) s.next_row = 1;
+      while (clock >= row_time(p, s.next_row)) ++s.next_row;
+    }
+    if (s.next_snapshot < static_cast<int64_t>(p.snapshot_times.size()) &&
+        clock >= p.snapshot_times[s.next_snapshot]) {
+      if (!check("at a snapshot")) break;
+      obs.snapshot(f, s.next_snapshot);
+      while (s.next_snapshot < static_cast<int64_t>(p.snapshot_times.size()) &&
+             clock >= p.snapshot_times[s.next_snapshot])
+        ++s.next_snapshot;
+    }
+    // Ends.
+    std::string end;
+    if (p.t_tilde_end > 0.0 && clock >= p.t_tilde_end) end = "reached the end time";
+    if (p.stop_bubbles > 0 && f.num_bubbles() <= p.stop_bubbles) end = "reached stop.bubbles";
+    if (p.max_steps > 0 && s.step >= p.max_steps) end = "reached stop.steps";
+    if (!end.empty()) {
+      if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
+        obs.row(make_row(wall));
+        ++s.rows;
+        s.last_row_step = s.step;
+      }
+      if (!check("at the end")) break;
+      obs.snapshot(f, -1);
+      s.last_checkpoint_step = s.step;
+      s.wall_s = wall_now();
+      obs.checkpoint(f, s);
+      result.end = RunEnd::Finished;
+      result.reason = end;
+      break;
+    }
+    const bool budget = p.wall_seconds > 0.0 && seconds_since(t0) >= p.wall_seconds;
+    const bool interrupted = obs.interrupted();
+    const bool checkpoint_due =
+        s.step > s.last_checkpoint_step &&
+        ((p.checkpoint_steps > 0 && s.step - s.last_checkpoint_step >= p.checkpoint_steps) ||
+         (p.checkpoint_seconds > 0.0 && seconds_since(last_checkpoint_time) >= p.checkpoint_seconds));
+    if (budget || interrupted || checkpoint_due) {
+      if (!check("at a checkpoint")) break;
+      s.last_checkpoint_step = s.step;
+      s.wall_s = wall_now();  // what a resumed run starts counting from
+      obs.checkpoint(f, s);
+      last_checkpoint_time = Clock::now();
+      if (budget || interrupted) {
+        result.end = budget ? RunEnd::WallBudget : RunEnd::Interrupted;
+        result.reason = budget ? "used the wall-clock budget (stop.wall_seconds); resume to go on"
+                               : "interrupted; resume to go on";
+        break;
+      }
+    } else if (p.validate_steps > 0 && s.step % p.validate_steps == 0 && s.step > 0) {
+      if (!check("on schedule")) break;
+    }
+    if (seconds_since(last_progress) >= 1.0) {
+      const double dt_wall = seconds_since(last_progress);
+      const double rate = static_cast<double>(s.step - progress_step) / dt_wall;
+      double eta = std::numeric_limits<double>::quiet_NaN();
+      if (p.t_tilde_end > 0.0 && rate > 0.0)
+        eta = (p.t_tilde_end - clock) / (run_clock(model, p.dt) * rate);
+      obs.progress(make_row(wall), rate, eta);
+      last_progress = Clock::now();
+      progress_step = s.step;
+    }
+    integrator->advance(f, rates, eval, p.dt);
+    ++s.step;
+    f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
+  }
+  result.step = s.step;
+  s.wall_s = wall_now();
+  result.last = make_row(s.wall_s);
+  return result;
+}
+
+}  // namespace froth

@@ -1,0 +1,93 @@
+// The run driver: steps the continuous dynamics, decides when to write time-series rows,
+// snapshots and checkpoints, checks the froth, and stops loudly on numerical failure. It
+// knows no files: an observer (app/) turns its callbacks into a run directory.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dynamics/model_params.hpp"
+#include "geometry/froth.hpp"
+
+namespace froth {
+
+struct RunParams {
+  std::string integrator = "euler";
+  double dt = 0.01;
+  int threads = 0;  // OpenMP threads, 0 = all
+  // End: whichever comes first; 0 switches a condition off. The run's clock is
+  // t~ = t D sigma, or t itself when D sigma = 0 (no gas diffusion).
+  double t_tilde_end = 1e4;
+  int64_t stop_bubbles = 0;
+  double wall_seconds = 0.0;  // wall-clock budget of this invocation; resumable after
+  int64_t max_steps = 0;
+  // Time series: a row at step 0, then at clock = series_first * 10^(k / series_per_decade),
+  // k = 0, 1, ... (log-spaced), or every series_interval of the clock if that is > 0.
+  int series_per_decade = 10;
+  double series_first = 0.01;
+  double series_interval = 0.0;
+  std::vector<double> snapshot_times;  // clock values, increasing
+  // Checkpoints: every checkpoint_steps steps or checkpoint_seconds of wall time.
+  int64_t checkpoint_steps = 100000;
+  double checkpoint_seconds = 300.0;
+  int64_t validate_steps = 0;  // full validate every this many steps (0: at outputs only)
+};
+
+// Throws InputError naming the first unusable parameter.
+void check_run_params(const RunParams& p);
+
+// Where a run is; saved with every checkpoint so that a resumed run continues bit for bit.
+struct RunState {
+  int64_t step = 0;
+  int64_t next_row = 0;       // index k of the next scheduled row (0 = the row at step 0)
+  int64_t next_snapshot = 0;  // index into snapshot_times
+  int64_t rows = 0;           // rows written so far
+  int64_t last_checkpoint_step = 0;
+  int64_t last_row_step = -1;
+  double wall_s = 0.0;        // wall time of all invocations before this one
+};
+
+struct SeriesRow {
+  int64_t step = 0;
+  double t = 0, t_tilde = 0;
+  int32_t bubbles = 0;
+  double mean_area = 0, energy_ratio = 0, mu2 = 0, gas_total = 0, area_error = 0;
+  double max_speed = 0, wall_s = 0;
+};
+
+enum class RunEnd { Finished, Interrupted, WallBudget, Failed };
+
+struct RunResult {
+  RunEnd end = RunEnd::Finished;
+  std::string reason;  // what ended the run, for a person
+  int64_t step = 0;
+  SeriesRow last;      // the state at the end
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void row(const SeriesRow& r) = 0;
+  // A validated froth at snapshot_times[index] (index = -1: the final froth).
+  virtual void snapshot(const Froth& f, int64_t index) = 0;
+  virtual void checkpoint(const Froth& f, const RunState& s) = 0;
+  // The froth that failed, before the step that would have used it.
+  virtual void failure(const Froth& f, const std::string& message) = 0;
+  // About once a second: where the run is and how fast it goes.
+  virtual void progress(const SeriesRow&, double steps_per_s, double eta_s) {
+    (void)steps_per_s;
+    (void)eta_s;
+  }
+  // Polled every step: true asks the driver to checkpoint and stop (SIGINT, SIGTERM).
+  virtual bool interrupted() { return false; }
+};
+
+// Runs f from state s until an end condition. f and s are left at the end state.
+RunResult run(Froth& f, const ModelParams& model, const RunParams& run, RunState& s,
+              RunObserver& obs);
+
+// The run's clock for model time t (t~ = t D sigma, or t when D sigma = 0).
+double run_clock(const ModelParams& m, double t);
+
+}  // namespace froth
