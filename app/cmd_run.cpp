@@ -240,11 +240,14 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
   sigaction(SIGTERM, &old_term, nullptr);
   obs.end_progress();
   write_summary(dir, r, scene, resumed);
-  std::ostream& out = r.end == RunEnd::Failed ? std::cerr : std::cout;
-  out << (r.end == RunEnd::Failed ? "froth run: " : "") << dir.string() << ": " << r.reason
-      << " at step " << r.step << " (t~ = " << r.last.t_tilde << ", " << r.last.bubbles
-      << " bubbles, " << r.last.wall_s << " s)\n";
-  if (r.end == RunEnd::Failed) std::cerr << "  the froth it failed on: " << (dir / "failure.h5").string() << '\n';
+  if (r.end == RunEnd::Failed) {
+    std::cerr << "froth run: " << dir.string() << ": stopped at " << r.reason << '\n'
+              << "  the froth it stopped on: " << (dir / "failure.h5").string() << '\n';
+  } else {
+    std::cout << dir.string() << ": " << r.reason << " at step " << r.step << " (t~ = "
+              << r.last.t_tilde << ", " << r.last.bubbles << " bubbles, " << r.last.wall_s
+              << " s wall)\n";
+  }
   if (r.end == RunEnd::Interrupted || r.end == RunEnd::WallBudget)
     std::cout << "  resume with: froth run --resume " << dir.string() << '\n';
   return status_of(r.end);

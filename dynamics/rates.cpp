@@ -53,7 +53,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0;
   double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
 
-#pragma omp parallel
+#pragma omp parallel if (F > 256)
   {
     // Pass 1, films: chord, arc, tangents, length, segment area.
 #pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, length)

@@ -131,11 +131,15 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     const double clock = run_clock(model, f.time);
     const double wall = wall_now();
     if (fl.failed()) {
-      std::string why = "numerical failure:";
-      if (fl.not_finite) why += " " + list(eval.failing_vertices(), "non-finite vertex positions at");
-      if (fl.beyond_semicircle || fl.not_finite)
-        why += " " + list(eval.failing_films(), "films curved beyond a semicircle or not finite:");
-      if (fl.bad_area) why += " " + list(eval.failing_bubbles(), "bubbles with non-positive area or bad gas:");
+      std::vector<std::string> parts;
+      if (!eval.failing_vertices().empty())
+        parts.push_back(list(eval.failing_vertices(), "vertices at non-finite positions:"));
+      if (!eval.failing_films().empty())
+        parts.push_back(list(eval.failing_films(), "films curved beyond a semicircle or not finite:"));
+      if (!eval.failing_bubbles().empty())
+        parts.push_back(list(eval.failing_bubbles(), "bubbles with non-positive area or bad gas:"));
+      std::string why = "numerical failure (is dt below the stability limit l_min / (gamma sigma)?): ";
+      for (size_t i = 0; i < parts.size(); ++i) why += (i ? "; " : "") + parts[i];
       fail(why);
       break;
     }
@@ -144,6 +148,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       why.precision(6);
       why << "a topological process is due:";
       if (fl.short_films) why << " " << list(eval.short_films(), "films shorter than rc (T1):");
+      if (fl.short_films && fl.small_bubbles) why << ";";
       if (fl.small_bubbles) why << " " << list(eval.small_bubbles(), "bubbles smaller than 10 rc^2 (T2):");
       why << ". Topological processes are not implemented yet, so the run stops here";
       fail(why.str());

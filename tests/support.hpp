@@ -1,6 +1,7 @@
 // Helpers shared by the tests: froths with known properties and a scratch directory.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -47,5 +48,69 @@ class ScratchDir {
  private:
   std::filesystem::path path_;
 };
+
+}  // namespace froth::test
+
+namespace froth::test {
+
+// The boundary of every bubble as a vertex list (counter-clockwise), in bubble order.
+inline void bubble_cycles(const Froth& f, std::vector<int32_t>& offsets, std::vector<int32_t>& cycles) {
+  offsets.assign(1, 0);
+  cycles.clear();
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+    int32_t h = f.bubble_he[b];
+    do {
+      cycles.push_back(f.he_origin[h]);
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+    offsets.push_back(static_cast<int32_t>(cycles.size()));
+  }
+}
+
+// A T1 on film e, done on the bubble boundaries and rebuilt: the film's two bubbles A (left)
+// and B (right) lose it and a side each, the bubbles C at its tail and D at its head gain a
+// new film of the same length, perpendicular, at the same midpoint. On a hexagonal froth this
+// makes a 5-7-5-7 defect. Gas is kept per bubble. For tests only (no geometry checks).
+inline Froth t1_by_rebuild(const Froth& f, int32_t e) {
+  const int32_t h = 2 * e, u = f.he_origin[h], v = f.head(h);
+  const int32_t A = f.he_bubble[h], B = f.he_bubble[h ^ 1];
+  auto third = [&](int32_t w) {
+    for (int j = 0; j < 3; ++j) {
+      const int32_t b = f.he_bubble[f.vertex_he[3 * w + j]];
+      if (b != A && b != B) return b;
+    }
+    return int32_t{-1};
+  };
+  const int32_t C = third(u), D = third(v);
+  std::vector<int32_t> offsets, cycles;
+  bubble_cycles(f, offsets, cycles);
+  std::vector<std::vector<int32_t>> cyc(f.num_bubbles());
+  for (int32_t b = 0; b < f.num_bubbles(); ++b)
+    cyc[b].assign(cycles.begin() + offsets[b], cycles.begin() + offsets[b + 1]);
+  auto erase_vertex = [](std::vector<int32_t>& c, int32_t w) { c.erase(std::find(c.begin(), c.end(), w)); };
+  auto insert_before = [](std::vector<int32_t>& c, int32_t at, int32_t w) {
+    c.insert(std::find(c.begin(), c.end(), at), w);
+  };
+  erase_vertex(cyc[A], v);      // A: ... u v ... -> ... u ...
+  erase_vertex(cyc[B], u);      // B: ... v u ... -> ... v ...
+  insert_before(cyc[C], u, v);  // C: ... u ... -> ... v u ...
+  insert_before(cyc[D], v, u);  // D: ... v ... -> ... u v ...
+  offsets.assign(1, 0);
+  cycles.clear();
+  for (const auto& c : cyc) {
+    cycles.insert(cycles.end(), c.begin(), c.end());
+    offsets.push_back(static_cast<int32_t>(cycles.size()));
+  }
+  std::vector<double> x = f.x, y = f.y;
+  const Vec2 c = f.chord(h), mid = f.pos(u) + 0.5 * c;
+  const Vec2 left{-c.y * 0.5, c.x * 0.5};  // half the film, turned to A's side
+  x[u] = mid.x + left.x;
+  y[u] = mid.y + left.y;
+  x[v] = mid.x - left.x;
+  y[v] = mid.y - left.y;
+  Froth g = build_froth(f.box, x, y, offsets, cycles);
+  g.gas = f.gas;
+  return g;
+}
 
 }  // namespace froth::test

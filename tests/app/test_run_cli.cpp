@@ -1,0 +1,201 @@
+// froth run as a user meets it: run directories, bit-identical resume after SIGINT and after
+// a hard kill, loud failures, and bad scenes that change no file.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <thread>
+
+#include "support.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using froth::test::ScratchDir;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+Result run(const std::string& args, const ScratchDir& dir) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string(FROTH_EXE) + " run " + args + " > " + out + " 2> " + err;
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+// Starts froth in the background; returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> all = {FROTH_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  pid_t pid = -1;
+  posix_spawn(&pid, FROTH_EXE, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+// Waits until path exists (or the process ends); true if it exists.
+bool wait_for(const std::string& path, pid_t pid) {
+  for (int i = 0; i < 3000; ++i) {
+    if (fs::exists(path)) return true;
+    int st;
+    if (waitpid(pid, &st, WNOHANG) == pid) return fs::exists(path);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// The time series without its wall-clock column (the one column that differs between runs).
+std::vector<std::string> series_without_wall(const std::string& csv) {
+  std::istringstream in(slurp(csv));
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
+const char* kScene =
+    "# restart test: 300 bubbles, no topological process within t~ = 16\n"
+    "[froth]\nbubbles = 300\nseed = 2\nlloyd = 8\n"
+    "[stop]\nt_tilde = 16\n"
+    "[output]\nseries_per_decade = 20\nsnapshot_t_tilde = 4, 12\n"
+    "checkpoint_steps = 400\ncheckpoint_seconds = 0\n";
+
+}  // namespace
+
+TEST(RunCli, WritesARunDirectory) {
+  ScratchDir dir("run_dir");
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\n" << "threads = 1\n";
+  const Result r = run(dir.file("s.ini") + " --set stop.t_tilde=2 -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "checkpoint.h5", "final.h5",
+                           "summary.json", "snapshots"})
+    EXPECT_TRUE(fs::exists(dir.file("out/") + name)) << name;
+  // The resolved scene lists every key, with the override applied.
+  const std::string scene = slurp(dir.file("out/scene.ini"));
+  for (const char* key : {"sigma = 1", "gamma = 1", "Gamma = 0.5", "D = 0.2", "rc = 0.01",
+                          "dt = 0.01", "t_tilde = 2", "method = euler", "bubbles = 300"})
+    EXPECT_NE(scene.find(key), std::string::npos) << key;
+  const std::string csv = slurp(dir.file("out/timeseries.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s");
+  EXPECT_NE(slurp(dir.file("out/summary.json")).find("\"status\": \"finished\""), std::string::npos);
+  // The run directory is not overwritten without --force, and nothing in it changes.
+  const std::string before = slurp(dir.file("out/timeseries.csv"));
+  const Result again = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.err.find("--force"), std::string::npos);
+  EXPECT_EQ(slurp(dir.file("out/timeseries.csv")), before);
+}
+
+TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {
+  ScratchDir dir("run_resume");
+  std::ofstream(dir.file("s.ini")) << kScene;
+  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("whole"), dir).status, 0);
+  const auto whole = series_without_wall(dir.file("whole/timeseries.csv"));
+  const std::string final_whole = slurp(dir.file("whole/final.h5"));
+  ASSERT_GT(whole.size(), 20u);
+  for (int sig : {SIGINT, SIGKILL}) {
+    const std::string out = dir.file(sig == SIGINT ? "int" : "kill");
+    const pid_t pid = spawn({"run", dir.file("s.ini"), "-o", out}, dir.file("log.txt"));
+    ASSERT_TRUE(wait_for(out + "/checkpoint.h5", pid));
+    kill(pid, sig);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    if (sig == SIGINT) {
+      ASSERT_TRUE(WIFEXITED(st)) << slurp(dir.file("log.txt"));
+      ASSERT_EQ(WEXITSTATUS(st), 3) << "interrupted runs exit 3 after a checkpoint";
+      EXPECT_NE(slurp(out + "/summary.json").find("interrupted"), std::string::npos);
+    } else {
+      ASSERT_TRUE(WIFSIGNALED(st)) << "the run ended before it could be killed";
+      EXPECT_FALSE(fs::exists(out + "/final.h5"));
+    }
+    const Result r = run("--resume " + out, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), whole) << "signal " << sig;
+    EXPECT_EQ(slurp(out + "/final.h5"), final_whole) << "signal " << sig;
+    for (const char* s : {"/snapshots/s0000.h5", "/snapshots/s0001.h5"})
+      EXPECT_EQ(slurp(out + s), slurp(dir.file("whole") + s)) << s;
+    // A finished run resumed again does nothing.
+    EXPECT_EQ(run("--resume " + out, dir).status, 0);
+    EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), whole);
+  }
+}
+
+TEST(RunCli, NumericalFailureStopsLoudlyWithADiagnosticSnapshot) {
+  ScratchDir dir("run_fail");
+  // A step far beyond the stability limit l_min / (gamma sigma) makes the vertex update blow up.
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\ndt = 40\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("step "), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir.file("out/failure.h5")));
+  EXPECT_NE(slurp(dir.file("out/summary.json")).find("\"status\": \"failed\""), std::string::npos);
+}
+
+TEST(RunCli, TriggerStopsWithAClearMessage) {
+  ScratchDir dir("run_trigger");
+  // An unrelaxed random froth has films shorter than rc = 5.
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 200\n[model]\nrc = 5\n[stop]\nt_tilde = 1\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("shorter than rc (T1)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not implemented yet"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir.file("out/failure.h5")));
+}
+
+TEST(RunCli, BadScenesChangeNoFile) {
+  ScratchDir dir("run_bad");
+  std::ofstream(dir.file("ok.ini")) << kScene;
+  std::ofstream(dir.file("unknown.ini")) << kScene << "[model]\nsgima = 1\n";
+  std::ofstream(dir.file("missing.ini")) << "[froth]\ninput = nothere.h5\n";
+  struct Case {
+    std::string args, message;
+  };
+  const Case cases[] = {
+      {dir.file("unknown.ini") + " -o " + dir.file("o1"), "sgima"},
+      {dir.file("ok.ini") + " --set integrator.dt=-0.01 -o " + dir.file("o2"), "integrator.dt"},
+      {dir.file("ok.ini") + " --set model.D=abc -o " + dir.file("o3"), "model.D"},
+      {dir.file("ok.ini") + " --set integrator.method=rk9 -o " + dir.file("o4"), "rk9"},
+      {dir.file("missing.ini") + " -o " + dir.file("o5"), "no such file"},
+      {dir.file("nothere.ini") + " -o " + dir.file("o6"), "cannot read"},
+      {"--resume " + dir.file("o7"), "not a run directory"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args, dir);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+  }
+  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6", "o7"}) EXPECT_FALSE(fs::exists(dir.file(o))) << o;
+  // An existing output directory is left as it was.
+  fs::create_directories(dir.file("taken"));
+  std::ofstream(dir.file("taken/notes.txt")) << "keep me";
+  const Result r = run(dir.file("ok.ini") + " -o " + dir.file("taken"), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("exists"), std::string::npos);
+  EXPECT_EQ(slurp(dir.file("taken/notes.txt")), "keep me");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("taken")), fs::directory_iterator{}), 1);
+}

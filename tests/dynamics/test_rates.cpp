@@ -1,0 +1,109 @@
+// The rates of MODEL.md §3 on froths whose answers are known: a hexagonal froth at rest,
+// signs of the curvature and gas terms, and the agreement of the flat passes with the
+// geometry layer's own arc and area formulas.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "dynamics/rates.hpp"
+#include "geometry/stats.hpp"
+#include "support.hpp"
+
+using namespace froth;
+
+namespace {
+
+Froth hex(int64_t n) {
+  GenerateParams p;
+  p.bubbles = n;
+  p.lattice = Lattice::Hex;
+  return generate_froth(p);
+}
+
+}  // namespace
+
+TEST(Rates, HexagonalFrothIsAtRest) {
+  const Froth f = hex(48);
+  RateEvaluator eval(ModelParams{});
+  Rates r;
+  eval.evaluate(f, r);
+  // Round-off bounds: unit tangents from chords of coordinates rounded at eps L over films of
+  // length l (velocity, as in the generation test); pressures equal to eps L l / A relative,
+  // so curvature and gas rates are that times Gamma and D * perimeter.
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double L = std::max(f.box.Lx, f.box.Ly), l = 0.62 * std::sqrt(1e3);
+  const double vtol = 6.0 * eps * L / l, ptol = 16.0 * eps * L * std::sqrt(1e3) / 1e3;
+  for (int32_t v = 0; v < f.num_vertices(); ++v) EXPECT_LT(std::hypot(r.vx[v], r.vy[v]), vtol);
+  for (double k : r.dkappa) EXPECT_LT(std::fabs(k), 0.5 * 2 * ptol);
+  for (double g : r.dgas) EXPECT_LT(std::fabs(g), 0.2 * 6 * l * 2 * ptol);
+  EXPECT_FALSE(eval.flags().triggered());
+  EXPECT_FALSE(eval.flags().failed());
+}
+
+TEST(Rates, PassesAgreeWithTheGeometryLayer) {
+  Froth f = test::random_froth(200, 3, 4);
+  test::curve_films(f, 0.3, 2);
+  fill_gas(f, 1.0);
+  RateEvaluator eval(ModelParams{});
+  Rates r;
+  eval.evaluate(f, r);
+  // Same formulas, evaluated in a different order: agreement to a few ulps.
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+    EXPECT_NEAR(eval.area()[b], bubble_area(f, b), 1e-12 * 1e3);
+    EXPECT_EQ(eval.sides()[b], f.sides(b));
+  }
+  for (int32_t e = 0; e < f.num_films(); ++e) EXPECT_NEAR(eval.arc_length()[e], f.arc(2 * e).s, 1e-12 * 40);
+  EXPECT_NEAR(eval.total_length(), froth_stats(f).energy, 1e-12 * froth_stats(f).energy);
+  EXPECT_NEAR(eval.total_area(), f.box.area(), 1e-12 * f.box.area());
+}
+
+TEST(Rates, SignsFollowThePressures) {
+  // Raise one bubble's gas: its pressure goes up, so its films curve to bulge away from it
+  // (dkappa has the sign that increases the arc's bulge outward), it loses gas to every
+  // neighbour, and the total gas rate is zero to round-off.
+  Froth f = hex(48);
+  const int32_t b = 17;
+  f.gas[b] *= 1.1;
+  const ModelParams p;
+  RateEvaluator eval(p);
+  Rates r;
+  eval.evaluate(f, r);
+  EXPECT_LT(r.dgas[b], 0.0);
+  double total = 0.0, scale = 0.0;
+  for (double g : r.dgas) {
+    total += g;
+    scale += std::fabs(g);
+  }
+  EXPECT_LT(std::fabs(total), 1e-14 * scale);
+  int32_t h = f.bubble_he[b];
+  do {
+    const int32_t e = h >> 1;
+    // Seen from half-edge h (bubble b on its left), kappa > 0 bulges away from b.
+    const double dk = (h & 1) ? -r.dkappa[e] : r.dkappa[e];
+    EXPECT_GT(dk, 0.0);
+    EXPECT_NEAR(dk, p.Gamma * (eval.pressure()[b] - eval.pressure()[f.he_bubble[h ^ 1]]), 1e-15);
+    EXPECT_GT(r.dgas[f.he_bubble[h ^ 1]], 0.0);
+    h = f.he_next[h];
+  } while (h != f.bubble_he[b]);
+}
+
+TEST(Rates, TriggersAndFailuresAreFlagged) {
+  Froth f = test::random_froth(100, 1, 3);
+  ModelParams p;
+  p.rc = 1e6;  // every film is "short", every bubble "small"
+  RateEvaluator eval(p);
+  Rates r;
+  eval.evaluate(f, r);
+  EXPECT_EQ(eval.flags().short_films, f.num_films());
+  EXPECT_EQ(eval.flags().small_bubbles, f.num_bubbles());
+  EXPECT_EQ(static_cast<int32_t>(eval.short_films().size()), f.num_films());
+  RateEvaluator ok(ModelParams{});
+  f.kappa[7] = 3.0 / std::sqrt(f.box.area() / f.num_bubbles());
+  f.kappa[7] = 2.5 / norm(f.chord(14));
+  f.gas[3] = std::numeric_limits<double>::quiet_NaN();
+  ok.evaluate(f, r);
+  EXPECT_TRUE(ok.flags().failed());
+  EXPECT_EQ(ok.failing_films(), std::vector<int32_t>{7});
+  EXPECT_EQ(ok.failing_bubbles(), std::vector<int32_t>{3});
+}
