@@ -40,7 +40,7 @@ const std::vector<SceneKey>& scene_keys() {
       {"output.snapshot_t_tilde", "", "comma-separated t~ values at which to write snapshots"},
       {"output.checkpoint_steps", "100000", "checkpoint every this many steps; 0: off"},
       {"output.checkpoint_seconds", "300", "checkpoint every this many wall seconds; 0: off"},
-      {"output.validate_steps", "0", "full validation every this many steps (0: at outputs)"},
+      {"output.validate_steps", "1000", "full validation (exact crossing test) every this many steps; 0: only at snapshots, checkpoints and the end"},
   };
   return keys;
 }

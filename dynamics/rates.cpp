@@ -24,31 +24,48 @@ void Rates::resize(const Froth& f) {
 }
 
 void RateEvaluator::resize(const Froth& f) {
-  const size_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
-  for (auto* v : {&cx_, &cy_, &d_, &s_, &S_, &tax_, &tay_, &tbx_, &tby_}) v->resize(E);
+  const size_t E = f.num_films(), F = f.num_bubbles();
+  walk_.resize(E);
+  tangent_.resize(E);
   film_flag_.resize(E);
   area_.resize(F);
   pressure_.resize(F);
   sides_.resize(F);
   bubble_flag_.resize(F);
-  vertex_flag_.resize(V);
+}
+
+void RateEvaluator::build_boundaries(const Froth& f) {
+  offset_.resize(static_cast<size_t>(f.num_bubbles()) + 1);
+  boundary_.resize(f.he_origin.size());
+  across_.resize(f.he_origin.size());
+  int32_t k = 0;
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+    offset_[b] = k;
+    int32_t h = f.bubble_he[b];
+    do {
+      across_[k] = f.he_bubble[h ^ 1];
+      boundary_[k++] = h;
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b] && k < static_cast<int32_t>(boundary_.size()));
+  }
+  offset_[f.num_bubbles()] = k;
+  stamp_ = f.topology.value();
 }
 
 void RateEvaluator::evaluate(const Froth& f, Rates& r) {
-  if (d_.size() != static_cast<size_t>(f.num_films()) ||
-      area_.size() != static_cast<size_t>(f.num_bubbles()) ||
-      vertex_flag_.size() != static_cast<size_t>(f.num_vertices()))
+  if (walk_.size() != static_cast<size_t>(f.num_films()) ||
+      area_.size() != static_cast<size_t>(f.num_bubbles()))
     resize(f);
+  if (stamp_ != f.topology.value() || offset_.size() != static_cast<size_t>(f.num_bubbles()) + 1)
+    build_boundaries(f);
   r.resize(f);
   const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
-  const double Lx = f.box.Lx, Ly = f.box.Ly, iLx = 1.0 / Lx, iLy = 1.0 / Ly;
+  const Box box = f.box;
   const double rc = p_.rc, small_area = 10.0 * rc * rc;
   const double sigma = p_.sigma, gamma = p_.gamma, Gamma = p_.Gamma, D = p_.D;
   const double* X = f.x.data();
   const double* Y = f.y.data();
   const int32_t* origin = f.he_origin.data();
-  const int32_t* next = f.he_next.data();
-  const int32_t* hb = f.he_bubble.data();
   const double* kappa = f.kappa.data();
   int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0;
   double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
@@ -59,9 +76,8 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
 #pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, length)
     for (int32_t e = 0; e < E; ++e) {
       const int32_t a = origin[2 * e], b = origin[2 * e + 1];
-      double cx = X[b] - X[a], cy = Y[b] - Y[a];
-      cx -= Lx * std::nearbyint(cx * iLx);  // Box::min_image, written out for the hot loop
-      cy -= Ly * std::nearbyint(cy * iLy);
+      const Vec2 c = box.min_image_in_box({X[b] - X[a], Y[b] - Y[a]});
+      const double cx = c.x, cy = c.y;
       const double d = std::sqrt(cx * cx + cy * cy);
       const double k = kappa[e];
       uint8_t flag = 0;
@@ -72,24 +88,18 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       }
       if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
       if (d < rc) flag |= kShort;
-      const double ux = cx / d, uy = cy / d;  // n = (uy, -ux)
+      const double inv_d = 1.0 / d;
+      const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
       double s = d, S = 0.0, cosa = 1.0;
       if (k != 0.0) {
         const double alpha = std::asin(x);
         cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
         const double ratio = length_ratio(x, alpha);
         s = d * ratio;
-        S = 0.25 * d * d * alpha * ratio * ratio * segment_area_ratio(alpha);
+        S = 0.25 * d * d * alpha * ratio * ratio * segment_area_ratio(alpha, x, cosa);
       }
-      cx_[e] = cx;
-      cy_[e] = cy;
-      d_[e] = d;
-      s_[e] = s;
-      S_[e] = S;
-      tax_[e] = cosa * ux + x * uy;
-      tay_[e] = cosa * uy - x * ux;
-      tbx_[e] = -cosa * ux + x * uy;
-      tby_[e] = -cosa * uy - x * ux;
+      walk_[e] = {cx, cy, S, s};
+      tangent_[e] = {cosa * ux + x * uy, cosa * uy - x * ux, -cosa * ux + x * uy, -cosa * uy - x * ux};
       film_flag_[e] = flag;
       n_short += (flag & kShort) != 0;
       n_beyond += (flag & kBeyond) != 0;
@@ -100,20 +110,18 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     // Pass 2, bubbles: area by walking the boundary (polygon of chords + segments), pressure.
 #pragma omp for schedule(static) reduction(+ : n_small, n_bad, total_area, total_gas)
     for (int32_t bub = 0; bub < F; ++bub) {
-      const int32_t start = f.bubble_he[bub];
-      int32_t h = start, n = 0;
+      const int32_t lo = offset_[bub], hi = offset_[bub + 1], n = hi - lo;
       double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
-      do {
-        const int32_t e = h >> 1;
+      for (int32_t k = lo; k < hi; ++k) {
+        const int32_t h = boundary_[k], e = h >> 1;
         const double sign = (h & 1) ? -1.0 : 1.0;
-        const double qx = px + sign * cx_[e], qy = py + sign * cy_[e];
+        const FilmWalk& w = walk_[e];
+        const double qx = px + sign * w.cx, qy = py + sign * w.cy;
         poly += px * qy - qx * py;
-        seg += sign * S_[e];
+        seg += sign * w.S;
         px = qx;
         py = qy;
-        h = next[h];
-        ++n;
-      } while (h != start);
+      }
       const double A = 0.5 * poly + seg;
       const double N = f.gas[bub];
       uint8_t flag = 0;
@@ -130,42 +138,38 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       total_gas += N;
     }
 
-    // Pass 3, films: curvature relaxation toward the Laplace value.
-#pragma omp for schedule(static)
-    for (int32_t e = 0; e < E; ++e)
-      r.dkappa[e] = Gamma * ((pressure_[hb[2 * e]] - pressure_[hb[2 * e + 1]]) - sigma * kappa[e]);
-
-    // Pass 4, bubbles: gas through every film, in proportion to its length and pressure jump.
-    // Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
+    // Pass 3, bubbles: gas through every film, in proportion to its length and pressure jump,
+    // and, on the film's even half-edge (its left bubble), the curvature relaxation toward the
+    // Laplace value; every film has one even half-edge, so each rate is written once. Each
+    // film's gas flux enters its two bubbles as exact negatives: total gas is conserved.
 #pragma omp for schedule(static)
     for (int32_t bub = 0; bub < F; ++bub) {
-      const int32_t start = f.bubble_he[bub];
       const double P = pressure_[bub];
       double flux = 0.0;
-      int32_t h = start;
-      do {
-        flux += (pressure_[hb[h ^ 1]] - P) * s_[h >> 1];
-        h = next[h];
-      } while (h != start);
+      for (int32_t k = offset_[bub]; k < offset_[bub + 1]; ++k) {
+        const int32_t h = boundary_[k], e = h >> 1;
+        const double jump = pressure_[across_[k]] - P;  // P_other - P_b
+        flux += jump * walk_[e].s;
+        if ((h & 1) == 0) r.dkappa[e] = Gamma * (-jump - sigma * kappa[e]);
+      }
       r.dgas[bub] = D * flux;
     }
 
-    // Pass 5, vertices: the vector sum of the tensions of the three films.
-#pragma omp for schedule(static) reduction(max : vmax2) reduction(+ : n_nan)
+    // Pass 4, vertices: the vector sum of the tensions of the three films.
+    // (A non-finite position shows up as a non-finite chord in pass 1.)
+#pragma omp for schedule(static) reduction(max : vmax2)
     for (int32_t v = 0; v < V; ++v) {
       double sx = 0.0, sy = 0.0;
       for (int j = 0; j < 3; ++j) {
-        const int32_t h = f.vertex_he[3 * v + j], e = h >> 1;
-        sx += (h & 1) ? tbx_[e] : tax_[e];
-        sy += (h & 1) ? tby_[e] : tay_[e];
+        const int32_t h = f.vertex_he[3 * v + j];
+        const FilmTangents& t = tangent_[h >> 1];
+        sx += (h & 1) ? t.bx : t.ax;
+        sy += (h & 1) ? t.by : t.ay;
       }
       const double vx = gamma * sigma * sx, vy = gamma * sigma * sy;
       r.vx[v] = vx;
       r.vy[v] = vy;
       vmax2 = std::max(vmax2, vx * vx + vy * vy);
-      const bool bad = !std::isfinite(X[v]) || !std::isfinite(Y[v]);
-      vertex_flag_[v] = bad ? kNotFinite : 0;
-      n_nan += bad;
     }
   }
   flags_ = {n_short, n_small, n_beyond, n_bad, n_nan};
@@ -194,8 +198,11 @@ std::vector<int32_t> RateEvaluator::failing_films() const {
 std::vector<int32_t> RateEvaluator::failing_bubbles() const {
   return scan(bubble_flag_, kBadArea | kNotFinite);
 }
-std::vector<int32_t> RateEvaluator::failing_vertices() const {
-  return scan(vertex_flag_, kNotFinite);
+std::vector<int32_t> RateEvaluator::failing_vertices(const Froth& f) const {
+  std::vector<int32_t> out;
+  for (int32_t v = 0; v < f.num_vertices(); ++v)
+    if (!std::isfinite(f.x[v]) || !std::isfinite(f.y[v])) out.push_back(v);
+  return out;
 }
 
 }  // namespace froth

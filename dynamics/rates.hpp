@@ -4,7 +4,7 @@
 //   gas fluxes         dN_b/dt    = D sum_{films e of b} (P_other - P_b) s_e
 // with areas from the geometry (polygon of chords + circular segments) and P_b = N_b / A_b.
 //
-// The evaluation is five flat passes (films, bubbles, films, bubbles, vertices); each writes
+// The evaluation is four flat passes (films, bubbles, bubbles, vertices); each writes
 // only its own outputs, so they run in parallel (OpenMP) without atomics. Every derivative is
 // summed per element in a fixed order, so the trajectory is the same for any thread count;
 // the froth-wide reductions (total area, gas, length) are deterministic for a given thread
@@ -27,6 +27,7 @@ struct Rates {
   std::vector<double> dkappa;  // per film
   std::vector<double> dgas;    // per bubble
   void resize(const Froth& f);
+  void build_boundaries(const Froth& f);
 };
 
 // What one evaluation found beyond the rates. Counts are exact; the element lists are filled
@@ -53,8 +54,7 @@ class RateEvaluator {
   // Per-element results of the last evaluation.
   const std::vector<double>& area() const { return area_; }
   const std::vector<double>& pressure() const { return pressure_; }
-  const std::vector<double>& arc_length() const { return s_; }
-  const std::vector<double>& chord_length() const { return d_; }
+  double arc_length(int32_t e) const { return walk_[e].s; }
   const std::vector<int32_t>& sides() const { return sides_; }
   // Reductions of the last evaluation.
   double total_area() const { return total_area_; }
@@ -66,20 +66,33 @@ class RateEvaluator {
   std::vector<int32_t> small_bubbles() const;
   std::vector<int32_t> failing_films() const;    // beyond a semicircle, or not finite
   std::vector<int32_t> failing_bubbles() const;  // bad area or gas
-  std::vector<int32_t> failing_vertices() const; // non-finite position
+  std::vector<int32_t> failing_vertices(const Froth& f) const;  // non-finite position
 
  private:
   void resize(const Froth& f);
+  void build_boundaries(const Froth& f);
 
   ModelParams p_;
-  // Films.
-  std::vector<double> cx_, cy_, d_, s_, S_, tax_, tay_, tbx_, tby_;
+  // Films: what the bubble walks read together, packed (one cache line for two films), and
+  // the tangents the vertex pass reads.
+  struct FilmWalk {
+    double cx, cy, S, s;
+  };
+  struct FilmTangents {
+    double ax, ay, bx, by;
+  };
+  std::vector<FilmWalk> walk_;
+  std::vector<FilmTangents> tangent_;
+  // Bubble boundaries as contiguous half-edge lists (bubble b: boundary_[offset_[b] ..
+  // offset_[b+1])), so that the bubble passes stream instead of chasing he_next. Rebuilt when
+  // the froth's topology stamp changes.
+  std::vector<int32_t> offset_, boundary_, across_;  // across_: the bubble on the other side
+  uint64_t stamp_ = 0;
   std::vector<uint8_t> film_flag_;
   // Bubbles.
   std::vector<double> area_, pressure_;
   std::vector<int32_t> sides_;
   std::vector<uint8_t> bubble_flag_;
-  std::vector<uint8_t> vertex_flag_;
   EvalFlags flags_;
   double total_area_ = 0, total_gas_ = 0, total_length_ = 0, max_speed_ = 0;
 };

@@ -132,8 +132,8 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     const double wall = wall_now();
     if (fl.failed()) {
       std::vector<std::string> parts;
-      if (!eval.failing_vertices().empty())
-        parts.push_back(list(eval.failing_vertices(), "vertices at non-finite positions:"));
+      if (!eval.failing_vertices(f).empty())
+        parts.push_back(list(eval.failing_vertices(f), "vertices at non-finite positions:"));
       if (!eval.failing_films().empty())
         parts.push_back(list(eval.failing_films(), "films curved beyond a semicircle or not finite:"));
       if (!eval.failing_bubbles().empty())

@@ -31,7 +31,7 @@ struct RunParams {
   // Checkpoints: every checkpoint_steps steps or checkpoint_seconds of wall time.
   int64_t checkpoint_steps = 100000;
   double checkpoint_seconds = 300.0;
-  int64_t validate_steps = 0;  // full validate every this many steps (0: at outputs only)
+  int64_t validate_steps = 1000;  // full validate every this many steps (0: at outputs only)
 };
 
 // Throws InputError naming the first unusable parameter.

@@ -16,24 +16,6 @@ double arc_length_ratio(double x) {
   return std::asin(std::min(ax, 1.0)) / ax;
 }
 
-double segment_area_ratio(double alpha) {
-  // alpha - sin(2 alpha)/2 = sum_{k>=1} (-1)^(k+1) (2 alpha)^(2k+1) / (2 (2k+1)!).
-  // Divided by alpha^3 the k-th term is (-1)^(k+1) 4^k alpha^(2k-2) / (2k+1)!. Below
-  // |alpha| = 0.25 ten terms reach round-off (the 11th is below 1e-23 relative).
-  const double a = std::fabs(alpha);
-  if (a < 0.25) {
-    const double a2 = alpha * alpha;
-    double term = 4.0 / 6.0;  // k = 1: 4 / 3!
-    double sum = term;
-    for (int k = 2; k <= 10; ++k) {
-      term *= -4.0 * a2 / ((2.0 * k) * (2.0 * k + 1.0));
-      sum += term;
-    }
-    return sum;
-  }
-  return (alpha - std::sin(alpha) * std::cos(alpha)) / (alpha * alpha * alpha);
-}
-
 ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle) {
   ArcGeometry g;
   g.d = norm(c);

@@ -13,6 +13,8 @@
 // S = 0, tangents along the chord).
 #pragma once
 
+#include <cmath>
+
 #include "geometry/box.hpp"
 
 namespace froth {
@@ -41,7 +43,28 @@ ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle = nullptr
 // alpha / sin(alpha) for alpha = asin(x), x = kappa d / 2 in [-1, 1]; 1 at x = 0.
 double arc_length_ratio(double x);
 // (alpha - sin(alpha) cos(alpha)) / alpha^3 for |alpha| <= pi/2, by series near 0 (2/3 at 0).
-double segment_area_ratio(double alpha);
+// Inline: it is in the hot loop of every rate evaluation.
+inline double segment_area_ratio(double alpha, double sin_alpha, double cos_alpha);
+inline double segment_area_ratio(double alpha) {
+  return segment_area_ratio(alpha, std::sin(alpha), std::cos(alpha));
+}
+// The same with sin(alpha) and cos(alpha) already known (the rate evaluation has them).
+inline double segment_area_ratio(double alpha, double sin_alpha, double cos_alpha) {
+  // alpha - sin(2 alpha)/2 = sum_{k>=1} (-1)^(k+1) (2 alpha)^(2k+1) / (2 (2k+1)!); over alpha^3
+  // the k-th coefficient is (-1)^(k+1) 4^k / (2k+1)!, a polynomial in a = alpha^2. Below
+  // |alpha| = 0.25 eight terms reach round-off (the ninth is below 1e-20 relative).
+  if (alpha < 0.25 && alpha > -0.25) {
+    const double a = alpha * alpha, a2 = a * a, a4 = a2 * a2;
+    constexpr double c1 = 4.0 / 6.0, c2 = -16.0 / 120.0, c3 = 64.0 / 5040.0,
+                     c4 = -256.0 / 362880.0, c5 = 1024.0 / 39916800.0,
+                     c6 = -4096.0 / 6227020800.0, c7 = 16384.0 / 1307674368000.0,
+                     c8 = -65536.0 / 355687428096000.0;
+    // Estrin's scheme: the same polynomial with a short dependency chain.
+    return ((c1 + a * c2) + a2 * (c3 + a * c4)) + a4 * ((c5 + a * c6) + a2 * (c7 + a * c8));
+  }
+  // Above 0.25 the cancellation in alpha - sin cos costs at most a factor 24 of round-off.
+  return (alpha - sin_alpha * cos_alpha) / (alpha * alpha * alpha);
+}
 
 // Offset from the tail of the point at arc length l along the film (0 <= l <= s); exact on
 // straight films, without cancellation for small kappa l.

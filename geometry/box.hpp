@@ -30,6 +30,15 @@ struct Box {
   Vec2 min_image(Vec2 d) const {
     return {d.x - Lx * std::nearbyint(d.x / Lx), d.y - Ly * std::nearbyint(d.y / Ly)};
   }
+  // The same for the displacement between two positions inside the box (each component in
+  // (-L, L)): one comparison instead of a rounding, for the hot loops.
+  Vec2 min_image_in_box(Vec2 d) const {
+    if (d.x > 0.5 * Lx) d.x -= Lx;
+    else if (d.x < -0.5 * Lx) d.x += Lx;
+    if (d.y > 0.5 * Ly) d.y -= Ly;
+    else if (d.y < -0.5 * Ly) d.y += Ly;
+    return d;
+  }
   // The integer lattice shift (kx, ky) such that d + (kx Lx, ky Ly) is the minimum image.
   // Used where an exact representation needs the image as integers (exact predicates).
   void image_shift(Vec2 d, int& kx, int& ky) const {

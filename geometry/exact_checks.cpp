@@ -36,6 +36,8 @@ struct FilmInfo {
   int kx, ky;        // head = pos(head) + (kx Lx, ky Ly) in the tail's frame
   Vec2 c;            // chord
   Vec2 mid_offset;   // arc midpoint - tail
+  Vec2 ta, tb;       // tangents at tail and head (double)
+  double h;          // sagitta
   double xmin, xmax, ymin, ymax;  // bounding box in the tail's frame
   bool straight;
 };
@@ -58,10 +60,77 @@ class PairChecker {
     const End b0{b.tail, sx, sy}, b1{b.head, sx + b.kx, sy + b.ky};
     const bool shifted = a.kx || a.ky || sx || sy || (sx + b.kx) || (sy + b.ky);
     if (a.straight && b.straight && !shifted) return bad_segments_double(a0, a1, b0, b1);
+    if (clearly_apart(a, b, a0, a1, b0, b1)) return false;
     return bad_exact(a, b, a0, a1, b0, b1);
   }
 
  private:
+  Vec2 at(const End& e) const {
+    return {f_.x[e.v] + e.kx * f_.box.Lx, f_.y[e.v] + e.ky * f_.box.Ly};
+  }
+
+  // A conservative double-precision filter in front of the exact test, so that curved films
+  // (every film of a running froth) rarely need rational arithmetic. It answers true only when
+  // the films cannot meet away from a shared vertex, with margins far above round-off:
+  //  - films with no shared vertex: an arc lies within |h| (its sagitta) of its chord, so
+  //    chords farther apart than |h_a| + |h_b| (plus a margin) keep the arcs apart;
+  //  - films sharing one vertex p: seen from p, an arc lies in the angular sector between its
+  //    chord and its tangent at p (width |alpha| < pi/2); disjoint sectors keep them apart.
+  bool clearly_apart(const FilmInfo& a, const FilmInfo& b, const End& a0, const End& a1,
+                     const End& b0, const End& b1) const {
+    const double L = std::max(f_.box.Lx, f_.box.Ly);
+    const bool s00 = a0 == b0, s01 = a0 == b1, s10 = a1 == b0, s11 = a1 == b1;
+    const int shared = s00 + s01 + s10 + s11;
+    if (shared == 0) {
+      const double margin = 1e-9 * L;
+      return segment_distance(at(a0), at(a1), at(b0), at(b1)) >
+             std::fabs(a.h) + std::fabs(b.h) + margin;
+    }
+    if (shared != 1) return false;
+    // The shared vertex p; each film's sector as (chord direction, tangent at p).
+    const bool a_tail = s00 || s01, b_tail = s00 || s10;
+    auto sector = [](const FilmInfo& fi, bool tail, double& lo, double& hi) {
+      const Vec2 chord = tail ? fi.c : Vec2{-fi.c.x, -fi.c.y};
+      const Vec2 t = tail ? fi.ta : fi.tb;
+      const double c = std::atan2(chord.y, chord.x), tt = std::atan2(t.y, t.x);
+      double d = tt - c;  // signed width, |d| < pi/2
+      if (d > M_PI) d -= 2 * M_PI;
+      if (d < -M_PI) d += 2 * M_PI;
+      lo = std::min(c, c + d);
+      hi = std::max(c, c + d);
+    };
+    double alo, ahi, blo, bhi;
+    sector(a, a_tail, alo, ahi);
+    sector(b, b_tail, blo, bhi);
+    // Angular gap between the two sectors on the circle.
+    auto gap = [](double lo1, double hi1, double lo2, double hi2) {
+      double g = lo2 - hi1;
+      g -= 2 * M_PI * std::floor(g / (2 * M_PI));  // into [0, 2 pi)
+      return g;
+    };
+    const double g1 = gap(alo, ahi, blo, bhi), g2 = gap(blo, bhi, alo, ahi);
+    const double widths = (ahi - alo) + (bhi - blo);
+    // Going round the circle: A, the gap g1, B, the gap g2 make exactly one turn when the
+    // sectors are disjoint; overlapping sectors make the gaps wrap and the sum exceed a turn.
+    const double margin = 1e-6;
+    return g1 > margin && g2 > margin && std::fabs(g1 + g2 + widths - 2 * M_PI) < 1e-9;
+  }
+
+  static double point_segment(Vec2 p, Vec2 a, Vec2 b) {
+    const Vec2 ab = b - a;
+    const double len2 = dot(ab, ab);
+    double t = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return norm(p - (a + t * ab));
+  }
+  static double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) {
+    const double d1 = cross(a1 - a0, b0 - a0), d2 = cross(a1 - a0, b1 - a0);
+    const double d3 = cross(b1 - b0, a0 - b0), d4 = cross(b1 - b0, a1 - b0);
+    if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;
+    return std::min({point_segment(a0, b0, b1), point_segment(a1, b0, b1),
+                     point_segment(b0, a0, a1), point_segment(b1, a0, a1)});
+  }
+
   Epick::Point_2 dpoint(const End& e) const { return {f_.x[e.v], f_.y[e.v]}; }
 
   bool bad_segments_double(const End& a0, const End& a1, const End& b0, const End& b1) const {
@@ -180,6 +249,9 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
     const ArcGeometry g = arc_geometry(fi.c, f.kappa[e]);
     fi.straight = f.kappa[e] == 0.0;
     fi.mid_offset = 0.5 * fi.c + g.h * g.n;
+    fi.ta = g.ta;
+    fi.tb = g.tb;
+    fi.h = g.h;
     const Vec2 a = f.pos(fi.tail), b = a + fi.c, ab = a + g.h * g.n, bb = b + g.h * g.n;
     fi.xmin = std::min({a.x, b.x, ab.x, bb.x});
     fi.xmax = std::max({a.x, b.x, ab.x, bb.x});

@@ -1,10 +1,16 @@
 #include "geometry/froth.hpp"
 
+#include <atomic>
 #include <string>
 
 #include "geometry/errors.hpp"
 
 namespace froth {
+
+uint64_t TopologyStamp::fresh() {
+  static std::atomic<uint64_t> counter{0};
+  return ++counter;
+}
 
 int32_t Froth::sides(int32_t b) const {
   int32_t n = 0;

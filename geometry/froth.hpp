@@ -21,8 +21,29 @@
 
 namespace froth {
 
+// A value that changes whenever the network's connectivity may have changed: every copy,
+// assignment and construction draws a fresh one, and code that edits the connectivity in
+// place calls renew(). Caches of derived connectivity (RateEvaluator's boundary lists) key
+// on it.
+class TopologyStamp {
+ public:
+  TopologyStamp() : value_(fresh()) {}
+  TopologyStamp(const TopologyStamp&) : value_(fresh()) {}
+  TopologyStamp& operator=(const TopologyStamp&) {
+    value_ = fresh();
+    return *this;
+  }
+  void renew() { value_ = fresh(); }
+  uint64_t value() const { return value_; }
+
+ private:
+  static uint64_t fresh();
+  uint64_t value_;
+};
+
 struct Froth {
   Box box;
+  TopologyStamp topology;  // renew() after editing he_next, he_origin, he_bubble, vertex_he
   double time = 0.0;  // model time t
 
   std::vector<double> x, y;          // per vertex

@@ -17,3 +17,8 @@ if(FROTH_BUILD_BENCH)
   add_executable(froth_bench bench/bench_generate.cpp)
   target_link_libraries(froth_bench PRIVATE froth_geometry benchmark::benchmark)
 endif()
+
+if(FROTH_BUILD_BENCH)
+  add_executable(froth_bench_step bench/bench_step.cpp)
+  target_link_libraries(froth_bench_step PRIVATE froth_dynamics benchmark::benchmark)
+endif()

@@ -53,7 +53,7 @@ TEST(Rates, PassesAgreeWithTheGeometryLayer) {
     EXPECT_NEAR(eval.area()[b], bubble_area(f, b), 1e-12 * 1e3);
     EXPECT_EQ(eval.sides()[b], f.sides(b));
   }
-  for (int32_t e = 0; e < f.num_films(); ++e) EXPECT_NEAR(eval.arc_length()[e], f.arc(2 * e).s, 1e-12 * 40);
+  for (int32_t e = 0; e < f.num_films(); ++e) EXPECT_NEAR(eval.arc_length(e), f.arc(2 * e).s, 1e-12 * 40);
   EXPECT_NEAR(eval.total_length(), froth_stats(f).energy, 1e-12 * froth_stats(f).energy);
   EXPECT_NEAR(eval.total_area(), f.box.area(), 1e-12 * f.box.area());
 }

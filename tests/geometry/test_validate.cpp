@@ -42,12 +42,30 @@ std::vector<Vec2> polyline(const Froth& f, int32_t e, Vec2 shift) {
 // polylines that touch a shared vertex are left out (they meet there by construction).
 std::set<std::pair<int32_t, int32_t>> reference_crossings(const Froth& f) {
   std::set<std::pair<int32_t, int32_t>> out;
+  std::vector<std::vector<Vec2>> lines;
+  for (int32_t i = 0; i < f.num_films(); ++i) lines.push_back(polyline(f, i, {0, 0}));
+  auto box_of = [](const std::vector<Vec2>& p, double& x0, double& x1, double& y0, double& y1) {
+    x0 = y0 = 1e300;
+    x1 = y1 = -1e300;
+    for (const Vec2& q : p) {
+      x0 = std::min(x0, q.x);
+      x1 = std::max(x1, q.x);
+      y0 = std::min(y0, q.y);
+      y1 = std::max(y1, q.y);
+    }
+  };
   for (int32_t i = 0; i < f.num_films(); ++i) {
-    const std::vector<Vec2> pi = polyline(f, i, {0, 0});
+    const std::vector<Vec2>& pi = lines[i];
+    double ax0, ax1, ay0, ay1;
+    box_of(pi, ax0, ax1, ay0, ay1);
     for (int32_t j = i + 1; j < f.num_films(); ++j) {
       for (int sx = -1; sx <= 1; ++sx)
         for (int sy = -1; sy <= 1; ++sy) {
-          const std::vector<Vec2> pj = polyline(f, j, {sx * f.box.Lx, sy * f.box.Ly});
+          std::vector<Vec2> pj = lines[j];
+          for (Vec2& q : pj) q = q + Vec2{sx * f.box.Lx, sy * f.box.Ly};
+          double bx0, bx1, by0, by1;
+          box_of(pj, bx0, bx1, by0, by1);
+          if (bx0 > ax1 || ax0 > bx1 || by0 > ay1 || ay0 > by1) continue;  // polylines apart
           for (size_t a = 0; a + 1 < pi.size(); ++a)
             for (size_t b = 0; b + 1 < pj.size(); ++b) {
               const bool shared = norm(pi[a] - pj[b]) < 1e-9 || norm(pi[a] - pj[b + 1]) < 1e-9 ||
@@ -125,6 +143,24 @@ TEST(Validate, CurvedCrossingsMatchBruteForceAndArrangement) {
   }
   EXPECT_GT(crossed, 0);
   EXPECT_LT(crossed, cases);
+}
+
+TEST(Validate, AllFilmsCurvedMatchBruteForce) {
+  // Every film curved at random up to 0.95 of a semicircle, to either side: froths with many
+  // crossings and froths with none, where every pair goes through the double-precision
+  // filter or the exact circular kernel.
+  int crossed = 0, clean = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    Froth f = random_froth(30, 40 + seed, 3);
+    curve_films(f, seed % 3 == 0 ? 0.95 : 0.4, seed);
+    ValidationReport r;
+    check_crossings_exact(f, r);
+    const auto ref = reference_crossings(f);
+    EXPECT_EQ(reported_crossings(r), ref) << "seed " << seed;
+    (ref.empty() ? clean : crossed) += 1;
+  }
+  EXPECT_GT(crossed, 0);
+  EXPECT_GT(clean, 0);
 }
 
 TEST(Validate, SwappedVerticesAreCaught) {
