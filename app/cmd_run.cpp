@@ -2,6 +2,7 @@
 //   scene.ini        the scene as resolved (every key written out)
 //   initial.h5       the froth the run started from
 //   timeseries.csv   one row per output time
+//   events.csv       one row per topological process
 //   snapshots/       s0000.h5, ... at output.snapshot_t_tilde (validated)
 //   checkpoint.h5    the latest checkpoint: the froth and, in its parameters, the run state
 //   final.h5         the froth at the end; failure.h5 the froth a failure happened on
@@ -24,6 +25,7 @@
 
 #include "app/cli.hpp"
 #include "app/scene.hpp"
+#include "dynamics/topology.hpp"
 #include "geometry/atomic_file.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/snapshot.hpp"
@@ -39,7 +41,9 @@ std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
 const char* kHeader =
-    "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s";
+    "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
+    "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other";
+const char* kEventHeader = "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair";
 
 std::string num(double v) {
   char buf[32];
@@ -52,7 +56,19 @@ std::string csv_row(const SeriesRow& r) {
   o << r.step << ',' << num(r.t) << ',' << num(r.t_tilde) << ',' << r.bubbles << ','
     << num(r.mean_area) << ',' << num(r.energy_ratio) << ',' << num(r.mu2) << ','
     << num(r.gas_total) << ',' << num(r.area_error) << ',' << num(r.max_speed) << ','
-    << num(r.wall_s);
+    << num(r.wall_s) << ',' << r.t1_total << ',' << r.t1_macro << ',' << r.t1_reverted << ','
+    << r.t2_3 << ',' << r.t2_4 << ',' << r.t2_5 << ',' << r.t2_other;
+  return o.str();
+}
+
+std::string event_row(const TopoEvent& e, const SeriesRow& w) {
+  std::ostringstream o;
+  o << w.step << ',' << num(w.t) << ',' << num(w.t_tilde) << ',' << e.kind << ',' << e.sides << ','
+    << e.sides_at_ell << ',';
+  for (size_t i = 0; i < e.bubbles.size(); ++i) o << (i ? ";" : "") << e.bubbles[i];
+  o << ',';
+  for (size_t i = 0; i < e.areas.size(); ++i) o << (i ? ";" : "") << num(e.areas[i]);
+  o << ',' << (e.kind == "T2" ? "" : (e.macroscopic ? "1" : "0")) << ',' << e.repair;
   return o.str();
 }
 
@@ -65,6 +81,14 @@ void put_state(std::map<std::string, std::string>& m, const RunState& s, bool fi
   m["run.last_checkpoint_step"] = std::to_string(s.last_checkpoint_step);
   m["run.last_row_step"] = std::to_string(s.last_row_step);
   m["run.wall_s"] = num(s.wall_s);
+  m["run.events"] = std::to_string(s.events);
+  m["run.t1_total"] = std::to_string(s.t1_total);
+  m["run.t1_macro"] = std::to_string(s.t1_macro);
+  m["run.t1_reverted"] = std::to_string(s.t1_reverted);
+  m["run.t2_3"] = std::to_string(s.t2_3);
+  m["run.t2_4"] = std::to_string(s.t2_4);
+  m["run.t2_5"] = std::to_string(s.t2_5);
+  m["run.t2_other"] = std::to_string(s.t2_other);
   m["run.finished"] = finished ? "1" : "0";
 }
 
@@ -83,6 +107,14 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
   s.last_checkpoint_step = std::stoll(need("run.last_checkpoint_step"));
   s.last_row_step = std::stoll(need("run.last_row_step"));
   s.wall_s = std::stod(need("run.wall_s"));
+  s.events = std::stoll(need("run.events"));
+  s.t1_total = std::stoll(need("run.t1_total"));
+  s.t1_macro = std::stoll(need("run.t1_macro"));
+  s.t1_reverted = std::stoll(need("run.t1_reverted"));
+  s.t2_3 = std::stoll(need("run.t2_3"));
+  s.t2_4 = std::stoll(need("run.t2_4"));
+  s.t2_5 = std::stoll(need("run.t2_5"));
+  s.t2_other = std::stoll(need("run.t2_other"));
   finished = need("run.finished") == "1";
   return s;
 }
@@ -92,9 +124,19 @@ class DirectoryObserver : public RunObserver {
   DirectoryObserver(fs::path dir, std::map<std::string, std::string> meta,
                     std::vector<std::string> rows, bool show_progress)
       : dir_(std::move(dir)), meta_(std::move(meta)), rows_(std::move(rows)),
-        progress_(show_progress) {}
+        progress_(show_progress) {
+    // The event log is appended to (it can hold ~1e5 rows); a resumed run first cut it back
+    // to the rows its checkpoint counted (done by the caller), a new run starts it.
+    const fs::path log = dir_ / "events.csv";
+    if (!fs::exists(log)) std::ofstream(log) << kEventHeader << '\n';
+    events_.open(log, std::ios::app);
+  }
+  void event(const TopoEvent& e, const SeriesRow& when) override {
+    events_ << event_row(e, when) << '\n';  // one row per write; flushed at rows/checkpoints
+  }
 
   void row(const SeriesRow& r) override {
+    events_.flush();
     rows_.push_back(csv_row(r));
     std::string text = std::string(kHeader) + "\n";
     for (const std::string& line : rows_) text += line + "\n";
@@ -112,6 +154,7 @@ class DirectoryObserver : public RunObserver {
     }
   }
   void checkpoint(const Froth& f, const RunState& s) override {
+    events_.flush();  // the log holds at least the events the checkpoint counts
     Froth g = f;
     g.meta.insert(meta_.begin(), meta_.end());
     put_state(g.meta, s, finished_next_);
@@ -148,6 +191,7 @@ class DirectoryObserver : public RunObserver {
   fs::path dir_;
   std::map<std::string, std::string> meta_;
   std::vector<std::string> rows_;
+  std::ofstream events_;
   bool progress_;
   bool finished_next_ = false;
 };
@@ -211,6 +255,24 @@ std::vector<std::string> read_rows(const fs::path& csv, int64_t keep) {
   if (static_cast<int64_t>(rows.size()) < keep)
     throw InputError(csv.string() + ": has fewer rows than the checkpoint expects");
   return rows;
+}
+
+// Keeps the header and the first `keep` rows of the event log (atomically).
+void truncate_events(const fs::path& log, int64_t keep) {
+  std::ifstream in(log);
+  if (!in) throw InputError(log.string() + ": cannot read the event log");
+  std::string line, text;
+  std::getline(in, line);
+  if (line != kEventHeader) throw InputError(log.string() + ": not a froth event log");
+  text = line + "\n";
+  int64_t n = 0;
+  while (n < keep && std::getline(in, line)) {
+    text += line + "\n";
+    ++n;
+  }
+  if (n < keep) throw InputError(log.string() + ": has fewer events than the checkpoint counts");
+  in.close();
+  write_text_atomically(log.string(), text);
 }
 
 int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
@@ -296,6 +358,7 @@ int cmd_run(const std::vector<std::string>& args) {
       return kOk;
     }
     std::vector<std::string> rows = read_rows(dir / "timeseries.csv", state.rows);
+    truncate_events(dir / "events.csv", state.events);
     for (auto it = f.meta.begin(); it != f.meta.end();)
       it = (it->first.rfind("run.", 0) == 0 || it->first.rfind("scene.", 0) == 0) ? f.meta.erase(it) : std::next(it);
     if (!sets.empty()) write_text_atomically((dir / "scene.ini").string(), resolved_ini(scene));
@@ -317,8 +380,8 @@ int cmd_run(const std::vector<std::string>& args) {
     throw InputError("the initial froth is not valid: " + v.problems.front().message +
                      " (run froth validate on it)");
   if (force && fs::exists(dir)) {
-    for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "checkpoint.h5",
-                             "final.h5", "failure.h5", "summary.json"})
+    for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "events.csv",
+                             "checkpoint.h5", "final.h5", "failure.h5", "summary.json"})
       fs::remove(dir / name);
     fs::remove_all(dir / "snapshots");
   }

@@ -31,7 +31,7 @@ const std::vector<SceneKey>& scene_keys() {
       {"integrator.dt", "0.01", "time step"},
       {"integrator.threads", "0", "OpenMP threads (0: all)"},
       {"stop.t_tilde", "10000", "end at this t~ = t D sigma (t if D = 0); 0: no time limit"},
-      {"stop.bubbles", "0", "end when this few bubbles remain; 0: off"},
+      {"stop.bubbles", "16", "end when this few bubbles remain (small periodic froths have their own hazards); 0: off"},
       {"stop.wall_seconds", "0", "checkpoint and stop after this much wall time; 0: off"},
       {"stop.steps", "0", "end after this many steps; 0: off"},
       {"output.series_per_decade", "10", "time-series rows per decade of t~ (log-spaced)"},

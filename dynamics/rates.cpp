@@ -67,7 +67,9 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const double* Y = f.y.data();
   const int32_t* origin = f.he_origin.data();
   const double* kappa = f.kappa.data();
-  int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0;
+  int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0, n_ell = 0;
+  const double ell2 = ell2_;
+  const int32_t* recorded = f.bubble_sides_at_ell.data();
   double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
 
 #pragma omp parallel if (F > 256)
@@ -108,7 +110,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     }
 
     // Pass 2, bubbles: area by walking the boundary (polygon of chords + segments), pressure.
-#pragma omp for schedule(static) reduction(+ : n_small, n_bad, total_area, total_gas)
+#pragma omp for schedule(static) reduction(+ : n_small, n_bad, n_ell, total_area, total_gas)
     for (int32_t bub = 0; bub < F; ++bub) {
       const int32_t lo = offset_[bub], hi = offset_[bub + 1], n = hi - lo;
       double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
@@ -133,6 +135,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       sides_[bub] = n;
       bubble_flag_[bub] = flag;
       n_small += (flag & kSmall) != 0;
+      n_ell += (A < ell2 && recorded[bub] == 0);
       n_bad += (flag & (kBadArea | kNotFinite)) != 0;
       total_area += A;
       total_gas += N;
@@ -172,7 +175,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       vmax2 = std::max(vmax2, vx * vx + vy * vy);
     }
   }
-  flags_ = {n_short, n_small, n_beyond, n_bad, n_nan};
+  flags_ = {n_short, n_small, n_beyond, n_bad, n_nan, n_ell};
   total_length_ = length;
   total_area_ = total_area;
   total_gas_ = total_gas;

@@ -38,6 +38,7 @@ struct EvalFlags {
   int64_t beyond_semicircle = 0;  // |kappa| d / 2 > 1
   int64_t bad_area = 0;           // area <= 0 or not finite
   int64_t not_finite = 0;         // NaN or infinite position, curvature or gas
+  int64_t newly_below_ell = 0;    // bubbles below ell^2 with no side number recorded yet
   bool triggered() const { return short_films + small_bubbles > 0; }
   bool failed() const { return beyond_semicircle + bad_area + not_finite > 0; }
 };
@@ -50,6 +51,8 @@ class RateEvaluator {
   void evaluate(const Froth& f, Rates& r);
 
   const ModelParams& params() const { return p_; }
+  // ell^2 = rc L(t) for the newly_below_ell count (0: not counted).
+  void set_ell2(double ell2) { ell2_ = ell2; }
   const EvalFlags& flags() const { return flags_; }
   // Per-element results of the last evaluation.
   const std::vector<double>& area() const { return area_; }
@@ -73,6 +76,7 @@ class RateEvaluator {
   void build_boundaries(const Froth& f);
 
   ModelParams p_;
+  double ell2_ = 0.0;
   // Films: what the bubble walks read together, packed (one cache line for two films), and
   // the tangents the vertex pass reads.
   struct FilmWalk {

@@ -7,6 +7,7 @@
 
 #include "dynamics/integrator.hpp"
 #include "dynamics/rates.hpp"
+#include "dynamics/topology.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/validate.hpp"
 
@@ -103,7 +104,42 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     r.area_error = std::fabs(eval.total_area() - f.box.area()) / f.box.area();
     r.max_speed = eval.max_speed();
     r.wall_s = wall;
+    r.t1_total = s.t1_total;
+    r.t1_macro = s.t1_macro;
+    r.t1_reverted = s.t1_reverted;
+    r.t2_3 = s.t2_3;
+    r.t2_4 = s.t2_4;
+    r.t2_5 = s.t2_5;
+    r.t2_other = s.t2_other;
     return r;
+  };
+  TopologyEngine topo(model);
+  std::vector<TopoEvent> events;
+  auto ell2_now = [&] { return model.rc * std::sqrt(f.box.area() / f.num_bubbles()); };
+  // The next due process: the smallest bubble below 10 rc^2, else the shortest film below rc
+  // that is not a fresh one. -1 if none.
+  auto next_trigger = [&](bool& is_t2) -> int32_t {
+    int32_t best = -1;
+    double best_v = 0.0;
+    if (eval.flags().small_bubbles > 0) {
+      for (int32_t b : eval.small_bubbles())
+        if (best < 0 || eval.area()[b] < best_v) {
+          best = b;
+          best_v = eval.area()[b];
+        }
+      is_t2 = true;
+      return best;
+    }
+    for (int32_t e : eval.short_films()) {
+      const double d = norm(f.chord(2 * e));
+      if (f.time < f.film_fresh_until[e] && d >= 0.25 * model.rc) continue;  // just made
+      if (best < 0 || d < best_v) {
+        best = e;
+        best_v = d;
+      }
+    }
+    is_t2 = false;
+    return best;
   };
   auto fail = [&](const std::string& why) {
     std::ostringstream m;
@@ -126,7 +162,51 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
   };
 
   for (;;) {
+    eval.set_ell2(ell2_now());
     eval.evaluate(f, rates);
+    // Topological processes, one after another, each on the froth the previous one left.
+    bool process_failed = false;
+    for (int guard = 0; eval.flags().triggered() && !eval.flags().failed(); ++guard) {
+      bool is_t2 = false;
+      const int32_t which = next_trigger(is_t2);
+      if (which < 0) break;  // only fresh films are short
+      if (guard > 10000) {
+        fail("more than 10000 topological processes in one step");
+        process_failed = true;
+        break;
+      }
+      events.clear();
+      std::string why;
+      const double ell2 = ell2_now();
+      const bool ok = is_t2 ? topo.t2(f, which, ell2, events, why) : topo.t1(f, which, ell2, events, why);
+      if (!ok) {
+        fail("topological process failed: " + why);
+        process_failed = true;
+        break;
+      }
+      eval.set_ell2(ell2_now());
+      eval.evaluate(f, rates);
+      for (const TopoEvent& ev : events) {
+        if (ev.kind == "T1") {
+          ++s.t1_total;
+          s.t1_macro += ev.macroscopic;
+        } else if (ev.kind == "T1_reverted") {
+          ++s.t1_reverted;
+        } else {
+          const int n = ev.sides_at_ell;
+          ++(n == 3 ? s.t2_3 : n == 4 ? s.t2_4 : n == 5 ? s.t2_5 : s.t2_other);
+        }
+        ++s.events;
+        obs.event(ev, make_row(wall_now()));
+      }
+    }
+    if (process_failed) break;
+    // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
+    if (eval.flags().newly_below_ell > 0) {
+      const double ell2 = ell2_now();
+      for (int32_t b = 0; b < f.num_bubbles(); ++b)
+        if (f.bubble_sides_at_ell[b] == 0 && eval.area()[b] < ell2) f.bubble_sides_at_ell[b] = eval.sides()[b];
+    }
     const EvalFlags& fl = eval.flags();
     const double clock = run_clock(model, f.time);
     const double wall = wall_now();
@@ -141,17 +221,6 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       std::string why = "numerical failure (is dt below the stability limit l_min / (gamma sigma)?): ";
       for (size_t i = 0; i < parts.size(); ++i) why += (i ? "; " : "") + parts[i];
       fail(why);
-      break;
-    }
-    if (fl.triggered()) {
-      std::ostringstream why;
-      why.precision(6);
-      why << "a topological process is due:";
-      if (fl.short_films) why << " " << list(eval.short_films(), "films shorter than rc (T1):");
-      if (fl.short_films && fl.small_bubbles) why << ";";
-      if (fl.small_bubbles) why << " " << list(eval.small_bubbles(), "bubbles smaller than 10 rc^2 (T2):");
-      why << ". Topological processes are not implemented yet, so the run stops here";
-      fail(why.str());
       break;
     }
     // Outputs due at this step.

@@ -19,7 +19,7 @@ struct RunParams {
   // End: whichever comes first; 0 switches a condition off. The run's clock is
   // t~ = t D sigma, or t itself when D sigma = 0 (no gas diffusion).
   double t_tilde_end = 1e4;
-  int64_t stop_bubbles = 0;
+  int64_t stop_bubbles = 16;  // small periodic froths have their own hazards
   double wall_seconds = 0.0;  // wall-clock budget of this invocation; resumable after
   int64_t max_steps = 0;
   // Time series: a row at step 0, then at clock = series_first * 10^(k / series_per_decade),
@@ -45,6 +45,10 @@ struct RunState {
   int64_t rows = 0;           // rows written so far
   int64_t last_checkpoint_step = 0;
   int64_t last_row_step = -1;
+  // Topological processes so far.
+  int64_t events = 0;  // rows of the event log
+  int64_t t1_total = 0, t1_macro = 0, t1_reverted = 0;
+  int64_t t2_3 = 0, t2_4 = 0, t2_5 = 0, t2_other = 0;
   double wall_s = 0.0;        // wall time of all invocations before this one
 };
 
@@ -54,7 +58,10 @@ struct SeriesRow {
   int32_t bubbles = 0;
   double mean_area = 0, energy_ratio = 0, mu2 = 0, gas_total = 0, area_error = 0;
   double max_speed = 0, wall_s = 0;
+  int64_t t1_total = 0, t1_macro = 0, t1_reverted = 0, t2_3 = 0, t2_4 = 0, t2_5 = 0, t2_other = 0;
 };
+
+struct TopoEvent;
 
 enum class RunEnd { Finished, Interrupted, WallBudget, Failed };
 
@@ -72,6 +79,8 @@ class RunObserver {
   // A validated froth at snapshot_times[index] (index = -1: the final froth).
   virtual void snapshot(const Froth& f, int64_t index) = 0;
   virtual void checkpoint(const Froth& f, const RunState& s) = 0;
+  // One topological process, in the order they happen.
+  virtual void event(const TopoEvent& e, const SeriesRow& when) = 0;
   // The froth that failed, before the step that would have used it.
   virtual void failure(const Froth& f, const std::string& message) = 0;
   // About once a second: where the run is and how fast it goes.

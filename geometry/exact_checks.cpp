@@ -330,4 +330,106 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
                 " cross or overlap away from a shared vertex", {i, j});
 }
 
+void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r) {
+  const int32_t V = f.num_vertices(), H = f.num_halfedges(), F = f.num_bubbles();
+  std::vector<int32_t> films, bubbles;
+  for (int32_t v : vertices) {
+    if (v < 0 || v >= V) {
+      add_problem(r, "index_range", "vertex " + str(v) + " does not exist", {v});
+      return;
+    }
+    for (int j = 0; j < 3; ++j) {
+      const int32_t h = f.vertex_he[3 * v + j];
+      if (h < 0 || h >= H || f.he_origin[h] != v ||
+          f.he_next[Froth::twin(h)] != f.vertex_he[3 * v + (j + 1) % 3]) {
+        add_problem(r, "not_three_fold", "vertex " + str(v) + " is not a consistent three-fold vertex", {v});
+        return;
+      }
+      films.push_back(h >> 1);
+      bubbles.push_back(f.he_bubble[h]);
+    }
+  }
+  for (int32_t e : films) {
+    const int32_t a = f.he_bubble[2 * e], b = f.he_bubble[2 * e + 1];
+    if (a < 0 || a >= F || b < 0 || b >= F) {
+      add_problem(r, "index_range", "film " + str(e) + " refers to a missing bubble", {e});
+      return;
+    }
+    if (a == b) add_problem(r, "film_same_bubble", "film " + str(e) + " has bubble " + str(a) + " on both sides", {e, a});
+    if (f.chord(2 * e).x == 0.0 && f.chord(2 * e).y == 0.0)
+      add_problem(r, "zero_film", "film " + str(e) + " has zero length", {e});
+  }
+  std::sort(bubbles.begin(), bubbles.end());
+  bubbles.erase(std::unique(bubbles.begin(), bubbles.end()), bubbles.end());
+  for (int32_t b : bubbles) {
+    int32_t h = f.bubble_he[b], n = 0;
+    do {
+      if (f.he_bubble[h] != b) {
+        add_problem(r, "bubble_boundary", "boundary of bubble " + str(b) + " is broken", {b});
+        return;
+      }
+      ++n;
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b] && n <= H);
+    if (n < 3) add_problem(r, "few_sides", "bubble " + str(b) + " would have " + str(n) + " sides", {b});
+    else if (!(bubble_area(f, b) > 0.0))
+      add_problem(r, "area", "bubble " + str(b) + " would have a non-positive area", {b});
+  }
+  if (!r.valid()) return;
+  for (int32_t v : vertices) {
+    bool distinct;
+    if (!vertex_order_ok(f, v, distinct))
+      add_problem(r, "vertex_order", "the films at vertex " + str(v) + " are out of cyclic order", {v});
+  }
+  // Films at these vertices against every film whose box comes near (a scan: processes are rare).
+  std::sort(films.begin(), films.end());
+  films.erase(std::unique(films.begin(), films.end()), films.end());
+  auto info = [&](int32_t e) {
+    FilmInfo fi;
+    fi.tail = f.he_origin[2 * e];
+    fi.head = f.he_origin[2 * e + 1];
+    const Vec2 raw = f.pos(fi.head) - f.pos(fi.tail);
+    f.box.image_shift(raw, fi.kx, fi.ky);
+    fi.c = f.box.min_image(raw);
+    const ArcGeometry g = arc_geometry(fi.c, f.kappa[e]);
+    fi.straight = f.kappa[e] == 0.0;
+    fi.mid_offset = 0.5 * fi.c + g.h * g.n;
+    fi.ta = g.ta;
+    fi.tb = g.tb;
+    fi.h = g.h;
+    const Vec2 a = f.pos(fi.tail), b = a + fi.c, ab = a + g.h * g.n, bb = b + g.h * g.n;
+    fi.xmin = std::min({a.x, b.x, ab.x, bb.x});
+    fi.xmax = std::max({a.x, b.x, ab.x, bb.x});
+    fi.ymin = std::min({a.y, b.y, ab.y, bb.y});
+    fi.ymax = std::max({a.y, b.y, ab.y, bb.y});
+    return fi;
+  };
+  const PairChecker checker(f);
+  const double margin = 1e-9 * std::max(f.box.Lx, f.box.Ly);
+  for (int32_t e : films) {
+    const FilmInfo a = info(e);
+    const double reach = std::hypot(a.xmax - a.xmin, a.ymax - a.ymin);  // a stays this near its tail
+    for (int32_t o = 0; o < f.num_films(); ++o) {
+      if (o == e) continue;
+      if (std::binary_search(films.begin(), films.end(), o) && o < e) continue;  // pair seen
+      // Cheap test first: an arc stays within d/2 * min(1, |kappa| d / 2) of its chord.
+      const Vec2 t0 = f.pos(f.he_origin[2 * o]);
+      const Vec2 oc = f.chord(2 * o);
+      const double d = norm(oc), bulge = 0.5 * d * std::min(1.0, 0.5 * std::fabs(f.kappa[o]) * d);
+      const Vec2 rel = f.box.min_image(t0 - f.pos(a.tail));
+      if (norm(rel) > reach + d + bulge + margin + std::fabs(a.h) + 1e-12) continue;
+      const FilmInfo b = info(o);
+      int sx, sy;
+      f.box.image_shift(f.pos(b.tail) - f.pos(a.tail), sx, sy);
+      const double ox = sx * f.box.Lx, oy = sy * f.box.Ly;
+      if (std::max(a.xmin, b.xmin + ox) > std::min(a.xmax, b.xmax + ox) + margin ||
+          std::max(a.ymin, b.ymin + oy) > std::min(a.ymax, b.ymax + oy) + margin)
+        continue;
+      if (checker.bad(a, b, sx, sy))
+        add_problem(r, "films_cross", "films " + str(std::min(e, o)) + " and " + str(std::max(e, o)) +
+                    " cross or overlap away from a shared vertex", {std::min(e, o), std::max(e, o)});
+    }
+  }
+}
+
 }  // namespace froth

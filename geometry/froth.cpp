@@ -162,6 +162,8 @@ Froth build_froth(const Box& box, std::vector<double> x, std::vector<double> y,
     f.bubble_id[b] = b;
   }
   f.next_bubble_id = nb;
+  f.bubble_sides_at_ell.assign(nb, 0);
+  f.film_fresh_until.assign(ne, 0.0);
   return f;
 }
 

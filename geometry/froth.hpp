@@ -56,6 +56,11 @@ struct Froth {
   std::vector<int32_t> bubble_he;    // per bubble
   std::vector<int64_t> bubble_id;    // per bubble
   int64_t next_bubble_id = 0;
+  // Bookkeeping of topological processes, kept with the froth so that a checkpoint holds it:
+  // the side number a bubble had when its area first fell below ell^2 = rc L(t) (0: not yet),
+  // and the model time until which a film made by a resolution is exempt from the T1 trigger.
+  std::vector<int32_t> bubble_sides_at_ell;  // per bubble
+  std::vector<double> film_fresh_until;      // per film
 
   // How the froth was made and with which parameters (key -> value as text), kept in snapshots.
   std::map<std::string, std::string> meta;

@@ -192,12 +192,14 @@ void write_snapshot(const Froth& f, const std::string& path) {
     w.dataset(gf, "left", left);
     w.dataset(gf, "right", right);
     w.dataset(gf, "kappa", f.kappa);
+    w.dataset(gf, "fresh_until", f.film_fresh_until);
     const hid_t gh = w.group("halfedges");
     w.dataset(gh, "next", f.he_next);
     const hid_t gb = w.group("bubbles");
     w.dataset(gb, "id", f.bubble_id);
     w.dataset(gb, "gas", f.gas);
     w.dataset(gb, "first_halfedge", f.bubble_he);
+    w.dataset(gb, "sides_at_ell", f.bubble_sides_at_ell);
     const hid_t gp = w.group("parameters");
     for (const auto& [k, v] : f.meta) w.attribute(gp, k.c_str(), v);
   });
@@ -240,6 +242,8 @@ Froth read_snapshot(const std::string& path) {
   f.bubble_id = r.dataset<int64_t>("bubbles/id", F);
   f.gas = r.dataset<double>("bubbles/gas", F);
   f.bubble_he = r.dataset<int32_t>("bubbles/first_halfedge", F);
+  f.film_fresh_until = r.dataset<double>("films/fresh_until", E);
+  f.bubble_sides_at_ell = r.dataset<int32_t>("bubbles/sides_at_ell", F);
   f.he_origin.resize(2 * E);
   f.he_bubble.resize(2 * E);
   for (size_t e = 0; e < E; ++e) {

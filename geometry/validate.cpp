@@ -30,7 +30,9 @@ void check_structure(const Froth& f, ValidationReport& r) {
   if (static_cast<int64_t>(f.y.size()) != V || static_cast<int64_t>(f.vertex_he.size()) != 3LL * V ||
       H != 2 * E || static_cast<int32_t>(f.he_next.size()) != H ||
       static_cast<int32_t>(f.he_bubble.size()) != H || static_cast<int32_t>(f.bubble_he.size()) != F ||
-      static_cast<int32_t>(f.bubble_id.size()) != F) {
+      static_cast<int32_t>(f.bubble_id.size()) != F ||
+      static_cast<int32_t>(f.bubble_sides_at_ell.size()) != F ||
+      static_cast<int32_t>(f.film_fresh_until.size()) != E) {
     add_problem(r, "array_sizes", "array sizes disagree (vertices, films, half-edges, bubbles)", {});
     return;
   }

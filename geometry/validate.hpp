@@ -41,6 +41,13 @@ void check_geometry(const Froth& f, const ValidateOptions& opt, ValidationReport
 void check_vertex_order_exact(const Froth& f, ValidationReport& r);
 void check_crossings_exact(const Froth& f, ValidationReport& r);
 
+// The checks of a topological process's neighbourhood (exact_checks.cpp), for use after every
+// process: around the given vertices, the network is three-fold and consistent, every film
+// separates two different bubbles, every bubble there has at least three sides and a
+// positive area, the films leave each vertex in the cyclic order of the network, and no film
+// at these vertices crosses any other film of the froth (exact predicates).
+void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r);
+
 // Adds a problem, listing at most kMaxListed of each kind.
 void add_problem(ValidationReport& r, const std::string& kind, const std::string& message,
                  std::vector<int64_t> ids);

@@ -73,7 +73,13 @@ std::vector<std::string> series_without_wall(const std::string& csv) {
   std::istringstream in(slurp(csv));
   std::vector<std::string> rows;
   std::string line;
-  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));
+  while (std::getline(in, line)) {
+    // wall_s is the 11th column.
+    size_t a = 0;
+    for (int i = 0; i < 10; ++i) a = line.find(',', a) + 1;
+    const size_t b = line.find(',', a);
+    rows.push_back(line.substr(0, a) + line.substr(b + 1));
+  }
   return rows;
 }
 
@@ -101,7 +107,8 @@ TEST(RunCli, WritesARunDirectory) {
     EXPECT_NE(scene.find(key), std::string::npos) << key;
   const std::string csv = slurp(dir.file("out/timeseries.csv"));
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s");
+            "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
+            "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other");
   EXPECT_NE(slurp(dir.file("out/summary.json")).find("\"status\": \"finished\""), std::string::npos);
   // The run directory is not overwritten without --force, and nothing in it changes.
   const std::string before = slurp(dir.file("out/timeseries.csv"));
@@ -156,15 +163,32 @@ TEST(RunCli, NumericalFailureStopsLoudlyWithADiagnosticSnapshot) {
   EXPECT_NE(slurp(dir.file("out/summary.json")).find("\"status\": \"failed\""), std::string::npos);
 }
 
-TEST(RunCli, TriggerStopsWithAClearMessage) {
-  ScratchDir dir("run_trigger");
-  // An unrelaxed random froth has films shorter than rc = 5.
-  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 200\n[model]\nrc = 5\n[stop]\nt_tilde = 1\n";
+TEST(RunCli, TopologicalProcessesAreLogged) {
+  ScratchDir dir("run_events");
+  // An unrelaxed random froth has films shorter than rc at once and coarsens quickly at D = 1.
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\n[model]\nD = 1\n[stop]\nt_tilde = 0\nbubbles = 60\n";
   const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("shorter than rc (T1)"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("not implemented yet"), std::string::npos) << r.err;
-  EXPECT_TRUE(fs::exists(dir.file("out/failure.h5")));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream log(slurp(dir.file("out/events.csv")));
+  std::string line;
+  std::getline(log, line);
+  EXPECT_EQ(line, "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair");
+  int t1 = 0, t2 = 0;
+  while (std::getline(log, line)) {
+    t1 += line.find(",T1") != std::string::npos;
+    t2 += line.find(",T2,") != std::string::npos;
+  }
+  EXPECT_EQ(t2, 40);  // 100 bubbles down to 60: every vanished bubble is one T2
+  EXPECT_GT(t1, 0);
+  // The last row's counters agree with the log.
+  const std::string csv = slurp(dir.file("out/timeseries.csv"));
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  std::vector<std::string> cols;
+  std::istringstream row(last);
+  for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
+  ASSERT_EQ(cols.size(), 18u);
+  EXPECT_EQ(std::stoi(cols[14]) + std::stoi(cols[15]) + std::stoi(cols[16]) + std::stoi(cols[17]), 40);
+  EXPECT_EQ(std::stoi(cols[11]) + std::stoi(cols[13]), t1);
 }
 
 TEST(RunCli, BadScenesChangeNoFile) {

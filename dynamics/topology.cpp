@@ -1,0 +1,404 @@
+#include "dynamics/topology.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "geometry/validate.hpp"
+
+namespace froth {
+namespace {
+
+using H = int32_t;
+
+H twin(H h) { return h ^ 1; }
+
+// Makes v a three-fold vertex with spokes s[0..2] counter-clockwise: origins, clockwise slots
+// and the next pointers of the incoming half-edges (next(twin(s_j)) = the clockwise next).
+void set_vertex(Froth& f, int32_t v, H s0, H s1, H s2) {
+  const H s[3] = {s0, s1, s2};
+  for (int j = 0; j < 3; ++j) f.he_origin[s[j]] = v;
+  f.vertex_he[3 * v + 0] = s0;
+  f.vertex_he[3 * v + 1] = s2;
+  f.vertex_he[3 * v + 2] = s1;
+  for (int j = 0; j < 3; ++j) f.he_next[twin(s[j])] = s[(j + 2) % 3];
+}
+
+// Slot index of half-edge h at its origin.
+int slot_of(const Froth& f, H h) {
+  const int32_t v = f.he_origin[h];
+  for (int j = 0; j < 3; ++j)
+    if (f.vertex_he[3 * v + j] == h) return j;
+  return -1;
+}
+
+// The other two spokes at the origin of h, counter-clockwise starting after h.
+void others_ccw(const Froth& f, H h, H& first, H& second) {
+  const int32_t v = f.he_origin[h];
+  const int j = slot_of(f, h);
+  // Slots run clockwise: counter-clockwise after slot j comes slot j+2, then j+1.
+  first = f.vertex_he[3 * v + (j + 2) % 3];
+  second = f.vertex_he[3 * v + (j + 1) % 3];
+}
+
+Vec2 tangent_from(const Froth& f, Vec2 m, H s) {
+  const Vec2 c = f.box.min_image(f.pos(f.head(s)) - m);
+  double k = f.kappa_of(s);
+  const double d = norm(c);
+  if (std::fabs(k) * d > 2.0) k = std::copysign(2.0 / d, k);  // stays within a semicircle
+  return arc_geometry(c, k).ta;
+}
+
+}  // namespace
+
+int32_t remove_vertex(Froth& f, int32_t v) {
+  const int32_t last = f.num_vertices() - 1;
+  if (v != last) {
+    f.x[v] = f.x[last];
+    f.y[v] = f.y[last];
+    for (int j = 0; j < 3; ++j) {
+      const H h = f.vertex_he[3 * last + j];
+      f.vertex_he[3 * v + j] = h;
+      f.he_origin[h] = v;
+    }
+  }
+  f.x.pop_back();
+  f.y.pop_back();
+  f.vertex_he.resize(3 * static_cast<size_t>(last));
+  return last;
+}
+
+int32_t remove_film(Froth& f, int32_t e) {
+  const int32_t last = f.num_films() - 1;
+  if (e != last) {
+    for (int side = 0; side < 2; ++side) {
+      const H from = 2 * last + side, to = 2 * e + side;
+      // Who points at `from`: its predecessor around its bubble (the twin of the spoke
+      // counter-clockwise after it at its origin), its vertex slot, its bubble's start.
+      const int32_t v = f.he_origin[from];
+      const int j = slot_of(f, from);
+      const H prev = twin(f.vertex_he[3 * v + (j + 2) % 3]);
+      f.he_next[prev] = to;
+      f.vertex_he[3 * v + j] = to;
+      if (f.bubble_he[f.he_bubble[from]] == from) f.bubble_he[f.he_bubble[from]] = to;
+      f.he_origin[to] = f.he_origin[from];
+      f.he_bubble[to] = f.he_bubble[from];
+      f.he_next[to] = f.he_next[from];
+    }
+    // A half-edge that followed its own twin (only at a vertex of degree one) cannot occur.
+    f.kappa[e] = f.kappa[last];
+    f.film_fresh_until[e] = f.film_fresh_until[last];
+  }
+  f.kappa.pop_back();
+  f.film_fresh_until.pop_back();
+  f.he_origin.resize(2 * static_cast<size_t>(last));
+  f.he_next.resize(2 * static_cast<size_t>(last));
+  f.he_bubble.resize(2 * static_cast<size_t>(last));
+  return last;
+}
+
+int32_t remove_bubble(Froth& f, int32_t b) {
+  const int32_t last = f.num_bubbles() - 1;
+  if (b != last) {
+    H h = f.bubble_he[last];
+    do {
+      f.he_bubble[h] = b;
+      h = f.he_next[h];
+    } while (h != f.bubble_he[last]);
+    f.gas[b] = f.gas[last];
+    f.bubble_he[b] = f.bubble_he[last];
+    f.bubble_id[b] = f.bubble_id[last];
+    f.bubble_sides_at_ell[b] = f.bubble_sides_at_ell[last];
+  }
+  f.gas.pop_back();
+  f.bubble_he.pop_back();
+  f.bubble_id.pop_back();
+  f.bubble_sides_at_ell.pop_back();
+  return last;
+}
+
+bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S,
+                             std::vector<int32_t> Fc, std::vector<int32_t>& pool_v,
+                             std::vector<int32_t>& pool_e, const Split& sp,
+                             std::vector<int32_t>& touched, int& first_pair) {
+  first_pair = -1;
+  bool first = true;
+  while (S.size() > 3) {
+    const int n = static_cast<int>(S.size());
+    std::vector<Vec2> t(n);
+    Vec2 mean{0.0, 0.0};
+    for (int k = 0; k < n; ++k) {
+      t[k] = tangent_from(f, m, S[k]);
+      mean = mean + (1.0 / n) * t[k];
+    }
+    // Adjacent pairs by |F_k| = |(t_k - f) + (t_k+1 - f)|, largest first; admissible when the
+    // new vertex and the new film see three different bubbles.
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::vector<double> size(n);
+    std::vector<Vec2> F(n);
+    for (int k = 0; k < n; ++k) {
+      F[k] = t[k] + t[(k + 1) % n] - 2.0 * mean;
+      size[k] = norm(F[k]);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return size[a] > size[b]; });
+    int chosen = -1, admissible = 0;
+    for (int k : order) {
+      const int32_t before = Fc[(k + n - 1) % n], inside = Fc[k], after = Fc[(k + 1) % n];
+      if (before == after || before == inside || inside == after) continue;
+      if (n == 4) {  // the remaining vertex must see three different bubbles too
+        const int32_t other = Fc[(k + 2) % n];
+        if (other == before || other == after) continue;
+      }
+      if (first && admissible++ < sp.skip) continue;
+      chosen = k;
+      break;
+    }
+    if (chosen < 0 || pool_v.empty() || pool_e.empty() || !(size[chosen] > 0.0)) return false;
+    if (first) first_pair = chosen;
+    first = false;
+    const int k = chosen, kn = (k + 1) % n, kp = (k + n - 1) % n;
+    const int32_t w = pool_v.back(), e = pool_e.back();
+    pool_v.pop_back();
+    pool_e.pop_back();
+    const H g = 2 * e, g1 = 2 * e + 1;  // g: M -> w, g1: w -> M
+    const Vec2 dir = (1.0 / size[k]) * F[k];
+    const Vec2 pw = f.box.wrap(m + sp.length * dir);
+    f.x[w] = pw.x;
+    f.y[w] = pw.y;
+    f.kappa[e] = 0.0;
+    f.film_fresh_until[e] = f.time + fresh_time_;
+    f.he_bubble[g] = Fc[kn];
+    f.he_bubble[g1] = Fc[kp];
+    set_vertex(f, w, S[k], S[kn], g1);
+    touched.push_back(w);
+    // M keeps the others, with g where the pair was; the face between the pair leaves M.
+    std::vector<int32_t> S2, F2;
+    for (int i = 0; i < n; ++i) {
+      if (i == k) {
+        S2.push_back(g);
+        F2.push_back(Fc[kn]);
+      } else if (i != kn) {
+        S2.push_back(S[i]);
+        F2.push_back(Fc[i]);
+      }
+    }
+    // Rotate so that the list still starts where it did (only the cyclic order matters).
+    S = S2;
+    Fc = F2;
+  }
+  if (Fc[0] == Fc[1] || Fc[1] == Fc[2] || Fc[0] == Fc[2]) return false;
+  const Vec2 pm = f.box.wrap(m);
+  f.x[M] = pm.x;
+  f.y[M] = pm.y;
+  set_vertex(f, M, S[0], S[1], S[2]);
+  touched.push_back(M);
+  for (int32_t v : touched)
+    for (int j = 0; j < 3; ++j) {
+      const H s = f.vertex_he[3 * v + j];
+      f.bubble_he[f.he_bubble[s]] = s;
+    }
+  return true;
+}
+
+bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted, std::string& why) {
+  const H h = 2 * e;
+  const int32_t u = f.he_origin[h], v = f.he_origin[h ^ 1];
+  H a2, a1, b2, b1;
+  others_ccw(f, h, a2, a1);
+  others_ccw(f, h ^ 1, b2, b1);
+  const std::vector<int32_t> S = {a2, a1, b2, b1};
+  std::vector<int32_t> Fc(4);
+  for (int k = 0; k < 4; ++k) Fc[k] = f.he_bubble[S[k]];
+  const Vec2 m = f.pos(u) + 0.5 * f.chord(h);
+  std::vector<int32_t> pool_v = {v}, pool_e = {e}, touched;
+  int pair = -1;
+  if (!resolve(f, u, m, S, Fc, pool_v, pool_e, sp, touched, pair)) {
+    why = "no admissible resolution of the four-fold vertex (the froth is too small here)";
+    return false;
+  }
+  reverted = pair == 0 || pair == 2;  // the pair {a2, a1} or {b2, b1}: the old topology
+  f.topology.renew();
+  ValidationReport r;
+  check_local(f, touched, r);
+  if (!r.valid()) {
+    why = r.problems.front().message;
+    return false;
+  }
+  return true;
+}
+
+bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
+                        std::string& why) {
+  const int32_t A = f.he_bubble[2 * e], B = f.he_bubble[2 * e + 1];
+  const int32_t nA = f.sides(A), nB = f.sides(B);
+  if (nA == 3 || nB == 3) {
+    // A T1 would leave a two-sided bubble: the triangle vanishes instead (T2_3).
+    int32_t tri = nA == 3 ? A : B;
+    if (nA == 3 && nB == 3 && bubble_area(f, B) < bubble_area(f, A)) tri = B;
+    return t2(f, tri, ell2, events, why);
+  }
+  TopoEvent ev;
+  {
+    const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+    H a2, a1, b2, b1;
+    others_ccw(f, 2 * e, a2, a1);
+    others_ccw(f, 2 * e + 1, b2, b1);
+    (void)u;
+    (void)v;
+    const int32_t C = f.he_bubble[a2], D = f.he_bubble[b2];
+    ev.macroscopic = true;
+    for (int32_t b : {A, B, C, D}) {
+      const double area = bubble_area(f, b);
+      ev.bubbles.push_back(f.bubble_id[b]);
+      ev.areas.push_back(area);
+      ev.macroscopic = ev.macroscopic && area > ell2;
+    }
+  }
+  backup_ = f;
+  const Split rules[] = {{0, p_.rc}, {1, p_.rc}, {0, 0.25 * p_.rc}, {1, 0.25 * p_.rc}};
+  const char* names[] = {"", "other_split", "short_film", "short_film+other_split"};
+  for (int i = 0; i < 4; ++i) {
+    bool reverted = false;
+    std::string fail;
+    if (try_t1(f, e, rules[i], reverted, fail)) {
+      ev.kind = reverted ? "T1_reverted" : "T1";
+      ev.repair = names[i];
+      events.push_back(ev);
+      return true;
+    }
+    f = backup_;
+    if (i == 0) why = fail;
+  }
+  why = "T1 on film " + std::to_string(e) + " gives no valid froth: " + why;
+  return false;
+}
+
+bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& why) {
+  const int32_t n = f.sides(b);
+  std::vector<H> hb(n);
+  {
+    H h = f.bubble_he[b];
+    for (int k = 0; k < n; ++k, h = f.he_next[h]) hb[k] = h;
+  }
+  std::vector<int32_t> vk(n), S(n), Fc(n);
+  for (int k = 0; k < n; ++k) {
+    vk[k] = f.he_origin[hb[k]];
+    const H prev_twin = twin(hb[(k + n - 1) % n]);
+    H o = -1;
+    for (int j = 0; j < 3; ++j) {
+      const H s = f.vertex_he[3 * vk[k] + j];
+      if (s != hb[k] && s != prev_twin) o = s;
+    }
+    if (o < 0) {
+      why = "bubble " + std::to_string(b) + " touches itself";
+      return false;
+    }
+    S[k] = o;
+    Fc[k] = f.he_bubble[o];
+  }
+  for (int k = 0; k < n; ++k)
+    if (Fc[k] == b || (n > 1 && Fc[k] == Fc[(k + 1) % n])) {
+      why = "bubble " + std::to_string(b) + " borders itself or one neighbour twice in a row";
+      return false;
+    }
+  const Vec2 m = bubble_centroid(f, b);
+  // Ids: M = v_0, new vertices v_1..v_{n-3}, new films from the first n-3 own films; the
+  // rest (two vertices, three films, the bubble) are removed afterwards.
+  std::vector<int32_t> pool_v, pool_e, dead_v, dead_e;
+  for (int k = n - 3; k >= 1; --k) pool_v.push_back(vk[k]);
+  for (int k = n - 4; k >= 0; --k) pool_e.push_back(hb[k] >> 1);
+  dead_v = {vk[n - 2], vk[n - 1]};
+  dead_e = {hb[n - 3] >> 1, hb[n - 2] >> 1, hb[n - 1] >> 1};
+  std::vector<int32_t> touched;
+  int pair = -1;
+  if (!resolve(f, vk[0], m, S, Fc, pool_v, pool_e, sp, touched, pair)) {
+    why = "no admissible resolution of the " + std::to_string(n) + "-fold vertex";
+    return false;
+  }
+  // Compaction, highest ids first so that a moved element is never one still to go.
+  auto renumber = [&](int32_t from, int32_t to) {
+    for (int32_t& v : touched)
+      if (v == from) v = to;
+  };
+  std::sort(dead_v.rbegin(), dead_v.rend());
+  for (int32_t v : dead_v) renumber(remove_vertex(f, v), v);
+  std::sort(dead_e.rbegin(), dead_e.rend());
+  for (int32_t e : dead_e) remove_film(f, e);
+  remove_bubble(f, b);
+  f.topology.renew();
+  ValidationReport r;
+  check_local(f, touched, r);
+  if (!r.valid()) {
+    why = r.problems.front().message;
+    return false;
+  }
+  return true;
+}
+
+bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
+                        std::string& why) {
+  return t2_impl(f, b, ell2, events, why, 0);
+}
+
+bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
+                             std::string& why, int depth) {
+  TopoEvent ev;
+  ev.kind = "T2";
+  ev.sides = f.sides(b);
+  ev.sides_at_ell = f.bubble_sides_at_ell[b] > 0 ? f.bubble_sides_at_ell[b] : ev.sides;
+  ev.bubbles.push_back(f.bubble_id[b]);
+  ev.areas.push_back(bubble_area(f, b));
+  {
+    H h = f.bubble_he[b];
+    do {
+      const int32_t nb = f.he_bubble[h ^ 1];
+      ev.bubbles.push_back(f.bubble_id[nb]);
+      ev.areas.push_back(bubble_area(f, nb));
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+  }
+  (void)ell2;
+  const int64_t id = f.bubble_id[b];
+  backup_ = f;
+  const Split rules[] = {{0, p_.rc}, {1, p_.rc}, {0, 0.25 * p_.rc}, {1, 0.25 * p_.rc}};
+  const char* names[] = {"", "other_split", "short_film", "short_film+other_split"};
+  std::string first_fail;
+  for (int i = 0; i < 4; ++i) {
+    std::string fail;
+    if (try_t2(f, b, rules[i], fail)) {
+      ev.repair = names[i];
+      events.push_back(ev);
+      return true;
+    }
+    f = backup_;
+    if (i == 0) first_fail = fail;
+    if (ev.sides == 3) break;  // a three-fold vertex has no other resolution
+  }
+  // A neighbouring triangle would be left with two sides: it vanishes first.
+  if (depth < 3) {
+    H h = f.bubble_he[b];
+    do {
+      const int32_t nb = f.he_bubble[h ^ 1];
+      if (f.sides(nb) == 3) {
+        std::vector<TopoEvent> inner;
+        std::string w;
+        if (t2_impl(f, nb, ell2, inner, w, depth + 1)) {
+          for (TopoEvent& x : inner) x.repair = x.repair.empty() ? "triangle_first" : x.repair + "+triangle_first";
+          events.insert(events.end(), inner.begin(), inner.end());
+          // Find the bubble again (ids moved in the compaction).
+          for (int32_t k = 0; k < f.num_bubbles(); ++k)
+            if (f.bubble_id[k] == id) return t2_impl(f, k, ell2, events, why, depth + 1);
+          return true;  // it went with the triangle
+        }
+        break;
+      }
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+  }
+  why = "T2 of bubble " + std::to_string(b) + " (" + std::to_string(ev.sides) +
+        " sides) gives no valid froth: " + first_fail;
+  return false;
+}
+
+}  // namespace froth

@@ -1,0 +1,78 @@
+// Topological processes (MODEL.md §4): T1 on a film shorter than rc, T2 on a bubble smaller
+// than 10 rc^2 (and T2_3 on a three-sided bubble whose film is shorter than rc), each as a
+// merge into an n-fold vertex followed by the centre-of-force resolution, one split at a time,
+// each new film straight and of length rc.
+//
+// Every process is checked with exact predicates around the vertices it touched
+// (check_local). A resolution that fails the check is handled by these rules, in order, each
+// counted in the event's `repair`:
+//   1. "other_split"  : the next best pair (by |F_i|) for the first split;
+//   2. "short_film"   : new films of rc/4 instead of rc (best, then next best pair);
+//   3. "triangle_first": for a T2 that would leave a neighbouring triangle with two sides,
+//      that triangle vanishes first (its own T2, logged), then the process is retried.
+// If nothing works the froth is left exactly as it was and the process reports why; the run
+// driver then stops with a diagnostic snapshot.
+//
+// Films made by a resolution are exempt from the T1 trigger for `fresh_time` of model time
+// (unless they shrink below rc/4), so that a new film cannot flip back and forth.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dynamics/model_params.hpp"
+#include "geometry/froth.hpp"
+
+namespace froth {
+
+struct TopoEvent {
+  std::string kind;                  // "T1", "T1_reverted", "T2"
+  int32_t sides = 0;                 // T2: sides when it vanished
+  int32_t sides_at_ell = 0;          // T2: sides when its area first fell below ell^2
+  std::vector<int64_t> bubbles;      // stable ids: the T1's four, or the T2's bubble first
+  std::vector<double> areas;         // their areas before the process
+  bool macroscopic = false;          // T1: all four bubbles above ell^2
+  std::string repair;                // empty, or the rule that made it valid
+};
+
+class TopologyEngine {
+ public:
+  explicit TopologyEngine(const ModelParams& p, double fresh_time = 0.1)
+      : p_(p), fresh_time_(fresh_time) {}
+
+  // T1 on film e (a T2 on a three-sided side bubble instead, as MODEL.md §4 asks). Appends
+  // the events it carried out. Returns false, with f unchanged and `why` set, if no rule gives
+  // a valid froth.
+  bool t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events, std::string& why);
+  // T2 of bubble b.
+  bool t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events, std::string& why);
+
+ private:
+  struct Split {
+    int skip = 0;         // use the (skip+1)-th best admissible pair for the first split
+    double length = 0.0;  // length of the new films
+  };
+  bool try_t1(Froth& f, int32_t e, const Split& s, bool& reverted, std::string& why);
+  bool try_t2(Froth& f, int32_t b, const Split& s, std::string& why);
+  // Resolves the n-fold vertex M at m with spokes S (counter-clockwise) and faces Fc
+  // (Fc[k] between S[k] and S[k+1]), taking new vertex and film ids from the pools. Returns
+  // false if no admissible split exists. `first_pair` receives the first split's pair index.
+  bool resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S, std::vector<int32_t> Fc,
+               std::vector<int32_t>& pool_v, std::vector<int32_t>& pool_e, const Split& s,
+               std::vector<int32_t>& touched, int& first_pair);
+  bool t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events, std::string& why,
+               int depth);
+
+  ModelParams p_;
+  double fresh_time_;
+  Froth backup_;
+};
+
+// Compaction after a T2: removes an element no live element refers to, moving the last one
+// into its slot (and updating every reference to it). Return the id the moved one had.
+int32_t remove_vertex(Froth& f, int32_t v);
+int32_t remove_film(Froth& f, int32_t e);
+int32_t remove_bubble(Froth& f, int32_t b);
+
+}  // namespace froth
