@@ -40,6 +40,7 @@ const std::vector<SceneKey>& scene_keys() {
       {"output.snapshot_t_tilde", "", "comma-separated t~ values at which to write snapshots"},
       {"output.checkpoint_steps", "100000", "checkpoint every this many steps; 0: off"},
       {"output.checkpoint_seconds", "300", "checkpoint every this many wall seconds; 0: off"},
+      {"output.validate_processes", "0", "1: full validation after every step with a topological process (slow; for testing)"},
       {"output.validate_steps", "1000", "full validation (exact crossing test) every this many steps; 0: only at snapshots, checkpoints and the end"},
   };
   return keys;
@@ -147,6 +148,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.run.checkpoint_steps = to_int("output.checkpoint_steps", get("output.checkpoint_steps"));
   s.run.checkpoint_seconds = to_double("output.checkpoint_seconds", get("output.checkpoint_seconds"));
   s.run.validate_steps = to_int("output.validate_steps", get("output.validate_steps"));
+  s.run.validate_processes = to_int("output.validate_processes", get("output.validate_processes")) != 0;
   check_model_params(s.model);
   check_run_params(s.run);
   if (s.input.empty()) {

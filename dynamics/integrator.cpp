@@ -7,7 +7,7 @@ namespace froth {
 void ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) {
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
   const Box box = f.box;
-#pragma omp parallel
+#pragma omp parallel if (F > 256)  // threads cost more than they save on small froths
   {
 #pragma omp for schedule(static) nowait
     for (int32_t v = 0; v < V; ++v) {

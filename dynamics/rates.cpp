@@ -129,7 +129,9 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       uint8_t flag = 0;
       if (!(A > 0.0) || !std::isfinite(A)) flag |= kBadArea;
       if (!std::isfinite(N)) flag |= kNotFinite;
-      if (A < small_area) flag |= kSmall;
+      // A bubble that has lost all its gas vanishes as a T2 too: explicit steps can empty a
+      // small high-pressure bubble before its area falls below 10 rc^2.
+      if (A < small_area || !(N > 0.0)) flag |= kSmall;
       area_[bub] = A;
       pressure_[bub] = N / A;
       sides_[bub] = n;

@@ -34,7 +34,7 @@ struct Rates {
 // only when a count is non-zero.
 struct EvalFlags {
   int64_t short_films = 0;        // chord < rc: T1 trigger
-  int64_t small_bubbles = 0;      // area < 10 rc^2: T2 trigger
+  int64_t small_bubbles = 0;      // area < 10 rc^2, or no gas left: T2 trigger
   int64_t beyond_semicircle = 0;  // |kappa| d / 2 > 1
   int64_t bad_area = 0;           // area <= 0 or not finite
   int64_t not_finite = 0;         // NaN or infinite position, curvature or gas

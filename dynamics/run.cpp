@@ -201,6 +201,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       }
     }
     if (process_failed) break;
+    if (p.validate_processes && !events.empty() && !check("after a topological process")) break;
     // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
     if (eval.flags().newly_below_ell > 0) {
       const double ell2 = ell2_now();

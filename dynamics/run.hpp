@@ -32,6 +32,7 @@ struct RunParams {
   int64_t checkpoint_steps = 100000;
   double checkpoint_seconds = 300.0;
   int64_t validate_steps = 1000;  // full validate every this many steps (0: at outputs only)
+  bool validate_processes = false;  // full validate after every step with a topological process
 };
 
 // Throws InputError naming the first unusable parameter.

@@ -213,7 +213,7 @@ bool vertex_order_ok(const Froth& f, int32_t v, bool& distinct) {
 
 void check_vertex_order_exact(const Froth& f, ValidationReport& r) {
   std::vector<int32_t> bad;
-#pragma omp parallel
+#pragma omp parallel if (f.num_vertices() > 2000)
   {
     std::vector<int32_t> mine;
 #pragma omp for schedule(static) nowait
@@ -298,7 +298,7 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
   // overlap of their boxes (in the frame of the lower-numbered film).
   const PairChecker checker(f);
   std::vector<std::pair<int32_t, int32_t>> crossing;
-#pragma omp parallel
+#pragma omp parallel if (E > 3000)
   {
     std::vector<std::pair<int32_t, int32_t>> mine;
 #pragma omp for schedule(dynamic, 256) nowait

@@ -1,0 +1,412 @@
+// Topological processes (MODEL.md §4) on constructed froths: topology, geometry and counts
+// afterwards, with the full validate after every process.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "dynamics/run.hpp"
+#include "dynamics/topology.hpp"
+#include "geometry/validate.hpp"
+#include "geometry/errors.hpp"
+#include "support.hpp"
+
+using namespace froth;
+
+namespace {
+
+std::string problems(const ValidationReport& r) {
+  std::string s;
+  for (const Problem& p : r.problems) s += p.kind + ": " + p.message + "\n";
+  return s;
+}
+
+Froth hex(int64_t n) {
+  GenerateParams p;
+  p.bubbles = n;
+  p.lattice = Lattice::Hex;
+  return generate_froth(p);
+}
+
+// Side number of every bubble by stable id.
+std::map<int64_t, int> sides_by_id(const Froth& f) {
+  std::map<int64_t, int> m;
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) m[f.bubble_id[b]] = f.sides(b);
+  return m;
+}
+
+// Pairs of stable ids of bubbles that share a film.
+std::set<std::pair<int64_t, int64_t>> adjacency(const Froth& f) {
+  std::set<std::pair<int64_t, int64_t>> s;
+  for (int32_t e = 0; e < f.num_films(); ++e) {
+    const int64_t a = f.bubble_id[f.he_bubble[2 * e]], b = f.bubble_id[f.he_bubble[2 * e + 1]];
+    s.insert({std::min(a, b), std::max(a, b)});
+  }
+  return s;
+}
+
+int32_t bubble_with_sides(const Froth& f, int n) {
+  for (int32_t b = 0; b < f.num_bubbles(); ++b)
+    if (f.sides(b) == n) return b;
+  return -1;
+}
+
+// The mirror image x -> Lx - x: the same bubbles with every boundary reversed.
+Froth mirror(const Froth& f) {
+  std::vector<int32_t> offsets, cycles;
+  test::bubble_cycles(f, offsets, cycles);
+  for (size_t b = 0; b + 1 < offsets.size(); ++b)
+    std::reverse(cycles.begin() + offsets[b], cycles.begin() + offsets[b + 1]);
+  std::vector<double> x = f.x;
+  for (double& v : x) v = f.box.Lx - v;
+  Froth g = build_froth(f.box, x, f.y, offsets, cycles);
+  g.gas = f.gas;
+  return g;
+}
+
+// Moves the two vertices of film e symmetrically toward its midpoint until it has `length`:
+// a film about to trigger, in an otherwise regular neighbourhood.
+void shrink_film(Froth& f, int32_t e, double length) {
+  const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+  const Vec2 c = f.chord(2 * e), mid = f.pos(u) + 0.5 * c;
+  const Vec2 half = (0.5 * length / norm(c)) * c;
+  const Vec2 pu = f.box.wrap(mid - half), pv = f.box.wrap(mid + half);
+  f.x[u] = pu.x;
+  f.y[u] = pu.y;
+  f.x[v] = pv.x;
+  f.y[v] = pv.y;
+}
+
+// The four other films at the two ends of film e, counter-clockwise around its midpoint:
+// [a2, a1] at its tail, [b2, b1] at its head (the order the resolution uses).
+std::vector<int32_t> four_spokes(const Froth& f, int32_t e) {
+  std::vector<int32_t> out;
+  for (int32_t h : {2 * e, 2 * e + 1}) {
+    const int32_t v = f.he_origin[h];
+    int j = 0;
+    while (f.vertex_he[3 * v + j] != h) ++j;
+    out.push_back(f.vertex_he[3 * v + (j + 2) % 3]);
+    out.push_back(f.vertex_he[3 * v + (j + 1) % 3]);
+  }
+  return out;
+}
+
+// Curves the film of spoke s so that its tangent at the spoke's origin is turned by beta
+// (counter-clockwise positive) from its chord.
+void turn_spoke(Froth& f, int32_t s, double beta_degrees) {
+  const double k = -2.0 * std::sin(beta_degrees * std::numbers::pi / 180.0) / norm(f.chord(s));
+  f.kappa[s >> 1] = (s & 1) ? -k : k;
+}
+
+}  // namespace
+
+TEST(Topology, T1BetweenFourHexagons) {
+  Froth f = hex(48);
+  const int32_t e = 40;
+  shrink_film(f, e, 0.005);  // below rc = 0.01: the T1 trigger
+  // Squeezing the film alone leaves the hexagons pulling it back open (a T1 that reverts);
+  // curving the four films brings the tangents of each tail film and its neighbouring head
+  // film together, the shape a film has as it shrinks in a coarsening froth.
+  const std::vector<int32_t> S = four_spokes(f, e);
+  turn_spoke(f, S[0], -35);
+  turn_spoke(f, S[1], 35);
+  turn_spoke(f, S[2], -35);
+  turn_spoke(f, S[3], 35);
+  fill_gas(f, 1.0);
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  const int32_t A = f.he_bubble[2 * e], B = f.he_bubble[2 * e + 1];
+  const Vec2 old_chord = f.chord(2 * e);
+  const int64_t idA = f.bubble_id[A], idB = f.bubble_id[B];
+  TopologyEngine topo(ModelParams{});
+  std::vector<TopoEvent> ev;
+  std::string why;
+  ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, "T1");
+  EXPECT_TRUE(ev[0].macroscopic);  // four hexagons of area 1000 >> ell^2 = 0.1
+  EXPECT_EQ(f.num_bubbles(), 48);
+  EXPECT_EQ(f.num_vertices(), 96);
+  EXPECT_EQ(f.num_films(), 144);
+  // The film's two bubbles lose a side, the two at its ends gain one: 5, 5, 7, 7.
+  const auto sides = sides_by_id(f);
+  EXPECT_EQ(sides.at(idA), 5);
+  EXPECT_EQ(sides.at(idB), 5);
+  std::multiset<int> all;
+  for (const auto& [id, n] : sides) all.insert(n);
+  EXPECT_EQ(all.count(7), 2u);
+  EXPECT_EQ(all.count(6), 44u);
+  // The new film: straight, length rc (to round-off of coordinates ~1e-13), perpendicular
+  // to the old one, and A and B no longer touch.
+  const Vec2 c = f.chord(2 * e);
+  EXPECT_EQ(f.kappa[e], 0.0);
+  EXPECT_NEAR(norm(c), 0.01, 1e-9);
+  EXPECT_NEAR(dot(c, old_chord) / (norm(c) * norm(old_chord)), 0.0, 1e-9);
+  EXPECT_EQ(adjacency(f).count({std::min(idA, idB), std::max(idA, idB)}), 0u);
+}
+
+TEST(Topology, T1RevertsWhenTheForcesFavourTheOldTopology) {
+  // A film squeezed below rc with the two other films at its tail curved toward each other
+  // (tangents at the merged vertex ~12 degrees apart): that pair has by far the largest
+  // centre-of-force |F|, so the four-fold vertex splits back into the old topology.
+  Froth f = hex(48);
+  const int32_t e = 40, u = f.he_origin[2 * e];
+  shrink_film(f, e, 0.005);
+  (void)u;
+  const std::vector<int32_t> S = four_spokes(f, e);
+  turn_spoke(f, S[0], 35);  // the two tail films toward each other
+  turn_spoke(f, S[1], -35);
+  fill_gas(f, 1.0);
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  const auto before = adjacency(f);
+  TopologyEngine topo(ModelParams{});
+  std::vector<TopoEvent> ev;
+  std::string why;
+  ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, "T1_reverted");
+  EXPECT_EQ(adjacency(f), before);  // the same network, the film now of length rc
+  EXPECT_NEAR(norm(f.chord(2 * e)), 0.01, 1e-9);
+}
+
+TEST(Topology, ShortFilmOnATriangleIsAT2Of3) {
+  Froth f = test::random_froth(300, 4);
+  const int32_t tri = bubble_with_sides(f, 3);
+  ASSERT_GE(tri, 0);
+  const int64_t id = f.bubble_id[tri];
+  const int32_t e = f.bubble_he[tri] >> 1;
+  TopologyEngine topo(ModelParams{});
+  std::vector<TopoEvent> ev;
+  std::string why;
+  ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, "T2");
+  EXPECT_EQ(ev[0].sides, 3);
+  EXPECT_EQ(ev[0].bubbles[0], id);
+  EXPECT_EQ(f.num_bubbles(), 299);
+  EXPECT_EQ(sides_by_id(f).count(id), 0u);
+}
+
+TEST(Topology, T2OfThreeFourAndFiveSidedBubbles) {
+  for (int n : {3, 4, 5}) {
+    Froth f = test::random_froth(400, 7);
+    const int32_t b = bubble_with_sides(f, n);
+    ASSERT_GE(b, 0) << n;
+    const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+    std::set<int64_t> neighbours;
+    int before = 0;
+    {
+      int32_t h = f.bubble_he[b];
+      do {
+        neighbours.insert(f.bubble_id[f.he_bubble[h ^ 1]]);
+        h = f.he_next[h];
+      } while (h != f.bubble_he[b]);
+      for (int32_t k = 0; k < F; ++k)
+        if (neighbours.count(f.bubble_id[k])) before += f.sides(k);
+    }
+    const double gas_before = [&] { double g = 0; for (double x : f.gas) g += x; return g; }();
+    const double lost = f.gas[b];
+    TopologyEngine topo(ModelParams{});
+    std::vector<TopoEvent> ev;
+    std::string why;
+    ASSERT_TRUE(topo.t2(f, b, 0.1, ev, why)) << why;
+    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    ASSERT_EQ(ev.size(), 1u);
+    EXPECT_EQ(ev[0].sides, n);
+    // One bubble, two vertices and three films fewer; the neighbours' sides change by n - 6
+    // in total (they lose the n shared films and gain two sides per new film, n - 3 of them).
+    EXPECT_EQ(f.num_bubbles(), F - 1);
+    EXPECT_EQ(f.num_vertices(), V - 2);
+    EXPECT_EQ(f.num_films(), E - 3);
+    int after = 0;
+    for (int32_t k = 0; k < f.num_bubbles(); ++k)
+      if (neighbours.count(f.bubble_id[k])) after += f.sides(k);
+    EXPECT_EQ(after - before, n - 6) << n;
+    const double gas_after = [&] { double g = 0; for (double x : f.gas) g += x; return g; }();
+    EXPECT_NEAR(gas_after, gas_before - lost, 1e-9 * gas_before);  // its gas goes with it
+  }
+}
+
+TEST(Topology, T2ResolutionFollowsTheLargerForceInBothMirrorImages) {
+  for (int n : {4, 5}) {
+    const Froth base = test::random_froth(400, 11);
+    const int32_t b = bubble_with_sides(base, n);
+    ASSERT_GE(b, 0);
+    // The first split predicted from the tangents at the centroid: the neighbours on either
+    // side of the pair with the largest |F| come to share the new film.
+    const Vec2 m = bubble_centroid(base, b);
+    std::vector<int32_t> outer, face;
+    {
+      int32_t h = base.bubble_he[b];
+      for (int k = 0; k < n; ++k, h = base.he_next[h]) {
+        const int32_t v = base.he_origin[h];
+        const int32_t prev_twin = base.he_next[h] ^ 1;
+        (void)prev_twin;
+        for (int j = 0; j < 3; ++j) {
+          const int32_t s = base.vertex_he[3 * v + j];
+          if (base.he_bubble[s] != b && base.he_bubble[s ^ 1] != b) outer.push_back(s);
+        }
+        face.push_back(base.he_bubble[h ^ 1]);
+      }
+    }
+    ASSERT_EQ(static_cast<int>(outer.size()), n);
+    std::vector<Vec2> t(n);
+    Vec2 mean{0, 0};
+    for (int k = 0; k < n; ++k) {
+      t[k] = arc_geometry(base.box.min_image(base.pos(base.head(outer[k])) - m), base.kappa_of(outer[k])).ta;
+      mean = mean + (1.0 / n) * t[k];
+    }
+    int best = 0;
+    for (int k = 1; k < n; ++k)
+      if (norm(t[k] + t[(k + 1) % n] - 2.0 * mean) > norm(t[best] + t[(best + 1) % n] - 2.0 * mean)) best = k;
+    const int64_t p = base.bubble_id[face[(best + n - 1) % n]], q = base.bubble_id[face[(best + 1) % n]];
+    std::set<std::set<std::pair<int64_t, int64_t>>> results;
+    for (bool mirrored : {false, true}) {
+      Froth f = mirrored ? mirror(base) : base;
+      fill_gas(f, 1.0);
+      TopologyEngine topo(ModelParams{});
+      std::vector<TopoEvent> ev;
+      std::string why;
+      ASSERT_TRUE(topo.t2(f, b, 0.1, ev, why)) << why;
+      ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+      const auto adj = adjacency(f);
+      EXPECT_EQ(adj.count({std::min(p, q), std::max(p, q)}), 1u) << "n " << n << " mirrored " << mirrored;
+      results.insert(adj);
+    }
+    EXPECT_EQ(results.size(), 1u) << "the two mirror images resolved differently, n " << n;
+  }
+}
+
+namespace {
+
+// Collects events and validates the froth after every step with a process (the driver's
+// validate_processes), for driver-level tests.
+class Recorder : public RunObserver {
+ public:
+  std::vector<TopoEvent> events;
+  void row(const SeriesRow&) override {}
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void failure(const Froth&, const std::string& m) override { message = m; }
+  void event(const TopoEvent& e, const SeriesRow&) override { events.push_back(e); }
+  std::string message;
+};
+
+}  // namespace
+
+TEST(Topology, TwoTriggersSharingAVertexInOneStep) {
+  Froth f = test::random_froth(200, 5, 6);
+  // The vertex whose two shortest films are shortest; rc just above the longer of the two.
+  double best = 1e300;
+  int32_t at = -1;
+  for (int32_t v = 0; v < f.num_vertices(); ++v) {
+    double l[3];
+    for (int j = 0; j < 3; ++j) l[j] = norm(f.chord(f.vertex_he[3 * v + j]));
+    std::sort(l, l + 3);
+    if (l[1] < best) {
+      best = l[1];
+      at = v;
+    }
+  }
+  ASSERT_GE(at, 0);
+  ModelParams m;
+  m.rc = 1.001 * best;
+  RunParams p;
+  p.max_steps = 1;
+  p.t_tilde_end = 0;
+  p.stop_bubbles = 0;
+  p.validate_processes = true;
+  RunState s;
+  Recorder rec;
+  const RunResult r = run(f, m, p, s, rec);
+  ASSERT_NE(r.end, RunEnd::Failed) << rec.message;
+  EXPECT_GE(rec.events.size(), 2u);  // both films (and any other below rc), one after another
+  EXPECT_TRUE(validate(f).valid());
+}
+
+TEST(Topology, NewFilmDoesNotFlipBackAndForth) {
+  // After a T1 the new film has length rc: exactly at the trigger, and below it by round-off
+  // half of the time. It is exempt while fresh, so the next steps do not undo the T1 (which
+  // without the exemption would re-trigger at once); pulled apart by the tension, it grows.
+  for (double shrink : {1.0, 0.9}) {
+    Froth f = hex(48);
+    const int32_t e = 40;
+    shrink_film(f, e, 0.005);
+    const std::vector<int32_t> S = four_spokes(f, e);
+    turn_spoke(f, S[0], -35);
+    turn_spoke(f, S[1], 35);
+    turn_spoke(f, S[2], -35);
+    turn_spoke(f, S[3], 35);
+    fill_gas(f, 1.0);
+    TopologyEngine topo(ModelParams{});
+    std::vector<TopoEvent> ev;
+    std::string why;
+    ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+    ASSERT_EQ(ev[0].kind, "T1");
+    // Optionally below rc outright (as a shrinking neighbour could leave it).
+    const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+    const Vec2 mid = f.pos(u) + 0.5 * f.chord(2 * e), half = (0.5 * shrink) * f.chord(2 * e);
+    const Vec2 pu = f.box.wrap(mid - half), pv = f.box.wrap(mid + half);
+    f.x[u] = pu.x;
+    f.y[u] = pu.y;
+    f.x[v] = pv.x;
+    f.y[v] = pv.y;
+    RunParams p;
+    p.max_steps = 100;
+    p.t_tilde_end = 0;
+    p.stop_bubbles = 0;
+    p.validate_processes = true;
+    RunState s;
+    Recorder rec;
+    const RunResult r = run(f, ModelParams{}, p, s, rec);
+    ASSERT_NE(r.end, RunEnd::Failed) << rec.message;
+    EXPECT_TRUE(rec.events.empty()) << rec.events.size() << " processes, first " << rec.events[0].kind;
+    EXPECT_GT(norm(f.chord(2 * e)), 0.01 * 5);  // grown well past rc
+  }
+}
+
+TEST(Topology, ManySmallRandomFrothsStayValidThroughEveryProcess) {
+  // 200 random froths of 24-36 bubbles (mean area 10, so that they coarsen in a few thousand
+  // steps at D = 1), each run until 16 bubbles remain, with the full validate after every
+  // step that had a process. Any invalid froth or failed process fails the test.
+  int64_t processes = 0, t1 = 0, t2 = 0;
+  int froths = 0;
+  for (uint64_t seed = 1; seed <= 200; ++seed) {
+    GenerateParams g;
+    g.bubbles = 24 + static_cast<int64_t>(seed % 13);
+    g.seed = seed;
+    g.mean_area = 10.0;
+    g.lloyd = static_cast<int>(seed % 3);
+    Froth f;
+    try {
+      f = generate_froth(g);
+    } catch (const InputError&) {
+      continue;
+    }
+    ModelParams m;
+    m.D = 1.0;
+    RunParams p;
+    p.t_tilde_end = 0;
+    p.stop_bubbles = 16;
+    p.max_steps = 200000;
+    p.validate_processes = true;
+    p.validate_steps = 0;
+    RunState s;
+    Recorder rec;
+    const RunResult r = run(f, m, p, s, rec);
+    ASSERT_NE(r.end, RunEnd::Failed) << "seed " << seed << ": " << r.reason;
+    ASSERT_TRUE(validate(f).valid()) << "seed " << seed;
+    ++froths;
+    processes += static_cast<int64_t>(rec.events.size());
+    for (const TopoEvent& e : rec.events) (e.kind == "T2" ? t2 : t1) += 1;
+  }
+  std::printf("%lld processes: %lld T1 (incl. reverted), %lld T2\n", static_cast<long long>(processes),
+              static_cast<long long>(t1), static_cast<long long>(t2));
+  EXPECT_GE(froths, 190);  // a few seeds may be too small for a periodic Voronoi froth
+  EXPECT_GT(t2, froths * 8);
+  EXPECT_GT(t1, froths * 5);
+}
