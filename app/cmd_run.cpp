@@ -231,6 +231,10 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
     << ",\n  \"gas_total\": " << num(r.last.gas_total) << ",\n"
     << "  \"area_error\": " << num(r.last.area_error) << ",\n"
     << "  \"wall_s\": " << num(r.last.wall_s) << ",\n"
+    << "  \"t1_total\": " << r.last.t1_total << ",\n  \"t1_macro\": " << r.last.t1_macro
+    << ",\n  \"t1_reverted\": " << r.last.t1_reverted << ",\n  \"t2_3\": " << r.last.t2_3
+    << ",\n  \"t2_4\": " << r.last.t2_4 << ",\n  \"t2_5\": " << r.last.t2_5
+    << ",\n  \"t2_other\": " << r.last.t2_other << ",\n"
     << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << num(scene.run.dt)
     << "\n}\n";
   write_text_atomically((dir / "summary.json").string(), o.str());
