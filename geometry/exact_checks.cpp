@@ -196,6 +196,28 @@ class PairChecker {
   const Froth& f_;
 };
 
+// A film's ends, periodic shift, arc and bounding box (in its tail's frame).
+FilmInfo film_info(const Froth& f, int32_t e) {
+  FilmInfo fi;
+  fi.tail = f.he_origin[2 * e];
+  fi.head = f.he_origin[2 * e + 1];
+  const Vec2 raw = f.pos(fi.head) - f.pos(fi.tail);
+  f.box.image_shift(raw, fi.kx, fi.ky);
+  fi.c = f.box.min_image(raw);
+  const ArcGeometry g = arc_geometry(fi.c, f.kappa[e]);
+  fi.straight = f.kappa[e] == 0.0;
+  fi.mid_offset = 0.5 * fi.c + g.h * g.n;
+  fi.ta = g.ta;
+  fi.tb = g.tb;
+  fi.h = g.h;
+  const Vec2 a = f.pos(fi.tail), b = a + fi.c, ab = a + g.h * g.n, bb = b + g.h * g.n;
+  fi.xmin = std::min({a.x, b.x, ab.x, bb.x});
+  fi.xmax = std::max({a.x, b.x, ab.x, bb.x});
+  fi.ymin = std::min({a.y, b.y, ab.y, bb.y});
+  fi.ymax = std::max({a.y, b.y, ab.y, bb.y});
+  return fi;
+}
+
 // The directions are the films' tangents at the vertex as computed in double precision
 // (the chord for a straight film); their order is decided exactly on those values.
 bool vertex_order_ok(const Froth& f, int32_t v, bool& distinct) {
@@ -239,25 +261,8 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
   const int32_t E = f.num_films();
   const Box& box = f.box;
   std::vector<FilmInfo> films(E);
-  for (int32_t e = 0; e < E; ++e) {
-    FilmInfo& fi = films[e];
-    fi.tail = f.he_origin[2 * e];
-    fi.head = f.he_origin[2 * e + 1];
-    const Vec2 raw = f.pos(fi.head) - f.pos(fi.tail);
-    box.image_shift(raw, fi.kx, fi.ky);
-    fi.c = box.min_image(raw);
-    const ArcGeometry g = arc_geometry(fi.c, f.kappa[e]);
-    fi.straight = f.kappa[e] == 0.0;
-    fi.mid_offset = 0.5 * fi.c + g.h * g.n;
-    fi.ta = g.ta;
-    fi.tb = g.tb;
-    fi.h = g.h;
-    const Vec2 a = f.pos(fi.tail), b = a + fi.c, ab = a + g.h * g.n, bb = b + g.h * g.n;
-    fi.xmin = std::min({a.x, b.x, ab.x, bb.x});
-    fi.xmax = std::max({a.x, b.x, ab.x, bb.x});
-    fi.ymin = std::min({a.y, b.y, ab.y, bb.y});
-    fi.ymax = std::max({a.y, b.y, ab.y, bb.y});
-  }
+#pragma omp parallel for schedule(static) if (E > 3000)
+  for (int32_t e = 0; e < E; ++e) films[e] = film_info(f, e);
   // Periodic grid, about two films per cell, cells no smaller than the typical film.
   const double target = std::sqrt(box.area() / std::max(1, E) * 2.0);
   const int nx = std::max(1, static_cast<int>(box.Lx / target));
@@ -384,26 +389,7 @@ void check_local(const Froth& f, const std::vector<int32_t>& vertices, Validatio
   // Films at these vertices against every film whose box comes near (a scan: processes are rare).
   std::sort(films.begin(), films.end());
   films.erase(std::unique(films.begin(), films.end()), films.end());
-  auto info = [&](int32_t e) {
-    FilmInfo fi;
-    fi.tail = f.he_origin[2 * e];
-    fi.head = f.he_origin[2 * e + 1];
-    const Vec2 raw = f.pos(fi.head) - f.pos(fi.tail);
-    f.box.image_shift(raw, fi.kx, fi.ky);
-    fi.c = f.box.min_image(raw);
-    const ArcGeometry g = arc_geometry(fi.c, f.kappa[e]);
-    fi.straight = f.kappa[e] == 0.0;
-    fi.mid_offset = 0.5 * fi.c + g.h * g.n;
-    fi.ta = g.ta;
-    fi.tb = g.tb;
-    fi.h = g.h;
-    const Vec2 a = f.pos(fi.tail), b = a + fi.c, ab = a + g.h * g.n, bb = b + g.h * g.n;
-    fi.xmin = std::min({a.x, b.x, ab.x, bb.x});
-    fi.xmax = std::max({a.x, b.x, ab.x, bb.x});
-    fi.ymin = std::min({a.y, b.y, ab.y, bb.y});
-    fi.ymax = std::max({a.y, b.y, ab.y, bb.y});
-    return fi;
-  };
+  auto info = [&](int32_t e) { return film_info(f, e); };
   const PairChecker checker(f);
   const double margin = 1e-9 * std::max(f.box.Lx, f.box.Ly);
   for (int32_t e : films) {

@@ -13,6 +13,13 @@
 
 namespace froth::test {
 
+inline Froth hex_froth_of(int64_t n) {
+  GenerateParams p;
+  p.bubbles = n;
+  p.lattice = Lattice::Hex;
+  return generate_froth(p);
+}
+
 inline Froth random_froth(int64_t n, uint64_t seed, int lloyd = 0, double mean_area = 1e3) {
   GenerateParams p;
   p.bubbles = n;

@@ -14,12 +14,7 @@ using namespace froth;
 
 namespace {
 
-Froth hex(int64_t n) {
-  GenerateParams p;
-  p.bubbles = n;
-  p.lattice = Lattice::Hex;
-  return generate_froth(p);
-}
+Froth hex(int64_t n) { return test::hex_froth_of(n); }
 
 }  // namespace
 

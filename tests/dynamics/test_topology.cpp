@@ -23,12 +23,7 @@ std::string problems(const ValidationReport& r) {
   return s;
 }
 
-Froth hex(int64_t n) {
-  GenerateParams p;
-  p.bubbles = n;
-  p.lattice = Lattice::Hex;
-  return generate_froth(p);
-}
+Froth hex(int64_t n) { return test::hex_froth_of(n); }
 
 // Side number of every bubble by stable id.
 std::map<int64_t, int> sides_by_id(const Froth& f) {
@@ -100,21 +95,28 @@ void turn_spoke(Froth& f, int32_t s, double beta_degrees) {
   f.kappa[s >> 1] = (s & 1) ? -k : k;
 }
 
-}  // namespace
-
-TEST(Topology, T1BetweenFourHexagons) {
+// A hexagonal froth with film 40 squeezed below rc and its four neighbouring films curved so
+// that each tail film's tangent comes toward the neighbouring head film's (the shape a film
+// has as it shrinks in a coarsening froth): the forces favour a T1.
+Froth prepared_t1(int32_t e) {
   Froth f = hex(48);
-  const int32_t e = 40;
-  shrink_film(f, e, 0.005);  // below rc = 0.01: the T1 trigger
-  // Squeezing the film alone leaves the hexagons pulling it back open (a T1 that reverts);
-  // curving the four films brings the tangents of each tail film and its neighbouring head
-  // film together, the shape a film has as it shrinks in a coarsening froth.
+  shrink_film(f, e, 0.005);
   const std::vector<int32_t> S = four_spokes(f, e);
   turn_spoke(f, S[0], -35);
   turn_spoke(f, S[1], 35);
   turn_spoke(f, S[2], -35);
   turn_spoke(f, S[3], 35);
   fill_gas(f, 1.0);
+  return f;
+}
+
+}  // namespace
+
+TEST(Topology, T1BetweenFourHexagons) {
+  // Squeezing the film alone leaves the hexagons pulling it back open (a T1 that reverts);
+  // with the neighbouring films curved the forces favour the new topology.
+  const int32_t e = 40;
+  Froth f = prepared_t1(e);
   ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
   const int32_t A = f.he_bubble[2 * e], B = f.he_bubble[2 * e + 1];
   const Vec2 old_chord = f.chord(2 * e);
@@ -333,15 +335,8 @@ TEST(Topology, NewFilmDoesNotFlipBackAndForth) {
   // half of the time. It is exempt while fresh, so the next steps do not undo the T1 (which
   // without the exemption would re-trigger at once); pulled apart by the tension, it grows.
   for (double shrink : {1.0, 0.9}) {
-    Froth f = hex(48);
     const int32_t e = 40;
-    shrink_film(f, e, 0.005);
-    const std::vector<int32_t> S = four_spokes(f, e);
-    turn_spoke(f, S[0], -35);
-    turn_spoke(f, S[1], 35);
-    turn_spoke(f, S[2], -35);
-    turn_spoke(f, S[3], 35);
-    fill_gas(f, 1.0);
+    Froth f = prepared_t1(e);
     TopologyEngine topo(ModelParams{});
     std::vector<TopoEvent> ev;
     std::string why;
