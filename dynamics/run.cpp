@@ -280,7 +280,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
                                : "interrupted; resume to go on";
         break;
       }
-    } else if (p.validate_steps > 0 && s.step % p.validate_steps == 0 && s.step > 0) {
+    } else if (p.validate_steps > 0 && s.step % p.validate_steps == 0) {
       if (!check("on schedule")) break;
     }
     if (seconds_since(last_progress) >= 1.0) {

@@ -405,3 +405,39 @@ TEST(Topology, ManySmallRandomFrothsStayValidThroughEveryProcess) {
   EXPECT_GT(t2, froths * 8);
   EXPECT_GT(t1, froths * 5);
 }
+
+TEST(Topology, CrossingFilmsStopTheRun) {
+  // A film bent to 0.999 of a semicircle into its neighbours: no NaN, no area below zero, no
+  // arc beyond a semicircle, only films crossing. The scheduled full validation stops the
+  // run on it with the elements named, before any step uses the corrupt froth.
+  const Froth base = test::random_froth(24, 3, 3);
+  bool found = false;
+  for (int32_t e = 0; e < base.num_films() && !found; ++e) {
+    for (double side : {1.0, -1.0}) {
+      Froth f = base;
+      f.kappa[e] = side * 0.999 * 2.0 / norm(f.chord(2 * e));
+      ValidationReport v;
+      check_crossings_exact(f, v);
+      bool positive = true;
+      for (int32_t b = 0; b < f.num_bubbles(); ++b) positive = positive && bubble_area(f, b) > 0.0;
+      if (v.valid() || !positive) continue;
+      fill_gas(f, 1.0);
+      RunParams p;
+      p.max_steps = 3;
+      p.t_tilde_end = 0;
+      p.stop_bubbles = 0;
+      p.validate_steps = 1;
+      ModelParams m;
+      m.rc = 1e-6;  // no topological process gets in the way
+      RunState s;
+      Recorder rec;
+      const RunResult r = run(f, m, p, s, rec);
+      EXPECT_EQ(r.end, RunEnd::Failed);
+      EXPECT_NE(r.reason.find("cross"), std::string::npos) << r.reason;
+      EXPECT_EQ(r.step, 0);  // the schedule includes the first step
+      found = true;
+      break;
+    }
+  }
+  EXPECT_TRUE(found) << "no crossing configuration found";
+}
