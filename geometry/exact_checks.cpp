@@ -102,13 +102,13 @@ class PairChecker {
     double alo, ahi, blo, bhi;
     sector(a, a_tail, alo, ahi);
     sector(b, b_tail, blo, bhi);
-    // Angular gap between the two sectors on the circle.
-    auto gap = [](double lo1, double hi1, double lo2, double hi2) {
-      double g = lo2 - hi1;
+    // Angular gap, counter-clockwise, from the end of one sector to the start of the next.
+    auto gap = [](double end_of_first, double start_of_second) {
+      double g = start_of_second - end_of_first;
       g -= 2 * M_PI * std::floor(g / (2 * M_PI));  // into [0, 2 pi)
       return g;
     };
-    const double g1 = gap(alo, ahi, blo, bhi), g2 = gap(blo, bhi, alo, ahi);
+    const double g1 = gap(ahi, blo), g2 = gap(bhi, alo);
     const double widths = (ahi - alo) + (bhi - blo);
     // Going round the circle: A, the gap g1, B, the gap g2 make exactly one turn when the
     // sectors are disjoint; overlapping sectors make the gaps wrap and the sum exceed a turn.

@@ -21,7 +21,8 @@ void hex_shape(int64_t bubbles, int32_t& nx, int32_t& ny) {
     if (bubbles % r != 0) continue;
     const int64_t c = bubbles / r;
     if (c < 3 || c > std::numeric_limits<int32_t>::max()) continue;
-    const double aspect = std::fabs(std::log(static_cast<double>(c) / (r * std::sqrt(3.0) / 2)));
+    const double aspect =
+        std::fabs(std::log(static_cast<double>(c) / (static_cast<double>(r) * std::sqrt(3.0) / 2)));
     if (aspect < best) {
       best = aspect;
       nx = static_cast<int32_t>(c);

@@ -94,7 +94,7 @@ TEST(Generate, HexagonalFrothIsRegularAndBalanced) {
     // coordinate times the perimeter O(sqrt(A0)).
     const double eps = std::numeric_limits<double>::epsilon();
     const double L = std::max(f.box.Lx, f.box.Ly), side = std::sqrt(1e3);
-    EXPECT_NEAR(s.energy_ratio, 1.0, 3.0 * n * eps);
+    EXPECT_NEAR(s.energy_ratio, 1.0, 3.0 * static_cast<double>(n) * eps);
     for (int32_t b = 0; b < f.num_bubbles(); ++b)
       EXPECT_NEAR(bubble_area(f, b), 1e3, 16.0 * eps * L * side);
     // Forces balanced: the three unit tangents at every vertex sum to zero (120 degrees), to
