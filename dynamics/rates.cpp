@@ -25,8 +25,8 @@ void Rates::resize(const Froth& f) {
 
 void RateEvaluator::resize(const Froth& f) {
   const size_t E = f.num_films(), F = f.num_bubbles();
-  walk_.resize(E);
-  tangent_.resize(E);
+  walk_.resize(2 * E);
+  tangent_.resize(2 * E);
   film_flag_.resize(E);
   area_.resize(F);
   pressure_.resize(F);
@@ -38,12 +38,16 @@ void RateEvaluator::build_boundaries(const Froth& f) {
   offset_.resize(static_cast<size_t>(f.num_bubbles()) + 1);
   boundary_.resize(f.he_origin.size());
   across_.resize(f.he_origin.size());
+  at_he_.resize(f.he_origin.size());
+  slot_he_.resize(f.he_origin.size());
+  for (int32_t k = 0; k < 3 * f.num_vertices(); ++k) slot_he_[f.vertex_he[k]] = k;
   int32_t k = 0;
   for (int32_t b = 0; b < f.num_bubbles(); ++b) {
     offset_[b] = k;
     int32_t h = f.bubble_he[b];
     do {
       across_[k] = f.he_bubble[h ^ 1];
+      at_he_[h] = k;
       boundary_[k++] = h;
       h = f.he_next[h];
     } while (h != f.bubble_he[b] && k < static_cast<int32_t>(boundary_.size()));
@@ -53,7 +57,7 @@ void RateEvaluator::build_boundaries(const Froth& f) {
 }
 
 void RateEvaluator::evaluate(const Froth& f, Rates& r) {
-  if (walk_.size() != static_cast<size_t>(f.num_films()) ||
+  if (walk_.size() != 2 * static_cast<size_t>(f.num_films()) ||
       area_.size() != static_cast<size_t>(f.num_bubbles()))
     resize(f);
   if (stamp_ != f.topology.value() || offset_.size() != static_cast<size_t>(f.num_bubbles()) + 1)
@@ -100,8 +104,10 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
         s = d * ratio;
         S = 0.25 * d * d * alpha * ratio * ratio * segment_area_ratio(alpha, x, cosa);
       }
-      walk_[e] = {cx, cy, S, s};
-      tangent_[e] = {cosa * ux + x * uy, cosa * uy - x * ux, -cosa * ux + x * uy, -cosa * uy - x * ux};
+      walk_[at_he_[2 * e]] = {cx, cy, S, s};
+      walk_[at_he_[2 * e + 1]] = {-cx, -cy, -S, s};
+      tangent_[slot_he_[2 * e]] = {cosa * ux + x * uy, cosa * uy - x * ux};
+      tangent_[slot_he_[2 * e + 1]] = {-cosa * ux + x * uy, -cosa * uy - x * ux};
       film_flag_[e] = flag;
       n_short += (flag & kShort) != 0;
       n_beyond += (flag & kBeyond) != 0;
@@ -115,12 +121,10 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       const int32_t lo = offset_[bub], hi = offset_[bub + 1], n = hi - lo;
       double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
       for (int32_t k = lo; k < hi; ++k) {
-        const int32_t h = boundary_[k], e = h >> 1;
-        const double sign = (h & 1) ? -1.0 : 1.0;
-        const FilmWalk& w = walk_[e];
-        const double qx = px + sign * w.cx, qy = py + sign * w.cy;
+        const HalfWalk& w = walk_[k];
+        const double qx = px + w.cx, qy = py + w.cy;
         poly += px * qy - qx * py;
-        seg += sign * w.S;
+        seg += w.S;
         px = qx;
         py = qy;
       }
@@ -154,7 +158,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       for (int32_t k = offset_[bub]; k < offset_[bub + 1]; ++k) {
         const int32_t h = boundary_[k], e = h >> 1;
         const double jump = pressure_[across_[k]] - P;  // P_other - P_b
-        flux += jump * walk_[e].s;
+        flux += jump * walk_[k].s;
         if ((h & 1) == 0) r.dkappa[e] = Gamma * (-jump - sigma * kappa[e]);
       }
       r.dgas[bub] = D * flux;
@@ -166,10 +170,8 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     for (int32_t v = 0; v < V; ++v) {
       double sx = 0.0, sy = 0.0;
       for (int j = 0; j < 3; ++j) {
-        const int32_t h = f.vertex_he[3 * v + j];
-        const FilmTangents& t = tangent_[h >> 1];
-        sx += (h & 1) ? t.bx : t.ax;
-        sy += (h & 1) ? t.by : t.ay;
+        sx += tangent_[3 * v + j].x;
+        sy += tangent_[3 * v + j].y;
       }
       const double vx = gamma * sigma * sx, vy = gamma * sigma * sy;
       r.vx[v] = vx;

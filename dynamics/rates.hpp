@@ -57,7 +57,7 @@ class RateEvaluator {
   // Per-element results of the last evaluation.
   const std::vector<double>& area() const { return area_; }
   const std::vector<double>& pressure() const { return pressure_; }
-  double arc_length(int32_t e) const { return walk_[e].s; }
+  double arc_length(int32_t e) const { return walk_[at_he_[2 * e]].s; }
   const std::vector<int32_t>& sides() const { return sides_; }
   // Reductions of the last evaluation.
   double total_area() const { return total_area_; }
@@ -77,16 +77,21 @@ class RateEvaluator {
 
   ModelParams p_;
   double ell2_ = 0.0;
-  // Films: what the bubble walks read together, packed (one cache line for two films), and
-  // the tangents the vertex pass reads.
-  struct FilmWalk {
+  // The film pass scatters what the later passes read into the order they read it, so that
+  // those passes stream instead of gathering: per half-edge in bubble-boundary order the
+  // chord, segment area (both signed for that bubble) and arc length (32 bytes: two to a
+  // cache line; splitting the length off measured slower); per vertex slot the
+  // film's tangent there.
+  struct HalfWalk {
     double cx, cy, S, s;
   };
-  struct FilmTangents {
-    double ax, ay, bx, by;
+  struct Tangent {
+    double x, y;
   };
-  std::vector<FilmWalk> walk_;
-  std::vector<FilmTangents> tangent_;
+  std::vector<HalfWalk> walk_;     // by boundary position
+  std::vector<Tangent> tangent_;   // by vertex slot 3v + j
+  std::vector<int32_t> at_he_;     // boundary position of each half-edge
+  std::vector<int32_t> slot_he_;   // vertex slot of each half-edge
   // Bubble boundaries as contiguous half-edge lists (bubble b: boundary_[offset_[b] ..
   // offset_[b+1])), so that the bubble passes stream instead of chasing he_next. Rebuilt when
   // the froth's topology stamp changes.
