@@ -1,6 +1,7 @@
 #include "dynamics/topology.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -47,6 +48,15 @@ Vec2 tangent_from(const Froth& f, Vec2 m, H s) {
   const double d = norm(c);
   if (std::fabs(k) * d > 2.0) k = std::copysign(2.0 / d, k);  // stays within a semicircle
   return arc_geometry(c, k).ta;
+}
+
+// The exact local check of a process's neighbourhood; on failure `why` says what broke.
+bool neighbourhood_valid(const Froth& f, const std::vector<int32_t>& touched, std::string& why) {
+  ValidationReport r;
+  check_local(f, touched, r);
+  if (r.valid()) return true;
+  why = r.problems.front().message;
+  return false;
 }
 
 }  // namespace
@@ -115,6 +125,13 @@ int32_t remove_bubble(Froth& f, int32_t b) {
   f.bubble_id.pop_back();
   f.bubble_sides_at_ell.pop_back();
   return last;
+}
+
+// The resolutions tried in turn (documented in topology.hpp) and their names in the log.
+constexpr const char* kRepairNames[4] = {"", "other_split", "short_film", "short_film+other_split"};
+
+std::array<TopologyEngine::Split, 4> TopologyEngine::repair_rules() const {
+  return {{{0, p_.rc}, {1, p_.rc}, {0, 0.25 * p_.rc}, {1, 0.25 * p_.rc}}};
 }
 
 bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S,
@@ -219,13 +236,7 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
   }
   reverted = pair == 0 || pair == 2;  // the pair {a2, a1} or {b2, b1}: the old topology
   f.topology.renew();
-  ValidationReport r;
-  check_local(f, touched, r);
-  if (!r.valid()) {
-    why = r.problems.front().message;
-    return false;
-  }
-  return true;
+  return neighbourhood_valid(f, touched, why);
 }
 
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
@@ -256,14 +267,13 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
     }
   }
   backup_ = f;
-  const Split rules[] = {{0, p_.rc}, {1, p_.rc}, {0, 0.25 * p_.rc}, {1, 0.25 * p_.rc}};
-  const char* names[] = {"", "other_split", "short_film", "short_film+other_split"};
+  const std::array<Split, 4> rules = repair_rules();
   for (int i = 0; i < 4; ++i) {
     bool reverted = false;
     std::string fail;
     if (try_t1(f, e, rules[i], reverted, fail)) {
       ev.kind = reverted ? "T1_reverted" : "T1";
-      ev.repair = names[i];
+      ev.repair = kRepairNames[i];
       events.push_back(ev);
       return true;
     }
@@ -327,13 +337,7 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
   for (int32_t e : dead_e) remove_film(f, e);
   remove_bubble(f, b);
   f.topology.renew();
-  ValidationReport r;
-  check_local(f, touched, r);
-  if (!r.valid()) {
-    why = r.problems.front().message;
-    return false;
-  }
-  return true;
+  return neighbourhood_valid(f, touched, why);
 }
 
 bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
@@ -361,13 +365,12 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
   (void)ell2;
   const int64_t id = f.bubble_id[b];
   backup_ = f;
-  const Split rules[] = {{0, p_.rc}, {1, p_.rc}, {0, 0.25 * p_.rc}, {1, 0.25 * p_.rc}};
-  const char* names[] = {"", "other_split", "short_film", "short_film+other_split"};
+  const std::array<Split, 4> rules = repair_rules();
   std::string first_fail;
   for (int i = 0; i < 4; ++i) {
     std::string fail;
     if (try_t2(f, b, rules[i], fail)) {
-      ev.repair = names[i];
+      ev.repair = kRepairNames[i];
       events.push_back(ev);
       return true;
     }

@@ -17,6 +17,7 @@
 // (unless they shrink below rc/4), so that a new film cannot flip back and forth.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -53,6 +54,7 @@ class TopologyEngine {
     int skip = 0;         // use the (skip+1)-th best admissible pair for the first split
     double length = 0.0;  // length of the new films
   };
+  std::array<Split, 4> repair_rules() const;
   bool try_t1(Froth& f, int32_t e, const Split& s, bool& reverted, std::string& why);
   bool try_t2(Froth& f, int32_t b, const Split& s, std::string& why);
   // Resolves the n-fold vertex M at m with spokes S (counter-clockwise) and faces Fc
