@@ -3,16 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/arc.hpp"
+
 namespace froth {
 namespace {
 
 enum : uint8_t { kShort = 1, kSmall = 2, kBeyond = 4, kBadArea = 8, kNotFinite = 16 };
-
-// alpha / sin(alpha) and (alpha - sin cos) / alpha^3 (see geometry/arc.cpp), inlined here
-// because they are the cost of the film pass.
-inline double length_ratio(double x, double alpha) {
-  return std::fabs(x) < 1e-4 ? 1.0 + x * x * (1.0 / 6.0 + x * x * (3.0 / 40.0)) : alpha / x;
-}
 
 }  // namespace
 
@@ -96,14 +92,11 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       if (d < rc) flag |= kShort;
       const double inv_d = 1.0 / d;
       const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
-      double s = d, S = 0.0, cosa = 1.0;
-      if (k != 0.0) {
-        const double alpha = std::asin(x);
-        cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
-        const double ratio = length_ratio(x, alpha);
-        s = d * ratio;
-        S = 0.25 * d * d * alpha * ratio * ratio * segment_area_ratio(alpha, x, cosa);
-      }
+      // Straight films need no branch: the ratios are exactly 1 and 2/3 at x = 0, so s = d,
+      // S = 0 and cos(alpha) = 1 exactly.
+      const ArcRatios ratio = arc_ratios(x);
+      const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
+      const double s = d * ratio.length, S = 0.25 * d * d * x * ratio.area;
       walk_[at_he_[2 * e]] = {cx, cy, S, s};
       walk_[at_he_[2 * e + 1]] = {-cx, -cy, -S, s};
       tangent_[slot_he_[2 * e]] = {cosa * ux + x * uy, cosa * uy - x * ux};

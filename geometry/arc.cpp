@@ -6,16 +6,6 @@
 
 namespace froth {
 
-double arc_length_ratio(double x) {
-  const double ax = std::fabs(x);
-  if (ax < 1e-4) {
-    // asin(x)/x = 1 + x^2/6 + 3x^4/40 + 5x^6/112 + ...; the x^6 term is below 1e-25 here.
-    const double x2 = x * x;
-    return 1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0));
-  }
-  return std::asin(std::min(ax, 1.0)) / ax;
-}
-
 ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle) {
   ArcGeometry g;
   g.d = norm(c);
@@ -37,11 +27,10 @@ ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle) {
   }
   const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
   g.alpha = std::asin(x);
-  const double ratio = arc_length_ratio(x);  // alpha / x
-  g.s = g.d * ratio;
-  // S = (alpha - sin cos) / kappa^2 = (d^2 / 4) (alpha - sin cos) / x^2
-  //   = (d^2 / 4) alpha (alpha / x)^2 * [(alpha - sin cos) / alpha^3]: exact 0 at kappa = 0.
-  g.S = 0.25 * g.d * g.d * g.alpha * ratio * ratio * segment_area_ratio(g.alpha);
+  const ArcRatios ratio = arc_ratios(x);
+  g.s = g.d * ratio.length;
+  // S = (alpha - sin cos) / kappa^2 = (d^2 / 4) x [(alpha - x cos) / x^3]: exact 0 at kappa = 0.
+  g.S = 0.25 * g.d * g.d * x * ratio.area;
   // (1 - cos alpha) / kappa = (d/2) tan(alpha/2): no cancellation, exact 0 at kappa = 0.
   g.h = 0.5 * g.d * std::tan(0.5 * g.alpha);
   g.ta = cosa * g.u + x * g.n;

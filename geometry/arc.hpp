@@ -13,6 +13,7 @@
 // S = 0, tangents along the chord).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/box.hpp"
@@ -40,30 +41,64 @@ constexpr double kSemicircle = 1.0;
 // |kappa| d / 2 > 1.
 ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle = nullptr);
 
-// alpha / sin(alpha) for alpha = asin(x), x = kappa d / 2 in [-1, 1]; 1 at x = 0.
-double arc_length_ratio(double x);
-// (alpha - sin(alpha) cos(alpha)) / alpha^3 for |alpha| <= pi/2, by series near 0 (2/3 at 0).
-// Inline: it is in the hot loop of every rate evaluation.
-inline double segment_area_ratio(double alpha, double sin_alpha, double cos_alpha);
-inline double segment_area_ratio(double alpha) {
-  return segment_area_ratio(alpha, std::sin(alpha), std::cos(alpha));
+// The two shape ratios of an arc with x = sin(alpha) = kappa d / 2 in [-1, 1]:
+//   length  alpha / x                             (s = d * length)
+//   area    (alpha - x cos(alpha)) / x^3          (S = (d^2 / 4) x * area)
+// both even in x, 1 and 2/3 at x = 0. For u = x^2 <= kArcSeriesU they are summed as power
+// series in u, which is exact at x = 0 and free of the cancellation in alpha - x cos(alpha):
+//   length = sum_n c_n u^n / (2n + 1),  area = sum_n 2 c_n u^n / (2n + 3),  c_n = C(2n, n) / 4^n
+// (the area series is the integral of 2 t^2 / sqrt(1 - t^2)). With 18 terms the first
+// omitted ones are below 1e-17 relative at u = 0.15 (|x| = 0.387, a film turning by 46
+// degrees); beyond it the closed forms lose at most a factor 10 of round-off to cancellation.
+// Inline: it is in the hot loop of every rate evaluation, where 99.9% of films measured in
+// coarsening runs have |x| < 0.35, so the asin and the division are rarely needed.
+struct ArcRatios {
+  double length, area;
+};
+constexpr double kArcSeriesU = 0.15;
+inline ArcRatios arc_ratios(double x);
+
+// Both series at once: the coefficient pairs are summed as two-lane vectors (SSE2 on
+// x86-64, scalar pairs elsewhere) by Estrin's scheme, a dependency chain of five
+// multiply-adds instead of seventeen.
+inline ArcRatios arc_ratios_series(double u) {
+  using Pair = double __attribute__((vector_size(16)));
+  static constexpr Pair c[18] = {
+      {1.0, 0.6666666666666666},
+      {0.16666666666666666, 0.2},
+      {0.075, 0.10714285714285714},
+      {0.044642857142857144, 0.06944444444444445},
+      {0.030381944444444444, 0.04971590909090909},
+      {0.022372159090909092, 0.03786057692307692},
+      {0.017352764423076924, 0.030078125},
+      {0.01396484375, 0.024643841911764705},
+      {0.011551800896139705, 0.02067164370888158},
+      {0.009761609529194078, 0.017663864862351192},
+      {0.008390335809616815, 0.015321482782778532},
+      {0.0073125258735988454, 0.013455047607421874},
+      {0.006447210311889649, 0.011939278355351201},
+      {0.005740037670841924, 0.010688346007774616},
+      {0.005153309682319905, 0.009641676179824336},
+      {0.004660143486915096, 0.008755421096628363},
+      {0.004240907093679363, 0.007997139090938228},
+      {0.003880964558837669, 0.007342365381584779},
+  };
+  const double u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
+  const Pair p1{u, u}, p2{u2, u2}, p4{u4, u4}, p8{u8, u8}, p16{u8 * u8, u8 * u8};
+  Pair q[9];
+  for (int i = 0; i < 9; ++i) q[i] = c[2 * i] + c[2 * i + 1] * p1;
+  const Pair r0 = q[0] + q[1] * p2, r1 = q[2] + q[3] * p2, r2 = q[4] + q[5] * p2,
+             r3 = q[6] + q[7] * p2;
+  const Pair sum = (r0 + r1 * p4) + (r2 + r3 * p4) * p8 + q[8] * p16;
+  return {sum[0], sum[1]};
 }
-// The same with sin(alpha) and cos(alpha) already known (the rate evaluation has them).
-inline double segment_area_ratio(double alpha, double sin_alpha, double cos_alpha) {
-  // alpha - sin(2 alpha)/2 = sum_{k>=1} (-1)^(k+1) (2 alpha)^(2k+1) / (2 (2k+1)!); over alpha^3
-  // the k-th coefficient is (-1)^(k+1) 4^k / (2k+1)!, a polynomial in a = alpha^2. Below
-  // |alpha| = 0.25 eight terms reach round-off (the ninth is below 1e-20 relative).
-  if (alpha < 0.25 && alpha > -0.25) {
-    const double a = alpha * alpha, a2 = a * a, a4 = a2 * a2;
-    constexpr double c1 = 4.0 / 6.0, c2 = -16.0 / 120.0, c3 = 64.0 / 5040.0,
-                     c4 = -256.0 / 362880.0, c5 = 1024.0 / 39916800.0,
-                     c6 = -4096.0 / 6227020800.0, c7 = 16384.0 / 1307674368000.0,
-                     c8 = -65536.0 / 355687428096000.0;
-    // Estrin's scheme: the same polynomial with a short dependency chain.
-    return ((c1 + a * c2) + a2 * (c3 + a * c4)) + a4 * ((c5 + a * c6) + a2 * (c7 + a * c8));
-  }
-  // Above 0.25 the cancellation in alpha - sin cos costs at most a factor 24 of round-off.
-  return (alpha - sin_alpha * cos_alpha) / (alpha * alpha * alpha);
+
+inline ArcRatios arc_ratios(double x) {
+  const double u = x * x;
+  if (u <= kArcSeriesU) return arc_ratios_series(u);
+  const double alpha = std::asin(std::clamp(x, -1.0, 1.0));
+  const double cosa = std::sqrt(std::max(0.0, 1.0 - u));
+  return {alpha / x, (alpha - x * cosa) / (u * x)};
 }
 
 // Offset from the tail of the point at arc length l along the film (0 <= l <= s); exact on

@@ -2,8 +2,12 @@
 // semicircle limit, and agreement with independent long-double formulas.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 #include "geometry/arc.hpp"
 
@@ -60,14 +64,62 @@ TEST(Arc, SmallCurvatureLimits) {
   }
 }
 
-TEST(Arc, SeriesJoinsClosedFormContinuously) {
-  // segment_area_ratio switches from its series to the closed form at |alpha| = 0.25; both
-  // sides must agree to round-off of the closed form there (~1e-15 / 0.25^2).
-  const double below = std::nextafter(0.25, 0.0), at = 0.25;
-  EXPECT_NEAR(segment_area_ratio(below), segment_area_ratio(at), 1e-14);
-  const double a = 0.2;  // the series against the closed form inside its range
-  EXPECT_NEAR(segment_area_ratio(a), (a - std::sin(a) * std::cos(a)) / (a * a * a), 1e-13);
-  EXPECT_NEAR(arc_length_ratio(std::nextafter(1e-4, 0.0)), std::asin(1e-4) / 1e-4, 1e-16);
+namespace {
+
+// The two ratios in long double (64-bit mantissa, 2^11 times finer than double): the power
+// series summed to convergence below u = 1/2, the closed forms above (no cancellation there).
+ArcRatios reference_ratios(long double x) {
+  const long double u = x * x;
+  if (u < 0.5L) {
+    long double c = 1.0L, pu = 1.0L, length = 0.0L, area = 0.0L;
+    for (int n = 0; n < 200; ++n) {
+      length += c * pu / (2 * n + 1);
+      area += 2.0L * c * pu / (2 * n + 3);
+      c *= (2.0L * n + 1.0L) / (2.0L * n + 2.0L);  // C(2n, n) / 4^n
+      pu *= u;
+    }
+    return {static_cast<double>(length), static_cast<double>(area)};
+  }
+  const long double alpha = std::asin(x), cosa = std::sqrt(1.0L - u);
+  return {static_cast<double>(alpha / x), static_cast<double>((alpha - x * cosa) / (u * x))};
+}
+
+}  // namespace
+
+TEST(Arc, RatiosMatchLongDoubleAcrossTheRange) {
+  // Series (u <= 0.15): positive coefficients and u >= 0, so no cancellation; each of the ~10
+  // roundings on Estrin's chain costs at most half an ulp: 10 eps / 2 ~ 1.1e-15 relative.
+  // Closed forms (u > 0.15): asin and sqrt within an ulp, amplified at most 10x by the
+  // cancellation in alpha - x cos(alpha) at the switch: 1e-14 for the area, 1e-15 for length.
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double xs = std::sqrt(kArcSeriesU);
+  std::vector<double> xs_tested = {0.0, 1e-300, 1e-8, 1e-4, std::nextafter(xs, 0.0), xs,
+                                   std::nextafter(xs, 1.0), 0.999, 1.0};
+  for (int i = 1; i < 2000; ++i) xs_tested.push_back(i / 2000.0);
+  double worst_series = 0.0, worst_closed_area = 0.0, worst_closed_length = 0.0;
+  for (double x0 : xs_tested)
+    for (double x : {x0, -x0}) {
+      const ArcRatios got = arc_ratios(x), want = reference_ratios(x);
+      const double el = std::fabs(got.length - want.length) / want.length;
+      const double ea = std::fabs(got.area - want.area) / want.area;
+      if (x * x <= kArcSeriesU) {
+        worst_series = std::max({worst_series, el, ea});
+      } else {
+        worst_closed_length = std::max(worst_closed_length, el);
+        worst_closed_area = std::max(worst_closed_area, ea);
+      }
+    }
+  EXPECT_LE(worst_series, 5.0 * eps);
+  EXPECT_LE(worst_closed_length, 1e-15);
+  EXPECT_LE(worst_closed_area, 1e-14);
+  // Exact at a straight film.
+  EXPECT_EQ(arc_ratios(0.0).length, 1.0);
+  EXPECT_EQ(arc_ratios(0.0).area, 2.0 / 3.0);
+  // The semicircle: alpha = pi/2, cos = 0.
+  EXPECT_NEAR(arc_ratios(1.0).length, std::numbers::pi / 2, 1e-15);
+  EXPECT_NEAR(arc_ratios(1.0).area, std::numbers::pi / 2, 1e-15);
+  std::printf("arc ratios, worst relative error: series %.2g, closed form length %.2g, area %.2g\n",
+              worst_series, worst_closed_length, worst_closed_area);
 }
 
 TEST(Arc, SemicircleLimit) {
