@@ -92,10 +92,11 @@ class RateEvaluator {
   std::vector<Tangent> tangent_;   // by vertex slot 3v + j
   std::vector<int32_t> at_he_;     // boundary position of each half-edge
   std::vector<int32_t> slot_he_;   // vertex slot of each half-edge
-  // Bubble boundaries as contiguous half-edge lists (bubble b: boundary_[offset_[b] ..
-  // offset_[b+1])), so that the bubble passes stream instead of chasing he_next. Rebuilt when
-  // the froth's topology stamp changes.
-  std::vector<int32_t> offset_, boundary_, across_;  // across_: the bubble on the other side
+  // Bubble boundaries as contiguous ranges of boundary positions (bubble b: offset_[b] ..
+  // offset_[b+1]), so that the bubble passes stream instead of chasing he_next; across_ is the
+  // bubble on the other side of each position. Rebuilt when the froth's topology stamp
+  // changes.
+  std::vector<int32_t> offset_, across_;
   uint64_t stamp_ = 0;
   std::vector<uint8_t> film_flag_;
   // Bubbles.

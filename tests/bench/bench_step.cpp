@@ -11,8 +11,13 @@
 
 namespace {
 
-// A froth in the middle of coarsening: Lloyd-relaxed, then 200 steps so that films are curved
-// and pressures differ, as in a run.
+// A froth in the middle of coarsening: Lloyd-relaxed, then 2000 steps (t = 20, ten
+// curvature relaxation times 1/(Gamma sigma)) so that films carry their Laplace curvatures and
+// pressures differ as in a run. Its |kappa d / 2| then has quantiles 50/90/99/99.9% of about
+// 0.06/0.17/0.29/0.39, like coarsening runs (0.05-0.10/0.14-0.25/0.22-0.32/0.29-0.34 measured
+// on final and demo snapshots): the share of films outside the arc series is realistic.
+// (Prepared afresh for each benchmark: timing a copy of a cached froth measured 10% slower at
+// 1e5, from where the copy's arrays land in memory.)
 froth::Froth prepared(int64_t n) {
   froth::GenerateParams g;
   g.bubbles = n;
@@ -22,7 +27,7 @@ froth::Froth prepared(int64_t n) {
   froth::RateEvaluator eval(m);
   froth::Rates r;
   froth::ForwardEuler euler;
-  for (int k = 0; k < 200; ++k) {
+  for (int k = 0; k < 2000; ++k) {
     eval.evaluate(f, r);
     euler.advance(f, r, eval, 0.01);
   }
