@@ -151,8 +151,9 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     }
 
     // Pass 3b, films: curvature relaxation toward the Laplace value, streaming in film order.
-    // (Done inside pass 3 on each film's even half-edge it cost 15 ns per bubble at 1e5: the
-    // parity branch is a coin flip for the predictor, and kappa and dkappa were gathered.)
+    // (Done inside pass 3 on each film's even half-edge it cost 15 ns per bubble more at 1e5,
+    // likely from the parity branch, a coin flip for the predictor, and from gathering kappa
+    // and scattering the rates.)
     const int32_t* left_right = f.he_bubble.data();
 #pragma omp for schedule(static) nowait
     for (int32_t e = 0; e < E; ++e) {

@@ -4,7 +4,7 @@
 //   gas fluxes         dN_b/dt    = D sum_{films e of b} (P_other - P_b) s_e
 // with areas from the geometry (polygon of chords + circular segments) and P_b = N_b / A_b.
 //
-// The evaluation is four flat passes (films, bubbles, bubbles, vertices); each writes
+// The evaluation is five flat passes (films, bubbles, bubbles, films, vertices); each writes
 // only its own outputs, so they run in parallel (OpenMP) without atomics. Every derivative is
 // summed per element in a fixed order, so the trajectory is the same for any thread count;
 // the froth-wide reductions (total area, gas, length) are deterministic for a given thread
