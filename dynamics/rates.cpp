@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics/parallel.hpp"
 #include "geometry/arc.hpp"
 
 namespace froth {
@@ -71,8 +72,8 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const int32_t* recorded = f.bubble_sides_at_ell.data();
   double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
 
-#pragma omp parallel if (F > 256)
-  {
+  // Threads cost more than they save on small froths.
+  maybe_parallel(F > 256, [&] {
     // Pass 1, films: chord, arc, tangents, length, segment area.
 #pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, length)
     for (int32_t e = 0; e < E; ++e) {
@@ -176,7 +177,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       r.vy[v] = vy;
       vmax2 = std::max(vmax2, vx * vx + vy * vy);
     }
-  }
+  });
   flags_ = {n_short, n_small, n_beyond, n_bad, n_nan, n_ell};
   total_length_ = length;
   total_area_ = total_area;
