@@ -4,7 +4,8 @@
 usage: scripts/event_totals.py RUNDIR [RUNDIR ...]
 
 For each run: how it ended (summary.json), steps, t~ and bubbles at the end, wall time (and
-CPU time when scripts/long_runs.sh left a RUNDIR.time beside it), and the event counts from
+CPU time, summed over resumed stretches, when scripts/long_runs.sh left a RUNDIR.time beside
+it), and the event counts from
 events.csv: T1 (macroscopic ones: every bubble above ell^2), T1_reverted, T2_n with n the
 bubble's sides when its area first fell below ell^2 (MODEL.md §5), repairs (processes that
 needed a documented repair rule). Then the sums over all runs, the ratio of macroscopic T1s
@@ -42,9 +43,8 @@ def run_totals(d):
     if os.path.exists(tf):
         with open(tf) as f:
             lines = [l for l in f if l.startswith("cpu")]
-        if lines:
-            w = lines[-1].split()
-            cpu = float(w[1]) + float(w[4])  # user + sys seconds
+        if lines:  # one line per stretch of a resumed run: their sum
+            cpu = sum(float(l.split()[1]) + float(l.split()[4]) for l in lines)  # user + sys
     return summary, kinds, macro, vanish_sides, at_ell, repairs, cpu
 
 
