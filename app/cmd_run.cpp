@@ -7,13 +7,18 @@
 //   checkpoint.h5    the latest checkpoint: the froth and, in its parameters, the run state
 //   final.h5         the froth at the end; failure.h5 the froth a failure happened on
 //   summary.json     how the run ended
+//   .lock            held (flock) by the one froth process working on the directory
 // Every file is written to NAME.tmp and renamed.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -39,6 +44,39 @@ namespace fs = std::filesystem;
 std::atomic<int> g_signal{0};
 
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+// One froth process per run directory: an exclusive flock(2) on RUNDIR/.lock, held for the
+// life of the process. The kernel drops it when the process ends, however it ends, so a
+// killed run leaves no stale lock. (Two processes resuming one directory would interleave
+// and cut back each other's event log.)
+class RunLock {
+ public:
+  explicit RunLock(const fs::path& dir) {
+    const std::string path = (dir / ".lock").string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError("cannot create " + path + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      ::close(fd_);
+      std::string holder = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "";
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+      throw InputError(dir.string() + " is in use by another froth run" +
+                       (holder.empty() ? "" : " (process " + holder + ")") +
+                       "; let it finish or stop it first");
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+      // The pid is only for the message above; the lock itself holds.
+    }
+  }
+  ~RunLock() { ::close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 const char* kHeader =
     "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
@@ -353,6 +391,7 @@ int cmd_run(const std::vector<std::string>& args) {
     const fs::path dir(resume);
     if (!fs::exists(dir / "checkpoint.h5") || !fs::exists(dir / "scene.ini"))
       throw InputError(resume + ": not a run directory with a checkpoint (checkpoint.h5, scene.ini)");
+    const RunLock lock(dir);
     Scene scene = load_scene((dir / "scene.ini").string(), sets, /*check_input=*/false);
     Froth f = read_snapshot((dir / "checkpoint.h5").string());
     bool finished = false;
@@ -383,6 +422,8 @@ int cmd_run(const std::vector<std::string>& args) {
   if (!v.valid())
     throw InputError("the initial froth is not valid: " + v.problems.front().message +
                      " (run froth validate on it)");
+  fs::create_directories(dir);
+  const RunLock lock(dir);
   if (force && fs::exists(dir)) {
     for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "events.csv",
                              "checkpoint.h5", "final.h5", "failure.h5", "summary.json"})

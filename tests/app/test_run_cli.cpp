@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -247,4 +248,30 @@ TEST(RunCli, BadScenesChangeNoFile) {
   EXPECT_NE(r.err.find("exists"), std::string::npos);
   EXPECT_EQ(slurp(dir.file("taken/notes.txt")), "keep me");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("taken")), fs::directory_iterator{}), 1);
+}
+
+TEST(RunCli, OneProcessPerRunDirectory) {
+  // While another process holds a run directory (here: this test, through the same flock on
+  // RUNDIR/.lock), neither --resume nor --force may touch it; once it is free, both work.
+  ScratchDir dir("run_lock");
+  std::ofstream(dir.file("ok.ini")) << kScene;
+  const std::string out = dir.file("run");
+  ASSERT_EQ(run(dir.file("ok.ini") + " -o " + out + " --set stop.t_tilde=2", dir).status, 0);
+  const std::string series = slurp(out + "/timeseries.csv"), events = slurp(out + "/events.csv");
+  const std::string checkpoint = slurp(out + "/checkpoint.h5");
+  const int fd = ::open((out + "/.lock").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0) << "the finished run must have released its lock";
+  for (const std::string& args : {"--resume " + out + " --set stop.t_tilde=4",
+                                  dir.file("ok.ini") + " -o " + out + " --force"}) {
+    const Result r = run(args, dir);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("in use by another froth run"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(slurp(out + "/timeseries.csv"), series);
+  EXPECT_EQ(slurp(out + "/events.csv"), events);
+  EXPECT_EQ(slurp(out + "/checkpoint.h5"), checkpoint);
+  ::close(fd);
+  EXPECT_EQ(run("--resume " + out + " --set stop.t_tilde=4", dir).status, 0);
+  EXPECT_NE(slurp(out + "/timeseries.csv"), series);
 }
