@@ -52,9 +52,13 @@ def main():
         ax[0][1].loglog([x for x in t if x > 0], [n for x, n in zip(t, d["bubbles"]) if x > 0], label=label)
         ax[1][0].semilogx([x for x in t if x > 0], [e for x, e in zip(t, d["energy_ratio"]) if x > 0], label=f"{label} E/E_hex")
         ax[1][0].semilogx([x for x in t if x > 0], [m for x, m in zip(t, d["mu2"]) if x > 0], "--", label=f"{label} mu2")
-        for key in ("t1_total", "t1_macro", "t2_3", "t2_4", "t2_5"):
+        # One colour per counter, one line style per run, so the legend holds for every run.
+        style = ("-", "--", ":", "-.")[args.runs.index(run) % 4]
+        for key, colour in (("t1_total", "C0"), ("t1_macro", "C1"), ("t1_reverted", "C5"),
+                            ("t2_3", "C2"), ("t2_4", "C3"), ("t2_5", "C4")):
             if key in d:
-                ax[1][1].semilogx([x for x in t if x > 0], [v for x, v in zip(t, d[key]) if x > 0], label=key if run == args.runs[0] else None)
+                ax[1][1].semilogx([x for x in t if x > 0], [v for x, v in zip(t, d[key]) if x > 0],
+                                  style, color=colour, label=key if run == args.runs[0] else None)
         if args.window:
             lo, hi = args.window
         else:  # the last decade and a half of the run
@@ -68,7 +72,11 @@ def main():
     ax[0][0].set(xlabel="t~ = t D sigma", ylabel="<A>", title="mean area (linear: scaling state)")
     ax[0][1].set(xlabel="t~", ylabel="bubbles N")
     ax[1][0].set(xlabel="t~", ylabel="E/E_hex, mu2")
-    ax[1][1].set(xlabel="t~", ylabel="events so far")
+    if len(args.runs) > 1:  # the line style of each run, in black
+        for i, r in enumerate(args.runs):
+            ax[1][1].plot([], [], ("-", "--", ":", "-.")[i % 4], color="k",
+                          label=r.rstrip("/").split("/")[-1])
+    ax[1][1].set(xlabel="t~", ylabel="events so far", title="events (T2_n: n sides at ell^2)")
     for a in ax.flat:
         a.legend(fontsize=7)
         a.grid(alpha=0.3)
