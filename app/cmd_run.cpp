@@ -23,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -111,22 +112,27 @@ std::string event_row(const TopoEvent& e, const SeriesRow& w) {
 }
 
 // Run state in a checkpoint's parameters (exact: integers, and %.17g for the wall time).
+// One table of the integer fields serves writing and reading, so they cannot drift apart.
+constexpr std::pair<const char*, int64_t RunState::*> kStateFields[] = {
+    {"run.step", &RunState::step},
+    {"run.next_row", &RunState::next_row},
+    {"run.next_snapshot", &RunState::next_snapshot},
+    {"run.rows", &RunState::rows},
+    {"run.last_checkpoint_step", &RunState::last_checkpoint_step},
+    {"run.last_row_step", &RunState::last_row_step},
+    {"run.events", &RunState::events},
+    {"run.t1_total", &RunState::t1_total},
+    {"run.t1_macro", &RunState::t1_macro},
+    {"run.t1_reverted", &RunState::t1_reverted},
+    {"run.t2_3", &RunState::t2_3},
+    {"run.t2_4", &RunState::t2_4},
+    {"run.t2_5", &RunState::t2_5},
+    {"run.t2_other", &RunState::t2_other},
+};
+
 void put_state(std::map<std::string, std::string>& m, const RunState& s, bool finished) {
-  m["run.step"] = std::to_string(s.step);
-  m["run.next_row"] = std::to_string(s.next_row);
-  m["run.next_snapshot"] = std::to_string(s.next_snapshot);
-  m["run.rows"] = std::to_string(s.rows);
-  m["run.last_checkpoint_step"] = std::to_string(s.last_checkpoint_step);
-  m["run.last_row_step"] = std::to_string(s.last_row_step);
+  for (const auto& [key, field] : kStateFields) m[key] = std::to_string(s.*field);
   m["run.wall_s"] = num(s.wall_s);
-  m["run.events"] = std::to_string(s.events);
-  m["run.t1_total"] = std::to_string(s.t1_total);
-  m["run.t1_macro"] = std::to_string(s.t1_macro);
-  m["run.t1_reverted"] = std::to_string(s.t1_reverted);
-  m["run.t2_3"] = std::to_string(s.t2_3);
-  m["run.t2_4"] = std::to_string(s.t2_4);
-  m["run.t2_5"] = std::to_string(s.t2_5);
-  m["run.t2_other"] = std::to_string(s.t2_other);
   m["run.finished"] = finished ? "1" : "0";
 }
 
@@ -138,21 +144,8 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
     return it->second;
   };
   RunState s;
-  s.step = std::stoll(need("run.step"));
-  s.next_row = std::stoll(need("run.next_row"));
-  s.next_snapshot = std::stoll(need("run.next_snapshot"));
-  s.rows = std::stoll(need("run.rows"));
-  s.last_checkpoint_step = std::stoll(need("run.last_checkpoint_step"));
-  s.last_row_step = std::stoll(need("run.last_row_step"));
+  for (const auto& [key, field] : kStateFields) s.*field = std::stoll(need(key));
   s.wall_s = std::stod(need("run.wall_s"));
-  s.events = std::stoll(need("run.events"));
-  s.t1_total = std::stoll(need("run.t1_total"));
-  s.t1_macro = std::stoll(need("run.t1_macro"));
-  s.t1_reverted = std::stoll(need("run.t1_reverted"));
-  s.t2_3 = std::stoll(need("run.t2_3"));
-  s.t2_4 = std::stoll(need("run.t2_4"));
-  s.t2_5 = std::stoll(need("run.t2_5"));
-  s.t2_other = std::stoll(need("run.t2_other"));
   finished = need("run.finished") == "1";
   return s;
 }

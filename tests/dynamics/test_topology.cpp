@@ -25,6 +25,19 @@ std::string problems(const ValidationReport& r) {
 
 Froth hex(int64_t n) { return test::hex_froth_of(n); }
 
+enum class Process { T1, T2 };
+
+// One process on film or bubble `which` through a fresh engine (ell^2 = 0.1), then the full
+// validate; its events in ev. Call it under ASSERT_NO_FATAL_FAILURE.
+void process(Froth& f, Process kind, int32_t which, std::vector<TopoEvent>& ev) {
+  TopologyEngine topo(ModelParams{});
+  std::string why;
+  ev.clear();
+  ASSERT_TRUE(kind == Process::T1 ? topo.t1(f, which, 0.1, ev, why) : topo.t2(f, which, 0.1, ev, why))
+      << why;
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+}
+
 // Side number of every bubble by stable id.
 std::map<int64_t, int> sides_by_id(const Froth& f) {
   std::map<int64_t, int> m;
@@ -121,11 +134,8 @@ TEST(Topology, T1BetweenFourHexagons) {
   const int32_t A = f.he_bubble[2 * e], B = f.he_bubble[2 * e + 1];
   const Vec2 old_chord = f.chord(2 * e);
   const int64_t idA = f.bubble_id[A], idB = f.bubble_id[B];
-  TopologyEngine topo(ModelParams{});
   std::vector<TopoEvent> ev;
-  std::string why;
-  ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
-  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, "T1");
   EXPECT_TRUE(ev[0].macroscopic);  // four hexagons of area 1000 >> ell^2 = 0.1
@@ -163,11 +173,8 @@ TEST(Topology, T1RevertsWhenTheForcesFavourTheOldTopology) {
   fill_gas(f, 1.0);
   ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
   const auto before = adjacency(f);
-  TopologyEngine topo(ModelParams{});
   std::vector<TopoEvent> ev;
-  std::string why;
-  ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
-  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, "T1_reverted");
   EXPECT_EQ(adjacency(f), before);  // the same network, the film now of length rc
@@ -180,11 +187,8 @@ TEST(Topology, ShortFilmOnATriangleIsAT2Of3) {
   ASSERT_GE(tri, 0);
   const int64_t id = f.bubble_id[tri];
   const int32_t e = f.bubble_he[tri] >> 1;
-  TopologyEngine topo(ModelParams{});
   std::vector<TopoEvent> ev;
-  std::string why;
-  ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
-  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, "T2");
   EXPECT_EQ(ev[0].sides, 3);
@@ -212,11 +216,8 @@ TEST(Topology, T2OfThreeFourAndFiveSidedBubbles) {
     }
     const double gas_before = [&] { double g = 0; for (double x : f.gas) g += x; return g; }();
     const double lost = f.gas[b];
-    TopologyEngine topo(ModelParams{});
     std::vector<TopoEvent> ev;
-    std::string why;
-    ASSERT_TRUE(topo.t2(f, b, 0.1, ev, why)) << why;
-    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    ASSERT_NO_FATAL_FAILURE(process(f, Process::T2, b, ev));
     ASSERT_EQ(ev.size(), 1u);
     EXPECT_EQ(ev[0].sides, n);
     // One bubble, two vertices and three films fewer; the neighbours' sides change by n - 6
@@ -270,11 +271,8 @@ TEST(Topology, T2ResolutionFollowsTheLargerForceInBothMirrorImages) {
     for (bool mirrored : {false, true}) {
       Froth f = mirrored ? mirror(base) : base;
       fill_gas(f, 1.0);
-      TopologyEngine topo(ModelParams{});
       std::vector<TopoEvent> ev;
-      std::string why;
-      ASSERT_TRUE(topo.t2(f, b, 0.1, ev, why)) << why;
-      ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+      ASSERT_NO_FATAL_FAILURE(process(f, Process::T2, b, ev));
       const auto adj = adjacency(f);
       EXPECT_EQ(adj.count({std::min(p, q), std::max(p, q)}), 1u) << "n " << n << " mirrored " << mirrored;
       results.insert(adj);
@@ -337,10 +335,8 @@ TEST(Topology, NewFilmDoesNotFlipBackAndForth) {
   for (double shrink : {1.0, 0.9}) {
     const int32_t e = 40;
     Froth f = prepared_t1(e);
-    TopologyEngine topo(ModelParams{});
     std::vector<TopoEvent> ev;
-    std::string why;
-    ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+    ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
     ASSERT_EQ(ev[0].kind, "T1");
     // Optionally below rc outright (as a shrinking neighbour could leave it).
     const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
