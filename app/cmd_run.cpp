@@ -81,7 +81,7 @@ class RunLock {
 
 const char* kHeader =
     "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
-    "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other";
+    "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other,t1_contact,flatten";
 const char* kEventHeader = "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair";
 
 std::string num(double v) {
@@ -96,7 +96,7 @@ std::string csv_row(const SeriesRow& r) {
     << num(r.mean_area) << ',' << num(r.energy_ratio) << ',' << num(r.mu2) << ','
     << num(r.gas_total) << ',' << num(r.area_error) << ',' << num(r.max_speed) << ','
     << num(r.wall_s) << ',' << r.t1_total << ',' << r.t1_macro << ',' << r.t1_reverted << ','
-    << r.t2_3 << ',' << r.t2_4 << ',' << r.t2_5 << ',' << r.t2_other;
+    << r.t2_3 << ',' << r.t2_4 << ',' << r.t2_5 << ',' << r.t2_other << ',' << r.t1_contact << ',' << r.flatten;
   return o.str();
 }
 
@@ -107,7 +107,7 @@ std::string event_row(const TopoEvent& e, const SeriesRow& w) {
   for (size_t i = 0; i < e.bubbles.size(); ++i) o << (i ? ";" : "") << e.bubbles[i];
   o << ',';
   for (size_t i = 0; i < e.areas.size(); ++i) o << (i ? ";" : "") << num(e.areas[i]);
-  o << ',' << (e.kind == "T2" ? "" : (e.macroscopic ? "1" : "0")) << ',' << e.repair;
+  o << ',' << (e.kind == "T2" || e.kind == "flatten" ? "" : (e.macroscopic ? "1" : "0")) << ',' << e.repair;
   return o.str();
 }
 
@@ -128,6 +128,8 @@ constexpr std::pair<const char*, int64_t RunState::*> kStateFields[] = {
     {"run.t2_4", &RunState::t2_4},
     {"run.t2_5", &RunState::t2_5},
     {"run.t2_other", &RunState::t2_other},
+    {"run.t1_contact", &RunState::t1_contact},
+    {"run.flatten", &RunState::flatten},
 };
 
 void put_state(std::map<std::string, std::string>& m, const RunState& s, bool finished) {
@@ -265,7 +267,7 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
     << "  \"t1_total\": " << r.last.t1_total << ",\n  \"t1_macro\": " << r.last.t1_macro
     << ",\n  \"t1_reverted\": " << r.last.t1_reverted << ",\n  \"t2_3\": " << r.last.t2_3
     << ",\n  \"t2_4\": " << r.last.t2_4 << ",\n  \"t2_5\": " << r.last.t2_5
-    << ",\n  \"t2_other\": " << r.last.t2_other << ",\n"
+    << ",\n  \"t2_other\": " << r.last.t2_other << ",\n  \"t1_contact\": " << r.last.t1_contact << ",\n  \"flatten\": " << r.last.flatten << ",\n"
     << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << num(scene.run.dt)
     << "\n}\n";
   write_text_atomically((dir / "summary.json").string(), o.str());

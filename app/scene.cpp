@@ -30,6 +30,7 @@ const std::vector<SceneKey>& scene_keys() {
       {"integrator.method", "euler", "time integrator (euler)"},
       {"integrator.dt", "0.01", "time step"},
       {"integrator.threads", "0", "OpenMP threads (0: all)"},
+      {"integrator.contacts", "1", "1: screen every step for films touching away from a vertex and do the contact T1 (0: off, to study what it prevents)"},
       {"stop.t_tilde", "10000", "end at this t~ = t D sigma (t if D = 0); 0: no time limit"},
       {"stop.bubbles", "16", "end when this few bubbles remain (small periodic froths have their own hazards); 0: off"},
       {"stop.wall_seconds", "0", "checkpoint and stop after this much wall time; 0: off"},
@@ -148,6 +149,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.run.checkpoint_steps = to_int("output.checkpoint_steps", get("output.checkpoint_steps"));
   s.run.checkpoint_seconds = to_double("output.checkpoint_seconds", get("output.checkpoint_seconds"));
   s.run.validate_steps = to_int("output.validate_steps", get("output.validate_steps"));
+  s.run.contacts = to_int("integrator.contacts", get("integrator.contacts")) != 0;
   s.run.validate_processes = to_int("output.validate_processes", get("output.validate_processes")) != 0;
   check_model_params(s.model);
   check_run_params(s.run);

@@ -1,4 +1,4 @@
-add_library(froth_dynamics model_params.cpp rates.cpp integrator.cpp topology.cpp run.cpp)
+add_library(froth_dynamics model_params.cpp rates.cpp integrator.cpp contact.cpp topology.cpp run.cpp)
 target_include_directories(froth_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(froth_dynamics PUBLIC froth_geometry PRIVATE froth_warnings)
 if(OpenMP_CXX_FOUND)

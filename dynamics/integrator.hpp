@@ -9,6 +9,10 @@
 #include "dynamics/rates.hpp"
 
 namespace froth {
+struct VertexMotion;
+}
+
+namespace froth {
 
 class Integrator {
  public:
@@ -19,6 +23,13 @@ class Integrator {
   virtual std::string name() const = 0;
   // Order of accuracy in dt (for reports and convergence tests).
   virtual int order() const = 0;
+  // When set, every advance adds to motion->path[v] an upper bound of the path vertex v
+  // travelled and counts in motion->over the vertices that passed motion->limit[v] (the
+  // contact screen's budgets, contact.hpp). Ignored while its size does not match the froth.
+  void set_motion(VertexMotion* motion) { motion_ = motion; }
+
+ protected:
+  VertexMotion* motion_ = nullptr;
 };
 
 // Forward Euler (the reference integrator of MODEL.md §3): all state from one evaluation.

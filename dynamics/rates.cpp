@@ -9,7 +9,7 @@
 namespace froth {
 namespace {
 
-enum : uint8_t { kShort = 1, kSmall = 2, kBeyond = 4, kBadArea = 8, kNotFinite = 16 };
+enum : uint8_t { kShort = 1, kSmall = 2, kBeyond = 4, kBadArea = 8, kNotFinite = 16, kEnvelope = 32 };
 
 }  // namespace
 
@@ -67,7 +67,12 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const double* Y = f.y.data();
   const int32_t* origin = f.he_origin.data();
   const double* kappa = f.kappa.data();
-  int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0, n_ell = 0;
+  int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0, n_ell = 0, n_env = 0;
+  // The contact screen's curvature envelopes (contact.hpp), when they fit this froth.
+  const bool envelope = env_lo_ && env_hi_ && env_lo_->size() == static_cast<size_t>(E) &&
+                        env_hi_->size() == static_cast<size_t>(E);
+  const double* env_lo = envelope ? env_lo_->data() : nullptr;
+  const double* env_hi = envelope ? env_hi_->data() : nullptr;
   const double ell2 = ell2_;
   const int32_t* recorded = f.bubble_sides_at_ell.data();
   double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
@@ -75,7 +80,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   // Threads cost more than they save on small froths.
   maybe_parallel(F > 256, [&] {
     // Pass 1, films: chord, arc, tangents, length, segment area.
-#pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, length)
+#pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, n_env, length)
     for (int32_t e = 0; e < E; ++e) {
       const int32_t a = origin[2 * e], b = origin[2 * e + 1];
       const Vec2 c = box.min_image_in_box({X[b] - X[a], Y[b] - Y[a]});
@@ -89,6 +94,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
         x = std::copysign(1.0, x);
       }
       if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
+      if (envelope && (x < env_lo[e] || x > env_hi[e])) flag |= kEnvelope;
       if (d < rc) flag |= kShort;
       const double inv_d = 1.0 / d;
       const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
@@ -105,6 +111,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       n_short += (flag & kShort) != 0;
       n_beyond += (flag & kBeyond) != 0;
       n_nan += (flag & kNotFinite) != 0;
+      n_env += (flag & kEnvelope) != 0;
       length += s;
     }
 
@@ -178,7 +185,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       vmax2 = std::max(vmax2, vx * vx + vy * vy);
     }
   });
-  flags_ = {n_short, n_small, n_beyond, n_bad, n_nan, n_ell};
+  flags_ = {n_short, n_small, n_beyond, n_bad, n_nan, n_ell, n_env};
   total_length_ = length;
   total_area_ = total_area;
   total_gas_ = total_gas;
@@ -197,6 +204,7 @@ std::vector<int32_t> scan(const std::vector<uint8_t>& flags, uint8_t mask) {
 }  // namespace
 
 std::vector<int32_t> RateEvaluator::short_films() const { return scan(film_flag_, kShort); }
+std::vector<int32_t> RateEvaluator::envelope_films() const { return scan(film_flag_, kEnvelope); }
 std::vector<int32_t> RateEvaluator::small_bubbles() const { return scan(bubble_flag_, kSmall); }
 std::vector<int32_t> RateEvaluator::failing_films() const {
   return scan(film_flag_, kBeyond | kNotFinite);

@@ -39,6 +39,7 @@ struct EvalFlags {
   int64_t bad_area = 0;           // area <= 0 or not finite
   int64_t not_finite = 0;         // NaN or infinite position, curvature or gas
   int64_t newly_below_ell = 0;    // bubbles below ell^2 with no side number recorded yet
+  int64_t envelope = 0;           // films whose x = kappa d / 2 left the contact screen's envelope
   bool triggered() const { return short_films + small_bubbles > 0; }
   bool failed() const { return beyond_semicircle + bad_area + not_finite > 0; }
 };
@@ -53,6 +54,13 @@ class RateEvaluator {
   const ModelParams& params() const { return p_; }
   // ell^2 = rc L(t) for the newly_below_ell count (0: not counted).
   void set_ell2(double ell2) { ell2_ = ell2; }
+  // Per-film envelopes [lo, hi] of x = kappa d / 2 kept by the contact screen (contact.hpp); a
+  // film outside its envelope is flagged (EvalFlags::envelope). Ignored while their size does
+  // not match the froth's films (after a topological process, until the screen catches up).
+  void set_envelope(const std::vector<double>* lo, const std::vector<double>* hi) {
+    env_lo_ = lo;
+    env_hi_ = hi;
+  }
   const EvalFlags& flags() const { return flags_; }
   // Per-element results of the last evaluation.
   const std::vector<double>& area() const { return area_; }
@@ -67,6 +75,7 @@ class RateEvaluator {
   // Elements behind the flags (scanned only when asked for, which is rare).
   std::vector<int32_t> short_films() const;
   std::vector<int32_t> small_bubbles() const;
+  std::vector<int32_t> envelope_films() const;
   std::vector<int32_t> failing_films() const;    // beyond a semicircle, or not finite
   std::vector<int32_t> failing_bubbles() const;  // bad area or gas
   std::vector<int32_t> failing_vertices(const Froth& f) const;  // non-finite position
@@ -77,6 +86,8 @@ class RateEvaluator {
 
   ModelParams p_;
   double ell2_ = 0.0;
+  const std::vector<double>* env_lo_ = nullptr;
+  const std::vector<double>* env_hi_ = nullptr;
   // The film pass scatters what the later passes read into the order they read it, so that
   // those passes stream instead of gathering: per half-edge in bubble-boundary order the
   // chord, segment area (both signed for that bubble) and arc length (32 bytes: two to a

@@ -1,10 +1,14 @@
 #include "dynamics/run.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
+#include "dynamics/contact.hpp"
 #include "dynamics/integrator.hpp"
 #include "dynamics/rates.hpp"
 #include "dynamics/topology.hpp"
@@ -75,8 +79,15 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
   check_run_params(p);
   const auto integrator = make_integrator(p.integrator);
   RateEvaluator eval(model);
-  Rates rates;
+  Rates rates, prev;  // prev: the rates the last step advanced with (to step back on a contact)
   rates.resize(f);
+  ContactScreen screen;
+  if (p.contacts) {
+    eval.set_envelope(&screen.envelope_lo(), &screen.envelope_hi());
+    integrator->set_motion(&screen.motion());
+  }
+  bool stepped = false;        // the state is one step from the one `prev` was evaluated at
+  int64_t contact_guard = 0;   // contacts handled without an accepted step in between
   const auto t0 = Clock::now();
   const double wall_base = s.wall_s;  // wall time of earlier invocations
   auto wall_now = [&] { return wall_base + seconds_since(t0); };
@@ -107,6 +118,8 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     r.t1_total = s.t1_total;
     r.t1_macro = s.t1_macro;
     r.t1_reverted = s.t1_reverted;
+    r.t1_contact = s.t1_contact;
+    r.flatten = s.flatten;
     r.t2_3 = s.t2_3;
     r.t2_4 = s.t2_4;
     r.t2_5 = s.t2_5;
@@ -161,9 +174,133 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     return false;
   };
 
+  auto record = [&](bool contact) {
+    for (TopoEvent& ev : events) {
+      if (ev.kind == "T1") {
+        ++s.t1_total;
+        s.t1_macro += ev.macroscopic;
+        if (contact) {
+          ev.kind = "contact";
+          ++s.t1_contact;
+        }
+      } else if (ev.kind == "T1_reverted") {
+        ++s.t1_reverted;
+      } else if (ev.kind == "flatten") {
+        ++s.flatten;
+      } else {
+        const int n = ev.sides_at_ell;
+        ++(n == 3 ? s.t2_3 : n == 4 ? s.t2_4 : n == 5 ? s.t2_5 : s.t2_other);
+      }
+      ++s.events;
+      obs.event(ev, make_row(wall_now()));
+    }
+  };
+  // A contact (contact.hpp) found in the state the last step made. Every rule works on the
+  // froth of the step before (the step is taken back: state minus dt times the rates it
+  // used), which had no contact, so no process ever works on crossed films; the step is then
+  // taken again. The rules, by where the two films of the bubble touch:
+  //  - they flank one film e: the bubble is pinched at e, which was about to vanish in a T1;
+  //    the T1 is done now (a "contact" T1, TopologyEngine::t1 with the walls);
+  //  - they share a vertex and meet again elsewhere: two circular arcs leave the vertex with
+  //    a corner angle smaller than the turning of their arcs (a cusp, typically right after a
+  //    contact T1 while the vertex is still far from 120 degrees). The curvature of the two
+  //    films is the variable out of step (it relaxes toward the Laplace value at rate
+  //    Gamma sigma whatever the corner does), so both are halved ("flatten", up to four
+  //    times, then straight) until the films are clear of each other; gas and chords are kept,
+  //    areas change by the segment areas;
+  //  - anything else (a bubble pinched between two films that are not neighbours) would need
+  //    a pinch-off, which froth does not model: the run stops at this step.
+  auto step_back = [&] {
+    const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+    for (int32_t v = 0; v < V; ++v) {
+      const Vec2 w = f.box.wrap({f.x[v] - p.dt * prev.vx[v], f.y[v] - p.dt * prev.vy[v]});
+      f.x[v] = w.x;
+      f.y[v] = w.y;
+    }
+    for (int32_t e = 0; e < E; ++e) f.kappa[e] -= p.dt * prev.dkappa[e];
+    for (int32_t b = 0; b < F; ++b) f.gas[b] -= p.dt * prev.dgas[b];
+    --s.step;
+    f.time = static_cast<double>(s.step) * p.dt;
+    stepped = false;
+    screen.invalidate();
+  };
+  auto flatten = [&](const Contact& c, std::string& why) {
+    const double k0[2] = {f.kappa[c.film_a], f.kappa[c.film_b]};
+    const int32_t films[2] = {c.film_a, c.film_b};
+    std::vector<int32_t> ends;
+    for (int32_t e : films) {
+      ends.push_back(f.he_origin[2 * e]);
+      ends.push_back(f.he_origin[2 * e + 1]);
+    }
+    std::sort(ends.begin(), ends.end());
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    TopoEvent ev;
+    ev.kind = "flatten";
+    ev.bubbles.push_back(f.bubble_id[c.bubble]);
+    ev.areas.push_back(bubble_area(f, c.bubble));
+    for (int32_t e : films) {
+      const int32_t other = f.he_bubble[2 * e] == c.bubble ? f.he_bubble[2 * e + 1] : f.he_bubble[2 * e];
+      ev.bubbles.push_back(f.bubble_id[other]);
+      ev.areas.push_back(bubble_area(f, other));
+    }
+    constexpr double kScales[] = {0.5, 0.25, 0.125, 0.0625, 0.0};
+    constexpr const char* kNames[] = {"x0.5", "x0.25", "x0.125", "x0.0625", "x0"};
+    for (int k = 0; k < 5; ++k) {
+      for (int i = 0; i < 2; ++i) f.kappa[films[i]] = kScales[k] * k0[i];
+      ValidationReport r;
+      check_local(f, ends, r);
+      if (r.valid()) {
+        ev.repair = kNames[k];
+        events.push_back(ev);
+        return true;
+      }
+      why = r.problems.front().message;
+    }
+    for (int i = 0; i < 2; ++i) f.kappa[films[i]] = k0[i];
+    return false;
+  };
+  auto handle_contact = [&](const Contact& c) {
+    const bool flanking = !c.adjacent && c.between >= 0;
+    if (!c.adjacent && !flanking) {
+      fail("contact: " + c.describe() + "; froth has no process for this contact (a pinch-off)");
+      return false;
+    }
+    if (!stepped || ++contact_guard > 1000) {
+      fail("contact: " + c.describe() + (stepped ? "; more than 1000 contacts without a step"
+                                                 : "; there is no step to take back"));
+      return false;
+    }
+    step_back();
+    events.clear();
+    std::string why;
+    if (flanking) {
+      const std::array<int32_t, 2> walls = {c.film_a, c.film_b};
+      if (!topo.t1(f, c.between, ell2_now(), events, why, &walls)) {
+        fail("contact: " + c.describe() + "; the T1 on film " + std::to_string(c.between) +
+             " failed: " + why);
+        return false;
+      }
+    } else if (!flatten(c, why)) {
+      fail("contact: " + c.describe() + "; no flattening of the two films clears them: " + why);
+      return false;
+    }
+    record(true);
+    if (p.validate_processes && !check("after a contact process")) return false;
+    return true;
+  };
+
   for (;;) {
+    std::swap(rates, prev);
     eval.set_ell2(ell2_now());
     eval.evaluate(f, rates);
+    if (p.contacts && !eval.flags().failed()) {  // a numerical failure is reported below
+      Contact c;
+      if (screen.update(f, eval, c)) {
+        if (!handle_contact(c)) break;
+        continue;  // evaluate again on the new topology, the step is taken again
+      }
+    }
+    contact_guard = 0;
     // Topological processes, one after another, each on the froth the previous one left.
     bool process_failed = false;
     for (int guard = 0; eval.flags().triggered() && !eval.flags().failed(); ++guard) {
@@ -186,19 +323,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       }
       eval.set_ell2(ell2_now());
       eval.evaluate(f, rates);
-      for (const TopoEvent& ev : events) {
-        if (ev.kind == "T1") {
-          ++s.t1_total;
-          s.t1_macro += ev.macroscopic;
-        } else if (ev.kind == "T1_reverted") {
-          ++s.t1_reverted;
-        } else {
-          const int n = ev.sides_at_ell;
-          ++(n == 3 ? s.t2_3 : n == 4 ? s.t2_4 : n == 5 ? s.t2_5 : s.t2_other);
-        }
-        ++s.events;
-        obs.event(ev, make_row(wall_now()));
-      }
+      record(false);
     }
     if (process_failed) break;
     if (p.validate_processes && !events.empty() && !check("after a topological process")) break;
@@ -294,8 +419,17 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       progress_step = s.step;
     }
     integrator->advance(f, rates, eval, p.dt);
+    stepped = true;
     ++s.step;
     f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
+  }
+  if (std::getenv("FROTH_CONTACT_STATS")) {
+    const ContactStats& cs = screen.stats();
+    std::fprintf(stderr, "contact screen: %lld full checks, %lld bubble checks, %lld exact tests\n",
+                 (long long)cs.full_checks, (long long)cs.bubble_checks, (long long)cs.exact_tests);
+    int zero = 0;
+    for (double b : screen.budget()) zero += b == 0.0;
+    std::fprintf(stderr, "bubbles with budget 0: %d\n", zero);
   }
   result.step = s.step;
   s.wall_s = wall_now();

@@ -33,6 +33,9 @@ struct RunParams {
   double checkpoint_seconds = 300.0;
   int64_t validate_steps = 1000;  // full validate every this many steps (0: at outputs only)
   bool validate_processes = false;  // full validate after every step with a topological process
+  // Screen every step for films that touch away from a shared vertex (contact.hpp) and do
+  // the contact T1 they call for. Off only to study what the screen prevents.
+  bool contacts = true;
 };
 
 // Throws InputError naming the first unusable parameter.
@@ -49,6 +52,8 @@ struct RunState {
   // Topological processes so far.
   int64_t events = 0;  // rows of the event log
   int64_t t1_total = 0, t1_macro = 0, t1_reverted = 0;
+  int64_t t1_contact = 0;  // T1s done on a contact (also counted in t1_total, t1_macro)
+  int64_t flatten = 0;     // contacts of two films at one vertex, cleared by flattening them
   int64_t t2_3 = 0, t2_4 = 0, t2_5 = 0, t2_other = 0;
   double wall_s = 0.0;        // wall time of all invocations before this one
 };
@@ -60,6 +65,7 @@ struct SeriesRow {
   double mean_area = 0, energy_ratio = 0, mu2 = 0, gas_total = 0, area_error = 0;
   double max_speed = 0, wall_s = 0;
   int64_t t1_total = 0, t1_macro = 0, t1_reverted = 0, t2_3 = 0, t2_4 = 0, t2_5 = 0, t2_other = 0;
+  int64_t t1_contact = 0, flatten = 0;
 };
 
 struct TopoEvent;

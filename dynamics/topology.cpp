@@ -167,6 +167,7 @@ bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S
         const int32_t other = Fc[(k + 2) % n];
         if (other == before || other == after) continue;
       }
+      if (first && sp.switch_only && k % 2 == 0) continue;
       if (first && admissible++ < sp.skip) continue;
       chosen = k;
       break;
@@ -240,7 +241,8 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
 }
 
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
-                        std::string& why) {
+                        std::string& why, const std::array<int32_t, 2>* walls) {
+  const bool forced = walls != nullptr;
   const int32_t A = f.he_bubble[2 * e], B = f.he_bubble[2 * e + 1];
   const int32_t nA = f.sides(A), nB = f.sides(B);
   if (nA == 3 || nB == 3) {
@@ -267,18 +269,26 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
     }
   }
   backup_ = f;
-  const std::array<Split, 4> rules = repair_rules();
-  for (int i = 0; i < 4; ++i) {
-    bool reverted = false;
-    std::string fail;
-    if (try_t1(f, e, rules[i], reverted, fail)) {
-      ev.kind = reverted ? "T1_reverted" : "T1";
-      ev.repair = kRepairNames[i];
-      events.push_back(ev);
-      return true;
+  std::array<Split, 4> rules = repair_rules();
+  for (Split& r : rules) r.switch_only = forced;
+  constexpr double kScales[] = {1.0, 0.5, 0.25, 0.125, 0.0};
+  constexpr const char* kScaleNames[] = {"", "walls_x0.5", "walls_x0.25", "walls_x0.125", "walls_x0"};
+  for (int k = 0; k < (forced ? 5 : 1); ++k) {
+    for (int i = 0; i < 4; ++i) {
+      if (forced)
+        for (int32_t w : *walls) f.kappa[w] = kScales[k] * backup_.kappa[w];
+      bool reverted = false;
+      std::string fail;
+      if (try_t1(f, e, rules[i], reverted, fail)) {
+        ev.kind = reverted ? "T1_reverted" : "T1";
+        ev.repair = kRepairNames[i];
+        if (k > 0) ev.repair += std::string(ev.repair.empty() ? "" : "+") + kScaleNames[k];
+        events.push_back(ev);
+        return true;
+      }
+      f = backup_;
+      if (i == 0 && k == 0) why = fail;
     }
-    f = backup_;
-    if (i == 0) why = fail;
   }
   why = "T1 on film " + std::to_string(e) + " gives no valid froth: " + why;
   return false;

@@ -45,7 +45,17 @@ class TopologyEngine {
   // T1 on film e (a T2 on a three-sided side bubble instead, as MODEL.md §4 asks). Appends
   // the events it carried out. Returns false, with f unchanged and `why` set, if no rule gives
   // a valid froth.
-  bool t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events, std::string& why);
+  // A contact T1 (contact.hpp) passes the two walls that flank e and touch: the T1 must then
+  // change the topology (the old one is no longer there to go back to), so only the two
+  // splits that make the T1 are tried. Walls that converge (corner angles at e summing to less
+  // than pi inside the bubble) meet at the new vertex with their tangents crossed: no
+  // circular arcs with their present curvatures can join there. Their curvature is the slow
+  // variable (relaxation time 1 / (Gamma sigma), against l / (gamma sigma) for the vertex),
+  // so it is the one reset: if no split is valid, the walls' curvatures are scaled by 1/2,
+  // 1/4, 1/8 and 0 in turn (chords and gas kept; areas change by the segment areas) until one
+  // is, logged in `repair` as "walls_x0.5" and so on.
+  bool t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events, std::string& why,
+          const std::array<int32_t, 2>* contact_walls = nullptr);
   // T2 of bubble b.
   bool t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events, std::string& why);
 
@@ -53,6 +63,7 @@ class TopologyEngine {
   struct Split {
     int skip = 0;         // use the (skip+1)-th best admissible pair for the first split
     double length = 0.0;  // length of the new films
+    bool switch_only = false;  // T1: only the pairs that change the topology (odd k)
   };
   std::array<Split, 4> repair_rules() const;
   bool try_t1(Froth& f, int32_t e, const Split& s, bool& reverted, std::string& why);

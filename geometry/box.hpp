@@ -20,6 +20,27 @@ inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 // Coordinates are O(box size): no overflow to guard against, so no (slow) hypot.
 inline double norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 
+// Distance from point p to the segment [a, b].
+inline double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  double t = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  return norm(p - (a + t * ab));
+}
+
+// Distance between the segments [a0, a1] and [b0, b1] (0 if they cross), in double precision:
+// callers that need certainty add a margin or decide exactly.
+inline double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) {
+  const double d1 = cross(a1 - a0, b0 - a0), d2 = cross(a1 - a0, b1 - a0);
+  const double d3 = cross(b1 - b0, a0 - b0), d4 = cross(b1 - b0, a1 - b0);
+  if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;
+  const double p = point_segment_distance(a0, b0, b1), q = point_segment_distance(a1, b0, b1);
+  const double r = point_segment_distance(b0, a0, a1), s = point_segment_distance(b1, a0, a1);
+  const double m1 = p < q ? p : q, m2 = r < s ? r : s;
+  return m1 < m2 ? m1 : m2;
+}
+
 struct Box {
   double Lx = 1.0;
   double Ly = 1.0;

@@ -116,21 +116,6 @@ class PairChecker {
     return g1 > margin && g2 > margin && std::fabs(g1 + g2 + widths - 2 * M_PI) < 1e-9;
   }
 
-  static double point_segment(Vec2 p, Vec2 a, Vec2 b) {
-    const Vec2 ab = b - a;
-    const double len2 = dot(ab, ab);
-    double t = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
-    t = std::clamp(t, 0.0, 1.0);
-    return norm(p - (a + t * ab));
-  }
-  static double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) {
-    const double d1 = cross(a1 - a0, b0 - a0), d2 = cross(a1 - a0, b1 - a0);
-    const double d3 = cross(b1 - b0, a0 - b0), d4 = cross(b1 - b0, a1 - b0);
-    if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;
-    return std::min({point_segment(a0, b0, b1), point_segment(a1, b0, b1),
-                     point_segment(b0, a0, a1), point_segment(b1, a0, a1)});
-  }
-
   Epick::Point_2 dpoint(const End& e) const { return {f_.x[e.v], f_.y[e.v]}; }
 
   bool bad_segments_double(const End& a0, const End& a1, const End& b0, const End& b1) const {
@@ -333,6 +318,16 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
   for (const auto& [i, j] : crossing)
     add_problem(r, "films_cross", "films " + str(i) + " and " + str(j) +
                 " cross or overlap away from a shared vertex", {i, j});
+}
+
+bool vertex_order_exact(const Froth& f, int32_t v) {
+  bool distinct;
+  return vertex_order_ok(f, v, distinct);
+}
+
+bool films_meet_exact(const Froth& f, int32_t e1, int32_t e2, int sx, int sy) {
+  const PairChecker checker(f);
+  return checker.bad(film_info(f, e1), film_info(f, e2), sx, sy);
 }
 
 void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r) {

@@ -109,7 +109,7 @@ TEST(RunCli, WritesARunDirectory) {
   const std::string csv = slurp(dir.file("out/timeseries.csv"));
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
-            "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other");
+            "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other,t1_contact,flatten");
   EXPECT_NE(slurp(dir.file("out/summary.json")).find("\"status\": \"finished\""), std::string::npos);
   // The run directory is not overwritten without --force, and nothing in it changes.
   const std::string before = slurp(dir.file("out/timeseries.csv"));
@@ -201,7 +201,7 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   EXPECT_EQ(line, "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair");
   int t1 = 0, t2 = 0;
   while (std::getline(log, line)) {
-    t1 += line.find(",T1") != std::string::npos;
+    t1 += line.find(",T1") != std::string::npos || line.find(",contact,") != std::string::npos;
     t2 += line.find(",T2,") != std::string::npos;
   }
   EXPECT_EQ(t2, 40);  // 100 bubbles down to 60: every vanished bubble is one T2
@@ -212,7 +212,7 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   std::vector<std::string> cols;
   std::istringstream row(last);
   for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
-  ASSERT_EQ(cols.size(), 18u);
+  ASSERT_EQ(cols.size(), 20u);
   EXPECT_EQ(std::stoi(cols[14]) + std::stoi(cols[15]) + std::stoi(cols[16]) + std::stoi(cols[17]), 40);
   EXPECT_EQ(std::stoi(cols[11]) + std::stoi(cols[13]), t1);
 }

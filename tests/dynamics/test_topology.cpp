@@ -404,8 +404,9 @@ TEST(Topology, ManySmallRandomFrothsStayValidThroughEveryProcess) {
 
 TEST(Topology, CrossingFilmsStopTheRun) {
   // A film bent to 0.999 of a semicircle into its neighbours: no NaN, no area below zero, no
-  // arc beyond a semicircle, only films crossing. The scheduled full validation stops the
-  // run on it with the elements named, before any step uses the corrupt froth.
+  // arc beyond a semicircle, only films crossing. The contact screen stops the run on it at
+  // once with the films named (there is no step to take back); with the screen off, the
+  // scheduled full validation does, before any step uses the corrupt froth.
   const Froth base = test::random_froth(24, 3, 3);
   bool found = false;
   for (int32_t e = 0; e < base.num_films() && !found; ++e) {
@@ -425,12 +426,21 @@ TEST(Topology, CrossingFilmsStopTheRun) {
       p.validate_steps = 1;
       ModelParams m;
       m.rc = 1e-6;  // no topological process gets in the way
-      RunState s;
-      Recorder rec;
-      const RunResult r = run(f, m, p, s, rec);
-      EXPECT_EQ(r.end, RunEnd::Failed);
-      EXPECT_NE(r.reason.find("cross"), std::string::npos) << r.reason;
-      EXPECT_EQ(r.step, 0);  // the schedule includes the first step
+      for (bool screen : {true, false}) {
+        p.contacts = screen;
+        RunState s;
+        Recorder rec;
+        Froth g = f;
+        const RunResult r = run(g, m, p, s, rec);
+        EXPECT_EQ(r.end, RunEnd::Failed);
+        EXPECT_NE(r.reason.find(screen ? "touch away from a shared vertex" : "cross"), std::string::npos)
+            << r.reason;
+        const std::string id = std::to_string(e);
+        EXPECT_TRUE(r.reason.find(" " + id + " and") != std::string::npos ||
+                    r.reason.find("and " + id + " ") != std::string::npos)
+            << "film " << e << ": " << r.reason;
+        EXPECT_EQ(r.step, 0);  // the schedule includes the first step
+      }
       found = true;
       break;
     }

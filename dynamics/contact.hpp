@@ -1,0 +1,134 @@
+// Contacts (MODEL.md §4, "Contacts"): two films that touch or cross away from a vertex they
+// share. With finite vertex mobility the corner angles next to a fast-shrinking film can
+// deviate far from 120 degrees and the two walls of a bubble that flank the film can meet while
+// it is still longer than rc. The screen below finds every such contact in the state at the
+// end of the step in which it appears, deciding each candidate with exact predicates
+// (films_meet_exact), at a cost of a few percent of the step.
+//
+// Why only films of one bubble are screened. A froth starts valid (validate) and its films
+// move continuously. Two films that come to touch approach each other across the region
+// between them, and just before they touch that region is the inside of one bubble (no other
+// film is in the way: that would be an earlier contact). Both films are then on that bubble's
+// boundary, drawn in the bubble's own frame (a bubble is a disk, it never wraps around the
+// torus). So the first contact is always between two films of one bubble, and no crossing
+// between films of different bubbles can arise without one.
+//
+// The budget of a bubble (why a contact cannot slip past the screen). For each film the screen
+// keeps an envelope [lo, hi] of x = kappa d / 2 (the film's sine of half the turning angle),
+// enforced every step by the rate evaluation, which flags a film whose x leaves it. While x is
+// in its envelope the arc lies in the quadrilateral Q = {a + l c + m R(c) : l in [0, 1],
+// m in [min(0, k(lo)), max(0, k(hi))]}, with c = b - a the chord, R(c) = (c_y, -c_x) the chord
+// turned to the film's right and k(x) = h / d = tan(asin(x) / 2) / 2 the signed sagitta per
+// chord length (an arc of at most a semicircle is a graph over its chord, at offsets between 0
+// and its sagitta). Q's corners are linear in a and c; if a and b move by at most M, each
+// corner moves by at most M + |m| 2M <= (1 + 2K) M, K = max |m|, so the quadrilateral stays
+// within (1 + 2K) M of where it was (a convex set is the hull of its corners). Hence:
+//  - two films of the bubble that share no vertex and whose quadrilaterals were at distance
+//    g apart (lower bound: the distance of their chords minus the two sagitta envelopes, or,
+//    where that is too coarse, the distance of the regions themselves, each cut down to the
+//    triangle between its chord and the tangent lines at the envelope's largest turning,
+//    inside which an arc of at most a semicircle lies; the corners of that trapezoid are
+//    again linear in a and c with |m| <= K) cannot meet while every vertex of the bubble has moved less than g / (2 (1 + 2K));
+//  - two films that share a vertex p lie, seen from p, in angular sectors between each chord
+//    and the envelope of tangent directions asin(lo) .. asin(hi) (an arc of at most a semicircle
+//    is seen from its end between its chord and its tangent). Sectors disjoint by an angle g
+//    on both sides keep the arcs apart but for p; a chord of length d whose ends move by at
+//    most M turns by at most asin(2M / d), so the sectors stay disjoint while
+//    M < min(d1, d2) sin(g / 2) / 2. This covers the cyclic order at p too.
+// The bubble's budget is the least of these bounds over its pairs of films. Each vertex
+// accumulates the length of the path it travelled (|v| dt per Euler step, rounded up; the
+// path bounds the displacement) and carries a limit: the least, over its three bubbles, of
+// the path it had when that bubble was last checked plus that bubble's budget. A vertex past
+// its limit or a film out of its envelope sends its bubbles to be checked again: the bounds
+// are recomputed from the present geometry, and every pair that the double-precision bounds
+// cannot clear (bound below 1e-9 of the box) is decided with exact predicates. A bubble with
+// such a pair has budget 0 and is checked again after any motion; for two films at one
+// vertex the exact decision includes the cyclic order of the films there (an order that flips
+// while the sectors overlap, without the films meeting elsewhere, is a contact too). So at every step's end each
+// pair of films of a bubble is either certified apart by a bound that still holds or decided
+// exactly. Between step ends the trajectory of forward Euler is the straight line of each
+// coordinate; the path bound covers the vertices on it, the curvature envelope is enforced
+// at the step ends only (mid-step excursions of x are second order in dt, below the
+// resolution of a fixed step).
+//
+// After every change of topology or size (a topological process) the whole froth is checked
+// again (every bubble, every film envelope reset), so element ids may be renumbered freely.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dynamics/rates.hpp"
+#include "geometry/froth.hpp"
+
+namespace froth {
+
+// Per-vertex motion, accumulated by the integrator in its update (one fused pass).
+struct VertexMotion {
+  std::vector<double> path;   // path length travelled since the last full check (upper bound)
+  std::vector<double> limit;  // path at which a bubble at this vertex is due for a check
+  int64_t over = 0;           // vertices past their limit after the last step
+};
+
+struct Contact {
+  int32_t bubble = -1;         // the bubble whose two films touch
+  int32_t film_a = -1, film_b = -1;
+  int32_t between = -1;        // the film of `bubble` that film_a and film_b flank, or -1
+  bool adjacent = false;       // film_a and film_b share a vertex
+  std::string describe() const;
+};
+
+struct ContactStats {
+  int64_t full_checks = 0;     // whole-froth checks (start, after topological processes)
+  int64_t bubble_checks = 0;   // bubbles checked again because a budget or envelope ran out
+  int64_t exact_tests = 0;     // pairs decided with exact predicates
+};
+
+class ContactScreen {
+ public:
+  // envelope_width: half-width of the x envelope given to a film when it is (re)checked.
+  explicit ContactScreen(double envelope_width = 0.05) : width_(envelope_width) {}
+
+  // Screens froth f in its present state; `eval` holds the evaluation at this state (its
+  // envelope flags). A full check after any change of topology or size, otherwise only the
+  // bubbles whose budget or film envelope the last step used up. Returns true and fills c
+  // when two films touch away from a shared vertex.
+  bool update(const Froth& f, const RateEvaluator& eval, Contact& c);
+  // Forces a full check at the next update (after the state was changed by hand).
+  void invalidate() { stamp_ = 0; }
+
+  VertexMotion& motion() { return motion_; }
+  const std::vector<double>& envelope_lo() const { return lo_; }
+  const std::vector<double>& envelope_hi() const { return hi_; }
+  const std::vector<double>& budget() const { return budget_; }
+  const ContactStats& stats() const { return stats_; }
+
+ private:
+  bool full_check(const Froth& f, Contact& c);
+  // The budget of bubble b at f's present state (>= 0), or -1 with c filled on a contact.
+  double bubble_budget(const Froth& f, int32_t b, Contact& c);
+  void reset_envelope(const Froth& f, int32_t e);
+  // Records bubble b as checked now: refs of its half-edges, limits of its vertices.
+  void mark_checked(const Froth& f, int32_t b);
+  void update_limits(const Froth& f, int32_t b);
+
+  double width_;
+  uint64_t stamp_ = 0;
+  std::vector<double> lo_, hi_;    // per film, x envelope in the film's own orientation
+  std::vector<double> budget_;     // per bubble
+  std::vector<double> ref_;        // per half-edge: path of its origin when its bubble was checked
+  VertexMotion motion_;
+  ContactStats stats_;
+  // Scratch, reused.
+  std::vector<int32_t> todo_, hs_;
+  struct Side {
+    Vec2 p, c;       // start in the bubble's frame, chord
+    double d, H, K;  // chord length, sagitta envelope (distance), its ratio to d
+    double lo, hi;   // envelope of x in this half-edge's orientation
+    double alo, ahi; // the same as half turning angles
+  };
+  std::vector<Side> side_;
+};
+
+}  // namespace froth

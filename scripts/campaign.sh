@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Robustness campaign of the reference setting (MODEL.md §6, data/scenes/long.ini), one line per
+# seed, resumable: run it again and it goes on with the seeds that have no line yet (a long run
+# that was stopped resumes from its checkpoint).
+#
+#   scripts/campaign.sh early [FIRST LAST]   N0 = 1e3 to t~ = 100, full validation every 100 steps
+#                                            (seeds 1..1000 by default)
+#   scripts/campaign.sh full  [FIRST LAST]   N0 = 1e3 to 50 bubbles (seeds 1..50)
+#   scripts/campaign.sh big   [FIRST LAST]   N0 = 1e4 to 50 bubbles (seeds 1..3)
+#   scripts/campaign.sh report [PART ...]    the table of each part: how the runs ended, events
+#
+# Environment: OUT (default runs/campaign), JOBS (runs at a time, default 2), FROTH (the
+# binary; a copy is used so that a rebuild does not touch running jobs), KEEP=1 keeps the
+# snapshots of early runs that passed (by default only their logs are kept).
+# Each part writes OUT/PART.txt with the columns
+#   seed status steps t_tilde bubbles t1 t1_contact flatten t1_reverted t2 repairs cpu_s reason
+# where status is the run's own (finished, failed, ...) and repairs counts the events whose
+# `repair` names a repair rule of the topological processes (other_split, short_film,
+# triangle_first; not the wall flattening of a contact T1, counted by the report apart).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+part=${1:?usage: scripts/campaign.sh early|full|big|report [FIRST LAST]}
+OUT=${OUT:-runs/campaign}
+JOBS=${JOBS:-2}
+PY=/usr/bin/python3
+mkdir -p "$OUT"
+
+if [[ $part == report ]]; then
+  shift
+  parts=("$@")
+  ((${#parts[@]})) || parts=(early full big)
+  for p in "${parts[@]}"; do
+    [[ -f $OUT/$p.txt ]] || continue
+    "$PY" scripts/campaign_report.py "$OUT/$p.txt" "$OUT/$p"
+  done
+  exit 0
+fi
+
+case $part in
+  early) first=1 last=1000 sets=(--set froth.bubbles=1000 --set stop.t_tilde=100 --set output.validate_steps=100) ;;
+  full) first=1 last=50 sets=(--set froth.bubbles=1000) ;;
+  big) first=1 last=3 sets=(--set froth.bubbles=10000) ;;
+  *) echo "campaign: unknown part '$part'" >&2; exit 2 ;;
+esac
+first=${2:-$first}
+last=${3:-$last}
+
+FROTH=${FROTH:-build/release/app/froth}
+bin="$OUT/.froth-$part"
+if [[ ! -x $bin ]] || ! cmp -s "$FROTH" "$bin"; then
+  if pgrep -f "$bin" >/dev/null; then
+    echo "campaign: runs of '$part' are going on with an older binary; wait for them or stop them" >&2
+    exit 2
+  fi
+  cp "$FROTH" "$bin"
+fi
+results="$OUT/$part.txt"
+touch "$results"
+
+one() {  # one seed: run (or resume), then append its line
+  local seed=$1 dir="$OUT/$part/s$1"
+  mkdir -p "$(dirname "$dir")"
+  # A run stopped by a signal or killed resumes from its checkpoint; CPU time of every
+  # stretch is appended to DIR.cpu.
+  if [[ -f $dir/checkpoint.h5 ]] && ! grep -q '"status": "finished"\|"status": "failed"' "$dir/summary.json" 2>/dev/null; then
+    /usr/bin/time -a -f "%U %S" -o "$dir.cpu" "$bin" run --resume "$dir" >>"$dir.log" 2>&1 || true
+  else
+    rm -f "$dir.cpu"
+    /usr/bin/time -a -f "%U %S" -o "$dir.cpu" "$bin" run data/scenes/long.ini -o "$dir" --force \
+      --set froth.seed="$seed" "${sets[@]}" >"$dir.log" 2>&1 || true
+  fi
+  "$PY" scripts/campaign_report.py --line "$seed" "$dir" >>"$results"
+  if [[ $part == early && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
+    rm -f "$dir"/*.h5 "$dir"/snapshots/*.h5
+  fi
+}
+export -f one
+export OUT part bin results PY KEEP
+export SETS="${sets[*]}"
+
+todo=()
+for ((s = first; s <= last; ++s)); do
+  grep -q "^$s " "$results" || todo+=("$s")
+done
+echo "campaign $part: ${#todo[@]} seeds to run, $JOBS at a time, lines in $results" >&2
+((${#todo[@]})) || exit 0
+printf '%s\n' "${todo[@]}" | xargs -P "$JOBS" -I{} bash -c 'sets=($SETS); one {}'
