@@ -53,15 +53,21 @@ std::string Contact::describe() const {
   std::string s = "films " + std::to_string(film_a) + " and " + std::to_string(film_b) +
                   " of bubble " + std::to_string(bubble) + " touch away from a shared vertex";
   if (adjacent) s += " (they meet at a vertex and again elsewhere, or leave it out of order)";
-  else if (between >= 0) s += " (they flank film " + std::to_string(between) + ")";
-  else s += " (they are not neighbours on its boundary: the bubble is pinched)";
+  else if (between >= 0 && chain == 1) s += " (they flank film " + std::to_string(between) + ")";
+  else if (between >= 0)
+    s += " (across a chain of " + std::to_string(chain) + " films, the shortest " + std::to_string(between) + ")";
+  else s += " (across " + std::to_string(chain) + " films: the bubble is pinched)";
   return s;
 }
 
 void ContactScreen::reset_envelope(const Froth& f, int32_t e) {
-  const double x = film_x(f, e);
-  lo_[e] = std::max(-1.0, x - width_);
-  hi_[e] = std::min(1.0, x + width_);
+  center_[e] = static_cast<float>(film_x(f, e));  // within a float's rounding of x: inside
+}
+
+void ContactScreen::set_limit(int32_t v, double lim) {
+  float l = static_cast<float>(lim);
+  if (static_cast<double>(l) > lim) l = std::nextafter(l, -std::numeric_limits<float>::infinity());
+  motion_.limit[v] = l;
 }
 
 // The region a film's arc stays in while its x is in [lo, hi] (seen along the half-edge with
@@ -114,7 +120,9 @@ double ContactScreen::bubble_budget(const Froth& f, int32_t b, Contact& c) {
     s.c = f.chord(h);
     s.d = norm(s.c);
     // The envelope seen along h: the odd half-edge runs against its film, x changes sign.
-    const double lo = (h & 1) ? -hi_[e] : lo_[e], hi = (h & 1) ? -lo_[e] : hi_[e];
+    const double ce = static_cast<double>(center_[e]);
+    const double elo = std::max(-1.0, ce - width_), ehi = std::min(1.0, ce + width_);
+    const double lo = (h & 1) ? -ehi : elo, hi = (h & 1) ? -elo : ehi;
     s.K = std::max(-std::min(0.0, sagitta_ratio(lo)), std::max(0.0, sagitta_ratio(hi)));
     s.H = s.K * s.d;
     s.lo = lo;
@@ -148,16 +156,25 @@ double ContactScreen::bubble_budget(const Froth& f, int32_t b, Contact& c) {
     c.film_b = hs_[j] >> 1;
     c.adjacent = adjacent;
     if (!adjacent) {
-      // The film between them, going either way round (both ways for a four-sided bubble:
-      // the shorter one is the film that was about to vanish).
-      int32_t best = -1;
-      double best_d = 0.0;
-      for (int k : {(j - i == 2) ? i + 1 : -1, (i + n - j == 2) ? (j + 1) % n : -1})
-        if (k >= 0 && (best < 0 || side_[k].d < best_d)) {
-          best = hs_[k] >> 1;
-          best_d = side_[k].d;
-        }
-      c.between = best;
+      // The films between them on the side with fewer (the shorter way round on a tie): one
+      // film (they flank it: for a four-sided bubble both ways, the shorter film is the one
+      // that was about to vanish), or a short chain of up to three, whose shortest film is
+      // the one to go first.
+      const int na = j - i - 1, nb = i + n - j - 1;
+      double la = 0.0, lb = 0.0;
+      for (int k = i + 1; k < j; ++k) la += side_[k].d;
+      for (int k = j + 1; k < i + n; ++k) lb += side_[k % n].d;
+      const bool first_way = na < nb || (na == nb && la <= lb);
+      const int from = first_way ? i + 1 : j + 1, count = first_way ? na : nb;
+      c.chain = count;
+      if (count <= kMaxChain) {
+        double best_d = 0.0;
+        for (int k = from; k < from + count; ++k)
+          if (c.between < 0 || side_[k % n].d < best_d) {
+            c.between = hs_[k % n] >> 1;
+            best_d = side_[k % n].d;
+          }
+      }
     }
     return -1.0;
   };
@@ -225,7 +242,7 @@ void ContactScreen::update_limits(const Froth& f, int32_t b) {
       const int32_t s = f.vertex_he[3 * v + j];
       lim = std::min(lim, ref_[s] + budget_[f.he_bubble[s]]);
     }
-    motion_.limit[v] = lim;
+    set_limit(v, lim);
     h = f.he_next[h];
   } while (h != f.bubble_he[b]);
 }
@@ -233,12 +250,11 @@ void ContactScreen::update_limits(const Froth& f, int32_t b) {
 bool ContactScreen::full_check(const Froth& f, Contact& c) {
   ++stats_.full_checks;
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
-  lo_.resize(E);
-  hi_.resize(E);
+  center_.resize(E);
   budget_.assign(F, 0.0);
   ref_.assign(2 * static_cast<size_t>(E), 0.0);
   motion_.path.assign(V, 0.0);
-  motion_.limit.assign(V, 0.0);
+  motion_.limit.assign(V, 0.0f);
   motion_.over = 0;
   for (int32_t e = 0; e < E; ++e) reset_envelope(f, e);
   stamp_ = f.topology.value();
@@ -253,14 +269,14 @@ bool ContactScreen::full_check(const Froth& f, Contact& c) {
   for (int32_t v = 0; v < V; ++v) {
     double lim = std::numeric_limits<double>::infinity();
     for (int j = 0; j < 3; ++j) lim = std::min(lim, budget_[f.he_bubble[f.vertex_he[3 * v + j]]]);
-    motion_.limit[v] = lim;
+    set_limit(v, lim);
   }
   return false;
 }
 
 bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c) {
   if (stamp_ == 0 || stamp_ != f.topology.value() ||
-      lo_.size() != static_cast<size_t>(f.num_films()) ||
+      center_.size() != static_cast<size_t>(f.num_films()) ||
       budget_.size() != static_cast<size_t>(f.num_bubbles()) ||
       motion_.path.size() != static_cast<size_t>(f.num_vertices()))
     return full_check(f, c);
@@ -274,7 +290,7 @@ bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c
   if (motion_.over > 0) {
     const int32_t V = f.num_vertices();
     for (int32_t v = 0; v < V; ++v)
-      if (motion_.path[v] > motion_.limit[v])
+      if (motion_.path[v] > static_cast<double>(motion_.limit[v]))
         for (int j = 0; j < 3; ++j) todo_.push_back(f.he_bubble[f.vertex_he[3 * v + j]]);
     motion_.over = 0;
   }

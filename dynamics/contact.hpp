@@ -36,8 +36,8 @@
 //    most M turns by at most asin(2M / d), so the sectors stay disjoint while
 //    M < min(d1, d2) sin(g / 2) / 2. This covers the cyclic order at p too.
 // The bubble's budget is the least of these bounds over its pairs of films. Each vertex
-// accumulates the length of the path it travelled (|v| dt per Euler step, rounded up; the
-// path bounds the displacement) and carries a limit: the least, over its three bubbles, of
+// accumulates a bound of the length of the path it travelled ((|vx| + |vy|) dt >= |v| dt per
+// Euler step, rounded up; the path bounds the displacement) and carries a limit: the least, over its three bubbles, of
 // the path it had when that bubble was last checked plus that bubble's budget. A vertex past
 // its limit or a film out of its envelope sends its bubbles to be checked again: the bounds
 // are recomputed from the present geometry, and every pair that the double-precision bounds
@@ -67,14 +67,20 @@ namespace froth {
 // Per-vertex motion, accumulated by the integrator in its update (one fused pass).
 struct VertexMotion {
   std::vector<double> path;   // path length travelled since the last full check (upper bound)
-  std::vector<double> limit;  // path at which a bubble at this vertex is due for a check
+  std::vector<float> limit;   // path at which a bubble at this vertex is due for a check
+                              // (rounded down; a float is read faster than a double)
   int64_t over = 0;           // vertices past their limit after the last step
 };
+
+constexpr int kMaxChain = 3;
 
 struct Contact {
   int32_t bubble = -1;         // the bubble whose two films touch
   int32_t film_a = -1, film_b = -1;
-  int32_t between = -1;        // the film of `bubble` that film_a and film_b flank, or -1
+  // The films of `bubble` between film_a and film_b, the shorter way round: how many, and the
+  // shortest of them when there are at most kMaxChain (the film a contact T1 removes), else -1.
+  int32_t chain = 0;
+  int32_t between = -1;
   bool adjacent = false;       // film_a and film_b share a vertex
   std::string describe() const;
 };
@@ -99,8 +105,9 @@ class ContactScreen {
   void invalidate() { stamp_ = 0; }
 
   VertexMotion& motion() { return motion_; }
-  const std::vector<double>& envelope_lo() const { return lo_; }
-  const std::vector<double>& envelope_hi() const { return hi_; }
+  // The films' x envelopes: |x - center[e]| <= envelope_width() (within [-1, 1]).
+  const std::vector<float>& envelope_center() const { return center_; }
+  double envelope_width() const { return width_; }
   const std::vector<double>& budget() const { return budget_; }
   const ContactStats& stats() const { return stats_; }
 
@@ -112,10 +119,11 @@ class ContactScreen {
   // Records bubble b as checked now: refs of its half-edges, limits of its vertices.
   void mark_checked(const Froth& f, int32_t b);
   void update_limits(const Froth& f, int32_t b);
+  void set_limit(int32_t v, double lim);
 
   double width_;
   uint64_t stamp_ = 0;
-  std::vector<double> lo_, hi_;    // per film, x envelope in the film's own orientation
+  std::vector<float> center_;      // per film, x envelope centre in the film's own orientation
   std::vector<double> budget_;     // per bubble
   std::vector<double> ref_;        // per half-edge: path of its origin when its bubble was checked
   VertexMotion motion_;

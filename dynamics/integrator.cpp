@@ -24,20 +24,22 @@ void ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) 
   };
   VertexMotion* m = motion_ && motion_->path.size() == static_cast<size_t>(V) ? motion_ : nullptr;
   int64_t over = 0;
-  // The path of one step, |v| dt, rounded up: a few roundings of relative size 1e-16 in |v| dt,
+  // The path of one step, bounded by (|vx| + |vy|) dt >= |v| dt (no square root: it cost more
+  // than the screen's rechecks that the looser bound adds), rounded up: a few roundings of
+  // relative size 1e-16,
   // and up to two of the coordinates themselves (the update and the wrap, each half an ulp of
   // at most the box size, in both coordinates).
   const double step = dt * (1.0 + 1e-14), rounding = 1e-15 * std::max(box.Lx, box.Ly);
   maybe_parallel(F > 256, [&] {  // threads cost more than they save on small froths
     if (m) {
       double* path = m->path.data();
-      const double* limit = m->limit.data();
+      const float* limit = m->limit.data();
 #pragma omp for schedule(static) nowait reduction(+ : over)
       for (int32_t v = 0; v < V; ++v) {
         move(v);
-        const double p = path[v] + step * std::sqrt(r.vx[v] * r.vx[v] + r.vy[v] * r.vy[v]) + rounding;
+        const double p = path[v] + step * (std::fabs(r.vx[v]) + std::fabs(r.vy[v])) + rounding;
         path[v] = p;
-        over += p > limit[v];
+        over += p > static_cast<double>(limit[v]);
       }
     } else {
 #pragma omp for schedule(static) nowait

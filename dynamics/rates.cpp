@@ -69,10 +69,9 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const double* kappa = f.kappa.data();
   int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0, n_ell = 0, n_env = 0;
   // The contact screen's curvature envelopes (contact.hpp), when they fit this froth.
-  const bool envelope = env_lo_ && env_hi_ && env_lo_->size() == static_cast<size_t>(E) &&
-                        env_hi_->size() == static_cast<size_t>(E);
-  const double* env_lo = envelope ? env_lo_->data() : nullptr;
-  const double* env_hi = envelope ? env_hi_->data() : nullptr;
+  const bool envelope = env_center_ && env_center_->size() == static_cast<size_t>(E);
+  const float* env_center = envelope ? env_center_->data() : nullptr;
+  const double env_width = env_width_;
   const double ell2 = ell2_;
   const int32_t* recorded = f.bubble_sides_at_ell.data();
   double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
@@ -94,7 +93,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
         x = std::copysign(1.0, x);
       }
       if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
-      if (envelope && (x < env_lo[e] || x > env_hi[e])) flag |= kEnvelope;
+      if (envelope && std::fabs(x - static_cast<double>(env_center[e])) > env_width) flag |= kEnvelope;
       if (d < rc) flag |= kShort;
       const double inv_d = 1.0 / d;
       const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)

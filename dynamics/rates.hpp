@@ -54,12 +54,14 @@ class RateEvaluator {
   const ModelParams& params() const { return p_; }
   // ell^2 = rc L(t) for the newly_below_ell count (0: not counted).
   void set_ell2(double ell2) { ell2_ = ell2; }
-  // Per-film envelopes [lo, hi] of x = kappa d / 2 kept by the contact screen (contact.hpp); a
-  // film outside its envelope is flagged (EvalFlags::envelope). Ignored while their size does
-  // not match the froth's films (after a topological process, until the screen catches up).
-  void set_envelope(const std::vector<double>* lo, const std::vector<double>* hi) {
-    env_lo_ = lo;
-    env_hi_ = hi;
+  // Per-film envelopes |x - center| <= width of x = kappa d / 2 kept by the contact screen
+  // (contact.hpp); a film outside its envelope is flagged (EvalFlags::envelope). Ignored while
+  // their size does not match the froth's films (after a topological process, until the screen
+  // catches up). Centres are floats: the envelope is read every step, and 4 bytes a film
+  // instead of 16 measured faster at 1e5 bubbles.
+  void set_envelope(const std::vector<float>* center, double width) {
+    env_center_ = center;
+    env_width_ = width;
   }
   const EvalFlags& flags() const { return flags_; }
   // Per-element results of the last evaluation.
@@ -86,8 +88,8 @@ class RateEvaluator {
 
   ModelParams p_;
   double ell2_ = 0.0;
-  const std::vector<double>* env_lo_ = nullptr;
-  const std::vector<double>* env_hi_ = nullptr;
+  const std::vector<float>* env_center_ = nullptr;
+  double env_width_ = 0.0;
   // The film pass scatters what the later passes read into the order they read it, so that
   // those passes stream instead of gathering: per half-edge in bubble-boundary order the
   // chord, segment area (both signed for that bubble) and arc length (32 bytes: two to a

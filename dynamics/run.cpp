@@ -83,7 +83,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
   rates.resize(f);
   ContactScreen screen;
   if (p.contacts) {
-    eval.set_envelope(&screen.envelope_lo(), &screen.envelope_hi());
+    eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
     integrator->set_motion(&screen.motion());
   }
   bool stepped = false;        // the state is one step from the one `prev` was evaluated at
@@ -200,7 +200,9 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
   // used), which had no contact, so no process ever works on crossed films; the step is then
   // taken again. The rules, by where the two films of the bubble touch:
   //  - they flank one film e: the bubble is pinched at e, which was about to vanish in a T1;
-  //    the T1 is done now (a "contact" T1, TopologyEngine::t1 with the walls);
+  //    the T1 is done now (a "contact" T1, TopologyEngine::t1 with the walls). Across a short
+  //    chain of films (up to kMaxChain) the bubble is pinched at the chain: the T1 on its
+  //    shortest film is done (the others follow as the walls keep touching);
   //  - they share a vertex and meet again elsewhere: two circular arcs leave the vertex with
   //    a corner angle smaller than the turning of their arcs (a cusp, typically right after a
   //    contact T1 while the vertex is still far from 120 degrees). The curvature of the two
@@ -208,8 +210,8 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
   //    Gamma sigma whatever the corner does), so both are halved ("flatten", up to four
   //    times, then straight) until the films are clear of each other; gas and chords are kept,
   //    areas change by the segment areas;
-  //  - anything else (a bubble pinched between two films that are not neighbours) would need
-  //    a pinch-off, which froth does not model: the run stops at this step.
+  //  - anything else (a bubble pinched between two films far apart on its boundary) would
+  //    need a pinch-off, which froth does not model: the run stops at this step.
   auto step_back = [&] {
     const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
     for (int32_t v = 0; v < V; ++v) {

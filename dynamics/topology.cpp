@@ -268,15 +268,25 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
       ev.macroscopic = ev.macroscopic && area > ell2;
     }
   }
+  // Walls to flatten if no split is valid: the contact's two, or for a T1 on a short film all
+  // four films at its ends (any pair of them may be the converging one).
+  std::vector<int32_t> flat;
+  if (forced) {
+    flat = {(*walls)[0], (*walls)[1]};
+  } else {
+    H a2, a1, b2, b1;
+    others_ccw(f, 2 * e, a2, a1);
+    others_ccw(f, 2 * e + 1, b2, b1);
+    flat = {a2 >> 1, a1 >> 1, b2 >> 1, b1 >> 1};
+  }
   backup_ = f;
   std::array<Split, 4> rules = repair_rules();
   for (Split& r : rules) r.switch_only = forced;
   constexpr double kScales[] = {1.0, 0.5, 0.25, 0.125, 0.0};
   constexpr const char* kScaleNames[] = {"", "walls_x0.5", "walls_x0.25", "walls_x0.125", "walls_x0"};
-  for (int k = 0; k < (forced ? 5 : 1); ++k) {
+  for (int k = 0; k < 5; ++k) {
     for (int i = 0; i < 4; ++i) {
-      if (forced)
-        for (int32_t w : *walls) f.kappa[w] = kScales[k] * backup_.kappa[w];
+      for (int32_t w : flat) f.kappa[w] = kScales[k] * backup_.kappa[w];
       bool reverted = false;
       std::string fail;
       if (try_t1(f, e, rules[i], reverted, fail)) {

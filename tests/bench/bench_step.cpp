@@ -5,6 +5,9 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <chrono>
+
+#include "dynamics/contact.hpp"
 #include "dynamics/integrator.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"
@@ -54,8 +57,101 @@ void BM_EulerStep(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The same step with the contact screen on, as runs have it (contact.hpp): the curvature
+// envelopes checked in the film pass, the vertex paths accumulated in the update, and the
+// screen's update after each evaluation (bubbles whose budget ran out checked again). The
+// full check of the froth (after a topological process) is done once before timing and
+// reported apart as full_check_us. Goal: at most 5% above BM_EulerStep.
+void BM_EulerStepWithContacts(benchmark::State& state) {
+  const int64_t n = state.range(0);
+  const int threads = state.range(1) == 0 ? omp_get_num_procs() : static_cast<int>(state.range(1));
+  omp_set_num_threads(threads);
+  froth::Froth f = prepared(n);
+  froth::ModelParams m;
+  froth::RateEvaluator eval(m);
+  froth::Rates r;
+  froth::ForwardEuler euler;
+  froth::ContactScreen screen;
+  // parts: 1 envelopes in the film pass, 2 vertex paths in the update, 4 screen updates; 7 is
+  // what runs do, the others show where the cost goes.
+  const int parts = static_cast<int>(state.range(2));
+  eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
+  euler.set_motion(&screen.motion());
+  froth::Contact c;
+  eval.evaluate(f, r);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (screen.update(f, eval, c)) state.SkipWithError("contact in the benchmark froth");
+  const double full_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const int64_t checks0 = screen.stats().bubble_checks;
+  if (!(parts & 1)) eval.set_envelope(nullptr, 0.0);
+  if (!(parts & 2)) euler.set_motion(nullptr);
+  for (auto _ : state) {
+    eval.evaluate(f, r);
+    if ((parts & 4) && screen.update(f, eval, c)) state.SkipWithError("contact in the benchmark froth");
+    euler.advance(f, r, eval, 0.01);
+  }
+  state.counters["threads"] = threads;
+  state.counters["full_check_us"] = full_us;
+  state.counters["bubble_checks_per_step"] =
+      static_cast<double>(screen.stats().bubble_checks - checks0) / static_cast<double>(state.iterations());
+  state.counters["ns_per_bubble_step"] = benchmark::Counter(
+      1e-9 * static_cast<double>(state.iterations()) * static_cast<double>(n),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// The contact screen's cost as a ratio, robust to a machine whose speed drifts (this VM's does,
+// by 30% over minutes): the plain step and the screened step on two froths prepared alike,
+// timed in alternating blocks of 10 steps within one benchmark iteration, so that both see the
+// same machine. Counters: plain_ns and screened_ns per bubble-step, overhead_percent.
+void BM_ContactOverhead(benchmark::State& state) {
+  const int64_t n = state.range(0);
+  omp_set_num_threads(1);
+  froth::Froth plain = prepared(n), screened = prepared(n);
+  froth::ModelParams m;
+  froth::RateEvaluator eval_p(m), eval_s(m);
+  froth::Rates r_p, r_s;
+  froth::ForwardEuler euler_p, euler_s;
+  froth::ContactScreen screen;
+  eval_s.set_envelope(&screen.envelope_center(), screen.envelope_width());
+  euler_s.set_motion(&screen.motion());
+  froth::Contact c;
+  eval_s.evaluate(screened, r_s);
+  screen.update(screened, eval_s, c);
+  using clock = std::chrono::steady_clock;
+  double t_plain = 0.0, t_screened = 0.0;
+  int64_t steps = 0;
+  for (auto _ : state) {
+    const auto a = clock::now();
+    for (int k = 0; k < 10; ++k) {
+      eval_p.evaluate(plain, r_p);
+      euler_p.advance(plain, r_p, eval_p, 0.01);
+    }
+    const auto b = clock::now();
+    for (int k = 0; k < 10; ++k) {
+      eval_s.evaluate(screened, r_s);
+      if (screen.update(screened, eval_s, c)) state.SkipWithError("contact in the benchmark froth");
+      euler_s.advance(screened, r_s, eval_s, 0.01);
+    }
+    const auto e = clock::now();
+    t_plain += std::chrono::duration<double>(b - a).count();
+    t_screened += std::chrono::duration<double>(e - b).count();
+    steps += 10;
+  }
+  const double per = 1e9 / (static_cast<double>(steps) * static_cast<double>(n));
+  state.counters["plain_ns"] = t_plain * per;
+  state.counters["screened_ns"] = t_screened * per;
+  state.counters["overhead_percent"] = 100.0 * (t_screened / t_plain - 1.0);
+}
+
 }  // namespace
 
+BENCHMARK(BM_ContactOverhead)->Arg(1'000)->Arg(10'000)->Arg(100'000)->ArgName("bubbles")->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_EulerStepWithContacts)
+    ->ArgsProduct({{1'000, 10'000, 100'000}, {1, 0}, {7}})
+    ->ArgsProduct({{1'000, 100'000}, {1}, {1, 2}})
+    ->ArgNames({"bubbles", "threads", "parts"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EulerStep)
     ->ArgsProduct({{1'000, 10'000, 100'000}, {1, 0}})
     ->ArgNames({"bubbles", "threads"})

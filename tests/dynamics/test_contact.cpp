@@ -1,0 +1,275 @@
+// The contact screen (dynamics/contact.hpp): every contact is found in the step it appears,
+// never one that is not there; converging walls trigger, a near miss does not, and so do
+// their mirror images; the reproducer of a run that used to die (seed 103) now runs on.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <random>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "dynamics/contact.hpp"
+#include "dynamics/integrator.hpp"
+#include "dynamics/run.hpp"
+#include "dynamics/topology.hpp"
+#include "geometry/validate.hpp"
+#include "support.hpp"
+
+namespace froth {
+namespace {
+
+// Exact: films cross or touch away from shared vertices, or leave a vertex out of order.
+bool exactly_invalid(const Froth& f, std::string& what) {
+  ValidationReport v;
+  check_vertex_order_exact(f, v);
+  check_crossings_exact(f, v);
+  if (!v.problems.empty()) what = v.problems.front().message;
+  return !v.valid();
+}
+
+struct Screened {
+  RateEvaluator eval;
+  Rates r;
+  ForwardEuler euler;
+  ContactScreen screen;
+  explicit Screened(const ModelParams& m) : eval(m) {
+    eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
+    euler.set_motion(&screen.motion());
+  }
+  bool contact(const Froth& f, Contact& c) {
+    eval.evaluate(f, r);
+    return screen.update(f, eval, c);
+  }
+};
+
+// The mirror image x -> Lx - x of a froth: bubble boundaries reversed, every curvature
+// negated as seen along the same pair of vertices.
+Froth mirror(const Froth& f) {
+  std::vector<int32_t> offsets{0}, cycles;
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+    std::vector<int32_t> cyc;
+    int32_t h = f.bubble_he[b];
+    do {
+      cyc.push_back(f.he_origin[h]);
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+    cycles.insert(cycles.end(), cyc.rbegin(), cyc.rend());
+    offsets.push_back(static_cast<int32_t>(cycles.size()));
+  }
+  std::vector<double> x(f.x.size());
+  for (size_t v = 0; v < x.size(); ++v) x[v] = f.x[v] == 0.0 ? 0.0 : f.box.Lx - f.x[v];
+  Froth g = build_froth(f.box, x, f.y, offsets, cycles);
+  std::map<std::pair<int32_t, int32_t>, int32_t> film;
+  for (int32_t e = 0; e < f.num_films(); ++e) film[{f.he_origin[2 * e], f.he_origin[2 * e + 1]}] = e;
+  for (int32_t e = 0; e < g.num_films(); ++e) {
+    const int32_t u = g.he_origin[2 * e], v = g.he_origin[2 * e + 1];
+    if (auto it = film.find({u, v}); it != film.end()) g.kappa[e] = -f.kappa[it->second];
+    else g.kappa[e] = f.kappa[film.at({v, u})];
+  }
+  g.gas = f.gas;
+  return g;
+}
+
+TEST(Contact, ScreenFindsEveryContactInTheStepItAppears) {
+  // Random froths stepped by forward Euler while every film's curvature is driven at its own
+  // random rate (|dx/dt| up to 0.3 per unit time) and every vertex is kicked by a random
+  // displacement of up to 0.05 a step (its path accounted as the integrator does), so that
+  // films bulge and are pushed into one another. At
+  // every step the screen's verdict must equal the exact check of the whole froth (crossings,
+  // touching, cyclic order at vertices): a contact is reported in the step it first exists,
+  // and nothing is reported that is not there. The screen works incrementally between
+  // full checks, as in runs.
+  ModelParams m;
+  m.rc = 1e-9;  // no topological process is due; this test is about the screen alone
+  int contacts = 0, steps = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    Froth f = test::random_froth(30, seed, 2);
+    Screened s(m);
+    std::mt19937_64 rng(seed);
+    std::vector<double> drive(f.num_films());
+    auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1p-53 * 2.0 - 1.0; };
+    for (double& q : drive) q = 0.3 * uniform();
+    const double dt = 0.01;
+    for (int k = 0; k < 4000; ++k, ++steps) {
+      Contact c;
+      s.eval.evaluate(f, s.r);
+      if (s.eval.flags().failed()) break;  // an arc beyond a semicircle first
+      const bool screened = s.screen.update(f, s.eval, c);
+      std::string what;
+      const bool invalid = exactly_invalid(f, what);
+      ASSERT_EQ(screened, invalid) << "seed " << seed << " step " << k << ": screen says "
+                                   << (screened ? c.describe() : "nothing") << ", exact check says "
+                                   << (invalid ? what : "valid");
+      if (screened) {
+        ++contacts;
+        break;
+      }
+      s.euler.advance(f, s.r, s.eval, dt);
+      for (int32_t e = 0; e < f.num_films(); ++e) f.kappa[e] += dt * drive[e] * 2.0 / norm(f.chord(2 * e));
+      VertexMotion& mo = s.screen.motion();
+      for (int32_t v = 0; v < f.num_vertices(); ++v) {
+        const Vec2 kick{0.05 * uniform(), 0.05 * uniform()};
+        const Vec2 p = f.box.wrap(f.pos(v) + kick);
+        f.x[v] = p.x;
+        f.y[v] = p.y;
+        mo.path[v] += (std::fabs(kick.x) + std::fabs(kick.y)) * (1.0 + 1e-12) + 1e-12;
+        mo.over += mo.path[v] > static_cast<double>(mo.limit[v]);
+      }
+      f.time += dt;
+    }
+  }
+  EXPECT_GE(contacts, 10) << "too few trials ended in a contact for the test to mean much";
+  EXPECT_GT(steps, 1000);
+}
+
+// A hexagonal froth with film e shrunk to length 1 and the two walls of its left bubble that
+// flank it bent into that bubble by x = kappa d / 2 = s each.
+Froth converging(double s, int32_t e) {
+  Froth f = test::hex_froth_of(16);
+  const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+  const Vec2 c = f.chord(2 * e), mid = f.pos(u) + 0.5 * c;
+  const Vec2 half = (0.5 / norm(c)) * c;
+  const Vec2 pu = f.box.wrap(mid - half), pv = f.box.wrap(mid + half);
+  f.x[u] = pu.x;
+  f.y[u] = pu.y;
+  f.x[v] = pv.x;
+  f.y[v] = pv.y;
+  const int32_t b = f.he_bubble[2 * e];
+  int32_t prev = f.bubble_he[b];
+  while (f.he_next[prev] != 2 * e) prev = f.he_next[prev];
+  for (int32_t h : {prev, f.he_next[2 * e]}) {
+    const double k = -2.0 * s / norm(f.chord(h));  // bulging to the left of h: into b
+    f.kappa[h >> 1] = (h & 1) ? -k : k;
+  }
+  fill_gas(f, 1.0);
+  return f;
+}
+
+// Bisects the bend at which the walls first touch; checks both sides of it exactly.
+void check_threshold(const std::function<Froth(double)>& make, int32_t flanked, double& threshold) {
+  ModelParams m;
+  auto touches = [&](const Froth& f, Contact& c) {
+    Screened s(m);
+    return s.contact(f, c);
+  };
+  Contact c;
+  ASSERT_FALSE(touches(make(0.0), c)) << c.describe();
+  ASSERT_TRUE(touches(make(0.95), c));
+  double lo = 0.0, hi = 0.95;
+  for (int i = 0; i < 50 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (touches(make(mid), c) ? hi : lo) = mid;
+  }
+  threshold = lo;
+  std::string what;
+  const Froth miss = make(lo), hit = make(hi);
+  EXPECT_FALSE(touches(miss, c)) << c.describe();
+  EXPECT_FALSE(exactly_invalid(miss, what)) << what;  // the near miss is a valid froth
+  ASSERT_TRUE(touches(hit, c));
+  EXPECT_TRUE(exactly_invalid(hit, what));
+  EXPECT_FALSE(c.adjacent);
+  EXPECT_EQ(c.between, flanked) << c.describe();
+}
+
+TEST(Contact, ConvergingWallsTriggerANearMissDoesNotAndMirrorImagesAgree) {
+  // The walls are each about 20 long and start 1 apart at 120 degrees to the short film; bent
+  // into their bubble they converge and first touch at one bend s*. Below s* by 1e-12 the
+  // screen must stay silent on a froth that is exactly valid; above, it must name the two
+  // walls and the film they flank. The mirror image has the same s*, to the bisection's
+  // resolution plus round-off of the mirrored coordinates (1e-9).
+  for (int32_t e : {0, 5}) {
+    double direct = 0.0, mirrored = 0.0;
+    check_threshold([&](double s) { return converging(s, e); }, e, direct);
+    // In the mirror image film ids differ: find the film that joins the same vertices.
+    const Froth m0 = mirror(converging(0.0, e));
+    const Froth f0 = converging(0.0, e);
+    int32_t me = -1;
+    for (int32_t k = 0; k < m0.num_films(); ++k) {
+      const int32_t a = m0.he_origin[2 * k], b = m0.he_origin[2 * k + 1];
+      if ((a == f0.he_origin[2 * e] && b == f0.he_origin[2 * e + 1]) ||
+          (b == f0.he_origin[2 * e] && a == f0.he_origin[2 * e + 1]))
+        me = k;
+    }
+    ASSERT_GE(me, 0);
+    check_threshold([&](double s) { return mirror(converging(s, e)); }, me, mirrored);
+    EXPECT_GT(direct, 0.2);
+    EXPECT_NEAR(direct, mirrored, 1e-9) << "film " << e;
+  }
+}
+
+RunParams reproducer_run(bool contacts, int64_t steps, bool validate_processes) {
+  RunParams p;
+  p.dt = 0.01;
+  p.threads = 1;
+  p.t_tilde_end = 0;
+  p.stop_bubbles = 0;
+  p.max_steps = steps;
+  p.checkpoint_steps = 0;
+  p.checkpoint_seconds = 0;
+  p.validate_steps = 0;  // (the exact check of 1000 bubbles is slow here; the end is validated)
+  p.validate_processes = validate_processes;  // full validation after every process
+  p.contacts = contacts;
+  return p;
+}
+
+struct Quiet : RunObserver {
+  void row(const SeriesRow&) override {}
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void event(const TopoEvent& e, const SeriesRow& w) override { kinds.push_back(e.kind + "@" + std::to_string(w.step)); }
+  void failure(const Froth&, const std::string&) override {}
+  std::vector<std::string> kinds;
+};
+
+TEST(Contact, Seed103RunsOnThroughItsContact) {
+  // The reproducer of the issue: data/scenes/long.ini with seed 103 died at step 1393, the two
+  // walls of bubble 370 flanking film 1137 (0.11 long) having crossed at step 1375. With the
+  // screen, the step that makes them touch is taken back and the contact T1 done (its walls
+  // converge, so they are flattened to half their curvature); at step 1451 the same walls,
+  // now meeting at the new vertex, would cross again and are flattened. Every process from
+  // step 1360 on is followed by a full validation. Without the screen the run still dies.
+#ifdef _OPENMP
+  // One thread, as the scene has it (the driver leaves the thread count to its caller).
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+#endif
+  GenerateParams g;
+  g.bubbles = 1000;
+  g.seed = 103;
+  ModelParams m;
+  m.D = 0.2;
+  m.rc = 0.01;
+  {
+    Froth f = generate_froth(g);
+    RunState s;
+    Quiet q;
+    // To step 1360 as fast as the run goes, then on with a full validation after every
+    // process (the exact check of a froth just after a process is slow: its new films are
+    // 0.01 long).
+    ASSERT_EQ(run(f, m, reproducer_run(true, 1360, false), s, q).end, RunEnd::Finished);
+    EXPECT_EQ(s.t1_contact, 0);
+    const RunResult r = run(f, m, reproducer_run(true, 1500, true), s, q);
+    EXPECT_EQ(r.end, RunEnd::Finished) << r.reason;
+    EXPECT_GE(s.t1_contact, 1);
+    EXPECT_GE(s.flatten, 1);
+    ASSERT_TRUE(validate(f).valid());
+    bool at_1374 = false;
+    for (const std::string& k : q.kinds) at_1374 = at_1374 || k == "contact@1374";
+    EXPECT_TRUE(at_1374) << "the contact T1 is done on the froth of step 1374";
+  }
+  {
+    Froth f = generate_froth(g);
+    RunState s;
+    Quiet q;
+    const RunResult r = run(f, m, reproducer_run(false, 1500, false), s, q);
+    EXPECT_EQ(r.end, RunEnd::Failed);
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+}
+
+}  // namespace
+}  // namespace froth
