@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -425,14 +423,9 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     ++s.step;
     f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
   }
-  if (std::getenv("FROTH_CONTACT_STATS")) {
-    const ContactStats& cs = screen.stats();
-    std::fprintf(stderr, "contact screen: %lld full checks, %lld bubble checks, %lld exact tests\n",
-                 (long long)cs.full_checks, (long long)cs.bubble_checks, (long long)cs.exact_tests);
-    int zero = 0;
-    for (double b : screen.budget()) zero += b == 0.0;
-    std::fprintf(stderr, "bubbles with budget 0: %d\n", zero);
-  }
+  result.contact_full_checks = screen.stats().full_checks;
+  result.contact_bubble_checks = screen.stats().bubble_checks;
+  result.contact_exact_tests = screen.stats().exact_tests;
   result.step = s.step;
   s.wall_s = wall_now();
   result.last = make_row(s.wall_s);

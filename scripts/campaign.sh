@@ -69,6 +69,8 @@ one() {  # one seed: run (or resume), then append its line
     /usr/bin/time -a -f "%U %S" -o "$dir.cpu" "$bin" run data/scenes/long.ini -o "$dir" --force \
       --set froth.seed="$seed" "${sets[@]}" >"$dir.log" 2>&1 || true
   fi
+  # A run that was interrupted (the campaign stopped by a signal) gets no line: it resumes next time.
+  grep -q '"status": "interrupted"' "$dir/summary.json" 2>/dev/null && return 0
   "$PY" scripts/campaign_report.py --line "$seed" "$dir" >>"$results"
   if [[ $part == early && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
     rm -f "$dir"/*.h5 "$dir"/snapshots/*.h5
