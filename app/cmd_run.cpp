@@ -268,7 +268,8 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
     << ",\n  \"t1_reverted\": " << r.last.t1_reverted << ",\n  \"t2_3\": " << r.last.t2_3
     << ",\n  \"t2_4\": " << r.last.t2_4 << ",\n  \"t2_5\": " << r.last.t2_5
     << ",\n  \"t2_other\": " << r.last.t2_other << ",\n  \"t1_contact\": " << r.last.t1_contact << ",\n  \"flatten\": " << r.last.flatten << ",\n"
-    << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"bubbles\": "
+    << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"after_processes\": "
+    << r.contact_local_checks << ", \"bubbles\": "
     << r.contact_bubble_checks << ", \"exact_pairs\": " << r.contact_exact_tests << "},\n"
     << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << num(scene.run.dt)
     << "\n}\n";

@@ -274,12 +274,72 @@ bool ContactScreen::full_check(const Froth& f, Contact& c) {
   return false;
 }
 
+bool ContactScreen::sized_for(const Froth& f) const {
+  return center_.size() == static_cast<size_t>(f.num_films()) &&
+         ref_.size() == 2 * static_cast<size_t>(f.num_films()) &&
+         budget_.size() == static_cast<size_t>(f.num_bubbles()) &&
+         motion_.path.size() == static_cast<size_t>(f.num_vertices()) &&
+         motion_.limit.size() == static_cast<size_t>(f.num_vertices());
+}
+
+bool ContactScreen::recheck_todo(const Froth& f, Contact& c) {
+  std::sort(todo_.begin(), todo_.end());
+  todo_.erase(std::unique(todo_.begin(), todo_.end()), todo_.end());
+  for (int32_t b : todo_) {
+    ++stats_.bubble_checks;
+    const double B = bubble_budget(f, b, c);
+    if (B < 0.0) {
+      stamp_ = 0;
+      return true;
+    }
+    budget_[b] = B;
+    mark_checked(f, b);
+  }
+  for (int32_t b : todo_) update_limits(f, b);
+  return false;
+}
+
+bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, Contact& c) {
+  if (stamp_ == 0) return false;  // a full check is due anyway
+  if (changes.vertices.empty() && changes.moves.empty()) return false;
+  for (const TopoChanges::Move& m : changes.moves) {
+    const size_t from = static_cast<size_t>(m.from), to = static_cast<size_t>(m.to);
+    if (m.kind == 'v' && from < motion_.path.size()) {
+      motion_.path[to] = motion_.path[from];
+      motion_.limit[to] = motion_.limit[from];
+      motion_.path.pop_back();
+      motion_.limit.pop_back();
+    } else if (m.kind == 'e' && from < center_.size()) {
+      center_[to] = center_[from];
+      ref_[2 * to] = ref_[2 * from];
+      ref_[2 * to + 1] = ref_[2 * from + 1];
+      center_.pop_back();
+      ref_.resize(ref_.size() - 2);
+    } else if (m.kind == 'b' && from < budget_.size()) {
+      budget_[to] = budget_[from];
+      budget_.pop_back();
+    }
+  }
+  if (!sized_for(f)) {
+    stamp_ = 0;
+    return false;
+  }
+  todo_.clear();
+  for (int32_t v : changes.vertices) {
+    if (v < 0 || v >= f.num_vertices()) continue;
+    for (int j = 0; j < 3; ++j) {
+      const int32_t h = f.vertex_he[3 * v + j];
+      reset_envelope(f, h >> 1);
+      todo_.push_back(f.he_bubble[h]);
+    }
+  }
+  stamp_ = f.topology.value();
+  ++stats_.local_checks;
+  return recheck_todo(f, c);
+}
+
 bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c) {
-  if (stamp_ == 0 || stamp_ != f.topology.value() ||
-      center_.size() != static_cast<size_t>(f.num_films()) ||
-      budget_.size() != static_cast<size_t>(f.num_bubbles()) ||
-      motion_.path.size() != static_cast<size_t>(f.num_vertices()))
-    return full_check(f, c);
+  if (stamp_ == 0 || stamp_ != f.topology.value() || !sized_for(f)) return full_check(f, c);
   todo_.clear();
   if (eval.flags().envelope > 0)
     for (int32_t e : eval.envelope_films()) {
@@ -295,20 +355,7 @@ bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c
     motion_.over = 0;
   }
   if (todo_.empty()) return false;
-  std::sort(todo_.begin(), todo_.end());
-  todo_.erase(std::unique(todo_.begin(), todo_.end()), todo_.end());
-  for (int32_t b : todo_) {
-    ++stats_.bubble_checks;
-    const double B = bubble_budget(f, b, c);
-    if (B < 0.0) {
-      stamp_ = 0;
-      return true;
-    }
-    budget_[b] = B;
-    mark_checked(f, b);
-  }
-  for (int32_t b : todo_) update_limits(f, b);
-  return false;
+  return recheck_todo(f, c);
 }
 
 }  // namespace froth

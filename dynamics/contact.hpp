@@ -51,8 +51,11 @@
 // at the step ends only (mid-step excursions of x are second order in dt, below the
 // resolution of a fixed step).
 //
-// After every change of topology or size (a topological process) the whole froth is checked
-// again (every bubble, every film envelope reset), so element ids may be renumbered freely.
+// After topological processes the screen catches up locally (after_processes): it repeats
+// the compaction moves on its own arrays, resets the envelopes of the films at every vertex
+// the processes moved or made, and checks the bubbles around them afresh; every other bubble
+// kept its vertices and films, so its budget still holds. Any other change of topology or
+// size, and invalidate(), make the next update check the whole froth.
 #pragma once
 
 #include <cstdint>
@@ -60,6 +63,7 @@
 #include <vector>
 
 #include "dynamics/rates.hpp"
+#include "dynamics/topology.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {
@@ -86,7 +90,8 @@ struct Contact {
 };
 
 struct ContactStats {
-  int64_t full_checks = 0;     // whole-froth checks (start, after topological processes)
+  int64_t full_checks = 0;     // whole-froth checks (start, after contacts)
+  int64_t local_checks = 0;    // catching up after topological processes
   int64_t bubble_checks = 0;   // bubbles checked again because a budget or envelope ran out
   int64_t exact_tests = 0;     // pairs decided with exact predicates
 };
@@ -103,6 +108,10 @@ class ContactScreen {
   bool update(const Froth& f, const RateEvaluator& eval, Contact& c);
   // Forces a full check at the next update (after the state was changed by hand).
   void invalidate() { stamp_ = 0; }
+  // Catches up with the topological processes logged in `changes` (before the next step).
+  // Returns true and fills c if a bubble around them has films touching (the processes'
+  // own exact checks make that a failure of theirs).
+  bool after_processes(const Froth& f, const TopoChanges& changes, Contact& c);
 
   VertexMotion& motion() { return motion_; }
   // The films' x envelopes: |x - center[e]| <= envelope_width() (within [-1, 1]).
@@ -113,6 +122,8 @@ class ContactScreen {
 
  private:
   bool full_check(const Froth& f, Contact& c);
+  bool recheck_todo(const Froth& f, Contact& c);
+  bool sized_for(const Froth& f) const;
   // The budget of bubble b at f's present state (>= 0), or -1 with c filled on a contact.
   double bubble_budget(const Froth& f, int32_t b, Contact& c);
   void reset_envelope(const Froth& f, int32_t e);

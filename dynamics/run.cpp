@@ -284,6 +284,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       fail("contact: " + c.describe() + "; no flattening of the two films clears them: " + why);
       return false;
     }
+    topo.changes().clear();  // the screen checks the whole froth next
     record(true);
     if (p.validate_processes && !check("after a contact process")) return false;
     return true;
@@ -326,6 +327,14 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       record(false);
     }
     if (process_failed) break;
+    if (p.contacts) {
+      Contact c;
+      if (screen.after_processes(f, topo.changes(), c)) {
+        fail("contact after a topological process: " + c.describe());
+        break;
+      }
+    }
+    topo.changes().clear();
     if (p.validate_processes && !events.empty() && !check("after a topological process")) break;
     // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
     if (eval.flags().newly_below_ell > 0) {
@@ -424,6 +433,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
   }
   result.contact_full_checks = screen.stats().full_checks;
+  result.contact_local_checks = screen.stats().local_checks;
   result.contact_bubble_checks = screen.stats().bubble_checks;
   result.contact_exact_tests = screen.stats().exact_tests;
   result.step = s.step;

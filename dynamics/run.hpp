@@ -77,9 +77,11 @@ struct RunResult {
   std::string reason;  // what ended the run, for a person
   int64_t step = 0;
   SeriesRow last;      // the state at the end
-  // The contact screen's work in this invocation (contact.hpp): whole-froth checks, bubbles
+  // The contact screen's work in this invocation (contact.hpp): whole-froth checks, local
+  // catch-ups after processes, bubbles
   // checked again, pairs decided with exact predicates.
-  int64_t contact_full_checks = 0, contact_bubble_checks = 0, contact_exact_tests = 0;
+  int64_t contact_full_checks = 0, contact_local_checks = 0, contact_bubble_checks = 0,
+          contact_exact_tests = 0;
 };
 
 class RunObserver {

@@ -237,6 +237,7 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
   }
   reverted = pair == 0 || pair == 2;  // the pair {a2, a1} or {b2, b1}: the old topology
   f.topology.renew();
+  changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
   return neighbourhood_valid(f, touched, why);
 }
 
@@ -284,11 +285,14 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
   for (Split& r : rules) r.switch_only = forced;
   constexpr double kScales[] = {1.0, 0.5, 0.25, 0.125, 0.0};
   constexpr const char* kScaleNames[] = {"", "walls_x0.5", "walls_x0.25", "walls_x0.125", "walls_x0"};
+  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
   for (int k = 0; k < 5; ++k) {
     for (int i = 0; i < 4; ++i) {
       for (int32_t w : flat) f.kappa[w] = kScales[k] * backup_.kappa[w];
       bool reverted = false;
       std::string fail;
+      changes_.vertices.resize(log_v);
+      changes_.moves.resize(log_m);
       if (try_t1(f, e, rules[i], reverted, fail)) {
         ev.kind = reverted ? "T1_reverted" : "T1";
         ev.repair = kRepairNames[i];
@@ -300,6 +304,8 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
       if (i == 0 && k == 0) why = fail;
     }
   }
+  changes_.vertices.resize(log_v);
+  changes_.moves.resize(log_m);
   why = "T1 on film " + std::to_string(e) + " gives no valid froth: " + why;
   return false;
 }
@@ -352,11 +358,18 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
       if (v == from) v = to;
   };
   std::sort(dead_v.rbegin(), dead_v.rend());
-  for (int32_t v : dead_v) renumber(remove_vertex(f, v), v);
+  for (int32_t v : dead_v) {
+    const int32_t from = remove_vertex(f, v);
+    renumber(from, v);
+    for (int32_t& w : changes_.vertices)
+      if (w == from) w = v;
+    changes_.moves.push_back({'v', from, v});
+  }
   std::sort(dead_e.rbegin(), dead_e.rend());
-  for (int32_t e : dead_e) remove_film(f, e);
-  remove_bubble(f, b);
+  for (int32_t e : dead_e) changes_.moves.push_back({'e', remove_film(f, e), e});
+  changes_.moves.push_back({'b', remove_bubble(f, b), b});
   f.topology.renew();
+  changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
   return neighbourhood_valid(f, touched, why);
 }
 
@@ -387,14 +400,19 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
   backup_ = f;
   const std::array<Split, 4> rules = repair_rules();
   std::string first_fail;
+  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
   for (int i = 0; i < 4; ++i) {
     std::string fail;
+    changes_.vertices.resize(log_v);
+    changes_.moves.resize(log_m);
     if (try_t2(f, b, rules[i], fail)) {
       ev.repair = kRepairNames[i];
       events.push_back(ev);
       return true;
     }
     f = backup_;
+    changes_.vertices.resize(log_v);
+    changes_.moves.resize(log_m);
     if (i == 0) first_fail = fail;
     if (ev.sides == 3) break;  // a three-fold vertex has no other resolution
   }

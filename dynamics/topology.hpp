@@ -37,8 +37,26 @@ struct TopoEvent {
   std::string repair;                // empty, or the rule that made it valid
 };
 
+// What the processes since the last clear() changed, for the contact screen to catch up
+// locally: the vertices they moved or made (final ids), and the compaction moves in the order
+// done (element `from`, the last one, moved into slot `to`, then the last slot dropped).
+struct TopoChanges {
+  std::vector<int32_t> vertices;
+  struct Move {
+    char kind;  // 'v' vertex, 'e' film, 'b' bubble
+    int32_t from, to;
+  };
+  std::vector<Move> moves;
+  void clear() {
+    vertices.clear();
+    moves.clear();
+  }
+};
+
 class TopologyEngine {
  public:
+  TopoChanges& changes() { return changes_; }
+
   explicit TopologyEngine(const ModelParams& p, double fresh_time = 0.1)
       : p_(p), fresh_time_(fresh_time) {}
 
@@ -82,6 +100,7 @@ class TopologyEngine {
   ModelParams p_;
   double fresh_time_;
   Froth backup_;
+  TopoChanges changes_;
 };
 
 // Compaction after a T2: removes an element no live element refers to, moving the last one
