@@ -37,32 +37,12 @@ froth::Froth prepared(int64_t n) {
   return f;
 }
 
-void BM_EulerStep(benchmark::State& state) {
-  const int64_t n = state.range(0);
-  const int threads = state.range(1) == 0 ? omp_get_num_procs() : static_cast<int>(state.range(1));
-  omp_set_num_threads(threads);
-  froth::Froth f = prepared(n);
-  froth::ModelParams m;
-  froth::RateEvaluator eval(m);
-  froth::Rates r;
-  froth::ForwardEuler euler;
-  for (auto _ : state) {
-    eval.evaluate(f, r);
-    euler.advance(f, r, eval, 0.01);
-  }
-  state.counters["threads"] = threads;
-  // kIsRate | kInvert turns "items" into seconds per item; items in units of 1e-9 give ns.
-  state.counters["ns_per_bubble_step"] = benchmark::Counter(
-      1e-9 * static_cast<double>(state.iterations()) * static_cast<double>(n),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
 // The same step with the contact screen on, as runs have it (contact.hpp): the curvature
 // envelopes checked in the film pass, the vertex paths accumulated in the update, and the
 // screen's update after each evaluation (bubbles whose budget ran out checked again). The
 // full check of the froth (after a topological process) is done once before timing and
 // reported apart as full_check_us. Goal: at most 5% above BM_EulerStep.
-void BM_EulerStepWithContacts(benchmark::State& state) {
+void step_benchmark(benchmark::State& state, int parts) {
   const int64_t n = state.range(0);
   const int threads = state.range(1) == 0 ? omp_get_num_procs() : static_cast<int>(state.range(1));
   omp_set_num_threads(threads);
@@ -73,8 +53,7 @@ void BM_EulerStepWithContacts(benchmark::State& state) {
   froth::ForwardEuler euler;
   froth::ContactScreen screen;
   // parts: 1 envelopes in the film pass, 2 vertex paths in the update, 4 screen updates; 7 is
-  // what runs do, the others show where the cost goes.
-  const int parts = static_cast<int>(state.range(2));
+  // what runs do, 0 the plain step, the others show where the cost goes.
   eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
   euler.set_motion(&screen.motion());
   froth::Contact c;
@@ -97,6 +76,11 @@ void BM_EulerStepWithContacts(benchmark::State& state) {
   state.counters["ns_per_bubble_step"] = benchmark::Counter(
       1e-9 * static_cast<double>(state.iterations()) * static_cast<double>(n),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_EulerStep(benchmark::State& state) { step_benchmark(state, 0); }
+void BM_EulerStepWithContacts(benchmark::State& state) {
+  step_benchmark(state, static_cast<int>(state.range(2)));
 }
 
 // The contact screen's cost as a ratio, robust to a machine whose speed drifts (this VM's does,
