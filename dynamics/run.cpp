@@ -300,6 +300,15 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
         if (!handle_contact(c)) break;
         continue;  // evaluate again on the new topology, the step is taken again
       }
+      if (p.audit_contacts) {
+        ContactScreen fresh;
+        Contact missed;
+        if (fresh.update(f, eval, missed)) {
+          fail("contact screen audit: a full check finds " + missed.describe() +
+               ", the running screen did not");
+          break;
+        }
+      }
     }
     contact_guard = 0;
     // Topological processes, one after another, each on the froth the previous one left.

@@ -36,6 +36,9 @@ struct RunParams {
   // Screen every step for films that touch away from a shared vertex (contact.hpp) and do
   // the contact T1 they call for. Off only to study what the screen prevents.
   bool contacts = true;
+  // Tests only: after every step, check the whole froth with a fresh screen too and stop if
+  // it finds a contact the running (incremental) screen did not.
+  bool audit_contacts = false;
 };
 
 // Throws InputError naming the first unusable parameter.

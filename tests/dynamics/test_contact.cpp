@@ -199,6 +199,49 @@ TEST(Contact, ConvergingWallsTriggerANearMissDoesNotAndMirrorImagesAgree) {
   }
 }
 
+struct Quiet : RunObserver {
+  void row(const SeriesRow&) override {}
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void event(const TopoEvent& e, const SeriesRow& w) override { kinds.push_back(e.kind + "@" + std::to_string(w.step)); }
+  void failure(const Froth&, const std::string&) override {}
+  std::vector<std::string> kinds;
+};
+
+TEST(Contact, LocalCatchUpAfterProcessesMissesNothing) {
+  // After topological processes the screen catches up locally (after_processes). An
+  // unrelaxed random froth coarsening fast (D = 1) has hundreds of T1s and T2s in its first
+  // steps; at every step a fresh screen checks the whole froth as well and the run stops if
+  // it finds a contact the running screen did not. Full validation every 50 steps.
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+#endif
+  for (uint64_t seed : {3, 4}) {
+    Froth f = test::random_froth(150, seed, 0, 30.0);  // small bubbles: fast coarsening
+    ModelParams m;
+    m.D = 1.0;
+    RunParams p;
+    p.t_tilde_end = 0;
+    p.stop_bubbles = 60;
+    p.max_steps = 6000;
+    p.checkpoint_steps = 0;
+    p.checkpoint_seconds = 0;
+    p.validate_steps = 50;
+    p.audit_contacts = true;
+    RunState s;
+    Quiet q;
+    const RunResult r = run(f, m, p, s, q);
+    EXPECT_EQ(r.end, RunEnd::Finished) << r.reason;
+    EXPECT_GT(s.events, 60) << "seed " << seed;
+    EXPECT_GT(r.contact_local_checks, 30);
+    EXPECT_TRUE(validate(f).valid());
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+}
+
 RunParams reproducer_run(bool contacts, int64_t steps, bool validate_processes) {
   RunParams p;
   p.dt = 0.01;
@@ -214,14 +257,6 @@ RunParams reproducer_run(bool contacts, int64_t steps, bool validate_processes) 
   return p;
 }
 
-struct Quiet : RunObserver {
-  void row(const SeriesRow&) override {}
-  void snapshot(const Froth&, int64_t) override {}
-  void checkpoint(const Froth&, const RunState&) override {}
-  void event(const TopoEvent& e, const SeriesRow& w) override { kinds.push_back(e.kind + "@" + std::to_string(w.step)); }
-  void failure(const Froth&, const std::string&) override {}
-  std::vector<std::string> kinds;
-};
 
 TEST(Contact, Seed103RunsOnThroughItsContact) {
   // The reproducer of the issue: data/scenes/long.ini with seed 103 died at step 1393, the two
