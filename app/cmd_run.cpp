@@ -15,6 +15,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
+#include <cstdlib>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -146,8 +148,24 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
     return it->second;
   };
   RunState s;
-  for (const auto& [key, field] : kStateFields) s.*field = std::stoll(need(key));
-  s.wall_s = std::stod(need("run.wall_s"));
+  for (const auto& [key, field] : kStateFields) {
+    const std::string& text = need(key);
+    int64_t v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    // Counts and indices are never negative (last_row_step is -1 before the first row).
+    const int64_t lowest = std::string(key) == "run.last_row_step" ? -1 : 0;
+    if (ec != std::errc() || end != text.data() + text.size() || v < lowest)
+      throw InputError(file + ": damaged checkpoint: " + key + " = '" + text +
+                       "' is not a whole number >= " + std::to_string(lowest));
+    s.*field = v;
+  }
+  {
+    const std::string& text = need("run.wall_s");
+    char* end = nullptr;
+    s.wall_s = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(s.wall_s) || s.wall_s < 0.0)
+      throw InputError(file + ": damaged checkpoint: run.wall_s = '" + text + "' is not a time");
+  }
   finished = need("run.finished") == "1";
   return s;
 }

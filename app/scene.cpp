@@ -68,6 +68,16 @@ int64_t to_int(const std::string& key, const std::string& v) {
   return static_cast<int64_t>(d);
 }
 
+// A whole number in [lo, hi], refused with the key and the range otherwise (no value wraps
+// around: 2^32 threads is not "all threads").
+int64_t to_int_in(const std::string& key, const std::string& v, int64_t lo, int64_t hi) {
+  const int64_t n = to_int(key, v);
+  if (n < lo || n > hi)
+    throw InputError(key + ": " + v + " is out of range (" + std::to_string(lo) + " to " +
+                     std::to_string(hi) + ")");
+  return n;
+}
+
 std::string trim(std::string s) {
   const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
@@ -90,6 +100,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       std::istringstream line(trim(o.substr(0, eq)) + "=" + o.substr(eq + 1) + "\n");
       po::store(po::parse_config_file(line, desc), vm);
     }
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+      throw InputError(path + ": is a directory, not a scene file");
     std::ifstream in(path);
     if (!in) throw InputError(path + ": cannot read the scene file");
     po::store(po::parse_config_file(in, desc), vm);
@@ -118,7 +131,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   if (seed < 0) throw InputError("froth.seed must be >= 0");
   s.generate.seed = static_cast<uint64_t>(seed);
   s.generate.pressure = to_double("froth.pressure", get("froth.pressure"));
-  s.generate.lloyd = static_cast<int>(to_int("froth.lloyd", get("froth.lloyd")));
+  s.generate.lloyd = static_cast<int>(to_int_in("froth.lloyd", get("froth.lloyd"), 0, 100000));
   const std::string lattice = get("froth.lattice");
   if (lattice == "random") s.generate.lattice = Lattice::Random;
   else if (lattice == "hex") s.generate.lattice = Lattice::Hex;
@@ -130,12 +143,14 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.model.rc = to_double("model.rc", get("model.rc"));
   s.run.integrator = get("integrator.method");
   s.run.dt = to_double("integrator.dt", get("integrator.dt"));
-  s.run.threads = static_cast<int>(to_int("integrator.threads", get("integrator.threads")));
+  // More threads than this are a typing error (libgomp crashes or runs out of memory on them).
+  s.run.threads = static_cast<int>(to_int_in("integrator.threads", get("integrator.threads"), 0, 1024));
   s.run.t_tilde_end = to_double("stop.t_tilde", get("stop.t_tilde"));
   s.run.stop_bubbles = to_int("stop.bubbles", get("stop.bubbles"));
   s.run.wall_seconds = to_double("stop.wall_seconds", get("stop.wall_seconds"));
   s.run.max_steps = to_int("stop.steps", get("stop.steps"));
-  s.run.series_per_decade = static_cast<int>(to_int("output.series_per_decade", get("output.series_per_decade")));
+  s.run.series_per_decade = static_cast<int>(
+      to_int_in("output.series_per_decade", get("output.series_per_decade"), 1, 1000000));
   s.run.series_first = to_double("output.series_first", get("output.series_first"));
   s.run.series_interval = to_double("output.series_interval", get("output.series_interval"));
   {
@@ -149,8 +164,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.run.checkpoint_steps = to_int("output.checkpoint_steps", get("output.checkpoint_steps"));
   s.run.checkpoint_seconds = to_double("output.checkpoint_seconds", get("output.checkpoint_seconds"));
   s.run.validate_steps = to_int("output.validate_steps", get("output.validate_steps"));
-  s.run.contacts = to_int("integrator.contacts", get("integrator.contacts")) != 0;
-  s.run.validate_processes = to_int("output.validate_processes", get("output.validate_processes")) != 0;
+  s.run.contacts = to_int_in("integrator.contacts", get("integrator.contacts"), 0, 1) != 0;
+  s.run.validate_processes =
+      to_int_in("output.validate_processes", get("output.validate_processes"), 0, 1) != 0;
   check_model_params(s.model);
   check_run_params(s.run);
   if (s.input.empty()) {

@@ -375,7 +375,15 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       s.last_row_step = s.step;
       row_done = true;
       if (s.next_row == 0) s.next_row = 1;
-      while (clock >= row_time(p, s.next_row)) ++s.next_row;
+      if (p.series_interval > 0.0) {
+        // Directly, not one row time at a time: an interval far below the step would take
+        // forever (and a row is written at most once a step anyway).
+        const double k = std::floor(clock / p.series_interval) + 1.0;
+        s.next_row = k < 9e18 ? std::max(s.next_row, static_cast<int64_t>(k))
+                              : std::numeric_limits<int64_t>::max();
+      }
+      while (s.next_row < std::numeric_limits<int64_t>::max() && clock >= row_time(p, s.next_row))
+        ++s.next_row;
     }
     if (s.next_snapshot < static_cast<int64_t>(p.snapshot_times.size()) &&
         clock >= p.snapshot_times[s.next_snapshot]) {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "geometry/snapshot.hpp"
 #include "support.hpp"
 
 extern char** environ;
@@ -274,4 +275,59 @@ TEST(RunCli, OneProcessPerRunDirectory) {
   ::close(fd);
   EXPECT_EQ(run("--resume " + out + " --set stop.t_tilde=4", dir).status, 0);
   EXPECT_NE(slurp(out + "/timeseries.csv"), series);
+}
+
+// Issue 12, bad values: numbers that would wrap or crash libgomp, a directory as the scene,
+// and a row interval far below the step (it used to hang, deaf to signals).
+TEST(RunCli, HostileSceneValuesGetAClearRefusal) {
+  ScratchDir dir("run_hostile");
+  std::ofstream(dir.file("s.ini")) << kScene;
+  for (const char* set : {"integrator.threads=100000", "integrator.threads=1e9",
+                          "integrator.threads=4294967295", "integrator.threads=4294967296",
+                          "froth.lloyd=3e9", "integrator.contacts=2"}) {
+    const Result r = run(dir.file("s.ini") + " -o " + dir.file("out") + " --set " + set, dir);
+    EXPECT_EQ(r.status, 2) << set << ": " << r.err;
+    EXPECT_NE(r.err.find("out of range"), std::string::npos) << set << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("out"))) << set;
+  }
+  fs::create_directories(dir.file("scene_dir"));
+  const Result d = run(dir.file("scene_dir") + " -o " + dir.file("out"), dir);
+  EXPECT_EQ(d.status, 2) << d.err;
+  EXPECT_NE(d.err.find("is a directory"), std::string::npos) << d.err;
+  EXPECT_FALSE(fs::exists(dir.file("out")));
+  // Rows every 1e-300 of t~: one row a step, and the run ends.
+  const Result tiny = run(dir.file("s.ini") + " -o " + dir.file("tiny") +
+                              " --set output.series_interval=1e-300 --set stop.steps=20 --set stop.t_tilde=0",
+                          dir);
+  ASSERT_EQ(tiny.status, 0) << tiny.err;
+  std::istringstream rows(slurp(dir.file("tiny/timeseries.csv")));
+  int lines = 0;
+  for (std::string l; std::getline(rows, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 21);  // header, step 0, then every step
+}
+
+// Issue 12, damaged run directories: run-state fields that are not numbers, or negative counts
+// that would cut the logs back, are refused on --resume and nothing changes.
+TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
+  ScratchDir dir("run_damaged_state");
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\nthreads = 1\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("out") + " --set stop.t_tilde=2", dir).status, 0);
+  const std::string ckpt = dir.file("out/checkpoint.h5");
+  const froth::Froth good = froth::read_snapshot(ckpt);
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"run.step", "abc"}, {"run.wall_s", "nan"}, {"run.wall_s", "x"}, {"run.events", "-1"},
+           {"run.rows", "-3"}, {"run.step", "12abc"}}) {
+    froth::Froth bad = good;
+    bad.meta[key] = value;
+    fs::remove(ckpt);
+    froth::write_snapshot(bad, ckpt);
+    const std::string series = slurp(dir.file("out/timeseries.csv")), events = slurp(dir.file("out/events.csv"));
+    const std::string before = slurp(ckpt);
+    const Result r = run("--resume " + dir.file("out") + " --set stop.t_tilde=4", dir);
+    EXPECT_EQ(r.status, 2) << key << " = " << value << ": " << r.err;
+    EXPECT_NE(r.err.find(key), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(dir.file("out/timeseries.csv")), series);
+    EXPECT_EQ(slurp(dir.file("out/events.csv")), events);
+    EXPECT_EQ(slurp(ckpt), before);
+  }
 }
