@@ -412,6 +412,14 @@ int cmd_run(const std::vector<std::string>& args) {
     Froth f = read_snapshot((dir / "checkpoint.h5").string());
     bool finished = false;
     RunState state = get_state(f.meta, (dir / "checkpoint.h5").string(), finished);
+    // The checkpoint is an input froth like any other: the run never goes on from a damaged
+    // one (nothing in the directory has changed yet).
+    {
+      const ValidationReport v = validate(f);
+      if (!v.valid())
+        throw InputError((dir / "checkpoint.h5").string() + ": damaged checkpoint, the froth is not valid: " +
+                         v.problems.front().message + " (run froth validate on it)");
+    }
     if (finished && sets.empty()) {
       std::cout << resume << ": the run has finished already (use --set to extend it)\n";
       return kOk;

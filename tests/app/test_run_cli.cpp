@@ -330,4 +330,18 @@ TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
     EXPECT_EQ(slurp(dir.file("out/events.csv")), events);
     EXPECT_EQ(slurp(ckpt), before);
   }
+  // A damaged froth in the checkpoint: two next pointers swapped, a negative amount of gas.
+  for (int which = 0; which < 2; ++which) {
+    froth::Froth bad = good;
+    if (which == 0) std::swap(bad.he_next[0], bad.he_next[5]);
+    else bad.gas[0] = -1.0;
+    fs::remove(ckpt);
+    froth::write_snapshot(bad, ckpt);
+    const std::string series = slurp(dir.file("out/timeseries.csv")), before = slurp(ckpt);
+    const Result r = run("--resume " + dir.file("out") + " --set stop.t_tilde=4", dir);
+    EXPECT_EQ(r.status, 2) << which << ": " << r.err;
+    EXPECT_NE(r.err.find("damaged checkpoint"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(dir.file("out/timeseries.csv")), series);
+    EXPECT_EQ(slurp(ckpt), before);
+  }
 }
