@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -27,7 +28,9 @@ std::string json_string(const std::string& s) {
   return o + "\"";
 }
 
+// A JSON number; JSON has no NaN or infinity, so a damaged file's non-finite value is null.
 std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
   std::ostringstream s;
   s.precision(17);
   s << v;

@@ -124,3 +124,16 @@ TEST(Cli, ExistingOutputIsKeptWithoutForce) {
   EXPECT_EQ(run("generate --bubbles 60 --force -o " + f, dir).status, 0);
   EXPECT_NE(slurp(f), before);
 }
+
+// Issue 12, case 6: a damaged snapshot with a non-finite time or box still gets valid JSON
+// from validate --json (null where JSON has no number), and is reported invalid.
+TEST(Cli, ValidateJsonStaysJsonForNonFiniteValues) {
+  ScratchDir dir("cli_json_values");
+  froth::Froth f = froth::test::random_froth(30, 1);
+  f.time = std::nan("");
+  froth::write_snapshot(f, dir.file("t.h5"));
+  const Result r = run("validate " + dir.file("t.h5") + " --json", dir);
+  EXPECT_NE(r.out.find("\"time\": null"), std::string::npos) << r.out;
+  for (const char* bad : {"nan", "inf"}) EXPECT_EQ(r.out.find(bad), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.front(), '{');
+}
