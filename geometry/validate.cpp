@@ -120,7 +120,6 @@ void check_structure(const Froth& f, ValidationReport& r) {
     add_problem(r, "euler", "V - E + F = " + str(static_cast<int64_t>(V) - E + F) +
                 " (must be 0 on a torus): V = " + str(V) + ", E = " + str(E) + ", F = " + str(F), {});
   // Stable ids are unique and below next_bubble_id.
-  std::vector<int32_t> owner;
   const bool ids_in_range = std::all_of(f.bubble_id.begin(), f.bubble_id.end(), [&](int64_t id) {
     return id >= 0 && id < f.next_bubble_id;
   });
@@ -131,14 +130,15 @@ void check_structure(const Froth& f, ValidationReport& r) {
                     " outside [0, next_bubble_id)", {b});
     return;
   }
-  owner.assign(static_cast<size_t>(f.next_bubble_id), -1);
-  for (int32_t b = 0; b < F; ++b) {
-    int32_t& o = owner[static_cast<size_t>(f.bubble_id[b])];
-    if (o >= 0)
-      add_problem(r, "bubble_id", "bubbles " + str(o) + " and " + str(b) + " share the id " +
-                  str(f.bubble_id[b]), {o, b});
-    o = b;
-  }
+  // By sorting, not by a table of next_bubble_id entries: ids are never reused, so
+  // next_bubble_id may be large (and a damaged file may say 2^62).
+  std::vector<std::pair<int64_t, int32_t>> ids(static_cast<size_t>(F));
+  for (int32_t b = 0; b < F; ++b) ids[static_cast<size_t>(b)] = {f.bubble_id[b], b};
+  std::sort(ids.begin(), ids.end());
+  for (size_t k = 1; k < ids.size(); ++k)
+    if (ids[k].first == ids[k - 1].first)
+      add_problem(r, "bubble_id", "bubbles " + str(ids[k - 1].second) + " and " + str(ids[k].second) +
+                  " share the id " + str(ids[k].first), {ids[k - 1].second, ids[k].second});
 }
 
 void check_geometry(const Froth& f, const ValidateOptions& opt, ValidationReport& r) {

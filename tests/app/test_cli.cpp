@@ -137,3 +137,19 @@ TEST(Cli, ValidateJsonStaysJsonForNonFiniteValues) {
   for (const char* bad : {"nan", "inf"}) EXPECT_EQ(r.out.find(bad), std::string::npos) << r.out;
   EXPECT_EQ(r.out.front(), '{');
 }
+
+// Issue 12, case 1: a huge next_bubble_id (ids are never reused, so it is legal, if odd) no
+// longer makes validate, export or run allocate a table that size and abort.
+TEST(Cli, HugeNextBubbleIdIsNoAllocation) {
+  ScratchDir dir("cli_next_id");
+  for (int64_t next : {int64_t{1000000000000}, int64_t{1} << 62}) {
+    froth::Froth f = froth::test::random_froth(30, 1);
+    f.next_bubble_id = next;
+    std::filesystem::remove(dir.file("f.h5"));
+    froth::write_snapshot(f, dir.file("f.h5"));
+    const Result v = run("validate " + dir.file("f.h5"), dir);
+    EXPECT_EQ(v.status, 0) << next << ": " << v.err;
+    const Result e = run("export " + dir.file("f.h5") + " --format svg --force -o " + dir.file("f.svg"), dir);
+    EXPECT_EQ(e.status, 0) << next << ": " << e.err;
+  }
+}
