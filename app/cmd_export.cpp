@@ -1,3 +1,4 @@
+#include <cmath>
 #include <iostream>
 
 #include "app/cli.hpp"
@@ -32,7 +33,8 @@ int cmd_export(const std::vector<std::string>& args) {
     return kOk;
   if (format != "svg" && format != "vtp" && format != "arr" && format != "fe")
     throw InputError("unknown --format '" + format + "' (choose svg, vtp, arr or fe)");
-  if (eo.tolerance < 0.0) throw InputError("--tolerance must be >= 0");
+  if (!(eo.tolerance >= 0.0) || !std::isfinite(eo.tolerance))
+    throw InputError("--tolerance must be a finite number >= 0 (0: the default)");
   if (eo.svg_width < 16) throw InputError("--width must be at least 16 pixels");
   refuse_overwrite(out, vm.count("force") > 0);
   const Froth f = read_snapshot(file);

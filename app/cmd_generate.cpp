@@ -12,13 +12,13 @@ namespace froth::cli {
 int cmd_generate(const std::vector<std::string>& args) {
   GenerateParams p;
   std::string out, lattice = "random";
-  long long bubbles = 0;
+  long long bubbles = 0, seed = 1;
   po::options_description o("generate options");
   o.add_options()
       ("bubbles,n", po::value<long long>(&bubbles)->required(), "number of bubbles N0 (required)")
       ("mean-area", po::value<double>(&p.mean_area)->default_value(1e3),
        "mean bubble area A0; the box side is sqrt(N0*A0)")
-      ("seed", po::value<uint64_t>(&p.seed)->default_value(1), "random seed")
+      ("seed", po::value<long long>(&seed)->default_value(1), "random seed (>= 0)")
       ("pressure", po::value<double>(&p.pressure)->default_value(1.0),
        "initial pressure P0: bubble b gets gas P0*A_b")
       ("lloyd", po::value<int>(&p.lloyd)->default_value(0),
@@ -40,6 +40,9 @@ int cmd_generate(const std::vector<std::string>& args) {
   else if (lattice == "hex") p.lattice = Lattice::Hex;
   else throw InputError("--lattice must be random or hex (got '" + lattice + "')");
   p.bubbles = bubbles;
+  // As in a scene: -1 is refused, not read as 2^64 - 1.
+  if (seed < 0) throw InputError("--seed must be >= 0 (got " + std::to_string(seed) + ")");
+  p.seed = static_cast<uint64_t>(seed);
   refuse_overwrite(out, vm.count("force") > 0);
   const Froth f = generate_froth(p);
   const ValidationReport r = validate(f);

@@ -115,8 +115,10 @@ void spatial_order(std::vector<Vec2>& pts, double L) {
 Froth generate_froth(const GenerateParams& p) {
   if (p.bubbles < 1) throw InputError("--bubbles must be at least 1 (got " + text(p.bubbles) + ")");
   if (p.bubbles > 50'000'000) throw InputError("--bubbles is limited to 5e7");
-  if (!(p.mean_area > 0.0) || !std::isfinite(p.mean_area))
-    throw InputError("--mean-area must be a positive number (got " + text(p.mean_area) + ")");
+  // Bounded so that box sides and areas stay far inside double range (1e300 used to get
+  // through here and fail in the triangulation, exit 1).
+  if (!(p.mean_area >= 1e-100 && p.mean_area <= 1e100))
+    throw InputError("--mean-area must be a number between 1e-100 and 1e100 (got " + text(p.mean_area) + ")");
   if (!(p.pressure > 0.0) || !std::isfinite(p.pressure))
     throw InputError("--pressure must be a positive number (got " + text(p.pressure) + ")");
   if (p.lloyd < 0) throw InputError("--lloyd must be >= 0 (got " + text(p.lloyd) + ")");

@@ -153,3 +153,20 @@ TEST(Cli, HugeNextBubbleIdIsNoAllocation) {
     EXPECT_EQ(e.status, 0) << next << ": " << e.err;
   }
 }
+
+// Issue 12, case 10b: values that used to wrap or mean something else are refused, exit 2.
+TEST(Cli, WrappingAndNonFiniteFlagsAreRefused) {
+  ScratchDir dir("cli_wrapping");
+  const Result seed = run("generate --bubbles 50 --seed -1 -o " + dir.file("a.h5"), dir);
+  EXPECT_EQ(seed.status, 2) << seed.err;
+  EXPECT_NE(seed.err.find("--seed"), std::string::npos) << seed.err;
+  const Result area = run("generate --bubbles 50 --mean-area 1e300 -o " + dir.file("b.h5"), dir);
+  EXPECT_EQ(area.status, 2) << area.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("a.h5")) || std::filesystem::exists(dir.file("b.h5")));
+  ASSERT_EQ(run("generate --bubbles 50 -o " + dir.file("c.h5"), dir).status, 0);
+  for (const char* tol : {"nan", "inf", "-1"}) {
+    const Result t = run("export " + dir.file("c.h5") + " --format vtp --tolerance " + tol + " -o " + dir.file("c.vtp"), dir);
+    EXPECT_EQ(t.status, 2) << tol << ": " << t.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("c.vtp"))) << tol;
+  }
+}
