@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <cstdio>
+
 #include <cstring>
 #include <filesystem>
 #include <type_traits>
@@ -114,8 +116,39 @@ class Reader {
     Hid at(H5Aopen(where, name, H5P_DEFAULT), H5Aclose);
     if (at < 0) damaged(std::string("missing attribute '") + name + "'");
     Hid type(H5Aget_type(at), H5Tclose);
-    if (H5Tget_class(type) != H5T_STRING) damaged(std::string("attribute '") + name + "' is not text");
-    std::vector<char> buf(H5Tget_size(type) + 1, '\0');
+    Hid space(H5Aget_space(at), H5Sclose);
+    if (H5Sget_simple_extent_npoints(space) != 1)
+      damaged(std::string("attribute '") + name + "' is not a single value");
+    const H5T_class_t cls = H5Tget_class(type);
+    // Numbers (h5py writes a Python int or float as one) are taken as their text.
+    if (cls == H5T_INTEGER) {
+      long long v = 0;
+      if (H5Aread(at, H5T_NATIVE_LLONG, &v) < 0) damaged(std::string("cannot read attribute ") + name);
+      return std::to_string(v);
+    }
+    if (cls == H5T_FLOAT) {
+      double v = 0.0;
+      if (H5Aread(at, H5T_NATIVE_DOUBLE, &v) < 0) damaged(std::string("cannot read attribute ") + name);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+      return buf;
+    }
+    if (cls != H5T_STRING) damaged(std::string("attribute '") + name + "' is not text");
+    if (H5Tis_variable_str(type) > 0) {
+      // A variable-length string (what h5py writes for a Python str).
+      Hid mem(H5Tcopy(H5T_C_S1), H5Tclose);
+      H5Tset_size(mem, H5T_VARIABLE);
+      H5Tset_cset(mem, H5Tget_cset(type));
+      char* text = nullptr;
+      if (H5Aread(at, mem, &text) < 0 || text == nullptr)
+        damaged(std::string("cannot read attribute ") + name);
+      std::string out(text);
+      H5free_memory(text);
+      return out;
+    }
+    const size_t size = H5Tget_size(type);
+    if (size == 0 || size > (1u << 20)) damaged(std::string("attribute '") + name + "' has an unusable size");
+    std::vector<char> buf(size + 1, '\0');
     Hid mem(H5Tcopy(type), H5Tclose);
     if (H5Aread(at, mem, buf.data()) < 0) damaged(std::string("cannot read attribute ") + name);
     return std::string(buf.data());

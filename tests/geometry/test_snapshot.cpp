@@ -130,3 +130,45 @@ TEST(Snapshot, DamagedSnapshotNamesWhatIsWrong) {
   }
   EXPECT_NE(error_of(dir.file("g.h5")).find("out of range"), std::string::npos);
 }
+
+// Issue 12, cases 5 and 10b: h5py rewrites string attributes as variable-length strings and
+// writes Python numbers as numbers. Both layouts read correctly: the format is recognised,
+// parameters come back as their text, not as pointer bytes and not refused.
+TEST(Snapshot, VariableLengthStringsAndNumericParametersRead) {
+  ScratchDir dir("snap_vlen");
+  Froth f0 = test::random_froth(50, 2);
+  write_snapshot(f0, dir.file("f.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("f.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t str = H5Tcopy(H5T_C_S1);
+    H5Tset_size(str, H5T_VARIABLE);
+    H5Tset_cset(str, H5T_CSET_UTF8);
+    const hid_t scalar = H5Screate(H5S_SCALAR);
+    auto put_text = [&](hid_t where, const char* name, const char* text) {
+      if (H5Aexists(where, name) > 0) H5Adelete(where, name);
+      const hid_t at = H5Acreate2(where, name, str, scalar, H5P_DEFAULT, H5P_DEFAULT);
+      H5Awrite(at, str, &text);
+      H5Aclose(at);
+    };
+    put_text(file, "format", "froth-snapshot");
+    const hid_t gp = H5Gopen2(file, "parameters", H5P_DEFAULT);
+    put_text(gp, "note", "edited with h5py");
+    const long long seven = 7;
+    const hid_t ia = H5Acreate2(gp, "count", H5T_STD_I64LE, scalar, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(ia, H5T_NATIVE_LLONG, &seven);
+    H5Aclose(ia);
+    const double half = 0.5;
+    const hid_t fa = H5Acreate2(gp, "ratio", H5T_IEEE_F64LE, scalar, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(fa, H5T_NATIVE_DOUBLE, &half);
+    H5Aclose(fa);
+    H5Gclose(gp);
+    H5Sclose(scalar);
+    H5Tclose(str);
+    H5Fclose(file);
+  }
+  const Froth f = read_snapshot(dir.file("f.h5"));
+  EXPECT_EQ(f.meta.at("note"), "edited with h5py");
+  EXPECT_EQ(f.meta.at("count"), "7");
+  EXPECT_EQ(f.meta.at("ratio"), "0.5");
+  EXPECT_EQ(f.x, f0.x);
+}
