@@ -171,6 +171,14 @@ class Reader {
     if (n < 0 || static_cast<size_t>(n) != expected * cols)
       damaged(std::string("dataset '") + name + "' has " + std::to_string(n) + " entries, expected " +
               std::to_string(expected * cols));
+    {
+      // HDF5 converts between number types silently: ids stored as floats would be truncated.
+      Hid type(H5Dget_type(ds), H5Tclose);
+      const H5T_class_t cls = H5Tget_class(type);
+      if (std::is_integral_v<T> ? cls != H5T_INTEGER : cls != H5T_FLOAT)
+        damaged(std::string("dataset '") + name + "' must hold " +
+                (std::is_integral_v<T> ? "integers" : "floating-point numbers"));
+    }
     std::vector<T> v(expected * cols);
     if (H5Dread(ds, memtype<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       damaged(std::string("cannot read dataset '") + name + "' (truncated file?)");

@@ -172,3 +172,26 @@ TEST(Snapshot, VariableLengthStringsAndNumericParametersRead) {
   EXPECT_EQ(f.meta.at("ratio"), "0.5");
   EXPECT_EQ(f.x, f0.x);
 }
+
+// Issue 12, case 4: ids stored as float64 with non-integer values are refused, not truncated.
+TEST(Snapshot, IdsStoredAsFloatsAreRefused) {
+  ScratchDir dir("snap_float_ids");
+  const Froth f = test::random_froth(50, 3);
+  write_snapshot(f, dir.file("f.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("f.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hsize_t n = static_cast<hsize_t>(f.num_films());
+    std::vector<double> tail(n);
+    for (hsize_t k = 0; k < n; ++k) tail[k] = f.he_origin[2 * k] + 0.25;
+    H5Ldelete(file, "films/tail", H5P_DEFAULT);
+    const hid_t space = H5Screate_simple(1, &n, nullptr);
+    const hid_t ds = H5Dcreate2(file, "films/tail", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, tail.data());
+    H5Dclose(ds);
+    H5Sclose(space);
+    H5Fclose(file);
+  }
+  const std::string err = error_of(dir.file("f.h5"));
+  EXPECT_NE(err.find("films/tail"), std::string::npos) << err;
+  EXPECT_NE(err.find("integers"), std::string::npos) << err;
+}
