@@ -81,8 +81,7 @@ int film_region(Vec2 a, Vec2 c, double lo, double hi, Vec2* out) {
   auto side = [&](double x, double sign) {
     // t = tan(alpha / 2); the cut at height K = t / 2 (of d) meets the tangent lines at
     // l = (1 - t^2) / 4 from either end.
-    const double t = x / (1.0 + std::sqrt(std::max(0.0, 1.0 - x * x)));
-    const double K = 0.5 * t, l = 0.25 * (1.0 - t * t);
+    const double K = sagitta_ratio(x), t = 2.0 * K, l = 0.25 * (1.0 - t * t);
     return std::pair<Vec2, Vec2>{a + l * c + (sign * K) * r, a + (1.0 - l) * c + (sign * K) * r};
   };
   if (hi > 0.0) {
