@@ -112,6 +112,19 @@ void spatial_order(std::vector<Vec2>& pts, double L) {
 
 }  // namespace
 
+std::vector<Vec2> random_points(int64_t n, double L, uint64_t seed) {
+  const Box box{L, L};
+  std::mt19937_64 rng(seed);
+  std::vector<Vec2> pts(static_cast<size_t>(n));
+  for (auto& q : pts) {
+    const double qx = L * uniform01(rng);
+    const double qy = L * uniform01(rng);
+    q = box.wrap({qx, qy});
+  }
+  spatial_order(pts, L);
+  return pts;
+}
+
 Froth generate_froth(const GenerateParams& p) {
   if (p.bubbles < 1) throw InputError("--bubbles must be at least 1 (got " + text(p.bubbles) + ")");
   if (p.bubbles > 50'000'000) throw InputError("--bubbles is limited to 5e7");
@@ -133,15 +146,7 @@ Froth generate_froth(const GenerateParams& p) {
   } else {
     const int32_t n = static_cast<int32_t>(p.bubbles);
     const double L = std::sqrt(static_cast<double>(n) * p.mean_area);
-    const Box box{L, L};
-    std::mt19937_64 rng(p.seed);
-    std::vector<Vec2> pts(n);
-    for (auto& q : pts) {
-      const double qx = L * uniform01(rng);
-      const double qy = L * uniform01(rng);
-      q = box.wrap({qx, qy});
-    }
-    spatial_order(pts, L);
+    std::vector<Vec2> pts = random_points(n, L, p.seed);
     try {
       f = voronoi_froth(L, pts);
       for (int it = 0; it < p.lloyd; ++it) {

@@ -25,6 +25,11 @@ struct GenerateParams {
 // Deterministic for given parameters. Records the parameters in Froth::meta.
 Froth generate_froth(const GenerateParams& p);
 
+// The generating points of a random froth of n bubbles in the box [0, L)^2 (before any Lloyd
+// iteration), in bubble order: uniform from a 64-bit Mersenne twister seeded with `seed`, sorted
+// along a Morton curve. Bubble b of generate_froth is the Voronoi cell of point b.
+std::vector<Vec2> random_points(int64_t n, double L, uint64_t seed);
+
 // The periodic Voronoi froth of the given points (the bubbles, in point order) in the square
 // box [0, L)^2. Throws GeometryError for duplicate points, cocircular points (a four-fold
 // Voronoi vertex), or too few points for a 1-sheeted periodic triangulation.

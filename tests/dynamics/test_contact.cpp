@@ -1,6 +1,7 @@
 // The contact screen (dynamics/contact.hpp): every contact is found in the step it appears,
 // never one that is not there; converging walls trigger, a near miss does not, and so do
-// their mirror images; the reproducer of a run that used to die (seed 103) now runs on.
+// their mirror images; the runs that used to die (seed 103 of the issue, seeds 62 and 65 of the
+// campaign), cut down to a few dozen bubbles, now run on.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -14,6 +15,7 @@
 #include "dynamics/integrator.hpp"
 #include "dynamics/run.hpp"
 #include "dynamics/topology.hpp"
+#include "geometry/generate.hpp"
 #include "geometry/validate.hpp"
 #include "support.hpp"
 
@@ -258,52 +260,131 @@ RunParams reproducer_run(bool contacts, int64_t steps, bool validate_processes) 
 }
 
 
-TEST(Contact, Seed103RunsOnThroughItsContact) {
-  // The reproducer of the issue: data/scenes/long.ini with seed 103 died at step 1393, the two
-  // walls of bubble 370 flanking film 1137 (0.11 long) having crossed at step 1375. With the
-  // screen, the step that makes them touch is taken back and the contact T1 done (its walls
-  // converge, so they are flattened to half their curvature); at step 1451 the same walls,
-  // now meeting at the new vertex, would cross again and are flattened. Every process from
-  // step 1360 on is followed by a full validation. Without the screen the run still dies.
+// The seeds whose runs used to die, cut down to the few bubbles that matter. A random froth of
+// data/scenes/long.ini is the Voronoi froth of random_points(1000, 1000, seed). The points
+// within a square window of side W around the point of one bubble, in a periodic box of side
+// W, make a froth whose cells near the centre are the very cells of the 1000-bubble froth
+// (they start as they did) and whose outer cells close the box. With the model of the
+// reference setting, 20-30 such bubbles rerun the contact of the full run: the same walls of
+// the same bubbles meet, a few dozen steps earlier or later than in the full froth.
+struct CutDown {
+  Froth froth;
+  std::vector<int64_t> origin;  // bubble -> its id in the 1000-bubble froth
+};
+
+CutDown cut_down(uint64_t seed, int32_t bubble, double W) {
+  const double L = 1000.0;  // sqrt(1000 bubbles * mean area 1000)
+  const std::vector<Vec2> pts = random_points(1000, L, seed);
+  const Vec2 c = pts[static_cast<size_t>(bubble)];
+  std::vector<Vec2> window;
+  CutDown d;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    double dx = pts[i].x - c.x, dy = pts[i].y - c.y;
+    dx -= L * std::round(dx / L);
+    dy -= L * std::round(dy / L);
+    if (std::fabs(dx) < W / 2 && std::fabs(dy) < W / 2) {
+      window.push_back({dx + W / 2, dy + W / 2});
+      d.origin.push_back(static_cast<int64_t>(i));
+    }
+  }
+  d.froth = voronoi_froth(W, window);
+  fill_gas(d.froth, 1.0);
+  return d;
+}
+
+// Records the contact events (kind@step:bubbles, ids of the 1000-bubble froth).
+struct ContactLog : RunObserver {
+  explicit ContactLog(const std::vector<int64_t>& o) : origin(o) {}
+  void row(const SeriesRow&) override {}
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void event(const TopoEvent& e, const SeriesRow& w) override {
+    if (e.kind != "contact" && e.kind != "flatten") return;
+    std::string s = e.kind + ":";
+    for (size_t i = 0; i < e.bubbles.size(); ++i) {
+      if (i) s += ';';
+      s += std::to_string(origin.at(static_cast<size_t>(e.bubbles[i])));
+    }
+    events.push_back(s);
+    if (first_step < 0) first_step = w.step;
+  }
+  void failure(const Froth&, const std::string&) override {}
+  const std::vector<int64_t>& origin;
+  std::vector<std::string> events;
+  int64_t first_step = -1;
+};
+
+struct Reproducer {
+  uint64_t seed;
+  int32_t bubble;     // the bubble around which the froth is cut
+  int64_t steps;      // run this long (past the contacts of the full run)
+  std::vector<std::string> expected;  // the contact events of the full run, in order
+};
+
+void check_reproducer(const Reproducer& rep) {
 #ifdef _OPENMP
   // One thread, as the scene has it (the driver leaves the thread count to its caller).
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
 #endif
-  GenerateParams g;
-  g.bubbles = 1000;
-  g.seed = 103;
-  ModelParams m;
+  ModelParams m;  // the reference setting of data/scenes/long.ini
   m.D = 0.2;
   m.rc = 0.01;
+  int64_t first_contact = -1;
   {
-    Froth f = generate_froth(g);
+    CutDown d = cut_down(rep.seed, rep.bubble, 150.0);
+    ASSERT_GE(d.froth.num_bubbles(), 15);
+    ASSERT_LE(d.froth.num_bubbles(), 40);
     RunState s;
-    Quiet q;
-    // To step 1360 as fast as the run goes, then on with a full validation after every
-    // process (the exact check of a froth just after a process is slow: its new films are
-    // 0.01 long).
-    ASSERT_EQ(run(f, m, reproducer_run(true, 1360, false), s, q).end, RunEnd::Finished);
-    EXPECT_EQ(s.t1_contact, 0);
-    const RunResult r = run(f, m, reproducer_run(true, 1500, true), s, q);
+    ContactLog log(d.origin);
+    RunParams p = reproducer_run(true, rep.steps, true);  // full validation after every process
+    p.validate_steps = 10;                                  // and every 10 steps
+    const RunResult r = run(d.froth, m, p, s, log);
     EXPECT_EQ(r.end, RunEnd::Finished) << r.reason;
-    EXPECT_GE(s.t1_contact, 1);
-    EXPECT_GE(s.flatten, 1);
-    ASSERT_TRUE(validate(f).valid());
-    bool at_1374 = false;
-    for (const std::string& k : q.kinds) at_1374 = at_1374 || k == "contact@1374";
-    EXPECT_TRUE(at_1374) << "the contact T1 is done on the froth of step 1374";
+    ASSERT_TRUE(validate(d.froth).valid());
+    ASSERT_GE(log.events.size(), rep.expected.size());
+    for (size_t i = 0; i < rep.expected.size(); ++i)
+      EXPECT_EQ(log.events[i], rep.expected[i]) << "contact event " << i;
+    first_contact = log.first_step;
   }
   {
-    Froth f = generate_froth(g);
+    // Without the screen the same froth is found crossed (or out of cyclic order) by the
+    // validation of every 10 steps, within 10 steps of where the screen saw the contact.
+    CutDown d = cut_down(rep.seed, rep.bubble, 150.0);
     RunState s;
-    Quiet q;
-    const RunResult r = run(f, m, reproducer_run(false, 1500, false), s, q);
+    ContactLog log(d.origin);
+    RunParams p = reproducer_run(false, rep.steps, false);
+    p.validate_steps = 10;
+    const RunResult r = run(d.froth, m, p, s, log);
     EXPECT_EQ(r.end, RunEnd::Failed);
+    EXPECT_GE(r.step, first_contact);
+    EXPECT_LE(r.step, first_contact + 10) << r.reason;
   }
 #ifdef _OPENMP
   omp_set_num_threads(threads);
 #endif
+}
+
+TEST(Contact, Seed103CutDownRunsOnThroughItsContact) {
+  // The reproducer of the issue: seed 103 died at step 1393, the two walls of bubble 370
+  // flanking film 1137 (0.11 long) having crossed at step 1375. With the screen, the step that
+  // makes them touch is taken back and the contact T1 done on bubbles 351, 370, 371, 368 (its
+  // walls converge, so they are flattened to half their curvature); later the same walls, now
+  // meeting at the new vertex, would cross again and are flattened.
+  check_reproducer({103, 370, 1500, {"contact:351;370;371;368", "flatten:370;368;371"}});
+}
+
+TEST(Contact, Seed62CutDownRunsOnThroughItsContacts) {
+  // Seed 62 (campaign, early part): two contact T1s in bubble 829, then two walls of 829 at
+  // one vertex close on each other again and again and are flattened each time.
+  check_reproducer({62, 829, 3200, {"contact:829;830;827;844", "contact:829;844;827;828",
+                                    "flatten:829;827;828", "flatten:829;827;828"}});
+}
+
+TEST(Contact, Seed65CutDownRunsOnThroughItsContact) {
+  // Seed 65 (campaign, early part): two walls of bubble 336 meeting at a vertex close on each
+  // other at step 791 of the full run; they are flattened.
+  check_reproducer({65, 338, 1000, {"flatten:336;338;337"}});
 }
 
 }  // namespace
