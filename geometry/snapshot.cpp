@@ -2,10 +2,17 @@
 
 #include <hdf5.h>
 
-#include <cstdio>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -53,9 +60,16 @@ class Writer {
         ocpl_(H5Pcreate(H5P_DATASET_CREATE), H5Pclose),
         gcpl_(H5Pcreate(H5P_GROUP_CREATE), H5Pclose) {
     // No modification times in object headers: identical froths give identical bytes.
+    H5Pset_obj_track_times(fcpl_, false);  // the root group's header
     H5Pset_obj_track_times(ocpl_, false);
     H5Pset_obj_track_times(gcpl_, false);
-    file_.id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl_, H5P_DEFAULT);
+    // The 1.8 file format: its superblock and object headers (hence attributes) carry
+    // checksums, so a damaged header is refused by libhdf5 instead of parsed (a flipped byte in
+    // an attribute header of the original format could crash libhdf5 itself). HDF5 1.8 and
+    // later, and h5py, read it.
+    Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+    file_.id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl_, fapl);
     if (file_.id < 0) throw InputError("cannot create " + path);
   }
   hid_t group(const char* name) {
@@ -107,10 +121,17 @@ class Reader {
       throw InputError(path + ": not an HDF5 file (or truncated): expected a froth snapshot");
     file_.id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (file_.id < 0) throw InputError(path + ": cannot open as HDF5 (damaged or truncated file)");
+    std::error_code ec;
+    file_size_ = static_cast<double>(std::filesystem::file_size(path, ec));
+    if (ec) throw InputError(path + ": cannot read its size: " + ec.message());
   }
   hid_t file() const { return file_; }
 
-  bool has_attribute(hid_t where, const char* name) { return H5Aexists(where, name) > 0; }
+  bool has_attribute(hid_t where, const char* name) {
+    const htri_t e = H5Aexists(where, name);
+    if (e < 0) damaged(std::string("cannot read the header holding attribute '") + name + "'");
+    return e > 0;
+  }
 
   std::string string_attribute(hid_t where, const char* name) {
     Hid at(H5Aopen(where, name, H5P_DEFAULT), H5Aclose);
@@ -179,6 +200,19 @@ class Reader {
         damaged(std::string("dataset '") + name + "' must hold " +
                 (std::is_integral_v<T> ? "integers" : "floating-point numbers"));
     }
+    {
+      // Nothing is allocated for data the file does not hold: a dataset may claim billions of
+      // entries in a small file (unwritten chunks read as fill values). Without filters the
+      // data must be stored in full; compressed data is bounded by a generous ratio.
+      const double bytes = static_cast<double>(expected * cols) * sizeof(T);
+      const double stored = static_cast<double>(H5Dget_storage_size(ds));
+      Hid dcpl(H5Dget_create_plist(ds), H5Pclose);
+      const bool filtered = dcpl >= 0 && H5Pget_nfilters(dcpl) > 0;
+      if (stored > file_size_ || (filtered ? bytes > 1000.0 * stored + 65536.0 : stored < bytes))
+        damaged(std::string("dataset '") + name + "' claims " + std::to_string(expected * cols) +
+                " entries but the file holds " + std::to_string(static_cast<long long>(stored)) +
+                " bytes of it");
+    }
     std::vector<T> v(expected * cols);
     if (H5Dread(ds, memtype<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       damaged(std::string("cannot read dataset '") + name + "' (truncated file?)");
@@ -187,9 +221,11 @@ class Reader {
   size_t length(const char* name) {
     if (H5Lexists(file_, name, H5P_DEFAULT) <= 0) damaged(std::string("missing dataset '") + name + "'");
     Hid ds(H5Dopen2(file_, name, H5P_DEFAULT), H5Dclose);
+    if (ds < 0) damaged(std::string("cannot open dataset '") + name + "'");
     Hid space(H5Dget_space(ds), H5Sclose);
-    hsize_t dims[2] = {0, 0};
-    if (ds < 0 || H5Sget_simple_extent_dims(space, dims, nullptr) < 0)
+    if (H5Sget_simple_extent_ndims(space) != 1) damaged(std::string("dataset '") + name + "' is not a list");
+    hsize_t dims[1] = {0};
+    if (H5Sget_simple_extent_dims(space, dims, nullptr) < 0)
       damaged(std::string("cannot read dataset '") + name + "'");
     return dims[0];
   }
@@ -200,6 +236,7 @@ class Reader {
  private:
   std::string path_;
   Hid file_;
+  double file_size_ = 0.0;
 };
 
 }  // namespace
@@ -255,8 +292,76 @@ herr_t collect_attribute_name(hid_t, const char* name, const H5A_info_t*, void* 
 
 }  // namespace
 
+namespace {
+
+// Whether the file starts with a superblock of version 2 or later (HDF5 1.8 format): its
+// metadata carries checksums that libhdf5 verifies.
+bool checksummed(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char b[9] = {};
+  if (!in.read(b, 9)) return false;
+  return std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) == 0 && static_cast<unsigned char>(b[8]) >= 2;
+}
+
+Froth read_direct(const std::string& path);
+
+// Files of HDF5's original format (what h5py writes by default) carry no checksums, and a
+// damaged object header can crash or hang libhdf5 itself. Such a file is read once in a child
+// process first: if libhdf5 dies there, or takes far longer than the file's size allows, the
+// user gets a message instead of a crash. (A child that ends for any other reason, or no child
+// at all, leaves the reading to the real read, which reports its own errors.)
+void probe_in_child(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return;
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return;
+  if (pid == 0) {
+    try {
+      read_direct(path);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  // 30 s, and 1 s more per 20 MB: reading runs at hundreds of MB/s here.
+  const double limit_s = 30.0 + static_cast<double>(size) / 20e6;
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  for (auto pause = std::chrono::microseconds(200);;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) return;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limit_s) {
+      kill(pid, SIGKILL);
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      throw InputError(path + ": damaged HDF5 file: libhdf5 did not finish reading it in " +
+                       std::to_string(static_cast<int>(limit_s)) + " s");
+    }
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::microseconds(20000));
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGKILL) return;  // stopped, not crashed
+    throw InputError(path + ": damaged HDF5 file: libhdf5 crashed reading it (" + strsignal(sig) +
+                     "). Files in HDF5's original format have no checksums to catch damage; "
+                     "files froth writes have them");
+  }
+}
+
+}  // namespace
+
 Froth read_snapshot(const std::string& path) {
   quiet_hdf5();
+  if (std::filesystem::is_regular_file(path) && !checksummed(path)) probe_in_child(path);
+  return read_direct(path);
+}
+
+namespace {
+
+Froth read_direct(const std::string& path) {
   Reader r(path);
   const hid_t root = r.file();
   if (!r.has_attribute(root, "format") || r.string_attribute(root, "format") != kFormat)
@@ -273,6 +378,12 @@ Froth read_snapshot(const std::string& path) {
   f.time = r.attribute<double>(root, "time");
   f.next_bubble_id = r.attribute<int64_t>(root, "next_bubble_id");
   const size_t V = r.length("vertices/x"), E = r.length("films/kappa"), F = r.length("bubbles/gas");
+  // A froth on the torus has three films at every vertex, so 2E = 3V, and Euler's formula
+  // V - E + F = 0 gives F = V / 2. Ids are 32-bit: 3V half-edge slots must fit.
+  if (V == 0 || V % 2 != 0 || 2 * E != 3 * V || 2 * F != V)
+    r.damaged(std::to_string(V) + " vertices, " + std::to_string(E) + " films and " +
+              std::to_string(F) + " bubbles: a periodic froth has 3V/2 films and V/2 bubbles");
+  if (V > (size_t{1} << 31) / 3) r.damaged(std::to_string(V) + " vertices is more than froth can index");
   f.x = r.dataset<double>("vertices/x", V);
   f.y = r.dataset<double>("vertices/y", V);
   f.vertex_he = r.dataset<int32_t>("vertices/halfedges", V, 3);
@@ -315,5 +426,7 @@ Froth read_snapshot(const std::string& path) {
   }
   return f;
 }
+
+}  // namespace
 
 }  // namespace froth

@@ -1,6 +1,7 @@
 // The froth program as a user meets it: help texts, exit statuses, messages for bad input,
 // and no file lost or half-written.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <sys/wait.h>
 
 #include <filesystem>
@@ -169,4 +170,61 @@ TEST(Cli, WrappingAndNonFiniteFlagsAreRefused) {
     EXPECT_EQ(t.status, 2) << tol << ": " << t.err;
     EXPECT_FALSE(std::filesystem::exists(dir.file("c.vtp"))) << tol;
   }
+}
+
+namespace {
+
+// Flips the high byte of the datatype size in the header message of attribute "format" (its
+// name follows version, reserved byte, name size, datatype size, dataspace size): in a file
+// without checksums libhdf5 read far past the header and crashed.
+void damage_format_header(const std::string& path) {
+  std::string b = slurp(path);
+  const size_t at = b.find("format");
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_GE(at, 3u);
+  b[at - 3] = static_cast<char>(b[at - 3] ^ 0x80);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << b;
+}
+
+}  // namespace
+
+// Issue 12, case 3: one flipped byte in an attribute header. Files froth writes carry
+// checksums, so libhdf5 refuses the header; in a file of HDF5's original format (h5py's
+// default) libhdf5 itself crashed, which froth now sees from a child process.
+TEST(Cli, DamagedAttributeHeaderIsAMessageNotACrash) {
+  ScratchDir dir("cli_attr_header");
+  const std::string mine = dir.file("mine.h5"), old = dir.file("old.h5");
+  ASSERT_EQ(run("generate --bubbles 200 --seed 1 -o " + mine, dir).status, 0);
+  {
+    // The same snapshot in HDF5's original format, as froth wrote it before (and h5py writes
+    // by default): root attributes written first, in their order, then the groups copied.
+    const hid_t src = H5Fopen(mine.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t dst = H5Fcreate(old.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    for (const char* name : {"format", "version", "Lx", "Ly", "time", "next_bubble_id"}) {
+      const hid_t a = H5Aopen(src, name, H5P_DEFAULT);
+      const hid_t type = H5Aget_type(a), space = H5Screate(H5S_SCALAR);
+      std::vector<char> buf(H5Tget_size(type));
+      H5Aread(a, type, buf.data());
+      const hid_t b = H5Acreate2(dst, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+      H5Awrite(b, type, buf.data());
+      H5Aclose(b);
+      H5Sclose(space);
+      H5Tclose(type);
+      H5Aclose(a);
+    }
+    for (const char* g : {"vertices", "films", "halfedges", "bubbles", "parameters"})
+      H5Ocopy(src, g, dst, g, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(dst);
+    H5Fclose(src);
+  }
+  ASSERT_EQ(run("validate " + old, dir).status, 0);  // readable before the damage
+  damage_format_header(old);
+  damage_format_header(mine);
+  for (const std::string& f : {old, mine})
+    for (const std::string& cmd : {"validate " + f, "export " + f + " --format svg -o " + dir.file("f.svg")}) {
+      const Result r = run(cmd, dir);
+      EXPECT_EQ(r.status, 2) << cmd << ": " << r.err;
+      EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("damaged"), std::string::npos) << r.err;
+    }
 }

@@ -195,3 +195,73 @@ TEST(Snapshot, IdsStoredAsFloatsAreRefused) {
   EXPECT_NE(err.find("films/tail"), std::string::npos) << err;
   EXPECT_NE(err.find("integers"), std::string::npos) << err;
 }
+
+namespace {
+
+// Replaces dataset `name` of an open file by a chunked one that claims n entries of `type`
+// and holds none (the chunks are never written: they would read as fill values).
+void claim_unwritten(hid_t file, const char* name, hsize_t n, hid_t type, int rank = 1) {
+  H5Ldelete(file, name, H5P_DEFAULT);
+  const hsize_t dims[2] = {n, 3}, chunk[2] = {1024, 3};
+  const hid_t space = H5Screate_simple(rank, dims, nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, rank, chunk);
+  const hid_t ds = H5Dcreate2(file, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Dclose(ds);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+}
+
+}  // namespace
+
+// Issue 12, case 2: sizes are checked before anything is allocated. A froth whose datasets all
+// claim 3e8 vertices (a 60 KB file, 8 GB to read) is refused by what the file really holds; a
+// single dataset claiming 4e9 entries is refused by the counts a periodic froth must have.
+TEST(Snapshot, ClaimedSizesAreBoundedBeforeAllocating) {
+  ScratchDir dir("snap_claims");
+  write_snapshot(test::random_froth(50, 4), dir.file("f.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("f.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hsize_t V = 300'000'000, E = 3 * V / 2, F = V / 2;
+    claim_unwritten(file, "vertices/x", V, H5T_IEEE_F64LE);
+    claim_unwritten(file, "vertices/y", V, H5T_IEEE_F64LE);
+    claim_unwritten(file, "vertices/halfedges", V, H5T_STD_I32LE, 2);
+    for (const char* n : {"films/tail", "films/head", "films/left", "films/right"})
+      claim_unwritten(file, n, E, H5T_STD_I32LE);
+    claim_unwritten(file, "films/kappa", E, H5T_IEEE_F64LE);
+    claim_unwritten(file, "films/fresh_until", E, H5T_IEEE_F64LE);
+    claim_unwritten(file, "halfedges/next", 2 * E, H5T_STD_I32LE);
+    claim_unwritten(file, "bubbles/id", F, H5T_STD_I64LE);
+    claim_unwritten(file, "bubbles/gas", F, H5T_IEEE_F64LE);
+    claim_unwritten(file, "bubbles/first_halfedge", F, H5T_STD_I32LE);
+    claim_unwritten(file, "bubbles/sides_at_ell", F, H5T_STD_I32LE);
+    H5Fclose(file);
+  }
+  EXPECT_LT(std::filesystem::file_size(dir.file("f.h5")), 200'000u);
+  std::string err = error_of(dir.file("f.h5"));
+  EXPECT_NE(err.find("vertices/x"), std::string::npos) << err;
+  EXPECT_NE(err.find("claims 300000000 entries"), std::string::npos) << err;
+
+  write_snapshot(test::random_froth(50, 4), dir.file("g.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("g.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    claim_unwritten(file, "films/kappa", 4'000'000'000ull, H5T_IEEE_F64LE);
+    H5Fclose(file);
+  }
+  err = error_of(dir.file("g.h5"));
+  EXPECT_NE(err.find("a periodic froth has 3V/2 films"), std::string::npos) << err;
+
+  write_snapshot(test::random_froth(50, 4), dir.file("h.h5"));
+  {
+    // A dataset of rank 3 where a list belongs (its shape used to be read into 2 slots).
+    const hid_t file = H5Fopen(dir.file("h.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(file, "bubbles/gas", H5P_DEFAULT);
+    const hsize_t dims[3] = {5, 5, 2};
+    const hid_t space = H5Screate_simple(3, dims, nullptr);
+    H5Dclose(H5Dcreate2(file, "bubbles/gas", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Sclose(space);
+    H5Fclose(file);
+  }
+  err = error_of(dir.file("h.h5"));
+  EXPECT_NE(err.find("bubbles/gas"), std::string::npos) << err;
+}
