@@ -209,7 +209,7 @@ class DirectoryObserver : public RunObserver {
     Froth g = f;
     g.meta.insert(meta_.begin(), meta_.end());
     put_state(g.meta, s, finished_next_);
-    write_snapshot(g, (dir_ / "checkpoint.h5").string());
+    write_snapshot(g, (dir_ / "checkpoint.h5").string(), /*verify=*/true);
   }
   void failure(const Froth& f, const std::string& message) override {
     Froth g = f;

@@ -1,38 +1,91 @@
 #include "geometry/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
 
 #include "geometry/errors.hpp"
 
 namespace froth {
+
+void throw_write_error(const std::string& path, int err, const std::string& doing) {
+  const std::string why = err ? std::strerror(err) : "unknown error";
+  switch (err) {
+    case ENOSPC:
+    case EDQUOT:
+      throw ResourceError("cannot " + doing + " " + path + ": " + why +
+                          " (free some space; files written before are intact)");
+    case EFBIG:
+      throw ResourceError("cannot " + doing + " " + path + ": " + why +
+                          " (a file size limit, ulimit -f?; files written before are intact)");
+    case EIO:
+    case ENOMEM:
+    case 0:
+      throw ResourceError("cannot " + doing + " " + path + ": " + why);
+    default:
+      throw InputError("cannot " + doing + " " + path + ": " + why);
+  }
+}
+
+namespace {
+
+void sync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+  if (fd < 0) {
+    if (directory) return;  // (best effort: some systems do not open directories)
+    throw_write_error(path, errno);
+  }
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  // A directory on a file system without fsync for it (EINVAL) is as durable as it gets.
+  if (rc != 0 && !(directory && (err == EINVAL || err == EBADF))) throw_write_error(path, err, "sync");
+}
+
+}  // namespace
 
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write) {
   const std::string tmp = path + ".tmp";
   try {
     write(tmp);
+    sync_path(tmp, false);
   } catch (...) {
     std::remove(tmp.c_str());
     throw;
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
+    const int err = errno;
     std::remove(tmp.c_str());
-    throw InputError("cannot write " + path + ": " + why);
+    throw_write_error(path, err, "rename to");
   }
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  sync_path(dir.empty() ? "." : dir.string(), true);
+}
+
+void write_bytes(const std::string& path, const std::string& name, const char* data, size_t size) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw_write_error(name, errno);
+  size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, data + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw_write_error(name, err);
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) throw_write_error(name, errno);
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-  write_atomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError("cannot write " + path + ": " + std::strerror(errno));
-    out << text;
-    out.close();
-    if (!out) throw InputError("cannot write " + path + ": write failed");
-  });
+  write_atomically(path, [&](const std::string& tmp) { write_bytes(tmp, path, text.data(), text.size()); });
 }
 
 }  // namespace froth

@@ -1,5 +1,6 @@
-// Atomic file output: write to PATH.tmp, then rename over PATH, so an interrupted program never
-// leaves a half-written file under the real name.
+// Atomic file output: write to PATH.tmp, make it durable (fsync), then rename over PATH, so
+// that neither an interruption nor a full disk ever leaves a half-written file under the real
+// name or replaces a good file by a bad one.
 #pragma once
 
 #include <functional>
@@ -7,11 +8,16 @@
 
 namespace froth {
 
-// Calls write(tmp_path), then renames tmp_path to path. On an exception the temporary is
-// removed and the exception propagates; path is untouched.
+// Calls write(tmp_path), which must throw if it could not write everything; then fsyncs
+// tmp_path, renames it to path and fsyncs the directory. On any failure the temporary is
+// removed, path is untouched and the error propagates (throw_write_error's types).
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write);
 
-// Writes text to path atomically. Throws InputError if the file cannot be written.
+// Writes size bytes to the file at path (created or truncated), every write and the close
+// checked; errors name `name` (throw_write_error's types).
+void write_bytes(const std::string& path, const std::string& name, const char* data, size_t size);
+
+// Writes text to path atomically, every write checked.
 void write_text_atomically(const std::string& path, const std::string& text);
 
 }  // namespace froth

@@ -1,6 +1,9 @@
 // Typed errors. InputError is bad input from a user (a file, a flag, a scene): the program
 // prints its message and exits with status 2. GeometryError is a froth that cannot be built
-// (degenerate points, too few points); it also reaches the user as a message.
+// (degenerate points, too few points); it also reaches the user as a message. ResourceError
+// is the machine failing a command that was fine (a full disk, a file size limit, an I/O
+// error, no memory): status 3, and every file written before is intact (a run resumes from
+// its last checkpoint).
 #pragma once
 
 #include <stdexcept>
@@ -22,5 +25,15 @@ class GeometryError : public Error {
  public:
   using Error::Error;
 };
+
+class ResourceError : public Error {
+ public:
+  using Error::Error;
+};
+
+// The error for a failed write of `path` with errno `err`: ResourceError for a full disk, a
+// quota, a file size limit or an I/O error; InputError otherwise (a missing directory, no
+// permission, a read-only file system: nothing was written, fix the path and rerun).
+[[noreturn]] void throw_write_error(const std::string& path, int err, const std::string& doing = "write");
 
 }  // namespace froth

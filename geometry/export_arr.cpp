@@ -3,6 +3,7 @@
 #include <CGAL/IO/Arr_iostream.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -156,11 +157,12 @@ void export_arr(const Froth& f, const std::string& path, const ExportOptions& op
   Segment_arrangement arr;
   build_segment_arrangement(f, chordal_tolerance(f, opt), arr);
   write_atomically(path, [&](const std::string& tmp) {
+    errno = 0;
     std::ofstream out(tmp);
-    if (!out) throw InputError("cannot write " + path);
+    if (!out) throw_write_error(path, errno);
     out << arr;
     out.close();
-    if (!out) throw InputError("cannot write " + path + ": write failed");
+    if (!out) throw_write_error(path, errno);
   });
 }
 

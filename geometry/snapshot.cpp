@@ -37,7 +37,17 @@ struct Hid {
   operator hid_t() const { return id; }
 };
 
-void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+// Also keeps libhdf5 from closing files at exit: a file whose close failed (a full disk) stays
+// in its tables, and closing it again at exit crashed libhdf5 1.10 (H5F__close_cb). The OS
+// closes what is left; every file froth keeps was closed and checked before.
+void quiet_hdf5() {
+  static const bool once = [] {
+    H5dont_atexit();
+    return true;
+  }();
+  (void)once;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 template <class T>
 hid_t h5type() {
@@ -55,7 +65,8 @@ hid_t memtype() {
 class Writer {
  public:
   explicit Writer(const std::string& path)
-      : fcpl_(H5Pcreate(H5P_FILE_CREATE), H5Pclose),
+      : path_(path),
+        fcpl_(H5Pcreate(H5P_FILE_CREATE), H5Pclose),
         file_(-1, H5Fclose),
         ocpl_(H5Pcreate(H5P_DATASET_CREATE), H5Pclose),
         gcpl_(H5Pcreate(H5P_GROUP_CREATE), H5Pclose) {
@@ -69,46 +80,64 @@ class Writer {
     // later, and h5py, read it.
     Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+    errno = 0;
     file_.id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl_, fapl);
-    if (file_.id < 0) throw InputError("cannot create " + path);
+    if (file_.id < 0) {
+      if (errno == 0) throw InputError("cannot create " + path);
+      throw_write_error(path, errno, "create");
+    }
   }
   hid_t group(const char* name) {
+    errno = 0;
     groups_.push_back(H5Gcreate2(file_, name, H5P_DEFAULT, gcpl_, H5P_DEFAULT));
-    if (groups_.back() < 0) throw InputError(std::string("cannot create group ") + name);
+    if (groups_.back() < 0) failed();
     return groups_.back();
+  }
+  // Closes everything, checking that libhdf5 wrote it all (it writes metadata at close; on a
+  // full disk that fails, and libhdf5 keeps the file it could not close: see keep_hdf5_at_exit).
+  void finish() {
+    errno = 0;
+    bool ok = true;
+    for (hid_t g : groups_) ok = H5Gclose(g) >= 0 && ok;
+    groups_.clear();
+    ok = H5Fclose(file_.id) >= 0 && ok;
+    file_.id = -1;
+    if (!ok) failed();
   }
   ~Writer() {
     for (hid_t g : groups_) H5Gclose(g);
   }
+  [[noreturn]] void failed() { throw_write_error(path_, errno); }
   hid_t file() const { return file_; }
 
   template <class T>
   void dataset(hid_t where, const char* name, const std::vector<T>& v, hsize_t cols = 1) {
     const hsize_t dims[2] = {static_cast<hsize_t>(v.size() / cols), cols};
     Hid space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose);
+    errno = 0;
     Hid ds(H5Dcreate2(where, name, h5type<T>(), space, H5P_DEFAULT, ocpl_, H5P_DEFAULT), H5Dclose);
-    if (ds < 0 || H5Dwrite(ds, memtype<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
-      throw InputError(std::string("cannot write dataset ") + name);
+    if (ds < 0 || H5Dwrite(ds, memtype<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) failed();
   }
   template <class T>
   void attribute(hid_t where, const char* name, T value) {
     Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+    errno = 0;
     Hid at(H5Acreate2(where, name, h5type<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (at < 0 || H5Awrite(at, memtype<T>(), &value) < 0)
-      throw InputError(std::string("cannot write attribute ") + name);
+    if (at < 0 || H5Awrite(at, memtype<T>(), &value) < 0) failed();
   }
   void attribute(hid_t where, const char* name, const std::string& value) {
     Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(type, value.empty() ? 1 : value.size());
     H5Tset_strpad(type, H5T_STR_NULLPAD);
     Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+    errno = 0;
     Hid at(H5Acreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     const std::string padded = value.empty() ? std::string(1, '\0') : value;
-    if (at < 0 || H5Awrite(at, type, padded.data()) < 0)
-      throw InputError(std::string("cannot write attribute ") + name);
+    if (at < 0 || H5Awrite(at, type, padded.data()) < 0) failed();
   }
 
  private:
+  std::string path_;
   Hid fcpl_, file_, ocpl_, gcpl_;
   std::vector<hid_t> groups_;
 };
@@ -241,7 +270,20 @@ class Reader {
 
 }  // namespace
 
-void write_snapshot(const Froth& f, const std::string& path) {
+namespace {
+Froth read_direct(const std::string& path);
+
+bool same_froth(const Froth& a, const Froth& b) {
+  return a.box.Lx == b.box.Lx && a.box.Ly == b.box.Ly && a.time == b.time &&
+         a.next_bubble_id == b.next_bubble_id && a.x == b.x && a.y == b.y &&
+         a.vertex_he == b.vertex_he && a.he_origin == b.he_origin && a.he_bubble == b.he_bubble &&
+         a.he_next == b.he_next && a.kappa == b.kappa && a.film_fresh_until == b.film_fresh_until &&
+         a.bubble_id == b.bubble_id && a.gas == b.gas && a.bubble_he == b.bubble_he &&
+         a.bubble_sides_at_ell == b.bubble_sides_at_ell && a.meta == b.meta;
+}
+}  // namespace
+
+void write_snapshot(const Froth& f, const std::string& path, bool verify) {
   quiet_hdf5();
   write_atomically(path, [&](const std::string& tmp) {
     Writer w(tmp);
@@ -280,6 +322,17 @@ void write_snapshot(const Froth& f, const std::string& path) {
     w.dataset(gb, "sides_at_ell", f.bubble_sides_at_ell);
     const hid_t gp = w.group("parameters");
     for (const auto& [k, v] : f.meta) w.attribute(gp, k.c_str(), v);
+    w.finish();
+    if (verify) {
+      bool same = false;
+      try {
+        same = same_froth(read_direct(tmp), f);
+      } catch (const Error&) {
+      }
+      if (!same)
+        throw ResourceError("cannot write " + path + ": it did not read back as written (disk "
+                            "trouble?); the file it was to replace is kept");
+    }
   });
 }
 
@@ -303,7 +356,6 @@ bool checksummed(const std::string& path) {
   return std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) == 0 && static_cast<unsigned char>(b[8]) >= 2;
 }
 
-Froth read_direct(const std::string& path);
 
 // Files of HDF5's original format (what h5py writes by default) carry no checksums, and a
 // damaged object header can crash or hang libhdf5 itself. Such a file is read once in a child

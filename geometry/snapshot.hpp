@@ -10,8 +10,12 @@ namespace froth {
 
 constexpr int kSnapshotVersion = 1;
 
-// Writes atomically (PATH.tmp then rename). Throws InputError if the file cannot be written.
-void write_snapshot(const Froth& f, const std::string& path);
+// Writes atomically (PATH.tmp, fsync, rename; atomic_file.hpp): an existing file at path is
+// replaced only by a complete one. With verify, the written file is read back and compared
+// before it replaces anything (checkpoints). Throws InputError if the file cannot be created
+// (no such directory, no permission), ResourceError if the machine fails the write (full disk,
+// file size limit, I/O error, a file that does not read back).
+void write_snapshot(const Froth& f, const std::string& path, bool verify = false);
 
 // Throws InputError naming what is wrong for a missing, truncated, foreign or damaged file.
 Froth read_snapshot(const std::string& path);

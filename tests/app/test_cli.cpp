@@ -228,3 +228,34 @@ TEST(Cli, DamagedAttributeHeaderIsAMessageNotACrash) {
       EXPECT_NE(r.err.find("damaged"), std::string::npos) << r.err;
     }
 }
+
+// Issue 12, case 13: a file size limit no longer kills an export or a generate with SIGXFSZ
+// and a NAME.tmp left behind, and a memory limit is a message, not an uncaught bad_alloc:
+// status 3 (the machine's trouble), the output file absent and no temporary.
+TEST(Cli, MachineLimitsGiveStatusThreeAndLeaveNoTemporary) {
+  ScratchDir dir("cli_limits");
+  const std::string f = dir.file("f.h5");
+  ASSERT_EQ(run("generate --bubbles 200 --seed 1 -o " + f, dir).status, 0);
+  auto limited = [&](const std::string& limit, const std::string& args) {
+    const std::string cmd = limit + "; " + std::string(FROTH_EXE) + " " + args + " > " +
+                            dir.file("o.txt") + " 2> " + dir.file("e.txt");
+    const int raw = std::system(cmd.c_str());
+    return Result{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir.file("o.txt")), slurp(dir.file("e.txt"))};
+  };
+  for (const std::string fmt : {"svg", "vtp", "fe", "arr"}) {
+    const std::string out = dir.file("f." + fmt);
+    const Result r = limited("ulimit -f 4", "export " + f + " --format " + fmt + " -o " + out);
+    EXPECT_EQ(r.status, 3) << fmt << ": " << r.err;
+    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << fmt;
+    EXPECT_FALSE(std::filesystem::exists(out + ".tmp")) << fmt;
+  }
+  const Result g = limited("ulimit -f 20", "generate --bubbles 2000 -o " + dir.file("g.h5"));
+  EXPECT_EQ(g.status, 3) << g.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("g.h5")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("g.h5.tmp")));
+  const Result m = limited("ulimit -v 262144", "generate --bubbles 3000000 -o " + dir.file("m.h5"));
+  EXPECT_EQ(m.status, 3) << m.err;
+  EXPECT_NE(m.err.find("out of memory"), std::string::npos) << m.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("m.h5")));
+}

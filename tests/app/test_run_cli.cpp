@@ -345,3 +345,39 @@ TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
     EXPECT_EQ(slurp(ckpt), before);
   }
 }
+
+// Issue 12, case 11: a write that the machine refuses (here a file size limit, which fails
+// writes with EFBIG exactly where a full disk fails them with ENOSPC; scripts/full_disk.sh
+// does the same on a real 600 KiB file system) stops the run with status 3 and a message,
+// the last good checkpoint byte for byte as it was and no temporary left; the run then
+// resumes to the trajectory of a run that never stopped.
+TEST(RunCli, RefusedWritesStopTheRunWithTheLastCheckpointIntact) {
+  ScratchDir dir("run_full_disk");
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\nthreads = 1\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("whole"), dir).status, 0);
+  const auto whole = series_without_wall(dir.file("whole/timeseries.csv"));
+  const std::string out = dir.file("cut");
+  {
+    // Interrupted after its first checkpoint (as RunCli.ResumeAfterInterruptOrKillIsBitIdentical).
+    const pid_t pid = spawn({"run", dir.file("s.ini"), "-o", out}, dir.file("log.txt"));
+    ASSERT_TRUE(wait_for(out + "/checkpoint.h5", pid));
+    kill(pid, SIGINT);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 3) << slurp(dir.file("log.txt"));
+  }
+  const std::string checkpoint = slurp(out + "/checkpoint.h5");
+  ASSERT_GT(checkpoint.size(), 60'000u);
+  // 100 blocks of 512 bytes: room for the time series, not for a snapshot or checkpoint.
+  const std::string cmd = "ulimit -f 100; " + std::string(FROTH_EXE) + " run --resume " + out + " > " + dir.file("o.txt") + " 2> " + dir.file("e.txt");
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw)) << "killed by signal " << WTERMSIG(raw);
+  EXPECT_EQ(WEXITSTATUS(raw), 3) << slurp(dir.file("e.txt"));
+  EXPECT_NE(slurp(dir.file("e.txt")).find("File too large"), std::string::npos) << slurp(dir.file("e.txt"));
+  EXPECT_EQ(slurp(out + "/checkpoint.h5"), checkpoint);
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  const Result r = run("--resume " + out, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), whole);
+}
