@@ -368,8 +368,10 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
               << r.last.t_tilde << ", " << r.last.bubbles << " bubbles, " << r.last.wall_s
               << " s wall)\n";
   }
-  if (r.end == RunEnd::Interrupted || r.end == RunEnd::WallBudget)
+  if ((r.end == RunEnd::Interrupted || r.end == RunEnd::WallBudget) && fs::exists(dir / "checkpoint.h5"))
     std::cout << "  resume with: froth run --resume " << dir.string() << '\n';
+  else if (r.end == RunEnd::Interrupted)
+    std::cout << "  no checkpoint was written yet: start the run again\n";
   return status_of(r.end);
 }
 

@@ -312,8 +312,19 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     }
     contact_guard = 0;
     // Topological processes, one after another, each on the froth the previous one left.
-    bool process_failed = false;
+    bool process_failed = false, interrupted_in_processes = false;
+    const auto processes_start = Clock::now();
     for (int guard = 0; eval.flags().triggered() && !eval.flags().failed(); ++guard) {
+      // A step can hold hundreds of processes (a fresh froth of 1e6 bubbles: minutes of
+      // them). Once they have taken p.interrupt_processes_after_s, a signal stops the run
+      // between two of them: the froth is then part way through its step, so no checkpoint is
+      // written and the run resumes from the last one. (A signal during a short step waits for
+      // its end and its checkpoint, as between steps.)
+      if (guard > 0 && seconds_since(processes_start) >= p.interrupt_processes_after_s &&
+          obs.interrupted()) {
+        interrupted_in_processes = true;
+        break;
+      }
       bool is_t2 = false;
       const int32_t which = next_trigger(is_t2);
       if (which < 0) break;  // only fresh films are short
@@ -336,6 +347,14 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       record(false);
     }
     if (process_failed) break;
+    if (interrupted_in_processes) {
+      result.end = RunEnd::Interrupted;
+      result.reason = "interrupted during the topological processes of step " +
+                      std::to_string(s.step) + " (the froth goes back to the last checkpoint, step " +
+                      std::to_string(s.last_checkpoint_step) + "); resume to go on";
+      result.interrupted_mid_step = true;
+      break;
+    }
     if (p.contacts) {
       Contact c;
       if (screen.after_processes(f, topo.changes(), c)) {

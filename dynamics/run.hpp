@@ -39,6 +39,9 @@ struct RunParams {
   // Tests only: after every step, check the whole froth with a fresh screen too and stop if
   // it finds a contact the running (incremental) screen did not.
   bool audit_contacts = false;
+  // A signal stops the run between two topological processes of one step once the step's
+  // processes have taken this long (seconds); before that, at the end of the step.
+  double interrupt_processes_after_s = 1.0;
 };
 
 // Throws InputError naming the first unusable parameter.
@@ -78,6 +81,10 @@ enum class RunEnd { Finished, Interrupted, WallBudget, Failed };
 struct RunResult {
   RunEnd end = RunEnd::Finished;
   std::string reason;  // what ended the run, for a person
+  // Interrupted between two topological processes of a step: no checkpoint was written for
+  // the state reached, a resume starts from the last checkpoint (if there is none, from the
+  // start).
+  bool interrupted_mid_step = false;
   int64_t step = 0;
   SeriesRow last;      // the state at the end
   // The contact screen's work in this invocation (contact.hpp): whole-froth checks, local

@@ -22,6 +22,9 @@ void throw_write_error(const std::string& path, int err, const std::string& doin
     case EFBIG:
       throw ResourceError("cannot " + doing + " " + path + ": " + why +
                           " (a file size limit, ulimit -f?; files written before are intact)");
+    case EROFS:
+      throw ResourceError("cannot " + doing + " " + path + ": " + why +
+                          " (make it writable, or write elsewhere; files written before are intact)");
     case EIO:
     case ENOMEM:
     case 0:

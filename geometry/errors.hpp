@@ -32,8 +32,9 @@ class ResourceError : public Error {
 };
 
 // The error for a failed write of `path` with errno `err`: ResourceError for a full disk, a
-// quota, a file size limit or an I/O error; InputError otherwise (a missing directory, no
-// permission, a read-only file system: nothing was written, fix the path and rerun).
+// quota, a file size limit, a read-only file system or an I/O error (a run stopped by one
+// resumes from its last checkpoint); InputError otherwise (a missing directory, no
+// permission: fix the path and rerun).
 [[noreturn]] void throw_write_error(const std::string& path, int err, const std::string& doing = "write");
 
 }  // namespace froth

@@ -259,3 +259,27 @@ TEST(Cli, MachineLimitsGiveStatusThreeAndLeaveNoTemporary) {
   EXPECT_NE(m.err.find("out of memory"), std::string::npos) << m.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("m.h5")));
 }
+
+// Issue 12, case 12: file-system errors (a symbolic-link loop, a directory that cannot be
+// made) are messages with status 2 that name the path, not an uncaught
+// std::filesystem::filesystem_error (abort, status 134).
+TEST(Cli, FileSystemErrorsAreMessages) {
+  ScratchDir dir("cli_fs");
+  const std::string a = dir.file("loop_a"), b = dir.file("loop_b");
+  std::filesystem::create_symlink(b, a);
+  std::filesystem::create_symlink(a, b);
+  const std::string scene = std::string(FROTH_SOURCE_DIR) + "/data/scenes/demo.ini";
+  for (const std::string& cmd :
+       {"validate " + a + "/f.h5", "validate " + a, "export " + a + " --format svg -o " + dir.file("x.svg"),
+        "run " + scene + " --set froth.bubbles=50 -o " + a + "/r", "run --resume " + a,
+        "run " + a}) {
+    const Result r = run(cmd, dir);
+    EXPECT_EQ(r.status, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("loop_a"), std::string::npos) << cmd << ": " << r.err;
+  }
+  // A run directory below a regular file cannot be made.
+  std::ofstream(dir.file("plain")) << "x";
+  const Result r = run("run " + scene + " --set froth.bubbles=50 -o " + dir.file("plain") + "/r", dir);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("plain"), std::string::npos) << r.err;
+}

@@ -447,3 +447,51 @@ TEST(Topology, CrossingFilmsStopTheRun) {
   }
   EXPECT_TRUE(found) << "no crossing configuration found";
 }
+
+namespace {
+
+// Says "interrupted" from its k-th question on; counts checkpoints.
+class InterruptAfter : public Recorder {
+ public:
+  explicit InterruptAfter(int k) : k_(k) {}
+  bool interrupted() override { return ++asked_ >= k_; }
+  void checkpoint(const Froth&, const RunState&) override { ++checkpoints; }
+  int checkpoints = 0;
+
+ private:
+  int k_, asked_ = 0;
+};
+
+}  // namespace
+
+// Issue 12, case 12b: a signal is seen between the topological processes of one long step,
+// not only between steps. A random froth with rc = 4 has hundreds of films below rc at step 0;
+// interrupted after its 5th process, the run stops there, writes no checkpoint of the half-done
+// step, and says so; the same froth uninterrupted does them all in step 0.
+TEST(Topology, InterruptionIsSeenBetweenTheProcessesOfOneStep) {
+  ModelParams m;
+  m.rc = 4.0;
+  RunParams p;
+  p.t_tilde_end = 0;
+  p.max_steps = 1;
+  p.validate_steps = 0;
+  p.interrupt_processes_after_s = 0.0;
+  {
+    Froth f = test::random_froth(400, 5);
+    RunState s;
+    Recorder all;
+    ASSERT_EQ(run(f, m, p, s, all).end, RunEnd::Finished);
+    ASSERT_GT(all.events.size(), 50u) << "too few processes in step 0 for the test to mean much";
+  }
+  Froth f = test::random_froth(400, 5);
+  RunState s;
+  InterruptAfter rec(5);
+  const RunResult r = run(f, m, p, s, rec);
+  EXPECT_EQ(r.end, RunEnd::Interrupted) << r.reason;
+  EXPECT_TRUE(r.interrupted_mid_step);
+  EXPECT_EQ(r.step, 0);
+  EXPECT_EQ(rec.events.size(), 5u);
+  EXPECT_EQ(rec.checkpoints, 0);
+  EXPECT_NE(r.reason.find("topological processes of step 0"), std::string::npos) << r.reason;
+  EXPECT_TRUE(validate(f).valid());  // every process is whole
+}
