@@ -38,13 +38,29 @@ int cmd_export(const std::vector<std::string>& args) {
   if (eo.svg_width < 16) throw InputError("--width must be at least 16 pixels");
   refuse_overwrite(out, vm.count("force") > 0);
   const Froth f = read_snapshot(file);
-  // Exporters walk the network; a broken one is reported, not drawn.
-  ValidateOptions vo;
-  vo.exact = false;
-  const ValidationReport r = validate(f, vo);
+  // The full validation, exact predicates included. An invalid froth is exported only as a
+  // picture with its problems marked (what one wants of a failure.h5), and only when its
+  // network can be walked and drawn; the command then exits 1 and says so loudly.
+  const ValidationReport r = validate(f);
   if (!r.valid()) {
-    std::cerr << "froth export: " << file << " is not a valid froth (run froth validate); "
-              << "nothing written\n";
+    const Problem& first = r.problems.front();
+    std::cerr << "froth export: " << file << " is NOT A VALID FROTH: " << r.problems_total
+              << " problem(s), first: " << first.message << " (froth validate " << file
+              << " lists them)\n";
+    ValidationReport structure;
+    check_structure(f, structure);
+    bool drawable = structure.valid();
+    for (const Problem& p : r.problems)
+      drawable = drawable && p.kind != "not_finite" && p.kind != "vertex_outside" && p.kind != "box";
+    if (format != "svg" || !drawable) {
+      std::cerr << "froth export: nothing written"
+                << (drawable ? " (--format svg draws it with the problems marked)"
+                             : " (its network cannot be walked or drawn)")
+                << '\n';
+      return kInvalid;
+    }
+    export_svg(f, out, eo, &r);
+    std::cerr << "froth export: wrote " << out << " with the problems marked in red\n";
     return kInvalid;
   }
   if (format == "svg") export_svg(f, out, eo);

@@ -20,7 +20,14 @@ struct ExportOptions {
 // Resolves tolerance = 0 to its default for this froth.
 double chordal_tolerance(const Froth& f, const ExportOptions& opt);
 
-void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt = {});
+struct ValidationReport;
+
+// With `problems` (a report of validate on f, whose structure must be sound: check_structure
+// found nothing and every coordinate is finite), the picture marks them in red: films named
+// by a problem drawn over thick, vertices circled, bubbles outlined, and a banner saying the
+// froth is invalid with the first messages.
+void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt = {},
+                const ValidationReport* problems = nullptr);
 void export_vtp(const Froth& f, const std::string& path, const ExportOptions& opt = {});
 void export_fe(const Froth& f, const std::string& path, const ExportOptions& opt = {});
 void export_arr(const Froth& f, const std::string& path, const ExportOptions& opt = {});

@@ -9,6 +9,7 @@
 #include "geometry/atomic_file.hpp"
 #include "geometry/export.hpp"
 #include "geometry/stats.hpp"
+#include "geometry/validate.hpp"
 
 namespace froth {
 
@@ -73,7 +74,38 @@ void emit_images(std::ostringstream& out, const Box& box, const Extent& ext, con
 
 }  // namespace
 
-void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt) {
+namespace {
+
+// What a problem of validate() names, by its kind (validate.cpp, exact_checks.cpp).
+enum class Names { Films, Vertices, Bubbles, Nothing };
+Names names_of(const std::string& kind) {
+  if (kind == "films_cross" || kind == "zero_film" || kind == "long_film" ||
+      kind == "beyond_semicircle" || kind == "not_finite")
+    return Names::Films;
+  if (kind == "film_same_bubble") return Names::Films;  // (film, bubble): the film is first
+  if (kind == "vertex_order" || kind == "not_three_fold" || kind == "vertex_outside") return Names::Vertices;
+  if (kind == "area" || kind == "few_sides" || kind == "bubble_wraps" || kind == "gas" ||
+      kind == "bubble_boundary" || kind == "bubble_id")
+    return Names::Bubbles;
+  return Names::Nothing;
+}
+
+std::string escape_xml(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+}  // namespace
+
+void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt,
+                const ValidationReport* problems) {
   const Box& box = f.box;
   const double W = opt.svg_width, scale = W / box.Lx, H = box.Ly * scale;
   const double margin = 20.0, legend = 190.0;
@@ -128,6 +160,52 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
     ext.add(b, std::fabs(g.h) + stroke);
     emit_images(out, box, ext, d.str(), "data-film=\"" + std::to_string(e) + "\"");
   }
+  if (problems && !problems->valid()) {
+    // The problems, in red over the froth.
+    out << "</g>\n<g id=\"problems\" fill=\"none\" stroke=\"#e00000\" stroke-width=\"" << 3 * stroke
+        << "\" stroke-linecap=\"round\">\n";
+    const double r = 0.15 * std::sqrt(mean_area);
+    for (const Problem& pr : problems->problems) {
+      const Names what = names_of(pr.kind);
+      const std::string tag = "data-problem=\"" + pr.kind + "\"";
+      for (size_t i = 0; i < pr.ids.size(); ++i) {
+        const int64_t id = pr.ids[i];
+        if (what == Names::Films && id >= 0 && id < f.num_films() && (pr.kind != "film_same_bubble" || i == 0)) {
+          const auto e = static_cast<int32_t>(id);
+          const Vec2 a = f.pos(f.he_origin[2 * e]);
+          std::ostringstream d;
+          d.precision(12);
+          d << 'M' << a.x << ',' << a.y;
+          const Vec2 b = append_edge(d, f, 2 * e, a);
+          Extent ext;
+          const double h = std::fabs(f.arc(2 * e).h) + 3 * stroke;
+          ext.add(a, h);
+          ext.add(b, h);
+          emit_images(out, box, ext, d.str(), tag + " data-film=\"" + std::to_string(e) + "\"");
+        } else if (what == Names::Vertices && id >= 0 && id < f.num_vertices()) {
+          const Vec2 v = f.pos(static_cast<int32_t>(id));
+          out << "<circle cx=\"" << v.x << "\" cy=\"" << v.y << "\" r=\"" << r << "\" " << tag
+              << " data-vertex=\"" << id << "\"/>\n";
+        } else if (what == Names::Bubbles && id >= 0 && id < f.num_bubbles() && i == 0) {
+          const auto b = static_cast<int32_t>(id);
+          const int32_t start = f.bubble_he[b];
+          Vec2 q = f.pos(f.he_origin[start]);
+          std::ostringstream d;
+          d.precision(12);
+          d << 'M' << q.x << ',' << q.y;
+          Extent ext;
+          int32_t h = start;
+          int guard = 0;
+          do {
+            ext.add(q, std::fabs(f.arc(h).h) + 3 * stroke);
+            q = append_edge(d, f, h, q);
+            h = f.he_next[h];
+          } while (h != start && ++guard < 100000);
+          emit_images(out, box, ext, d.str(), tag + " data-bubble=\"" + std::to_string(f.bubble_id[b]) + "\"");
+        }
+      }
+    }
+  }
   out << "</g>\n</g>\n<rect id=\"periodic-box\" x=\"0\" y=\"0\" width=\"" << box.Lx
       << "\" height=\"" << box.Ly << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\""
       << 2 * stroke << "\" stroke-dasharray=\"" << 6 / scale << ',' << 4 / scale << "\"/>\n</g>\n";
@@ -149,7 +227,22 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
       << "<text x=\"" << lx << "\" y=\"" << ly + 34 << "\">mu2 = " << s.mu2 << "</text>\n"
       << "<text x=\"" << lx << "\" y=\"" << ly + 52 << "\">E/E_hex = " << s.energy_ratio
       << "</text>\n<text x=\"" << lx << "\" y=\"" << ly + 70 << "\">t = " << f.time
-      << "</text>\n</g>\n</svg>\n";
+      << "</text>\n</g>\n";
+  if (problems && !problems->valid()) {
+    out << "<g id=\"invalid-banner\" font-family=\"sans-serif\" fill=\"#e00000\">\n"
+        << "<text x=\"" << lx << "\" y=\"" << ly + 100 << "\" font-size=\"15\" font-weight=\"bold\">"
+        << "INVALID FROTH</text>\n<text x=\"" << lx << "\" y=\"" << ly + 118 << "\" font-size=\"12\">"
+        << problems->problems_total << " problem(s), in red</text>\n";
+    double y = ly + 136;
+    for (size_t i = 0; i < problems->problems.size() && i < 8; ++i, y += 15) {
+      std::string m = problems->problems[i].message;
+      if (m.size() > 30) m = m.substr(0, 29) + "...";
+      out << "<text x=\"" << lx << "\" y=\"" << y << "\" font-size=\"10\"><title>"
+          << escape_xml(problems->problems[i].message) << "</title>" << escape_xml(m) << "</text>\n";
+    }
+    out << "</g>\n";
+  }
+  out << "</svg>\n";
   write_text_atomically(path, out.str());
 }
 

@@ -120,4 +120,27 @@ inline Froth t1_by_rebuild(const Froth& f, int32_t e) {
   return g;
 }
 
+// A hexagonal froth with film e shrunk to length 1 and the two walls of its left bubble that
+// flank it bent into that bubble by x = kappa d / 2 = s each.
+inline Froth converging_walls(double s, int32_t e) {
+  Froth f = hex_froth_of(16);
+  const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+  const Vec2 c = f.chord(2 * e), mid = f.pos(u) + 0.5 * c;
+  const Vec2 half = (0.5 / norm(c)) * c;
+  const Vec2 pu = f.box.wrap(mid - half), pv = f.box.wrap(mid + half);
+  f.x[u] = pu.x;
+  f.y[u] = pu.y;
+  f.x[v] = pv.x;
+  f.y[v] = pv.y;
+  const int32_t b = f.he_bubble[2 * e];
+  int32_t prev = f.bubble_he[b];
+  while (f.he_next[prev] != 2 * e) prev = f.he_next[prev];
+  for (int32_t h : {prev, f.he_next[2 * e]}) {
+    const double k = -2.0 * s / norm(f.chord(h));  // bulging to the left of h: into b
+    f.kappa[h >> 1] = (h & 1) ? -k : k;
+  }
+  fill_gas(f, 1.0);
+  return f;
+}
+
 }  // namespace froth::test

@@ -283,3 +283,45 @@ TEST(Cli, FileSystemErrorsAreMessages) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("plain"), std::string::npos) << r.err;
 }
+
+// Issue 12, case 7: export no longer draws an invalid froth silently. Crossing films (found
+// only by the exact check, which export used to skip) and an
+// arc beyond a semicircle: the picture is written with the problems marked in red and the
+// command says so and exits 1; other formats write nothing. A film with its ends swapped
+// breaks the network: nothing can be drawn, nothing is written.
+TEST(Cli, ExportOfAnInvalidFrothSaysSoAndMarksTheProblems) {
+  ScratchDir dir("cli_export_invalid");
+  const froth::Froth good = froth::test::random_froth(60, 7);
+  // Two walls of a bubble bent into it until they cross (as in the contact tests).
+  const froth::Froth crossing = froth::test::converging_walls(0.95, 0);
+  froth::Froth bulging = good;
+  bulging.kappa[3] = 3.0 / norm(bulging.chord(6));  // x = kappa d / 2 = 1.5: beyond a semicircle
+  froth::Froth swapped = good;
+  std::swap(swapped.he_origin[10], swapped.he_origin[11]);
+  froth::write_snapshot(crossing, dir.file("crossing.h5"));
+  froth::write_snapshot(bulging, dir.file("bulging.h5"));
+  froth::write_snapshot(swapped, dir.file("swapped.h5"));
+  for (const std::string name : {"crossing", "bulging"}) {
+    const std::string svg = dir.file(name + ".svg");
+    const Result r = run("export " + dir.file(name + ".h5") + " --format svg -o " + svg, dir);
+    EXPECT_EQ(r.status, 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("NOT A VALID FROTH"), std::string::npos) << r.err;
+    const std::string picture = slurp(svg);
+    EXPECT_NE(picture.find("<g id=\"problems\""), std::string::npos) << name;
+    EXPECT_NE(picture.find(name == "crossing" ? "data-problem=\"films_cross\"" : "data-problem=\"beyond_semicircle\""),
+              std::string::npos) << name;
+    EXPECT_NE(picture.find("INVALID FROTH"), std::string::npos) << name;
+    const Result v = run("export " + dir.file(name + ".h5") + " --format vtp -o " + dir.file(name + ".vtp"), dir);
+    EXPECT_EQ(v.status, 1) << v.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file(name + ".vtp")));
+  }
+  const Result s = run("export " + dir.file("swapped.h5") + " --format svg -o " + dir.file("swapped.svg"), dir);
+  EXPECT_EQ(s.status, 1) << s.err;
+  EXPECT_NE(s.err.find("cannot be walked"), std::string::npos) << s.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("swapped.svg")));
+  // A valid froth is exported as before, without marks.
+  froth::write_snapshot(good, dir.file("good.h5"));
+  const Result g = run("export " + dir.file("good.h5") + " --format svg -o " + dir.file("good.svg"), dir);
+  EXPECT_EQ(g.status, 0) << g.err;
+  EXPECT_EQ(slurp(dir.file("good.svg")).find("problems"), std::string::npos);
+}

@@ -126,29 +126,6 @@ TEST(Contact, ScreenFindsEveryContactInTheStepItAppears) {
   EXPECT_GT(steps, 1000);
 }
 
-// A hexagonal froth with film e shrunk to length 1 and the two walls of its left bubble that
-// flank it bent into that bubble by x = kappa d / 2 = s each.
-Froth converging(double s, int32_t e) {
-  Froth f = test::hex_froth_of(16);
-  const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
-  const Vec2 c = f.chord(2 * e), mid = f.pos(u) + 0.5 * c;
-  const Vec2 half = (0.5 / norm(c)) * c;
-  const Vec2 pu = f.box.wrap(mid - half), pv = f.box.wrap(mid + half);
-  f.x[u] = pu.x;
-  f.y[u] = pu.y;
-  f.x[v] = pv.x;
-  f.y[v] = pv.y;
-  const int32_t b = f.he_bubble[2 * e];
-  int32_t prev = f.bubble_he[b];
-  while (f.he_next[prev] != 2 * e) prev = f.he_next[prev];
-  for (int32_t h : {prev, f.he_next[2 * e]}) {
-    const double k = -2.0 * s / norm(f.chord(h));  // bulging to the left of h: into b
-    f.kappa[h >> 1] = (h & 1) ? -k : k;
-  }
-  fill_gas(f, 1.0);
-  return f;
-}
-
 // Bisects the bend at which the walls first touch; checks both sides of it exactly.
 void check_threshold(const std::function<Froth(double)>& make, int32_t flanked, double& threshold) {
   ModelParams m;
@@ -183,10 +160,10 @@ TEST(Contact, ConvergingWallsTriggerANearMissDoesNotAndMirrorImagesAgree) {
   // resolution plus round-off of the mirrored coordinates (1e-9).
   for (int32_t e : {0, 5}) {
     double direct = 0.0, mirrored = 0.0;
-    check_threshold([&](double s) { return converging(s, e); }, e, direct);
+    check_threshold([&](double s) { return test::converging_walls(s, e); }, e, direct);
     // In the mirror image film ids differ: find the film that joins the same vertices.
-    const Froth m0 = mirror(converging(0.0, e));
-    const Froth f0 = converging(0.0, e);
+    const Froth m0 = mirror(test::converging_walls(0.0, e));
+    const Froth f0 = test::converging_walls(0.0, e);
     int32_t me = -1;
     for (int32_t k = 0; k < m0.num_films(); ++k) {
       const int32_t a = m0.he_origin[2 * k], b = m0.he_origin[2 * k + 1];
@@ -195,7 +172,7 @@ TEST(Contact, ConvergingWallsTriggerANearMissDoesNotAndMirrorImagesAgree) {
         me = k;
     }
     ASSERT_GE(me, 0);
-    check_threshold([&](double s) { return mirror(converging(s, e)); }, me, mirrored);
+    check_threshold([&](double s) { return mirror(test::converging_walls(s, e)); }, me, mirrored);
     EXPECT_GT(direct, 0.2);
     EXPECT_NEAR(direct, mirrored, 1e-9) << "film " << e;
   }
