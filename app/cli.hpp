@@ -24,6 +24,10 @@ bool parse(const std::vector<std::string>& args, const po::options_description& 
 // Throws InputError if path exists and force is false.
 void refuse_overwrite(const std::string& path, bool force);
 
+// Runs `froth ARGV...` (argv[0] is the sub-command) and returns its exit status; every error
+// becomes a message on stderr (dispatch.cpp).
+int dispatch(const std::vector<std::string>& argv);
+
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);

@@ -1,0 +1,76 @@
+// froth's sub-commands behind one function: every error that reaches here becomes a message
+// on stderr and a documented exit status (cli.hpp), so that main() and the fuzz targets run
+// exactly what a user runs.
+#include <cerrno>
+#include <filesystem>
+#include <iostream>
+#include <new>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "app/cli.hpp"
+#include "geometry/errors.hpp"
+
+namespace froth::cli {
+
+const char* const kUsage =
+    "froth: two-dimensional dry soap froths\n"
+    "\n"
+    "usage: froth <command> [options]    (froth <command> --help for its options)\n"
+    "\n"
+    "commands:\n"
+    "  generate   make a random periodic Voronoi froth or a hexagonal froth (HDF5 snapshot)\n"
+    "  validate   check every invariant of a froth and print its statistics\n"
+    "  export     write a froth as SVG, VTK PolyData, CGAL arrangement or Surface Evolver file\n"
+    "  run        run the force-based vertex model on a scene into a run directory\n"
+    "\n"
+    "exit status: 0 success (valid froth), 1 invalid froth or failed run, 2 unusable input\n"
+    "(nothing was changed), 3 interrupted, or the machine failed (full disk, file size limit,\n"
+    "I/O error, out of memory): files written before are intact, a run resumes with --resume";
+
+int dispatch(const std::vector<std::string>& argv) {
+  if (argv.empty()) {
+    std::cerr << kUsage << '\n';
+    return kBadInput;
+  }
+  const std::string& cmd = argv[0];
+  const std::vector<std::string> args(argv.begin() + 1, argv.end());
+  try {
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsage << '\n';
+      return kOk;
+    }
+    if (cmd == "generate") return cmd_generate(args);
+    if (cmd == "validate") return cmd_validate(args);
+    if (cmd == "export") return cmd_export(args);
+    if (cmd == "run") return cmd_run(args);
+    std::cerr << "froth: unknown command '" << cmd << "'\n\n" << kUsage << '\n';
+    return kBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "froth " << cmd << ": " << e.what() << '\n';
+    return kBadInput;
+  } catch (const ResourceError& e) {
+    std::cerr << "froth " << cmd << ": " << e.what() << '\n';
+    return kResumable;
+  } catch (const Error& e) {
+    std::cerr << "froth " << cmd << ": " << e.what() << '\n';
+    return kInvalid;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "froth " << cmd << ": out of memory (a memory limit, ulimit -v?); files written "
+                 "before are intact\n";
+    return kResumable;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // Unreadable, missing or looping paths: the user's to fix; a full disk, an I/O error or a
+    // read-only file system: the machine's.
+    std::cerr << "froth " << cmd << ": " << e.what() << '\n';
+    const int c = e.code().value();
+    return (c == ENOSPC || c == EDQUOT || c == EIO || c == EFBIG || c == EROFS) ? kResumable
+                                                                                : kBadInput;
+  } catch (const std::system_error& e) {
+    std::cerr << "froth " << cmd << ": " << e.what() << '\n';
+    return kResumable;
+  }
+}
+
+}  // namespace froth::cli
