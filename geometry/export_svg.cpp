@@ -72,6 +72,37 @@ void emit_images(std::ostringstream& out, const Box& box, const Extent& ext, con
     }
 }
 
+// The closed boundary path of bubble b (unwrapped from its first vertex), its extent padded
+// by `pad` added to ext.
+std::string bubble_path(const Froth& f, int32_t b, double pad, Extent& ext) {
+  const int32_t start = f.bubble_he[b];
+  Vec2 p = f.pos(f.he_origin[start]);
+  std::ostringstream d;
+  d.precision(12);
+  d << 'M' << p.x << ',' << p.y;
+  int32_t h = start;
+  do {
+    ext.add(p, std::fabs(f.arc(h).h) + pad);
+    p = append_edge(d, f, h, p);
+    h = f.he_next[h];
+  } while (h != start);
+  d << " Z";
+  return d.str();
+}
+
+// The path of film e from its tail; its extent padded by `pad` added to ext.
+std::string film_path(const Froth& f, int32_t e, double pad, Extent& ext) {
+  const Vec2 a = f.pos(f.he_origin[2 * e]);
+  std::ostringstream d;
+  d.precision(12);
+  d << 'M' << a.x << ',' << a.y;
+  const Vec2 b = append_edge(d, f, 2 * e, a);
+  const double h = std::fabs(f.arc(2 * e).h) + pad;
+  ext.add(a, h);
+  ext.add(b, h);
+  return d.str();
+}
+
 }  // namespace
 
 namespace {
@@ -128,37 +159,18 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
   for (int32_t b = 0; b < f.num_bubbles(); ++b) {
     const int n = f.sides(b);
     ++count[n];
-    const int32_t start = f.bubble_he[b];
-    Vec2 p = f.pos(f.he_origin[start]);
-    std::ostringstream d;
-    d.precision(12);
-    d << 'M' << p.x << ',' << p.y;
     Extent ext;
-    int32_t h = start;
-    do {
-      const ArcGeometry g = f.arc(h);
-      ext.add(p, std::fabs(g.h));
-      p = append_edge(d, f, h, p);
-      h = f.he_next[h];
-    } while (h != start);
-    d << " Z";
-    emit_images(out, box, ext, d.str(),
+    const std::string d = bubble_path(f, b, 0.0, ext);
+    emit_images(out, box, ext, d,
                 std::string("fill=\"") + side_colour(n) + "\" data-bubble=\"" +
                     std::to_string(f.bubble_id[b]) + "\" data-sides=\"" + std::to_string(n) + "\"");
   }
   out << "</g>\n<g id=\"films\" fill=\"none\" stroke=\"#202020\" stroke-width=\"" << stroke
       << "\" stroke-linecap=\"round\">\n";
   for (int32_t e = 0; e < f.num_films(); ++e) {
-    const Vec2 a = f.pos(f.he_origin[2 * e]);
-    const ArcGeometry g = f.arc(2 * e);
-    std::ostringstream d;
-    d.precision(12);
-    d << 'M' << a.x << ',' << a.y;
-    const Vec2 b = append_edge(d, f, 2 * e, a);
     Extent ext;
-    ext.add(a, std::fabs(g.h) + stroke);
-    ext.add(b, std::fabs(g.h) + stroke);
-    emit_images(out, box, ext, d.str(), "data-film=\"" + std::to_string(e) + "\"");
+    const std::string d = film_path(f, e, stroke, ext);
+    emit_images(out, box, ext, d, "data-film=\"" + std::to_string(e) + "\"");
   }
   if (problems && !problems->valid()) {
     // The problems, in red over the froth.
@@ -172,36 +184,18 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
         const int64_t id = pr.ids[i];
         if (what == Names::Films && id >= 0 && id < f.num_films() && (pr.kind != "film_same_bubble" || i == 0)) {
           const auto e = static_cast<int32_t>(id);
-          const Vec2 a = f.pos(f.he_origin[2 * e]);
-          std::ostringstream d;
-          d.precision(12);
-          d << 'M' << a.x << ',' << a.y;
-          const Vec2 b = append_edge(d, f, 2 * e, a);
           Extent ext;
-          const double h = std::fabs(f.arc(2 * e).h) + 3 * stroke;
-          ext.add(a, h);
-          ext.add(b, h);
-          emit_images(out, box, ext, d.str(), tag + " data-film=\"" + std::to_string(e) + "\"");
+          const std::string d = film_path(f, e, 3 * stroke, ext);
+          emit_images(out, box, ext, d, tag + " data-film=\"" + std::to_string(e) + "\"");
         } else if (what == Names::Vertices && id >= 0 && id < f.num_vertices()) {
           const Vec2 v = f.pos(static_cast<int32_t>(id));
           out << "<circle cx=\"" << v.x << "\" cy=\"" << v.y << "\" r=\"" << r << "\" " << tag
               << " data-vertex=\"" << id << "\"/>\n";
         } else if (what == Names::Bubbles && id >= 0 && id < f.num_bubbles() && i == 0) {
           const auto b = static_cast<int32_t>(id);
-          const int32_t start = f.bubble_he[b];
-          Vec2 q = f.pos(f.he_origin[start]);
-          std::ostringstream d;
-          d.precision(12);
-          d << 'M' << q.x << ',' << q.y;
           Extent ext;
-          int32_t h = start;
-          int guard = 0;
-          do {
-            ext.add(q, std::fabs(f.arc(h).h) + 3 * stroke);
-            q = append_edge(d, f, h, q);
-            h = f.he_next[h];
-          } while (h != start && ++guard < 100000);
-          emit_images(out, box, ext, d.str(), tag + " data-bubble=\"" + std::to_string(f.bubble_id[b]) + "\"");
+          const std::string d = bubble_path(f, b, 3 * stroke, ext);
+          emit_images(out, box, ext, d, tag + " data-bubble=\"" + std::to_string(f.bubble_id[b]) + "\"");
         }
       }
     }
