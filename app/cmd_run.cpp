@@ -179,15 +179,17 @@ class DirectoryObserver : public RunObserver {
     // The event log is appended to (it can hold ~1e5 rows); a resumed run first cut it back
     // to the rows its checkpoint counted (done by the caller), a new run starts it.
     const fs::path log = dir_ / "events.csv";
-    if (!fs::exists(log)) std::ofstream(log) << kEventHeader << '\n';
+    if (!fs::exists(log)) write_text_atomically(log.string(), std::string(kEventHeader) + "\n");
+    errno = 0;
     events_.open(log, std::ios::app);
+    if (!events_) throw_write_error(log.string(), errno, "open");
   }
   void event(const TopoEvent& e, const SeriesRow& when) override {
     events_ << event_row(e, when) << '\n';  // one row per write; flushed at rows/checkpoints
   }
 
   void row(const SeriesRow& r) override {
-    events_.flush();
+    flush_events();
     rows_.push_back(csv_row(r));
     std::string text = std::string(kHeader) + "\n";
     for (const std::string& line : rows_) text += line + "\n";
@@ -205,7 +207,10 @@ class DirectoryObserver : public RunObserver {
     }
   }
   void checkpoint(const Froth& f, const RunState& s) override {
-    events_.flush();  // the log holds at least the events the checkpoint counts
+    // The log holds at least the events the checkpoint counts, on disk, before the checkpoint
+    // says so (a resume cuts the log back to that count, and refuses a shorter one).
+    flush_events();
+    sync_file((dir_ / "events.csv").string());
     Froth g = f;
     g.meta.insert(meta_.begin(), meta_.end());
     put_state(g.meta, s, finished_next_);
@@ -239,6 +244,12 @@ class DirectoryObserver : public RunObserver {
   }
 
  private:
+  void flush_events() {
+    errno = 0;
+    events_.flush();
+    if (!events_) throw_write_error((dir_ / "events.csv").string(), errno);
+  }
+
   fs::path dir_;
   std::map<std::string, std::string> meta_;
   std::vector<std::string> rows_;

@@ -51,6 +51,8 @@ void sync_path(const std::string& path, bool directory) {
 
 }  // namespace
 
+void sync_file(const std::string& path) { sync_path(path, false); }
+
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write) {
   const std::string tmp = path + ".tmp";

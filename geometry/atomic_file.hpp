@@ -17,6 +17,9 @@ void write_atomically(const std::string& path, const std::function<void(const st
 // checked; errors name `name` (throw_write_error's types).
 void write_bytes(const std::string& path, const std::string& name, const char* data, size_t size);
 
+// fsyncs the file at path: what was written to it is on disk when this returns.
+void sync_file(const std::string& path);
+
 // Writes text to path atomically, every write checked.
 void write_text_atomically(const std::string& path, const std::string& text);
 
