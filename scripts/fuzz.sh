@@ -8,7 +8,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [[ ${1:-} == --runs ]]; then limit=(-runs="${2:?}"); else limit=(-max_total_time="${1:-60}"); fi
-for p in clang libclang-rt-dev; do
+for p in clang libclang-rt-dev libomp-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && continue
   echo "fuzz: installing $p" >&2
   SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
