@@ -33,7 +33,13 @@ endif()
 find_package(CGAL 5.5 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(OpenMP)
+# The fuzz build runs one thread (and clang refuses the orphaned reductions of the step's
+# passes, which read captured variables; GCC, the release compiler, takes them).
+if(NOT FROTH_FUZZ)
+  find_package(OpenMP)
+else()
+  add_compile_options(-Wno-unknown-pragmas)
+endif()
 
 add_subdirectory(geometry)
 add_subdirectory(dynamics)
