@@ -20,6 +20,8 @@ found=0
 # HDF5 keeps library-wide allocations until exit; leaks are checked by LeakSanitizer at the end
 # of each run, not per input.
 export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1
+# Scratch files on a tmpfs: every input is written, read and (export) fsynced there.
+[[ -d /dev/shm && -w /dev/shm ]] && export TMPDIR=${TMPDIR:-/dev/shm}
 for t in snapshot scene resume; do
   live=build/fuzz/corpus-live/$t findings=build/fuzz/findings/$t
   mkdir -p "$live" "$findings"
