@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Fuzzing (issue 12): builds the libFuzzer targets of fuzz/ with clang, AddressSanitizer and
 # UBSan (preset "fuzz", build/fuzz), makes their seed corpora, and runs each target.
-#   scripts/fuzz.sh SECONDS            each target for SECONDS of wall time (the suite runs 20)
-#   scripts/fuzz.sh --runs N           each target for N executions
+#   scripts/fuzz.sh SECONDS            each target for SECONDS of wall time, growing the corpus
+#   scripts/fuzz.sh --runs N           each target for N executions from the seed corpus alone,
+#                                      with a fixed random seed: the same inputs on every machine
+#                                      (what scripts/test.sh runs)
 # Findings (crash-*, leak-*, timeout-*) go to build/fuzz/findings/TARGET/; the corpus grows in
 # build/fuzz/corpus-live/TARGET. Exit status 1 if any target found something.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-if [[ ${1:-} == --runs ]]; then limit=(-runs="${2:?}"); else limit=(-max_total_time="${1:-60}"); fi
+fixed=0
+if [[ ${1:-} == --runs ]]; then limit=(-runs="${2:?}" -seed=1); fixed=1; else limit=(-max_total_time="${1:-60}"); fi
 for p in clang libclang-rt-dev libomp-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && continue
   echo "fuzz: installing $p" >&2
@@ -24,6 +27,7 @@ export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1
 [[ -d /dev/shm && -w /dev/shm ]] && export TMPDIR=${TMPDIR:-/dev/shm}
 for t in snapshot scene resume; do
   live=build/fuzz/corpus-live/$t findings=build/fuzz/findings/$t
+  ((fixed)) && { live=build/fuzz/corpus-fixed/$t; rm -rf "$live"; }
   mkdir -p "$live" "$findings"
   log=build/fuzz/$t.log
   build/fuzz/fuzz/fuzz_$t "$live" build/fuzz/fuzz/corpus/$t -close_fd_mask=3 -timeout=30 \
