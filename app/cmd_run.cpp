@@ -409,7 +409,8 @@ int cmd_run(const std::vector<std::string>& args) {
       "       froth run --resume RUNDIR [--set section.key=value ...]\n"
       "Runs the force-based vertex model. Exit status: 0 finished, 1 numerical failure or\n"
       "invalid froth (a diagnostic snapshot is written), 2 bad input (nothing is changed),\n"
-      "3 interrupted or out of wall-clock budget (checkpoint written; resume it).\n\nscene keys "
+      "3 interrupted or out of wall-clock budget, or the machine failed a write (a full disk, a\n"
+      "file size limit) or memory: the last checkpoint is intact, resume it.\n\nscene keys "
       "(section.key = default):\n";
   for (const SceneKey& k : scene_keys())
     usage += std::string("  ") + k.name + " = " + k.value + "\n      " + k.help + "\n";
