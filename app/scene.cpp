@@ -1,6 +1,7 @@
 #include "app/scene.hpp"
 
 #include <boost/program_options.hpp>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -83,6 +84,39 @@ std::string trim(std::string s) {
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
 }
 
+// Checks the lines of an INI text before Boost.Program_options sees them: a section header or
+// a key may only use letters, digits and "_.-". (Boost formats its error messages by replacing
+// placeholders such as %canonical_option% with the option's name, again and again while one
+// is left: a key containing the placeholder made it loop for ever.)
+void check_ini_text(const std::string& text, const std::string& where) {
+  auto name_ok = [](const std::string& n) {
+    if (n.empty()) return false;
+    for (char c : n)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-')) return false;
+    return true;
+  };
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const auto hash = line.find('#');  // a comment runs to the end of the line
+    std::string u = hash == std::string::npos ? line : line.substr(0, hash);
+    if (!u.empty() && u.back() == '\r') u.pop_back();
+    u = trim(u);
+    if (u.empty()) continue;
+    const std::string at = where + ": line " + std::to_string(n) + ": ";
+    if (u.front() == '[') {
+      if (u.back() != ']' || !name_ok(trim(u.substr(1, u.size() - 2))))
+        throw InputError(at + "a section header is [name], the name of letters, digits and _.-");
+      continue;
+    }
+    const auto eq = u.find('=');
+    if (eq == std::string::npos) throw InputError(at + "expected key = value");
+    if (!name_ok(trim(u.substr(0, eq))))
+      throw InputError(at + "a key is made of letters, digits and _.- (got '" +
+                       trim(u.substr(0, eq)).substr(0, 60) + "')");
+  }
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides,
@@ -97,14 +131,21 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       const auto eq = o.find('=');
       if (eq == std::string::npos || eq == 0)
         throw InputError("--set takes section.key=value (got '" + o + "')");
-      std::istringstream line(trim(o.substr(0, eq)) + "=" + o.substr(eq + 1) + "\n");
+      const std::string text = trim(o.substr(0, eq)) + "=" + o.substr(eq + 1) + "\n";
+      check_ini_text(text, "--set " + o.substr(0, 60));
+      std::istringstream line(text);
       po::store(po::parse_config_file(line, desc), vm);
     }
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
       throw InputError(path + ": is a directory, not a scene file");
-    std::ifstream in(path);
-    if (!in) throw InputError(path + ": cannot read the scene file");
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw InputError(path + ": cannot read the scene file");
+    std::ostringstream text;
+    text << file.rdbuf();
+    if (file.bad()) throw InputError(path + ": cannot read the scene file");
+    check_ini_text(text.str(), path);
+    std::istringstream in(text.str());
     po::store(po::parse_config_file(in, desc), vm);
     po::notify(vm);
   } catch (const po::error& e) {

@@ -381,3 +381,21 @@ TEST(RunCli, RefusedWritesStopTheRunWithTheLastCheckpointIntact) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), whole);
 }
+
+// Found by fuzzing the scene parser: a key holding Boost's placeholder %canonical_option%
+// made Boost.Program_options loop for ever formatting its "unknown option" message. Keys are
+// now checked first (letters, digits, _.-); the scene is refused at once with the line named.
+TEST(RunCli, SceneKeysThatLookLikeBoostPlaceholdersAreRefused) {
+  ScratchDir dir("run_placeholder_key");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbu'%canonical_option%'bbles = 100\n";
+  const std::string cmd = "timeout 60 " + std::string(FROTH_EXE) + " run " + dir.file("s.ini") +
+                          " -o " + dir.file("out") + " 2> " + dir.file("e.txt");
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 2) << "124: it hung";
+  EXPECT_NE(slurp(dir.file("e.txt")).find("line 2"), std::string::npos) << slurp(dir.file("e.txt"));
+  EXPECT_FALSE(fs::exists(dir.file("out")));
+  const Result r = run(std::string(FROTH_SOURCE_DIR) + "/data/scenes/demo.ini -o " + dir.file("o2") +
+                           " --set 'froth.%canonical_option%=1'", dir);
+  EXPECT_EQ(r.status, 2) << r.err;
+}
