@@ -1,7 +1,6 @@
 // froth's sub-commands behind one function: every error that reaches here becomes a message
 // on stderr and a documented exit status (cli.hpp), so that main() and the fuzz targets run
 // exactly what a user runs.
-#include <cerrno>
 #include <filesystem>
 #include <iostream>
 #include <new>
@@ -64,9 +63,7 @@ int dispatch(const std::vector<std::string>& argv) {
     // Unreadable, missing or looping paths: the user's to fix; a full disk, an I/O error or a
     // read-only file system: the machine's.
     std::cerr << "froth " << cmd << ": " << e.what() << '\n';
-    const int c = e.code().value();
-    return (c == ENOSPC || c == EDQUOT || c == EIO || c == EFBIG || c == EROFS) ? kResumable
-                                                                                : kBadInput;
+    return machine_error(e.code().value()) ? kResumable : kBadInput;
   } catch (const std::system_error& e) {
     std::cerr << "froth " << cmd << ": " << e.what() << '\n';
     return kResumable;

@@ -12,6 +12,10 @@
 
 namespace froth {
 
+bool machine_error(int err) {
+  return err == ENOSPC || err == EDQUOT || err == EFBIG || err == EROFS || err == EIO || err == ENOMEM;
+}
+
 void throw_write_error(const std::string& path, int err, const std::string& doing) {
   const std::string why = err ? std::strerror(err) : "unknown error";
   switch (err) {

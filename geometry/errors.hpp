@@ -35,6 +35,10 @@ class ResourceError : public Error {
 // quota, a file size limit, a read-only file system or an I/O error (a run stopped by one
 // resumes from its last checkpoint); InputError otherwise (a missing directory, no
 // permission: fix the path and rerun).
+// Whether errno `err` is the machine's trouble (a full disk, a quota, a file size limit, a
+// read-only file system, an I/O error, no memory): exit status 3 rather than 2.
+bool machine_error(int err);
+
 [[noreturn]] void throw_write_error(const std::string& path, int err, const std::string& doing = "write");
 
 }  // namespace froth
