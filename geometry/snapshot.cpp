@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <poll.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,6 +45,10 @@ struct Hid {
 void quiet_hdf5() {
   static const bool once = [] {
     H5dont_atexit();
+    // libhdf5 allocates a metadata cache of about 0.5 MB for every file it opens, more than
+    // its free lists keep by default (64 KB per list): each open mapped fresh memory and
+    // zeroed it. Let the lists keep a few of them (limits in bytes: global, per list).
+    H5set_free_list_limits(4 << 20, 2 << 20, 4 << 20, 256 << 10, 16 << 20, 1 << 20);
     return true;
   }();
   (void)once;
@@ -379,21 +385,41 @@ void probe_in_child(const std::string& path) {
   // 30 s, and 1 s more per 20 MB: reading runs at hundreds of MB/s here.
   const double limit_s = 30.0 + static_cast<double>(size) / 20e6;
   const auto start = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  // Wait on a pidfd where the kernel has them (woken the moment the child ends), else poll
+  // waitpid with growing pauses.
+#ifdef SYS_pidfd_open
+  const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+#else
+  const int pidfd = -1;
+#endif
   int status = 0;
   for (auto pause = std::chrono::microseconds(200);;) {
     const pid_t done = waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
-    if (done < 0 && errno != EINTR) return;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limit_s) {
+    if (done < 0 && errno != EINTR) {
+      if (pidfd >= 0) close(pidfd);
+      return;
+    }
+    if (elapsed_s() > limit_s) {
       kill(pid, SIGKILL);
       while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
       }
+      if (pidfd >= 0) close(pidfd);
       throw InputError(path + ": damaged HDF5 file: libhdf5 did not finish reading it in " +
                        std::to_string(static_cast<int>(limit_s)) + " s");
     }
-    std::this_thread::sleep_for(pause);
-    pause = std::min(pause * 2, std::chrono::microseconds(20000));
+    if (pidfd >= 0) {
+      pollfd p{pidfd, POLLIN, 0};
+      poll(&p, 1, static_cast<int>(1000 * (limit_s - elapsed_s())) + 1);
+    } else {
+      std::this_thread::sleep_for(pause);
+      pause = std::min(pause * 2, std::chrono::microseconds(20000));
+    }
   }
+  if (pidfd >= 0) close(pidfd);
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGKILL) return;  // stopped, not crashed
