@@ -3,8 +3,8 @@
 
 #include "app/cli.hpp"
 #include "geometry/errors.hpp"
-#include "geometry/export.hpp"
-#include "geometry/snapshot.hpp"
+#include "geometry/io/export.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth::cli {

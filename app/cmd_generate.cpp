@@ -3,7 +3,7 @@
 #include "app/cli.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/generate.hpp"
-#include "geometry/snapshot.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 

@@ -33,10 +33,10 @@
 
 #include "app/cli.hpp"
 #include "app/scene.hpp"
-#include "dynamics/topology.hpp"
-#include "geometry/atomic_file.hpp"
+#include "dynamics/processes/topology.hpp"
 #include "geometry/errors.hpp"
-#include "geometry/snapshot.hpp"
+#include "geometry/io/atomic_file.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth::cli {

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "app/cli.hpp"
-#include "geometry/snapshot.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 

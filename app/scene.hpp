@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "dynamics/model_params.hpp"
-#include "dynamics/run.hpp"
+#include "dynamics/run/run.hpp"
 #include "geometry/generate.hpp"
 
 namespace froth {

@@ -1,6 +1,10 @@
+# The froth model (arc, froth, generate, stats, validate), its exact checks behind CGAL
+# (exact/: the only sources that include CGAL), and file I/O and exports (io/).
 add_library(froth_geometry
-  arc.cpp froth.cpp generate.cpp voronoi.cpp validate.cpp exact_checks.cpp stats.cpp
-  atomic_file.cpp snapshot.cpp export_svg.cpp export_vtp.cpp export_fe.cpp export_arr.cpp)
+  arc.cpp froth.cpp generate.cpp stats.cpp validate.cpp
+  exact/exact_checks.cpp exact/voronoi.cpp exact/arrangement.cpp
+  io/atomic_file.cpp io/snapshot.cpp io/export_svg.cpp io/export_vtp.cpp io/export_fe.cpp
+  io/export_arr.cpp)
 target_include_directories(froth_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(froth_geometry PRIVATE froth_warnings CGAL::CGAL ${HDF5_C_LIBRARIES})
 target_include_directories(froth_geometry PRIVATE ${HDF5_C_INCLUDE_DIRS})

@@ -1,8 +1,10 @@
 #include "geometry/validate.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <sstream>
+
+#include "geometry/exact/exact_checks.hpp"
 
 namespace froth {
 

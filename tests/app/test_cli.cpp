@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "geometry/snapshot.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "support.hpp"
 
 using froth::test::ScratchDir;

@@ -15,7 +15,7 @@
 #include <sstream>
 #include <thread>
 
-#include "geometry/snapshot.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "support.hpp"
 
 extern char** environ;

@@ -7,8 +7,8 @@
 
 #include <chrono>
 
-#include "dynamics/contact.hpp"
-#include "dynamics/integrator.hpp"
+#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/processes/contact.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <functional>
 
-#include "dynamics/integrator.hpp"
+#include "dynamics/integrate/integrator.hpp"
 #include "dynamics/rates.hpp"
 
 namespace froth::test {

@@ -1,4 +1,4 @@
-// The contact screen (dynamics/contact.hpp): every contact is found in the step it appears,
+// The contact screen (dynamics/processes/contact.hpp): every contact is found in the step it appears,
 // never one that is not there; converging walls trigger, a near miss does not, and so do
 // their mirror images; the runs that used to die (seed 103 of the issue, seeds 62 and 65 of the
 // campaign), cut down to a few dozen bubbles, now run on.
@@ -11,10 +11,11 @@
 #include <omp.h>
 #endif
 
-#include "dynamics/contact.hpp"
-#include "dynamics/integrator.hpp"
-#include "dynamics/run.hpp"
-#include "dynamics/topology.hpp"
+#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/processes/contact.hpp"
+#include "dynamics/processes/topology.hpp"
+#include "dynamics/run/run.hpp"
+#include "geometry/exact/exact_checks.hpp"
 #include "geometry/generate.hpp"
 #include "geometry/validate.hpp"
 #include "support.hpp"

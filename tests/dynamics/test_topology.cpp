@@ -7,10 +7,11 @@
 #include <numbers>
 #include <set>
 
-#include "dynamics/run.hpp"
-#include "dynamics/topology.hpp"
-#include "geometry/validate.hpp"
+#include "dynamics/processes/topology.hpp"
+#include "dynamics/run/run.hpp"
 #include "geometry/errors.hpp"
+#include "geometry/exact/exact_checks.hpp"
+#include "geometry/validate.hpp"
 #include "support.hpp"
 
 using namespace froth;

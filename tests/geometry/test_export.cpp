@@ -11,9 +11,9 @@
 #include <set>
 #include <sstream>
 
-#include "geometry/arrangement.hpp"
-#include "geometry/arrangement_cgal.hpp"
-#include "geometry/export.hpp"
+#include "geometry/exact/arrangement.hpp"
+#include "geometry/exact/arrangement_cgal.hpp"
+#include "geometry/io/export.hpp"
 #include "geometry/stats.hpp"
 #include "support.hpp"
 

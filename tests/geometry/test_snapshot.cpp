@@ -9,7 +9,7 @@
 #include <iterator>
 
 #include "geometry/errors.hpp"
-#include "geometry/snapshot.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "support.hpp"
 
 using namespace froth;

@@ -7,7 +7,8 @@
 #include <random>
 #include <set>
 
-#include "geometry/arrangement.hpp"
+#include "geometry/exact/arrangement.hpp"
+#include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
 #include "support.hpp"
 

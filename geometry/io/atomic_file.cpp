@@ -1,4 +1,4 @@
-#include "geometry/atomic_file.hpp"
+#include "geometry/io/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,10 +1,10 @@
-#include "dynamics/integrator.hpp"
+#include "dynamics/integrate/integrator.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "dynamics/contact.hpp"
 #include "dynamics/parallel.hpp"
+#include "dynamics/processes/contact.hpp"
 #include "geometry/errors.hpp"
 
 namespace froth {

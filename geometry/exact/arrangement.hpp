@@ -1,5 +1,5 @@
 // The froth as a CGAL arrangement, behind plain types (CGAL users who want the Arrangement_2
-// object itself include geometry/arrangement_cgal.hpp).
+// object itself include geometry/exact/arrangement_cgal.hpp).
 #pragma once
 
 #include <cstdint>

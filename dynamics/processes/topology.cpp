@@ -1,10 +1,11 @@
-#include "dynamics/topology.hpp"
+#include "dynamics/processes/topology.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
 
+#include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth {

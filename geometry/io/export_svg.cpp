@@ -6,8 +6,8 @@
 #include <map>
 #include <sstream>
 
-#include "geometry/atomic_file.hpp"
-#include "geometry/export.hpp"
+#include "geometry/io/atomic_file.hpp"
+#include "geometry/io/export.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 
@@ -107,7 +107,7 @@ std::string film_path(const Froth& f, int32_t e, double pad, Extent& ext) {
 
 namespace {
 
-// What a problem of validate() names, by its kind (validate.cpp, exact_checks.cpp).
+// What a problem of validate() names, by its kind (validate.cpp, exact/exact_checks.cpp).
 enum class Names { Films, Vertices, Bubbles, Nothing };
 Names names_of(const std::string& kind) {
   if (kind == "films_cross" || kind == "zero_film" || kind == "long_film" ||

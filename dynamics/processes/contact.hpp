@@ -62,8 +62,8 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/processes/topology.hpp"
 #include "dynamics/rates.hpp"
-#include "dynamics/topology.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {

@@ -1,18 +1,11 @@
-// CGAL arrangements of a froth (see arrangement_cgal.hpp) and the .arr export, written with
-// CGAL's own arrangement I/O so that a CGAL program reads it back with operator>>.
-#include <CGAL/IO/Arr_iostream.h>
-
+// CGAL arrangements of a froth (see arrangement_cgal.hpp).
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <fstream>
 #include <map>
 
-#include "geometry/arrangement.hpp"
-#include "geometry/arrangement_cgal.hpp"
-#include "geometry/atomic_file.hpp"
-#include "geometry/errors.hpp"
-#include "geometry/export.hpp"
+#include "geometry/exact/arrangement.hpp"
+
+#include "geometry/exact/arrangement_cgal.hpp"
 
 namespace froth {
 namespace {
@@ -151,19 +144,6 @@ ArrangementSummary circle_segment_arrangement_summary(const Froth& f) {
     if (!at_vertex || deg > 3) ++s.stray_vertices;
   }
   return s;
-}
-
-void export_arr(const Froth& f, const std::string& path, const ExportOptions& opt) {
-  Segment_arrangement arr;
-  build_segment_arrangement(f, chordal_tolerance(f, opt), arr);
-  write_atomically(path, [&](const std::string& tmp) {
-    errno = 0;
-    std::ofstream out(tmp);
-    if (!out) throw_write_error(path, errno);
-    out << arr;
-    out.close();
-    if (!out) throw_write_error(path, errno);
-  });
 }
 
 }  // namespace froth

@@ -1,4 +1,4 @@
-#include "geometry/snapshot.hpp"
+#include "geometry/io/snapshot.hpp"
 
 #include <hdf5.h>
 
@@ -18,8 +18,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "geometry/atomic_file.hpp"
 #include "geometry/errors.hpp"
+#include "geometry/io/atomic_file.hpp"
 
 namespace froth {
 namespace {

@@ -1,9 +1,10 @@
-#include "dynamics/contact.hpp"
+#include "dynamics/processes/contact.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth {

@@ -19,6 +19,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "geometry/exact/exact_checks.hpp"
+
 #include "geometry/validate.hpp"
 
 namespace froth {

@@ -1,4 +1,4 @@
-#include "dynamics/run.hpp"
+#include "dynamics/run/run.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,11 +6,12 @@
 #include <limits>
 #include <sstream>
 
-#include "dynamics/contact.hpp"
-#include "dynamics/integrator.hpp"
+#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/processes/contact.hpp"
+#include "dynamics/processes/topology.hpp"
 #include "dynamics/rates.hpp"
-#include "dynamics/topology.hpp"
 #include "geometry/errors.hpp"
+#include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth {

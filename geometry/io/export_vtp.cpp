@@ -6,8 +6,8 @@
 #include <sstream>
 #include <vector>
 
-#include "geometry/atomic_file.hpp"
-#include "geometry/export.hpp"
+#include "geometry/io/atomic_file.hpp"
+#include "geometry/io/export.hpp"
 
 namespace froth {
 
