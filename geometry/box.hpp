@@ -1,6 +1,7 @@
 // The periodic rectangular box (a torus) Lx x Ly with its origin at (0, 0).
-// This is the only place that wraps coordinates: every other file asks min_image() for a
-// displacement and wrap() for a position.
+// This is the only place that knows the periods: every other file asks min_image() for a
+// displacement, wrap() for a position, image_offset() / image() for a periodic image (so that a
+// sheared box changes this file only).
 #pragma once
 
 #include <cmath>
@@ -65,6 +66,20 @@ struct Box {
   void image_shift(Vec2 d, int& kx, int& ky) const {
     kx = -static_cast<int>(std::nearbyint(d.x / Lx));
     ky = -static_cast<int>(std::nearbyint(d.y / Ly));
+  }
+  // The translation of the periodic image (kx, ky): kx periods along x, ky along y.
+  Vec2 image_offset(int kx, int ky) const { return {kx * Lx, ky * Ly}; }
+  // Point (x, y) moved to its image (kx, ky) in a number type T (CGAL's exact types): the
+  // periods are taken exactly as the doubles they are, so shared vertices coincide exactly.
+  template <class T>
+  void image(const T& x, const T& y, int kx, int ky, T& ix, T& iy) const {
+    ix = x + T(Lx) * kx;
+    iy = y + T(Ly) * ky;
+  }
+  // Whether the image (kx, ky) of the rectangle [x0, x1] x [y0, y1] reaches into the closed box.
+  bool image_meets_box(double x0, double x1, double y0, double y1, int kx, int ky) const {
+    const Vec2 o = image_offset(kx, ky);
+    return !(x1 + o.x < 0 || x0 + o.x > Lx || y1 + o.y < 0 || y0 + o.y > Ly);
   }
   // Position p brought into [0, Lx) x [0, Ly).
   Vec2 wrap(Vec2 p) const {

@@ -139,8 +139,7 @@ double ContactScreen::bubble_budget(const Froth& f, int32_t b, Contact& c) {
     const int32_t h = hs_[k];
     const Vec2 at = (h & 1) ? side_[k].p + side_[k].c : side_[k].p;  // stored tail of the film
     const int32_t t = f.he_origin[h & ~1];
-    sx = static_cast<int>(std::nearbyint((at.x - f.x[t]) / box.Lx));
-    sy = static_cast<int>(std::nearbyint((at.y - f.y[t]) / box.Ly));
+    box.image_shift(f.pos(t) - at, sx, sy);  // at = pos(t) + image_offset(sx, sy)
   };
   auto exact = [&](int i, int j) {
     ++stats_.exact_tests;

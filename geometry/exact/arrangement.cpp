@@ -15,7 +15,9 @@ using RPoint = Rational_kernel::Point_2;
 
 // A vertex position plus (kx Lx, ky Ly), exactly.
 RPoint exact_point(const Froth& f, Vec2 p, int kx, int ky) {
-  return RPoint(Q(p.x) + Q(f.box.Lx) * kx, Q(p.y) + Q(f.box.Ly) * ky);
+  Q x, y;
+  f.box.image(Q(p.x), Q(p.y), kx, ky, x, y);
+  return RPoint(x, y);
 }
 
 // Shifts (sx, sy) of a film drawn from its tail whose images reach into the closed box.
@@ -28,9 +30,7 @@ void for_images(const Froth& f, int32_t e, F&& emit) {
   const double y0 = std::min(a.y, b.y) - r, y1 = std::max(a.y, b.y) + r;
   for (int sy = -1; sy <= 1; ++sy)
     for (int sx = -1; sx <= 1; ++sx) {
-      const double dx = sx * f.box.Lx, dy = sy * f.box.Ly;
-      if ((sx || sy) && (x1 + dx < 0 || x0 + dx > f.box.Lx || y1 + dy < 0 || y0 + dy > f.box.Ly))
-        continue;
+      if ((sx || sy) && !f.box.image_meets_box(x0, x1, y0, y1, sx, sy)) continue;
       emit(sx, sy);
     }
 }
@@ -89,8 +89,12 @@ void build_segment_arrangement(const Froth& f, double tolerance, Segment_arrange
       const RPoint s(p.x() + ts[i] * (q.x() - p.x()), p.y() + ts[i] * (q.y() - p.y()));
       const RPoint t(p.x() + ts[i + 1] * (q.x() - p.x()), p.y() + ts[i + 1] * (q.y() - p.y()));
       const Q mx = (s.x() + t.x()) / 2, my = (s.y() + t.y()) / 2;
-      const Q dx = Lx * Q(cell(mx, Lx, f.box.Lx)), dy = Ly * Q(cell(my, Ly, f.box.Ly));
-      segs.emplace_back(RPoint(s.x() - dx, s.y() - dy), RPoint(t.x() - dx, t.y() - dy));
+      const int kx = -static_cast<int>(cell(mx, Lx, f.box.Lx));
+      const int ky = -static_cast<int>(cell(my, Ly, f.box.Ly));
+      Q sx, sy, tx, ty;
+      f.box.image(s.x(), s.y(), kx, ky, sx, sy);
+      f.box.image(t.x(), t.y(), kx, ky, tx, ty);
+      segs.emplace_back(RPoint(sx, sy), RPoint(tx, ty));
     }
   };
   for (int32_t e = 0; e < f.num_films(); ++e) {

@@ -68,7 +68,7 @@ class PairChecker {
 
  private:
   Vec2 at(const End& e) const {
-    return {f_.x[e.v] + e.kx * f_.box.Lx, f_.y[e.v] + e.ky * f_.box.Ly};
+    return f_.pos(e.v) + f_.box.image_offset(e.kx, e.ky);
   }
 
   // A conservative double-precision filter in front of the exact test, so that curved films
@@ -136,7 +136,9 @@ class PairChecker {
   }
 
   CPoint epoint(const End& e) const {
-    return CPoint(FT(f_.x[e.v]) + FT(f_.box.Lx) * e.kx, FT(f_.y[e.v]) + FT(f_.box.Ly) * e.ky);
+    FT x, y;
+    f_.box.image(FT(f_.x[e.v]), FT(f_.y[e.v]), e.kx, e.ky, x, y);
+    return CPoint(x, y);
   }
 
   template <class A, class B>
@@ -301,9 +303,9 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
           const FilmInfo& b = films[members[q]];
           int sx, sy;
           box.image_shift(f.pos(b.tail) - f.pos(a.tail), sx, sy);
-          const double ox = sx * box.Lx, oy = sy * box.Ly;
-          const double x0 = std::max(a.xmin, b.xmin + ox), x1 = std::min(a.xmax, b.xmax + ox);
-          const double y0 = std::max(a.ymin, b.ymin + oy), y1 = std::min(a.ymax, b.ymax + oy);
+          const Vec2 o = box.image_offset(sx, sy);
+          const double x0 = std::max(a.xmin, b.xmin + o.x), x1 = std::min(a.xmax, b.xmax + o.x);
+          const double y0 = std::max(a.ymin, b.ymin + o.y), y1 = std::min(a.ymax, b.ymax + o.y);
           if (x0 > x1 + margin || y0 > y1 + margin) continue;
           const int rx = wrapc(static_cast<int>(std::floor(x0 / wx)), nx);
           const int ry = wrapc(static_cast<int>(std::floor(y0 / wy)), ny);
@@ -404,9 +406,9 @@ void check_local(const Froth& f, const std::vector<int32_t>& vertices, Validatio
       const FilmInfo b = info(o);
       int sx, sy;
       f.box.image_shift(f.pos(b.tail) - f.pos(a.tail), sx, sy);
-      const double ox = sx * f.box.Lx, oy = sy * f.box.Ly;
-      if (std::max(a.xmin, b.xmin + ox) > std::min(a.xmax, b.xmax + ox) + margin ||
-          std::max(a.ymin, b.ymin + oy) > std::min(a.ymax, b.ymax + oy) + margin)
+      const Vec2 off = f.box.image_offset(sx, sy);
+      if (std::max(a.xmin, b.xmin + off.x) > std::min(a.xmax, b.xmax + off.x) + margin ||
+          std::max(a.ymin, b.ymin + off.y) > std::min(a.ymax, b.ymax + off.y) + margin)
         continue;
       if (checker.bad(a, b, sx, sy))
         add_problem(r, "films_cross", "films " + str(std::min(e, o)) + " and " + str(std::max(e, o)) +

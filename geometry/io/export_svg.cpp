@@ -63,11 +63,10 @@ void emit_images(std::ostringstream& out, const Box& box, const Extent& ext, con
                  const std::string& attrs) {
   for (int sy = -1; sy <= 1; ++sy)
     for (int sx = -1; sx <= 1; ++sx) {
-      const double dx = sx * box.Lx, dy = sy * box.Ly;
-      if (ext.x1 + dx < 0 || ext.x0 + dx > box.Lx || ext.y1 + dy < 0 || ext.y0 + dy > box.Ly)
-        continue;
+      if (!box.image_meets_box(ext.x0, ext.x1, ext.y0, ext.y1, sx, sy)) continue;
+      const Vec2 o = box.image_offset(sx, sy);
       out << "<path d=\"" << d << "\" " << attrs;
-      if (sx || sy) out << " transform=\"translate(" << dx << ',' << dy << ")\"";
+      if (sx || sy) out << " transform=\"translate(" << o.x << ',' << o.y << ")\"";
       out << "/>\n";
     }
 }
