@@ -27,7 +27,6 @@ struct Rates {
   std::vector<double> dkappa;  // per film
   std::vector<double> dgas;    // per bubble
   void resize(const Froth& f);
-  void build_boundaries(const Froth& f);
 };
 
 // What one evaluation found beyond the rates. Counts are exact; the element lists are filled

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <vector>
 
 #include "geometry/froth.hpp"
 
@@ -22,5 +23,12 @@ struct FrothStats {
 };
 
 FrothStats froth_stats(const Froth& f, double sigma = 1.0);
+
+// The two formulas froth_stats uses, for callers that have the side numbers and the total
+// film length at hand already (the run's time series):
+// mu2 = <n^2> - <n>^2 of the side numbers (0 for none),
+double side_number_mu2(const std::vector<int32_t>& sides);
+// E / E_hex for the film energy `energy` of n bubbles of mean area `mean_area`.
+double energy_ratio(double energy, double n, double mean_area, double sigma);
 
 }  // namespace froth

@@ -12,6 +12,7 @@
 #include "dynamics/rates.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/exact/exact_checks.hpp"
+#include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth {
@@ -102,14 +103,8 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     r.bubbles = f.num_bubbles();
     const double N = r.bubbles;
     r.mean_area = f.box.area() / N;
-    r.energy_ratio =
-        model.sigma * eval.total_length() / (N * model.sigma * std::sqrt(2.0 * std::sqrt(3.0) * r.mean_area));
-    double n1 = 0.0, n2 = 0.0;
-    for (int32_t n : eval.sides()) {
-      n1 += n;
-      n2 += static_cast<double>(n) * n;
-    }
-    r.mu2 = n2 / N - (n1 / N) * (n1 / N);
+    r.energy_ratio = energy_ratio(model.sigma * eval.total_length(), N, r.mean_area, model.sigma);
+    r.mu2 = side_number_mu2(eval.sides());
     r.gas_total = eval.total_gas();
     r.area_error = std::fabs(eval.total_area() - f.box.area()) / f.box.area();
     r.max_speed = eval.max_speed();
