@@ -28,6 +28,9 @@ const std::vector<SceneKey>& scene_keys() {
       {"model.Gamma", "0.5", "curvature mobility"},
       {"model.D", "0.2", "gas diffusion constant"},
       {"model.rc", "0.01", "microscopic length: T1 below rc, T2 below 10 rc^2"},
+      {"model.fresh_time", "0.1",
+       "films made by a topological process are exempt from the T1 trigger this long (model "
+       "time) unless shorter than rc/4"},
       {"integrator.method", "euler", "time integrator (euler)"},
       {"integrator.dt", "0.01", "time step"},
       {"integrator.threads", "0", "OpenMP threads (0: all)"},
@@ -182,6 +185,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.model.Gamma = to_double("model.Gamma", get("model.Gamma"));
   s.model.D = to_double("model.D", get("model.D"));
   s.model.rc = to_double("model.rc", get("model.rc"));
+  s.model.fresh_time = to_double("model.fresh_time", get("model.fresh_time"));
   s.run.integrator = get("integrator.method");
   s.run.dt = to_double("integrator.dt", get("integrator.dt"));
   // More threads than this are a typing error (libgomp crashes or runs out of memory on them).

@@ -20,6 +20,7 @@ void check_model_params(const ModelParams& p) {
   non_negative(p.gamma, "gamma");  // 0 holds the vertices fixed
   non_negative(p.Gamma, "Gamma");  // 0 freezes the curvatures
   non_negative(p.D, "D");
+  positive(p.fresh_time, "fresh_time");  // 0: a new film of length rc flips back at once
 }
 
 }  // namespace froth

@@ -12,6 +12,9 @@ struct ModelParams {
   double Gamma = 0.5;   // curvature mobility
   double D = 0.2;       // gas diffusion constant
   double rc = 0.01;     // microscopic length: T1 below rc, T2 below 10 rc^2
+  // Films made by a topological process are exempt from the T1 trigger for this long (model
+  // time, > 0) unless they shrink below rc / 4 (processes/triggers.hpp).
+  double fresh_time = 0.1;
 };
 
 // Throws InputError naming the first parameter that is not physical (non-positive sigma or

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dynamics/parallel.hpp"
+#include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
 
 namespace froth {
@@ -61,7 +62,8 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   r.resize(f);
   const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   const Box box = f.box;
-  const double rc = p_.rc, small_area = 10.0 * rc * rc;
+  const Thresholds th(p_);
+  const double rc = th.t1_length, small_area = th.t2_area;
   const double sigma = p_.sigma, gamma = p_.gamma, Gamma = p_.Gamma, D = p_.D;
   const double* X = f.x.data();
   const double* Y = f.y.data();

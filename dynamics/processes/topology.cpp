@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "dynamics/processes/triggers.hpp"
 #include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
 
@@ -132,7 +133,8 @@ int32_t remove_bubble(Froth& f, int32_t b) {
 constexpr const char* kRepairNames[4] = {"", "other_split", "short_film", "short_film+other_split"};
 
 std::array<TopologyEngine::Split, 4> TopologyEngine::repair_rules() const {
-  return {{{0, p_.rc}, {1, p_.rc}, {0, 0.25 * p_.rc}, {1, 0.25 * p_.rc}}};
+  const Thresholds th(p_);
+  return {{{0, th.new_film}, {1, th.new_film}, {0, th.short_new_film}, {1, th.short_new_film}}};
 }
 
 bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S,
@@ -186,7 +188,7 @@ bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S
     f.x[w] = pw.x;
     f.y[w] = pw.y;
     f.kappa[e] = 0.0;
-    f.film_fresh_until[e] = f.time + fresh_time_;
+    f.film_fresh_until[e] = f.time + p_.fresh_time;
     f.he_bubble[g] = Fc[kn];
     f.he_bubble[g1] = Fc[kp];
     set_vertex(f, w, S[k], S[kn], g1);

@@ -13,8 +13,9 @@
 // If nothing works the froth is left exactly as it was and the process reports why; the run
 // driver then stops with a diagnostic snapshot.
 //
-// Films made by a resolution are exempt from the T1 trigger for `fresh_time` of model time
-// (unless they shrink below rc/4), so that a new film cannot flip back and forth.
+// Films made by a resolution are exempt from the T1 trigger for ModelParams::fresh_time of
+// model time (unless they shrink below rc/4), so that a new film cannot flip back and forth.
+// Every threshold is in triggers.hpp.
 #pragma once
 
 #include <array>
@@ -57,8 +58,7 @@ class TopologyEngine {
  public:
   TopoChanges& changes() { return changes_; }
 
-  explicit TopologyEngine(const ModelParams& p, double fresh_time = 0.1)
-      : p_(p), fresh_time_(fresh_time) {}
+  explicit TopologyEngine(const ModelParams& p) : p_(p) {}
 
   // T1 on film e (a T2 on a three-sided side bubble instead, as MODEL.md §4 asks). Appends
   // the events it carried out. Returns false, with f unchanged and `why` set, if no rule gives
@@ -98,7 +98,6 @@ class TopologyEngine {
                int depth);
 
   ModelParams p_;
-  double fresh_time_;
   Froth backup_;
   TopoChanges changes_;
 };

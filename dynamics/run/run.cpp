@@ -9,6 +9,7 @@
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/processes/contact.hpp"
 #include "dynamics/processes/topology.hpp"
+#include "dynamics/processes/triggers.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/exact/exact_checks.hpp"
@@ -121,10 +122,11 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     return r;
   };
   TopologyEngine topo(model);
+  const Thresholds th(model);
   std::vector<TopoEvent> events;
-  auto ell2_now = [&] { return model.rc * std::sqrt(f.box.area() / f.num_bubbles()); };
-  // The next due process: the smallest bubble below 10 rc^2, else the shortest film below rc
-  // that is not a fresh one. -1 if none.
+  auto ell2_now = [&] { return th.ell2(f.box.area(), f.num_bubbles()); };
+  // The next due process: the smallest bubble below the T2 area, else the shortest film below
+  // the T1 length that is not a fresh one (triggers.hpp). -1 if none.
   auto next_trigger = [&](bool& is_t2) -> int32_t {
     int32_t best = -1;
     double best_v = 0.0;
@@ -139,7 +141,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     }
     for (int32_t e : eval.short_films()) {
       const double d = norm(f.chord(2 * e));
-      if (f.time < f.film_fresh_until[e] && d >= 0.25 * model.rc) continue;  // just made
+      if (th.fresh(f.time, f.film_fresh_until[e], d)) continue;  // just made
       if (best < 0 || d < best_v) {
         best = e;
         best_v = d;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -358,6 +359,58 @@ TEST(Topology, NewFilmDoesNotFlipBackAndForth) {
     ASSERT_NE(r.end, RunEnd::Failed) << rec.message;
     EXPECT_TRUE(rec.events.empty()) << rec.events.size() << " processes, first " << rec.events[0].kind;
     EXPECT_GT(norm(f.chord(2 * e)), 0.01 * 5);  // grown well past rc
+  }
+}
+
+TEST(Topology, FreshTimeIsTheModelsAndSwitchesTheExemption) {
+  // model.fresh_time (triggers.hpp) sets how long a new film is exempt: the film made at
+  // t = 2 is marked fresh until 2 + fresh_time, exactly (one addition).
+  const int32_t e = 40;
+  ModelParams m;
+  m.fresh_time = 0.37;
+  {
+    Froth f = prepared_t1(e);
+    f.time = 2.0;
+    TopologyEngine topo(m);
+    std::vector<TopoEvent> ev;
+    std::string why;
+    ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    EXPECT_EQ(f.film_fresh_until[e], 2.0 + 0.37);
+  }
+  // A new film squeezed to 0.3 rc (above the floor rc/4, so exempt while fresh), stepped with
+  // dt = 1e-4: with the default exemption (0.1, a thousand steps) no process happens in 20
+  // steps; with fresh_time = 1e-3 the film is due again after 10 steps, still below rc (it
+  // grows by about 2 gamma sigma dt a step), and a process happens on it.
+  for (double fresh : {0.1, 1e-3}) {
+    m.fresh_time = fresh;
+    Froth f = prepared_t1(e);
+    std::vector<TopoEvent> ev;
+    TopologyEngine topo(m);
+    std::string why;
+    ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+    const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+    const Vec2 mid = f.pos(u) + 0.5 * f.chord(2 * e), half = 0.15 * f.chord(2 * e);
+    const Vec2 pu = f.box.wrap(mid - half), pv = f.box.wrap(mid + half);
+    f.x[u] = pu.x;
+    f.y[u] = pu.y;
+    f.x[v] = pv.x;
+    f.y[v] = pv.y;
+    RunParams p;
+    p.dt = 1e-4;
+    p.max_steps = 20;
+    p.t_tilde_end = 0;
+    p.stop_bubbles = 0;
+    p.validate_processes = true;
+    RunState s;
+    Recorder rec;
+    const RunResult r = run(f, m, p, s, rec);
+    ASSERT_NE(r.end, RunEnd::Failed) << rec.message;
+    EXPECT_EQ(rec.events.empty(), fresh == 0.1) << "fresh_time " << fresh;
+  }
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::infinity()}) {
+    m.fresh_time = bad;
+    EXPECT_THROW(check_model_params(m), InputError) << bad;
   }
 }
 

@@ -1,0 +1,49 @@
+// The thresholds of MODEL.md §4, in one place: what makes a film or a bubble due for a
+// topological process, which films are exempt, and the lengths the resolutions try.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "dynamics/model_params.hpp"
+
+namespace froth {
+
+struct Thresholds {
+  // T1: a film whose chord is shorter than rc.
+  double t1_length = 0.0;
+  // T2: a bubble whose area is below 10 rc^2.
+  double t2_area = 0.0;
+  // A film made by a resolution is exempt from the T1 trigger for fresh_time of model time
+  // (ModelParams::fresh_time, scene key model.fresh_time) unless its chord falls below
+  // fresh_floor = rc / 4, so that a new film cannot flip back and forth.
+  double fresh_time = 0.0;
+  double fresh_floor = 0.0;
+  // The resolutions try new films of length rc, then of the short-film repair rc / 4
+  // (topology.hpp).
+  double new_film = 0.0;
+  double short_new_film = 0.0;
+  double rc = 0.0;
+
+  explicit Thresholds(const ModelParams& m)
+      : t1_length(m.rc),
+        t2_area(10.0 * m.rc * m.rc),
+        fresh_time(m.fresh_time),
+        fresh_floor(0.25 * m.rc),
+        new_film(m.rc),
+        short_new_film(0.25 * m.rc),
+        rc(m.rc) {}
+
+  // ell^2 = rc L(t), L = sqrt(<A>) = sqrt(box area / N): the area below which a bubble counts
+  // as vanishing (its side number is recorded for the T2_n statistics; processes on smaller
+  // bubbles are not macroscopic).
+  double ell2(double box_area, int64_t bubbles) const {
+    return rc * std::sqrt(box_area / static_cast<double>(bubbles));
+  }
+  // Whether a film of chord d made at a process is still exempt from the T1 trigger at time t.
+  bool fresh(double t, double fresh_until, double d) const {
+    return t < fresh_until && d >= fresh_floor;
+  }
+};
+
+}  // namespace froth
