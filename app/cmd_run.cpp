@@ -81,9 +81,12 @@ class RunLock {
   int fd_ = -1;
 };
 
-const char* kHeader =
-    "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
-    "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other,t1_contact,flatten";
+// The time-series columns: the state of the froth, then the event counters (counters.hpp).
+std::string series_header() {
+  std::string h = "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s";
+  for (const char* name : kCounterNames) h += std::string(",") + name;
+  return h;
+}
 const char* kEventHeader = "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair";
 
 std::string num(double v) {
@@ -97,19 +100,21 @@ std::string csv_row(const SeriesRow& r) {
   o << r.step << ',' << num(r.t) << ',' << num(r.t_tilde) << ',' << r.bubbles << ','
     << num(r.mean_area) << ',' << num(r.energy_ratio) << ',' << num(r.mu2) << ','
     << num(r.gas_total) << ',' << num(r.area_error) << ',' << num(r.max_speed) << ','
-    << num(r.wall_s) << ',' << r.t1_total << ',' << r.t1_macro << ',' << r.t1_reverted << ','
-    << r.t2_3 << ',' << r.t2_4 << ',' << r.t2_5 << ',' << r.t2_other << ',' << r.t1_contact << ',' << r.flatten;
+    << num(r.wall_s);
+  for (int64_t c : r.counts.n) o << ',' << c;
   return o.str();
 }
 
 std::string event_row(const TopoEvent& e, const SeriesRow& w) {
   std::ostringstream o;
-  o << w.step << ',' << num(w.t) << ',' << num(w.t_tilde) << ',' << e.kind << ',' << e.sides << ','
+  o << w.step << ',' << num(w.t) << ',' << num(w.t_tilde) << ',' << event_kind_name(e.kind) << ','
+    << e.sides << ','
     << e.sides_at_ell << ',';
   for (size_t i = 0; i < e.bubbles.size(); ++i) o << (i ? ";" : "") << e.bubbles[i];
   o << ',';
   for (size_t i = 0; i < e.areas.size(); ++i) o << (i ? ";" : "") << num(e.areas[i]);
-  o << ',' << (e.kind == "T2" || e.kind == "flatten" ? "" : (e.macroscopic ? "1" : "0")) << ',' << e.repair;
+  const bool t1 = e.kind != EventKind::T2 && e.kind != EventKind::Flatten;
+  o << ',' << (t1 ? (e.macroscopic ? "1" : "0") : "") << ',' << repair_text(e.kind, e.repair);
   return o.str();
 }
 
@@ -123,42 +128,41 @@ constexpr std::pair<const char*, int64_t RunState::*> kStateFields[] = {
     {"run.last_checkpoint_step", &RunState::last_checkpoint_step},
     {"run.last_row_step", &RunState::last_row_step},
     {"run.events", &RunState::events},
-    {"run.t1_total", &RunState::t1_total},
-    {"run.t1_macro", &RunState::t1_macro},
-    {"run.t1_reverted", &RunState::t1_reverted},
-    {"run.t2_3", &RunState::t2_3},
-    {"run.t2_4", &RunState::t2_4},
-    {"run.t2_5", &RunState::t2_5},
-    {"run.t2_other", &RunState::t2_other},
-    {"run.t1_contact", &RunState::t1_contact},
-    {"run.flatten", &RunState::flatten},
 };
 
+// Every integer of the run state with its checkpoint key: the fields above, then the event
+// counters as run.NAME.
+template <class State, class F>
+void for_each_state_field(State& s, F&& f) {
+  for (const auto& [key, field] : kStateFields) f(std::string(key), s.*field);
+  for (size_t i = 0; i < kCounters; ++i) f(std::string("run.") + kCounterNames[i], s.counts.n[i]);
+}
+
 void put_state(std::map<std::string, std::string>& m, const RunState& s, bool finished) {
-  for (const auto& [key, field] : kStateFields) m[key] = std::to_string(s.*field);
+  for_each_state_field(s, [&](const std::string& key, int64_t v) { m[key] = std::to_string(v); });
   m["run.wall_s"] = num(s.wall_s);
   m["run.finished"] = finished ? "1" : "0";
 }
 
 RunState get_state(const std::map<std::string, std::string>& m, const std::string& file,
                    bool& finished) {
-  auto need = [&](const char* k) -> const std::string& {
+  auto need = [&](const std::string& k) -> const std::string& {
     auto it = m.find(k);
     if (it == m.end()) throw InputError(file + ": not a froth checkpoint (no " + k + ")");
     return it->second;
   };
   RunState s;
-  for (const auto& [key, field] : kStateFields) {
+  for_each_state_field(s, [&](const std::string& key, int64_t& field) {
     const std::string& text = need(key);
     int64_t v = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     // Counts and indices are never negative (last_row_step is -1 before the first row).
-    const int64_t lowest = std::string(key) == "run.last_row_step" ? -1 : 0;
+    const int64_t lowest = key == "run.last_row_step" ? -1 : 0;
     if (ec != std::errc() || end != text.data() + text.size() || v < lowest)
       throw InputError(file + ": damaged checkpoint: " + key + " = '" + text +
                        "' is not a whole number >= " + std::to_string(lowest));
-    s.*field = v;
-  }
+    field = v;
+  });
   {
     const std::string& text = need("run.wall_s");
     char* end = nullptr;
@@ -191,7 +195,7 @@ class DirectoryObserver : public RunObserver {
   void row(const SeriesRow& r) override {
     flush_events();
     rows_.push_back(csv_row(r));
-    std::string text = std::string(kHeader) + "\n";
+    std::string text = series_header() + "\n";
     for (const std::string& line : rows_) text += line + "\n";
     write_text_atomically((dir_ / "timeseries.csv").string(), text);
   }
@@ -292,12 +296,10 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
     << "  \"energy_ratio\": " << num(r.last.energy_ratio) << ",\n  \"mu2\": " << num(r.last.mu2)
     << ",\n  \"gas_total\": " << num(r.last.gas_total) << ",\n"
     << "  \"area_error\": " << num(r.last.area_error) << ",\n"
-    << "  \"wall_s\": " << num(r.last.wall_s) << ",\n"
-    << "  \"t1_total\": " << r.last.t1_total << ",\n  \"t1_macro\": " << r.last.t1_macro
-    << ",\n  \"t1_reverted\": " << r.last.t1_reverted << ",\n  \"t2_3\": " << r.last.t2_3
-    << ",\n  \"t2_4\": " << r.last.t2_4 << ",\n  \"t2_5\": " << r.last.t2_5
-    << ",\n  \"t2_other\": " << r.last.t2_other << ",\n  \"t1_contact\": " << r.last.t1_contact << ",\n  \"flatten\": " << r.last.flatten << ",\n"
-    << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"after_processes\": "
+    << "  \"wall_s\": " << num(r.last.wall_s) << ",\n";
+  for (size_t i = 0; i < kCounters; ++i)
+    o << "  \"" << kCounterNames[i] << "\": " << r.last.counts.n[i] << ",\n";
+  o << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"after_processes\": "
     << r.contact_local_checks << ", \"bubbles\": "
     << r.contact_bubble_checks << ", \"exact_pairs\": " << r.contact_exact_tests << "},\n"
     << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << num(scene.run.dt)
@@ -318,7 +320,7 @@ std::vector<std::string> read_rows(const fs::path& csv, int64_t keep) {
   if (!in) throw InputError(csv.string() + ": cannot read the time series");
   std::string line;
   std::getline(in, line);
-  if (line != kHeader) throw InputError(csv.string() + ": not a froth time series");
+  if (line != series_header()) throw InputError(csv.string() + ": not a froth time series");
   std::vector<std::string> rows;
   while (static_cast<int64_t>(rows.size()) < keep && std::getline(in, line)) rows.push_back(line);
   if (static_cast<int64_t>(rows.size()) < keep)

@@ -129,8 +129,13 @@ int32_t remove_bubble(Froth& f, int32_t b) {
   return last;
 }
 
-// The resolutions tried in turn (documented in topology.hpp) and their names in the log.
-constexpr const char* kRepairNames[4] = {"", "other_split", "short_film", "short_film+other_split"};
+// The resolutions tried in turn (documented in topology.hpp), as the repair they are.
+Repair split_repair(int i) {
+  Repair r;
+  r.other_split = (i & 1) != 0;
+  r.short_film = (i & 2) != 0;
+  return r;
+}
 
 std::array<TopologyEngine::Split, 4> TopologyEngine::repair_rules() const {
   const Thresholds th(p_);
@@ -287,7 +292,6 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
   std::array<Split, 4> rules = repair_rules();
   for (Split& r : rules) r.switch_only = forced;
   constexpr double kScales[] = {1.0, 0.5, 0.25, 0.125, 0.0};
-  constexpr const char* kScaleNames[] = {"", "walls_x0.5", "walls_x0.25", "walls_x0.125", "walls_x0"};
   const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
   for (int k = 0; k < 5; ++k) {
     for (int i = 0; i < 4; ++i) {
@@ -297,9 +301,9 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
       changes_.vertices.resize(log_v);
       changes_.moves.resize(log_m);
       if (try_t1(f, e, rules[i], reverted, fail)) {
-        ev.kind = reverted ? "T1_reverted" : "T1";
-        ev.repair = kRepairNames[i];
-        if (k > 0) ev.repair += std::string(ev.repair.empty() ? "" : "+") + kScaleNames[k];
+        ev.kind = reverted ? EventKind::T1Reverted : EventKind::T1;
+        ev.repair = split_repair(i);
+        ev.repair.scale = kScales[k];
         events.push_back(ev);
         return true;
       }
@@ -384,7 +388,7 @@ bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>
 bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
                              std::string& why, int depth) {
   TopoEvent ev;
-  ev.kind = "T2";
+  ev.kind = EventKind::T2;
   ev.sides = f.sides(b);
   ev.sides_at_ell = f.bubble_sides_at_ell[b] > 0 ? f.bubble_sides_at_ell[b] : ev.sides;
   ev.bubbles.push_back(f.bubble_id[b]);
@@ -409,7 +413,7 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
     changes_.vertices.resize(log_v);
     changes_.moves.resize(log_m);
     if (try_t2(f, b, rules[i], fail)) {
-      ev.repair = kRepairNames[i];
+      ev.repair = split_repair(i);
       events.push_back(ev);
       return true;
     }
@@ -428,7 +432,7 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
         std::vector<TopoEvent> inner;
         std::string w;
         if (t2_impl(f, nb, ell2, inner, w, depth + 1)) {
-          for (TopoEvent& x : inner) x.repair = x.repair.empty() ? "triangle_first" : x.repair + "+triangle_first";
+          for (TopoEvent& x : inner) ++x.repair.triangle_first;
           events.insert(events.end(), inner.begin(), inner.end());
           // Find the bubble again (ids moved in the compaction).
           for (int32_t k = 0; k < f.num_bubbles(); ++k)

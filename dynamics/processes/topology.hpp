@@ -24,18 +24,19 @@
 #include <vector>
 
 #include "dynamics/model_params.hpp"
+#include "dynamics/processes/events.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {
 
 struct TopoEvent {
-  std::string kind;                  // "T1", "T1_reverted", "T2"
+  EventKind kind = EventKind::T1;
   int32_t sides = 0;                 // T2: sides when it vanished
   int32_t sides_at_ell = 0;          // T2: sides when its area first fell below ell^2
   std::vector<int64_t> bubbles;      // stable ids: the T1's four, or the T2's bubble first
   std::vector<double> areas;         // their areas before the process
   bool macroscopic = false;          // T1: all four bubbles above ell^2
-  std::string repair;                // empty, or the rule that made it valid
+  Repair repair;                     // the rules that made it valid (none: !repair.any())
 };
 
 // What the processes since the last clear() changed, for the contact screen to catch up

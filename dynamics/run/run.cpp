@@ -110,15 +110,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     r.area_error = std::fabs(eval.total_area() - f.box.area()) / f.box.area();
     r.max_speed = eval.max_speed();
     r.wall_s = wall;
-    r.t1_total = s.t1_total;
-    r.t1_macro = s.t1_macro;
-    r.t1_reverted = s.t1_reverted;
-    r.t1_contact = s.t1_contact;
-    r.flatten = s.flatten;
-    r.t2_3 = s.t2_3;
-    r.t2_4 = s.t2_4;
-    r.t2_5 = s.t2_5;
-    r.t2_other = s.t2_other;
+    r.counts = s.counts;
     return r;
   };
   TopologyEngine topo(model);
@@ -171,21 +163,25 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
   };
 
   auto record = [&](bool contact) {
+    EventCounts& c = s.counts;
     for (TopoEvent& ev : events) {
-      if (ev.kind == "T1") {
-        ++s.t1_total;
-        s.t1_macro += ev.macroscopic;
-        if (contact) {
-          ev.kind = "contact";
-          ++s.t1_contact;
+      switch (ev.kind) {
+        case EventKind::T1:
+        case EventKind::Contact:
+          ++c[Counter::T1Total];
+          c[Counter::T1Macro] += ev.macroscopic;
+          if (contact) {
+            ev.kind = EventKind::Contact;
+            ++c[Counter::T1Contact];
+          }
+          break;
+        case EventKind::T1Reverted: ++c[Counter::T1Reverted]; break;
+        case EventKind::Flatten: ++c[Counter::Flatten]; break;
+        case EventKind::T2: {
+          const int n = ev.sides_at_ell;
+          ++c[n == 3 ? Counter::T2_3 : n == 4 ? Counter::T2_4 : n == 5 ? Counter::T2_5 : Counter::T2Other];
+          break;
         }
-      } else if (ev.kind == "T1_reverted") {
-        ++s.t1_reverted;
-      } else if (ev.kind == "flatten") {
-        ++s.flatten;
-      } else {
-        const int n = ev.sides_at_ell;
-        ++(n == 3 ? s.t2_3 : n == 4 ? s.t2_4 : n == 5 ? s.t2_5 : s.t2_other);
       }
       ++s.events;
       obs.event(ev, make_row(wall_now()));
@@ -233,7 +229,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     std::sort(ends.begin(), ends.end());
     ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
     TopoEvent ev;
-    ev.kind = "flatten";
+    ev.kind = EventKind::Flatten;
     ev.bubbles.push_back(f.bubble_id[c.bubble]);
     ev.areas.push_back(bubble_area(f, c.bubble));
     for (int32_t e : films) {
@@ -242,13 +238,12 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       ev.areas.push_back(bubble_area(f, other));
     }
     constexpr double kScales[] = {0.5, 0.25, 0.125, 0.0625, 0.0};
-    constexpr const char* kNames[] = {"x0.5", "x0.25", "x0.125", "x0.0625", "x0"};
     for (int k = 0; k < 5; ++k) {
       for (int i = 0; i < 2; ++i) f.kappa[films[i]] = kScales[k] * k0[i];
       ValidationReport r;
       check_local(f, ends, r);
       if (r.valid()) {
-        ev.repair = kNames[k];
+        ev.repair.scale = kScales[k];
         events.push_back(ev);
         return true;
       }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dynamics/model_params.hpp"
+#include "dynamics/run/counters.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {
@@ -57,10 +58,7 @@ struct RunState {
   int64_t last_row_step = -1;
   // Topological processes so far.
   int64_t events = 0;  // rows of the event log
-  int64_t t1_total = 0, t1_macro = 0, t1_reverted = 0;
-  int64_t t1_contact = 0;  // T1s done on a contact (also counted in t1_total, t1_macro)
-  int64_t flatten = 0;     // contacts of two films at one vertex, cleared by flattening them
-  int64_t t2_3 = 0, t2_4 = 0, t2_5 = 0, t2_other = 0;
+  EventCounts counts;  // by kind (counters.hpp)
   double wall_s = 0.0;        // wall time of all invocations before this one
 };
 
@@ -70,8 +68,7 @@ struct SeriesRow {
   int32_t bubbles = 0;
   double mean_area = 0, energy_ratio = 0, mu2 = 0, gas_total = 0, area_error = 0;
   double max_speed = 0, wall_s = 0;
-  int64_t t1_total = 0, t1_macro = 0, t1_reverted = 0, t2_3 = 0, t2_4 = 0, t2_5 = 0, t2_other = 0;
-  int64_t t1_contact = 0, flatten = 0;
+  EventCounts counts;
 };
 
 struct TopoEvent;

@@ -183,7 +183,7 @@ struct Quiet : RunObserver {
   void row(const SeriesRow&) override {}
   void snapshot(const Froth&, int64_t) override {}
   void checkpoint(const Froth&, const RunState&) override {}
-  void event(const TopoEvent& e, const SeriesRow& w) override { kinds.push_back(e.kind + "@" + std::to_string(w.step)); }
+  void event(const TopoEvent& e, const SeriesRow& w) override { kinds.push_back(event_kind_name(e.kind) + std::string("@") + std::to_string(w.step)); }
   void failure(const Froth&, const std::string&) override {}
   std::vector<std::string> kinds;
 };
@@ -277,8 +277,8 @@ struct ContactLog : RunObserver {
   void snapshot(const Froth&, int64_t) override {}
   void checkpoint(const Froth&, const RunState&) override {}
   void event(const TopoEvent& e, const SeriesRow& w) override {
-    if (e.kind != "contact" && e.kind != "flatten") return;
-    std::string s = e.kind + ":";
+    if (e.kind != EventKind::Contact && e.kind != EventKind::Flatten) return;
+    std::string s = event_kind_name(e.kind) + std::string(":");
     for (size_t i = 0; i < e.bubbles.size(); ++i) {
       if (i) s += ';';
       s += std::to_string(origin.at(static_cast<size_t>(e.bubbles[i])));

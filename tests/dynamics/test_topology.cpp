@@ -139,7 +139,7 @@ TEST(Topology, T1BetweenFourHexagons) {
   std::vector<TopoEvent> ev;
   ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
   ASSERT_EQ(ev.size(), 1u);
-  EXPECT_EQ(ev[0].kind, "T1");
+  EXPECT_EQ(ev[0].kind, EventKind::T1);
   EXPECT_TRUE(ev[0].macroscopic);  // four hexagons of area 1000 >> ell^2 = 0.1
   EXPECT_EQ(f.num_bubbles(), 48);
   EXPECT_EQ(f.num_vertices(), 96);
@@ -178,7 +178,7 @@ TEST(Topology, T1RevertsWhenTheForcesFavourTheOldTopology) {
   std::vector<TopoEvent> ev;
   ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
   ASSERT_EQ(ev.size(), 1u);
-  EXPECT_EQ(ev[0].kind, "T1_reverted");
+  EXPECT_EQ(ev[0].kind, EventKind::T1Reverted);
   EXPECT_EQ(adjacency(f), before);  // the same network, the film now of length rc
   EXPECT_NEAR(norm(f.chord(2 * e)), 0.01, 1e-9);
 }
@@ -192,7 +192,7 @@ TEST(Topology, ShortFilmOnATriangleIsAT2Of3) {
   std::vector<TopoEvent> ev;
   ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
   ASSERT_EQ(ev.size(), 1u);
-  EXPECT_EQ(ev[0].kind, "T2");
+  EXPECT_EQ(ev[0].kind, EventKind::T2);
   EXPECT_EQ(ev[0].sides, 3);
   EXPECT_EQ(ev[0].bubbles[0], id);
   EXPECT_EQ(f.num_bubbles(), 299);
@@ -339,7 +339,7 @@ TEST(Topology, NewFilmDoesNotFlipBackAndForth) {
     Froth f = prepared_t1(e);
     std::vector<TopoEvent> ev;
     ASSERT_NO_FATAL_FAILURE(process(f, Process::T1, e, ev));
-    ASSERT_EQ(ev[0].kind, "T1");
+    ASSERT_EQ(ev[0].kind, EventKind::T1);
     // Optionally below rc outright (as a shrinking neighbour could leave it).
     const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
     const Vec2 mid = f.pos(u) + 0.5 * f.chord(2 * e), half = (0.5 * shrink) * f.chord(2 * e);
@@ -357,7 +357,7 @@ TEST(Topology, NewFilmDoesNotFlipBackAndForth) {
     Recorder rec;
     const RunResult r = run(f, ModelParams{}, p, s, rec);
     ASSERT_NE(r.end, RunEnd::Failed) << rec.message;
-    EXPECT_TRUE(rec.events.empty()) << rec.events.size() << " processes, first " << rec.events[0].kind;
+    EXPECT_TRUE(rec.events.empty()) << rec.events.size() << " processes, first " << event_kind_name(rec.events[0].kind);
     EXPECT_GT(norm(f.chord(2 * e)), 0.01 * 5);  // grown well past rc
   }
 }
@@ -414,6 +414,37 @@ TEST(Topology, FreshTimeIsTheModelsAndSwitchesTheExemption) {
   }
 }
 
+TEST(Topology, EventKindsAndRepairsAreWrittenAsTheLogNamesThem) {
+  // The kind and repair columns of events.csv (README, scripts/campaign_report.py read them).
+  EXPECT_STREQ(event_kind_name(EventKind::T1), "T1");
+  EXPECT_STREQ(event_kind_name(EventKind::T1Reverted), "T1_reverted");
+  EXPECT_STREQ(event_kind_name(EventKind::Contact), "contact");
+  EXPECT_STREQ(event_kind_name(EventKind::Flatten), "flatten");
+  EXPECT_STREQ(event_kind_name(EventKind::T2), "T2");
+  Repair r;
+  EXPECT_FALSE(r.any());
+  EXPECT_EQ(repair_text(EventKind::T1, r), "");
+  r.other_split = true;
+  EXPECT_EQ(repair_text(EventKind::T2, r), "other_split");
+  r.short_film = true;
+  EXPECT_EQ(repair_text(EventKind::T1, r), "short_film+other_split");
+  r.scale = 0.125;
+  EXPECT_EQ(repair_text(EventKind::T1Reverted, r), "short_film+other_split+walls_x0.125");
+  r.triangle_first = 2;
+  EXPECT_EQ(repair_text(EventKind::T2, r), "short_film+other_split+walls_x0.125+triangle_first+triangle_first");
+  Repair w;
+  w.scale = 0.0;
+  EXPECT_EQ(repair_text(EventKind::Contact, w), "walls_x0");
+  w.triangle_first = 1;
+  EXPECT_EQ(repair_text(EventKind::T2, w), "walls_x0+triangle_first");
+  for (double s : {0.5, 0.25, 0.125, 0.0625, 0.0}) {
+    Repair f;
+    f.scale = s;
+    EXPECT_TRUE(f.any() || s == 1.0);
+    EXPECT_EQ(repair_text(EventKind::Flatten, f), "x" + std::string(s == 0.5 ? "0.5" : s == 0.25 ? "0.25" : s == 0.125 ? "0.125" : s == 0.0625 ? "0.0625" : "0"));
+  }
+}
+
 TEST(Topology, ManySmallRandomFrothsStayValidThroughEveryProcess) {
   // 200 random froths of 24-36 bubbles (mean area 10, so that they coarsen in a few thousand
   // steps at D = 1), each run until 16 bubbles remain, with the full validate after every
@@ -447,7 +478,7 @@ TEST(Topology, ManySmallRandomFrothsStayValidThroughEveryProcess) {
     ASSERT_TRUE(validate(f).valid()) << "seed " << seed;
     ++froths;
     processes += static_cast<int64_t>(rec.events.size());
-    for (const TopoEvent& e : rec.events) (e.kind == "T2" ? t2 : t1) += 1;
+    for (const TopoEvent& e : rec.events) (e.kind == EventKind::T2 ? t2 : t1) += 1;
   }
   std::printf("%lld processes: %lld T1 (incl. reverted), %lld T2\n", static_cast<long long>(processes),
               static_cast<long long>(t1), static_cast<long long>(t2));
