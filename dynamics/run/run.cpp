@@ -1,9 +1,11 @@
 #include "dynamics/run/run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "dynamics/integrate/integrator.hpp"
@@ -72,31 +74,90 @@ std::string list(const std::vector<T>& ids, const char* what) {
   return s.str();
 }
 
-}  // namespace
-
-RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& s,
-              RunObserver& obs) {
-  check_model_params(model);
-  check_run_params(p);
-  const auto integrator = make_integrator(p.integrator);
-  RateEvaluator eval(model);
-  Rates rates, prev;  // prev: the rates the last step advanced with (to step back on a contact)
-  rates.resize(f);
-  ContactScreen screen;
-  if (p.contacts) {
-    eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
-    integrator->set_motion(&screen.motion());
+// The driver: one context (the froth, the model, the schedule, the evaluator, the screen, the
+// topology engine, the clocks) and the stages of one step as its member functions, in the
+// order run() calls them:
+//   evaluate      rates of the current state (MODEL.md §3)
+//   screen        contacts of films (contact.hpp): a contact takes the step back, is resolved
+//                 and the step is taken again
+//   processes     T1 and T2 one after another, each on the froth the previous one left
+//   settle        the screen catches up on what the processes changed; validation after
+//                 processes; side numbers at ell^2
+//   numerics      a non-finite or unphysical state stops the run
+//   outputs       the rows, snapshots due at this step
+//   end           an end condition: last row, final snapshot and checkpoint
+//   checkpoint    on schedule, on the wall budget, on a signal (then stop)
+//   progress      about once a second
+//   advance       one step of the integrator
+class Driver {
+ public:
+  Driver(Froth& froth, const ModelParams& m, const RunParams& params, RunState& state,
+         RunObserver& observer)
+      : f(froth), model(m), p(params), s(state), obs(observer),
+        integrator(make_integrator(params.integrator)), eval(m), topo(m), th(m), t0(Clock::now()),
+        wall_base(state.wall_s), last_checkpoint_time(t0), last_progress(t0),
+        progress_step(state.step) {
+    rates.resize(f);
+    if (p.contacts) {
+      eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
+      integrator->set_motion(&screen.motion());
+    }
   }
-  bool stepped = false;        // the state is one step from the one `prev` was evaluated at
-  int64_t contact_guard = 0;   // contacts handled without an accepted step in between
-  const auto t0 = Clock::now();
-  const double wall_base = s.wall_s;  // wall time of earlier invocations
-  auto wall_now = [&] { return wall_base + seconds_since(t0); };
-  auto last_checkpoint_time = t0, last_progress = t0;
-  int64_t progress_step = s.step;
+
+  RunResult go() {
+    for (;;) {
+      evaluate();
+      const Screened c = screen_contacts();
+      if (c == Screened::Stop) break;
+      if (c == Screened::Again) continue;  // evaluate again on the new topology, step again
+      contact_guard = 0;
+      if (!processes()) break;
+      if (!settle()) break;
+      if (!numerics()) break;
+      bool row_done = false;
+      if (!outputs(row_done)) break;
+      if (end(row_done)) break;
+      if (checkpoint()) break;
+      progress();
+      advance();
+    }
+    result.contact_full_checks = screen.stats().full_checks;
+    result.contact_local_checks = screen.stats().local_checks;
+    result.contact_bubble_checks = screen.stats().bubble_checks;
+    result.contact_exact_tests = screen.stats().exact_tests;
+    result.step = s.step;
+    s.wall_s = wall_now();
+    result.last = make_row(s.wall_s);
+    return result;
+  }
+
+ private:
+  enum class Screened { Go, Again, Stop };
+
+  Froth& f;
+  const ModelParams& model;
+  const RunParams& p;
+  RunState& s;
+  RunObserver& obs;
+  const std::unique_ptr<Integrator> integrator;
+  RateEvaluator eval;
+  Rates rates, prev;  // prev: the rates the last step advanced with (to step back on a contact)
+  ContactScreen screen;
+  TopologyEngine topo;
+  const Thresholds th;
+  std::vector<TopoEvent> events;
+  bool stepped = false;       // the state is one step from the one `prev` was evaluated at
+  int64_t contact_guard = 0;  // contacts handled without an accepted step in between
+  const Clock::time_point t0;
+  const double wall_base;  // wall time of earlier invocations
+  Clock::time_point last_checkpoint_time, last_progress;
+  int64_t progress_step;
   RunResult result;
 
-  auto make_row = [&](double wall) {
+  double wall_now() const { return wall_base + seconds_since(t0); }
+  double ell2_now() const { return th.ell2(f.box.area(), f.num_bubbles()); }
+
+  SeriesRow make_row(double wall) const {
     SeriesRow r;
     r.step = s.step;
     r.t = f.time;
@@ -112,14 +173,11 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     r.wall_s = wall;
     r.counts = s.counts;
     return r;
-  };
-  TopologyEngine topo(model);
-  const Thresholds th(model);
-  std::vector<TopoEvent> events;
-  auto ell2_now = [&] { return th.ell2(f.box.area(), f.num_bubbles()); };
+  }
+
   // The next due process: the smallest bubble below the T2 area, else the shortest film below
   // the T1 length that is not a fresh one (triggers.hpp). -1 if none.
-  auto next_trigger = [&](bool& is_t2) -> int32_t {
+  int32_t next_trigger(bool& is_t2) const {
     int32_t best = -1;
     double best_v = 0.0;
     if (eval.flags().small_bubbles > 0) {
@@ -141,8 +199,9 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     }
     is_t2 = false;
     return best;
-  };
-  auto fail = [&](const std::string& why) {
+  }
+
+  void fail(const std::string& why) {
     std::ostringstream m;
     m.precision(10);
     m << "step " << s.step << " (t = " << f.time << ", t~ = " << run_clock(model, f.time)
@@ -150,9 +209,10 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     result.end = RunEnd::Failed;
     result.reason = m.str();
     obs.failure(f, result.reason);
-  };
+  }
+
   // Full validation; on failure reports and returns false.
-  auto check = [&](const char* when) {
+  bool check(const char* when) {
     const ValidationReport v = validate(f);
     if (v.valid()) return true;
     std::string why = std::string("the froth failed validation ") + when + ":";
@@ -160,9 +220,10 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     if (v.problems_total > 10) why += "\n  and " + std::to_string(v.problems_total - 10) + " more";
     fail(why);
     return false;
-  };
+  }
 
-  auto record = [&](bool contact) {
+  // Counts the processes in `events` and hands them to the observer.
+  void record(bool contact) {
     EventCounts& c = s.counts;
     for (TopoEvent& ev : events) {
       switch (ev.kind) {
@@ -186,7 +247,15 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       ++s.events;
       obs.event(ev, make_row(wall_now()));
     }
-  };
+  }
+
+  // Stage: the rates of the current state.
+  void evaluate() {
+    std::swap(rates, prev);
+    eval.set_ell2(ell2_now());
+    eval.evaluate(f, rates);
+  }
+
   // A contact (contact.hpp) found in the state the last step made. Every rule works on the
   // froth of the step before (the step is taken back: state minus dt times the rates it
   // used), which had no contact, so no process ever works on crossed films; the step is then
@@ -204,7 +273,7 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
   //    areas change by the segment areas;
   //  - anything else (a bubble pinched between two films far apart on its boundary) would
   //    need a pinch-off, which froth does not model: the run stops at this step.
-  auto step_back = [&] {
+  void step_back() {
     const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
     for (int32_t v = 0; v < V; ++v) {
       const Vec2 w = f.box.wrap({f.x[v] - p.dt * prev.vx[v], f.y[v] - p.dt * prev.vy[v]});
@@ -217,8 +286,9 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     f.time = static_cast<double>(s.step) * p.dt;
     stepped = false;
     screen.invalidate();
-  };
-  auto flatten = [&](const Contact& c, std::string& why) {
+  }
+
+  bool flatten(const Contact& c, std::string& why) {
     const double k0[2] = {f.kappa[c.film_a], f.kappa[c.film_b]};
     const int32_t films[2] = {c.film_a, c.film_b};
     std::vector<int32_t> ends;
@@ -251,8 +321,9 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     }
     for (int i = 0; i < 2; ++i) f.kappa[films[i]] = k0[i];
     return false;
-  };
-  auto handle_contact = [&](const Contact& c) {
+  }
+
+  bool handle_contact(const Contact& c) {
     const bool flanking = !c.adjacent && c.between >= 0;
     if (!c.adjacent && !flanking) {
       fail("contact: " + c.describe() + "; froth has no process for this contact (a pinch-off)");
@@ -281,31 +352,28 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     record(true);
     if (p.validate_processes && !check("after a contact process")) return false;
     return true;
-  };
+  }
 
-  for (;;) {
-    std::swap(rates, prev);
-    eval.set_ell2(ell2_now());
-    eval.evaluate(f, rates);
-    if (p.contacts && !eval.flags().failed()) {  // a numerical failure is reported below
-      Contact c;
-      if (screen.update(f, eval, c)) {
-        if (!handle_contact(c)) break;
-        continue;  // evaluate again on the new topology, the step is taken again
-      }
-      if (p.audit_contacts) {
-        ContactScreen fresh;
-        Contact missed;
-        if (fresh.update(f, eval, missed)) {
-          fail("contact screen audit: a full check finds " + missed.describe() +
-               ", the running screen did not");
-          break;
-        }
+  // Stage: contacts in the state the last step made.
+  Screened screen_contacts() {
+    if (!p.contacts || eval.flags().failed()) return Screened::Go;  // numerics() reports it
+    Contact c;
+    if (screen.update(f, eval, c)) return handle_contact(c) ? Screened::Again : Screened::Stop;
+    if (p.audit_contacts) {
+      ContactScreen fresh;
+      Contact missed;
+      if (fresh.update(f, eval, missed)) {
+        fail("contact screen audit: a full check finds " + missed.describe() +
+             ", the running screen did not");
+        return Screened::Stop;
       }
     }
-    contact_guard = 0;
-    // Topological processes, one after another, each on the froth the previous one left.
-    bool process_failed = false, interrupted_in_processes = false;
+    return Screened::Go;
+  }
+
+  // Stage: the topological processes due, one after another, each on the froth the previous
+  // one left. False stops the run (a process failed, or a signal between processes).
+  bool processes() {
     const auto processes_start = Clock::now();
     for (int guard = 0; eval.flags().triggered() && !eval.flags().failed(); ++guard) {
       // A step can hold hundreds of processes (a fresh froth of 1e6 bubbles: minutes of
@@ -315,16 +383,19 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       // its end and its checkpoint, as between steps.)
       if (guard > 0 && seconds_since(processes_start) >= p.interrupt_processes_after_s &&
           obs.interrupted()) {
-        interrupted_in_processes = true;
-        break;
+        result.end = RunEnd::Interrupted;
+        result.reason = "interrupted during the topological processes of step " +
+                        std::to_string(s.step) + " (the froth goes back to the last checkpoint, step " +
+                        std::to_string(s.last_checkpoint_step) + "); resume to go on";
+        result.interrupted_mid_step = true;
+        return false;
       }
       bool is_t2 = false;
       const int32_t which = next_trigger(is_t2);
       if (which < 0) break;  // only fresh films are short
       if (guard > 10000) {
         fail("more than 10000 topological processes in one step");
-        process_failed = true;
-        break;
+        return false;
       }
       events.clear();
       std::string why;
@@ -332,57 +403,56 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
       const bool ok = is_t2 ? topo.t2(f, which, ell2, events, why) : topo.t1(f, which, ell2, events, why);
       if (!ok) {
         fail("topological process failed: " + why);
-        process_failed = true;
-        break;
+        return false;
       }
       eval.set_ell2(ell2_now());
       eval.evaluate(f, rates);
       record(false);
     }
-    if (process_failed) break;
-    if (interrupted_in_processes) {
-      result.end = RunEnd::Interrupted;
-      result.reason = "interrupted during the topological processes of step " +
-                      std::to_string(s.step) + " (the froth goes back to the last checkpoint, step " +
-                      std::to_string(s.last_checkpoint_step) + "); resume to go on";
-      result.interrupted_mid_step = true;
-      break;
-    }
+    return true;
+  }
+
+  // Stage: after the processes of the step.
+  bool settle() {
     if (p.contacts) {
       Contact c;
       if (screen.after_processes(f, topo.changes(), c)) {
         fail("contact after a topological process: " + c.describe());
-        break;
+        return false;
       }
     }
     topo.changes().clear();
-    if (p.validate_processes && !events.empty() && !check("after a topological process")) break;
+    if (p.validate_processes && !events.empty() && !check("after a topological process")) return false;
     // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
     if (eval.flags().newly_below_ell > 0) {
       const double ell2 = ell2_now();
       for (int32_t b = 0; b < f.num_bubbles(); ++b)
         if (f.bubble_sides_at_ell[b] == 0 && eval.area()[b] < ell2) f.bubble_sides_at_ell[b] = eval.sides()[b];
     }
-    const EvalFlags& fl = eval.flags();
+    return true;
+  }
+
+  // Stage: a numerical failure found by the evaluation stops the run, naming the elements.
+  bool numerics() {
+    if (!eval.flags().failed()) return true;
+    std::vector<std::string> parts;
+    if (!eval.failing_vertices(f).empty())
+      parts.push_back(list(eval.failing_vertices(f), "vertices at non-finite positions:"));
+    if (!eval.failing_films().empty())
+      parts.push_back(list(eval.failing_films(), "films curved beyond a semicircle or not finite:"));
+    if (!eval.failing_bubbles().empty())
+      parts.push_back(list(eval.failing_bubbles(), "bubbles with non-positive area or bad gas:"));
+    std::string why = "numerical failure (is dt below the stability limit l_min / (gamma sigma)?): ";
+    for (size_t i = 0; i < parts.size(); ++i) why += (i ? "; " : "") + parts[i];
+    fail(why);
+    return false;
+  }
+
+  // Stage: the row and the snapshots due at this step. row_done: a row was written.
+  bool outputs(bool& row_done) {
     const double clock = run_clock(model, f.time);
-    const double wall = wall_now();
-    if (fl.failed()) {
-      std::vector<std::string> parts;
-      if (!eval.failing_vertices(f).empty())
-        parts.push_back(list(eval.failing_vertices(f), "vertices at non-finite positions:"));
-      if (!eval.failing_films().empty())
-        parts.push_back(list(eval.failing_films(), "films curved beyond a semicircle or not finite:"));
-      if (!eval.failing_bubbles().empty())
-        parts.push_back(list(eval.failing_bubbles(), "bubbles with non-positive area or bad gas:"));
-      std::string why = "numerical failure (is dt below the stability limit l_min / (gamma sigma)?): ";
-      for (size_t i = 0; i < parts.size(); ++i) why += (i ? "; " : "") + parts[i];
-      fail(why);
-      break;
-    }
-    // Outputs due at this step.
-    bool row_done = false;  // a row for this step written in this iteration
     if (s.next_row == 0 || clock >= row_time(p, s.next_row)) {
-      obs.row(make_row(wall));
+      obs.row(make_row(wall_now()));
       ++s.rows;
       s.last_row_step = s.step;
       row_done = true;
@@ -399,40 +469,49 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
     }
     if (s.next_snapshot < static_cast<int64_t>(p.snapshot_times.size()) &&
         clock >= p.snapshot_times[s.next_snapshot]) {
-      if (!check("at a snapshot")) break;
+      if (!check("at a snapshot")) return false;
       obs.snapshot(f, s.next_snapshot);
       while (s.next_snapshot < static_cast<int64_t>(p.snapshot_times.size()) &&
              clock >= p.snapshot_times[s.next_snapshot])
         ++s.next_snapshot;
     }
-    // Ends.
-    std::string end;
-    if (p.t_tilde_end > 0.0 && clock >= p.t_tilde_end) end = "reached the end time";
-    if (p.stop_bubbles > 0 && f.num_bubbles() <= p.stop_bubbles) end = "reached stop.bubbles";
-    if (p.max_steps > 0 && s.step >= p.max_steps) end = "reached stop.steps";
-    if (!end.empty()) {
-      if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
-        obs.row(make_row(wall));
-        ++s.rows;
-        s.last_row_step = s.step;
-      }
-      if (!check("at the end")) break;
-      obs.snapshot(f, -1);
-      s.last_checkpoint_step = s.step;
-      s.wall_s = wall_now();
-      obs.checkpoint(f, s);
-      result.end = RunEnd::Finished;
-      result.reason = end;
-      break;
+    return true;
+  }
+
+  // Stage: an end condition: the last row, the final snapshot and checkpoint. True: stop.
+  bool end(bool row_done) {
+    const double clock = run_clock(model, f.time);
+    std::string reached;
+    if (p.t_tilde_end > 0.0 && clock >= p.t_tilde_end) reached = "reached the end time";
+    if (p.stop_bubbles > 0 && f.num_bubbles() <= p.stop_bubbles) reached = "reached stop.bubbles";
+    if (p.max_steps > 0 && s.step >= p.max_steps) reached = "reached stop.steps";
+    if (reached.empty()) return false;
+    if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
+      obs.row(make_row(wall_now()));
+      ++s.rows;
+      s.last_row_step = s.step;
     }
+    if (!check("at the end")) return true;
+    obs.snapshot(f, -1);
+    s.last_checkpoint_step = s.step;
+    s.wall_s = wall_now();
+    obs.checkpoint(f, s);
+    result.end = RunEnd::Finished;
+    result.reason = reached;
+    return true;
+  }
+
+  // Stage: a checkpoint on schedule, on the wall budget or on a signal (the last two stop the
+  // run), else the scheduled validation. True: stop.
+  bool checkpoint() {
     const bool budget = p.wall_seconds > 0.0 && seconds_since(t0) >= p.wall_seconds;
     const bool interrupted = obs.interrupted();
-    const bool checkpoint_due =
+    const bool due =
         s.step > s.last_checkpoint_step &&
         ((p.checkpoint_steps > 0 && s.step - s.last_checkpoint_step >= p.checkpoint_steps) ||
          (p.checkpoint_seconds > 0.0 && seconds_since(last_checkpoint_time) >= p.checkpoint_seconds));
-    if (budget || interrupted || checkpoint_due) {
-      if (!check("at a checkpoint")) break;
+    if (budget || interrupted || due) {
+      if (!check("at a checkpoint")) return true;
       s.last_checkpoint_step = s.step;
       s.wall_s = wall_now();  // what a resumed run starts counting from
       obs.checkpoint(f, s);
@@ -441,34 +520,44 @@ RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& 
         result.end = budget ? RunEnd::WallBudget : RunEnd::Interrupted;
         result.reason = budget ? "used the wall-clock budget (stop.wall_seconds); resume to go on"
                                : "interrupted; resume to go on";
-        break;
+        return true;
       }
     } else if (p.validate_steps > 0 && s.step % p.validate_steps == 0) {
-      if (!check("on schedule")) break;
+      if (!check("on schedule")) return true;
     }
-    if (seconds_since(last_progress) >= 1.0) {
-      const double dt_wall = seconds_since(last_progress);
-      const double rate = static_cast<double>(s.step - progress_step) / dt_wall;
-      double eta = std::numeric_limits<double>::quiet_NaN();
-      if (p.t_tilde_end > 0.0 && rate > 0.0)
-        eta = (p.t_tilde_end - clock) / (run_clock(model, p.dt) * rate);
-      obs.progress(make_row(wall), rate, eta);
-      last_progress = Clock::now();
-      progress_step = s.step;
-    }
+    return false;
+  }
+
+  // Stage: where the run is and how fast it goes, about once a second.
+  void progress() {
+    if (seconds_since(last_progress) < 1.0) return;
+    const double dt_wall = seconds_since(last_progress);
+    const double rate = static_cast<double>(s.step - progress_step) / dt_wall;
+    double eta = std::numeric_limits<double>::quiet_NaN();
+    const double clock = run_clock(model, f.time);
+    if (p.t_tilde_end > 0.0 && rate > 0.0)
+      eta = (p.t_tilde_end - clock) / (run_clock(model, p.dt) * rate);
+    obs.progress(make_row(wall_now()), rate, eta);
+    last_progress = Clock::now();
+    progress_step = s.step;
+  }
+
+  // Stage: one step.
+  void advance() {
     integrator->advance(f, rates, eval, p.dt);
     stepped = true;
     ++s.step;
     f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
   }
-  result.contact_full_checks = screen.stats().full_checks;
-  result.contact_local_checks = screen.stats().local_checks;
-  result.contact_bubble_checks = screen.stats().bubble_checks;
-  result.contact_exact_tests = screen.stats().exact_tests;
-  result.step = s.step;
-  s.wall_s = wall_now();
-  result.last = make_row(s.wall_s);
-  return result;
+};
+
+}  // namespace
+
+RunResult run(Froth& f, const ModelParams& model, const RunParams& p, RunState& s,
+              RunObserver& obs) {
+  check_model_params(model);
+  check_run_params(p);
+  return Driver(f, model, p, s, obs).go();
 }
 
 }  // namespace froth
