@@ -30,6 +30,9 @@ void RateEvaluator::resize(const Froth& f) {
   pressure_.resize(F);
   sides_.resize(F);
   bubble_flag_.resize(F);
+  block_length_.resize((E + kSumBlock - 1) / kSumBlock);
+  block_area_.resize((F + kSumBlock - 1) / kSumBlock);
+  block_gas_.resize(block_area_.size());
 }
 
 void RateEvaluator::build_boundaries(const Froth& f) {
@@ -76,76 +79,92 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const double env_width = env_width_;
   const double ell2 = ell2_;
   const int32_t* recorded = f.bubble_sides_at_ell.data();
-  double length = 0.0, total_area = 0.0, total_gas = 0.0, vmax2 = 0.0;
+  double vmax2 = 0.0;
+  const int32_t film_blocks = static_cast<int32_t>(block_length_.size());
+  const int32_t bubble_blocks = static_cast<int32_t>(block_area_.size());
+  double* block_length = block_length_.data();
+  double* block_area = block_area_.data();
+  double* block_gas = block_gas_.data();
 
   // Threads cost more than they save on small froths.
   maybe_parallel(F > 256, [&] {
     // Pass 1, films: chord, arc, tangents, length, segment area.
-#pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, n_env, length)
-    for (int32_t e = 0; e < E; ++e) {
-      const int32_t a = origin[2 * e], b = origin[2 * e + 1];
-      const Vec2 c = box.min_image_in_box({X[b] - X[a], Y[b] - Y[a]});
-      const double cx = c.x, cy = c.y;
-      const double d = std::sqrt(cx * cx + cy * cy);
-      const double k = kappa[e];
-      uint8_t flag = 0;
-      double x = 0.5 * k * d;
-      if (std::fabs(x) > 1.0) {
-        flag |= kBeyond;
-        x = std::copysign(1.0, x);
+#pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, n_env)
+    for (int32_t blk = 0; blk < film_blocks; ++blk) {
+      const int32_t e_end = std::min(E, (blk + 1) * kSumBlock);
+      double length = 0.0;
+      for (int32_t e = blk * kSumBlock; e < e_end; ++e) {
+        const int32_t a = origin[2 * e], b = origin[2 * e + 1];
+        const Vec2 c = box.min_image_in_box({X[b] - X[a], Y[b] - Y[a]});
+        const double cx = c.x, cy = c.y;
+        const double d = std::sqrt(cx * cx + cy * cy);
+        const double k = kappa[e];
+        uint8_t flag = 0;
+        double x = 0.5 * k * d;
+        if (std::fabs(x) > 1.0) {
+          flag |= kBeyond;
+          x = std::copysign(1.0, x);
+        }
+        if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
+        if (envelope && std::fabs(x - static_cast<double>(env_center[e])) > env_width) flag |= kEnvelope;
+        if (d < rc) flag |= kShort;
+        const double inv_d = 1.0 / d;
+        const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
+        // Straight films need no branch: the ratios are exactly 1 and 2/3 at x = 0, so s = d,
+        // S = 0 and cos(alpha) = 1 exactly.
+        const ArcRatios ratio = arc_ratios(x);
+        const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
+        const double s = d * ratio.length, S = 0.25 * d * d * x * ratio.area;
+        walk_[at_he_[2 * e]] = {cx, cy, S, s};
+        walk_[at_he_[2 * e + 1]] = {-cx, -cy, -S, s};
+        tangent_[slot_he_[2 * e]] = {cosa * ux + x * uy, cosa * uy - x * ux};
+        tangent_[slot_he_[2 * e + 1]] = {-cosa * ux + x * uy, -cosa * uy - x * ux};
+        film_flag_[e] = flag;
+        n_short += (flag & kShort) != 0;
+        n_beyond += (flag & kBeyond) != 0;
+        n_nan += (flag & kNotFinite) != 0;
+        n_env += (flag & kEnvelope) != 0;
+        length += s;
       }
-      if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
-      if (envelope && std::fabs(x - static_cast<double>(env_center[e])) > env_width) flag |= kEnvelope;
-      if (d < rc) flag |= kShort;
-      const double inv_d = 1.0 / d;
-      const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
-      // Straight films need no branch: the ratios are exactly 1 and 2/3 at x = 0, so s = d,
-      // S = 0 and cos(alpha) = 1 exactly.
-      const ArcRatios ratio = arc_ratios(x);
-      const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
-      const double s = d * ratio.length, S = 0.25 * d * d * x * ratio.area;
-      walk_[at_he_[2 * e]] = {cx, cy, S, s};
-      walk_[at_he_[2 * e + 1]] = {-cx, -cy, -S, s};
-      tangent_[slot_he_[2 * e]] = {cosa * ux + x * uy, cosa * uy - x * ux};
-      tangent_[slot_he_[2 * e + 1]] = {-cosa * ux + x * uy, -cosa * uy - x * ux};
-      film_flag_[e] = flag;
-      n_short += (flag & kShort) != 0;
-      n_beyond += (flag & kBeyond) != 0;
-      n_nan += (flag & kNotFinite) != 0;
-      n_env += (flag & kEnvelope) != 0;
-      length += s;
+      block_length[blk] = length;
     }
 
     // Pass 2, bubbles: area by walking the boundary (polygon of chords + segments), pressure.
-#pragma omp for schedule(static) reduction(+ : n_small, n_bad, n_ell, total_area, total_gas)
-    for (int32_t bub = 0; bub < F; ++bub) {
-      const int32_t lo = offset_[bub], hi = offset_[bub + 1], n = hi - lo;
-      double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
-      for (int32_t k = lo; k < hi; ++k) {
-        const HalfWalk& w = walk_[k];
-        const double qx = px + w.cx, qy = py + w.cy;
-        poly += px * qy - qx * py;
-        seg += w.S;
-        px = qx;
-        py = qy;
+#pragma omp for schedule(static) reduction(+ : n_small, n_bad, n_ell)
+    for (int32_t blk = 0; blk < bubble_blocks; ++blk) {
+      const int32_t b_end = std::min(F, (blk + 1) * kSumBlock);
+      double total_area = 0.0, total_gas = 0.0;
+      for (int32_t bub = blk * kSumBlock; bub < b_end; ++bub) {
+        const int32_t lo = offset_[bub], hi = offset_[bub + 1], n = hi - lo;
+        double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
+        for (int32_t k = lo; k < hi; ++k) {
+          const HalfWalk& w = walk_[k];
+          const double qx = px + w.cx, qy = py + w.cy;
+          poly += px * qy - qx * py;
+          seg += w.S;
+          px = qx;
+          py = qy;
+        }
+        const double A = 0.5 * poly + seg;
+        const double N = f.gas[bub];
+        uint8_t flag = 0;
+        if (!(A > 0.0) || !std::isfinite(A)) flag |= kBadArea;
+        if (!std::isfinite(N)) flag |= kNotFinite;
+        // A bubble that has lost all its gas vanishes as a T2 too: explicit steps can empty a
+        // small high-pressure bubble before its area falls below 10 rc^2.
+        if (A < small_area || !(N > 0.0)) flag |= kSmall;
+        area_[bub] = A;
+        pressure_[bub] = N / A;
+        sides_[bub] = n;
+        bubble_flag_[bub] = flag;
+        n_small += (flag & kSmall) != 0;
+        n_ell += (A < ell2 && recorded[bub] == 0);
+        n_bad += (flag & (kBadArea | kNotFinite)) != 0;
+        total_area += A;
+        total_gas += N;
       }
-      const double A = 0.5 * poly + seg;
-      const double N = f.gas[bub];
-      uint8_t flag = 0;
-      if (!(A > 0.0) || !std::isfinite(A)) flag |= kBadArea;
-      if (!std::isfinite(N)) flag |= kNotFinite;
-      // A bubble that has lost all its gas vanishes as a T2 too: explicit steps can empty a
-      // small high-pressure bubble before its area falls below 10 rc^2.
-      if (A < small_area || !(N > 0.0)) flag |= kSmall;
-      area_[bub] = A;
-      pressure_[bub] = N / A;
-      sides_[bub] = n;
-      bubble_flag_[bub] = flag;
-      n_small += (flag & kSmall) != 0;
-      n_ell += (A < ell2 && recorded[bub] == 0);
-      n_bad += (flag & (kBadArea | kNotFinite)) != 0;
-      total_area += A;
-      total_gas += N;
+      block_area[blk] = total_area;
+      block_gas[blk] = total_gas;
     }
 
     // Pass 3, bubbles: gas through every film, in proportion to its length and pressure jump.
@@ -187,9 +206,12 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     }
   });
   flags_ = {n_short, n_small, n_beyond, n_bad, n_nan, n_ell, n_env};
-  total_length_ = length;
-  total_area_ = total_area;
-  total_gas_ = total_gas;
+  total_length_ = total_area_ = total_gas_ = 0.0;
+  for (int32_t blk = 0; blk < film_blocks; ++blk) total_length_ += block_length[blk];
+  for (int32_t blk = 0; blk < bubble_blocks; ++blk) {
+    total_area_ += block_area[blk];
+    total_gas_ += block_gas[blk];
+  }
   max_speed_ = std::sqrt(vmax2);
 }
 

@@ -113,6 +113,10 @@ class RateEvaluator {
   std::vector<uint8_t> film_flag_;
   // Bubbles.
   std::vector<double> area_, pressure_;
+  // Sums of length, area and gas over fixed blocks of kSumBlock films or bubbles, added up in
+  // block order after the passes: the totals do not depend on the number of threads.
+  static constexpr int32_t kSumBlock = 256;
+  std::vector<double> block_length_, block_area_, block_gas_;
   std::vector<int32_t> sides_;
   std::vector<uint8_t> bubble_flag_;
   EvalFlags flags_;

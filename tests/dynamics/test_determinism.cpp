@@ -1,0 +1,137 @@
+// The README promises the same trajectory for any number of threads. A random froth with
+// many topological processes is run for the same steps on one thread and on two, and the
+// whole state (positions, curvatures, gas, the network, the film and bubble ids, time, event
+// counters and the event log) is hashed and compared: bit for bit, not within a tolerance,
+// since every parallel pass writes disjoint elements and every sum is taken in element order.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "dynamics/processes/topology.hpp"
+#include "dynamics/run/run.hpp"
+#include "geometry/generate.hpp"
+#include "geometry/validate.hpp"
+#include "support.hpp"
+
+namespace froth {
+namespace {
+
+// FNV-1a over the bytes of everything handed to it.
+struct Hash {
+  uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    const uint64_t n = v.size();
+    bytes(&n, sizeof n);
+    bytes(v.data(), v.size() * sizeof(T));
+  }
+  template <class T>
+  void val(const T& v) {
+    bytes(&v, sizeof v);
+  }
+};
+
+class EventLog : public RunObserver {
+ public:
+  Hash log;
+  int64_t count = 0;
+  std::string message;
+  void row(const SeriesRow& r) override {
+    log.val(r.step);
+    log.val(r.energy_ratio);
+    log.val(r.gas_total);
+  }
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void failure(const Froth&, const std::string& m) override { message = m; }
+  void event(const TopoEvent& e, const SeriesRow& w) override {
+    ++count;
+    log.val(w.step);
+    log.val(e.kind);
+    log.val(e.sides);
+    log.vec(e.bubbles);
+    log.vec(e.areas);
+  }
+};
+
+struct Outcome {
+  uint64_t state = 0, log = 0;
+  int64_t events = 0, steps = 0;
+  std::string failure;
+};
+
+Outcome run_on(int threads) {
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+  // 2000 bubbles: above the size (256) below which the passes stay on one thread.
+  Froth f = test::random_froth(2000, 17);
+  // The reference setting of MODEL.md §6 but rc = 0.5, so that the short films of a fresh
+  // Voronoi froth make many processes in a few hundred steps (dt = 0.01 is far below the
+  // stability limit rc / (gamma sigma)).
+  ModelParams m;
+  m.rc = 0.5;
+  RunParams p;
+  p.max_steps = 400;
+  p.t_tilde_end = 0;
+  p.stop_bubbles = 0;
+  p.validate_steps = 100;
+  p.checkpoint_steps = 0;
+  p.checkpoint_seconds = 0;
+  RunState s;
+  EventLog obs;
+  const RunResult r = run(f, m, p, s, obs);
+  Outcome o;
+  o.failure = r.end == RunEnd::Failed ? r.reason : obs.message;
+  Hash h;
+  h.val(f.time);
+  h.val(f.box);
+  h.vec(f.x);
+  h.vec(f.y);
+  h.vec(f.kappa);
+  h.vec(f.gas);
+  h.vec(f.he_origin);
+  h.vec(f.he_bubble);
+  h.vec(f.bubble_id);
+  h.vec(f.bubble_he);
+  h.vec(f.bubble_sides_at_ell);
+  h.vec(f.film_fresh_until);
+  h.val(s.counts.n);
+  o.state = h.h;
+  o.log = obs.log.h;
+  o.events = obs.count;
+  o.steps = s.step;
+  EXPECT_TRUE(validate(f).valid());
+  return o;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveTheSameStateBitForBit) {
+  const Outcome one = run_on(1), two = run_on(2);
+  ASSERT_EQ(one.failure, "");
+  ASSERT_EQ(two.failure, "");
+  EXPECT_EQ(one.steps, 400);
+  // A fresh random froth of 2000 bubbles has many processes in its first 400 steps: the
+  // comparison covers the topological processes, not only the smooth motion.
+  EXPECT_GT(one.events, 50);
+  EXPECT_EQ(one.events, two.events);
+  EXPECT_EQ(one.log, two.log);
+  EXPECT_EQ(one.state, two.state);
+#ifdef _OPENMP
+  omp_set_num_threads(1);
+#endif
+}
+
+}  // namespace
+}  // namespace froth
