@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "dynamics/processes/triggers.hpp"
+#include "dynamics/processes/undo.hpp"
 #include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
 
@@ -18,13 +19,13 @@ H twin(H h) { return h ^ 1; }
 
 // Makes v a three-fold vertex with spokes s[0..2] counter-clockwise: origins, clockwise slots
 // and the next pointers of the incoming half-edges (next(twin(s_j)) = the clockwise next).
-void set_vertex(Froth& f, int32_t v, H s0, H s1, H s2) {
+void set_vertex(Froth& f, UndoLog& u, int32_t v, H s0, H s1, H s2) {
   const H s[3] = {s0, s1, s2};
-  for (int j = 0; j < 3; ++j) f.he_origin[s[j]] = v;
-  f.vertex_he[3 * v + 0] = s0;
-  f.vertex_he[3 * v + 1] = s2;
-  f.vertex_he[3 * v + 2] = s1;
-  for (int j = 0; j < 3; ++j) f.he_next[twin(s[j])] = s[(j + 2) % 3];
+  for (int j = 0; j < 3; ++j) u.set(f.he_origin, s[j], v);
+  u.set(f.vertex_he, 3 * v + 0, s0);
+  u.set(f.vertex_he, 3 * v + 1, s2);
+  u.set(f.vertex_he, 3 * v + 2, s1);
+  for (int j = 0; j < 3; ++j) u.set(f.he_next, twin(s[j]), s[(j + 2) % 3]);
 }
 
 // Slot index of half-edge h at its origin.
@@ -63,24 +64,24 @@ bool neighbourhood_valid(const Froth& f, const std::vector<int32_t>& touched, st
 
 }  // namespace
 
-int32_t remove_vertex(Froth& f, int32_t v) {
+int32_t remove_vertex(Froth& f, int32_t v, UndoLog& u) {
   const int32_t last = f.num_vertices() - 1;
   if (v != last) {
-    f.x[v] = f.x[last];
-    f.y[v] = f.y[last];
+    u.set(f.x, v, f.x[last]);
+    u.set(f.y, v, f.y[last]);
     for (int j = 0; j < 3; ++j) {
       const H h = f.vertex_he[3 * last + j];
-      f.vertex_he[3 * v + j] = h;
-      f.he_origin[h] = v;
+      u.set(f.vertex_he, 3 * v + j, h);
+      u.set(f.he_origin, h, v);
     }
   }
-  f.x.pop_back();
-  f.y.pop_back();
-  f.vertex_he.resize(3 * static_cast<size_t>(last));
+  u.pop(f.x);
+  u.pop(f.y);
+  u.shrink(f.vertex_he, 3 * static_cast<size_t>(last));
   return last;
 }
 
-int32_t remove_film(Froth& f, int32_t e) {
+int32_t remove_film(Froth& f, int32_t e, UndoLog& u) {
   const int32_t last = f.num_films() - 1;
   if (e != last) {
     for (int side = 0; side < 2; ++side) {
@@ -90,42 +91,42 @@ int32_t remove_film(Froth& f, int32_t e) {
       const int32_t v = f.he_origin[from];
       const int j = slot_of(f, from);
       const H prev = twin(f.vertex_he[3 * v + (j + 2) % 3]);
-      f.he_next[prev] = to;
-      f.vertex_he[3 * v + j] = to;
-      if (f.bubble_he[f.he_bubble[from]] == from) f.bubble_he[f.he_bubble[from]] = to;
-      f.he_origin[to] = f.he_origin[from];
-      f.he_bubble[to] = f.he_bubble[from];
-      f.he_next[to] = f.he_next[from];
+      u.set(f.he_next, prev, to);
+      u.set(f.vertex_he, 3 * v + j, to);
+      if (f.bubble_he[f.he_bubble[from]] == from) u.set(f.bubble_he, f.he_bubble[from], to);
+      u.set(f.he_origin, to, f.he_origin[from]);
+      u.set(f.he_bubble, to, f.he_bubble[from]);
+      u.set(f.he_next, to, f.he_next[from]);
     }
     // A half-edge that followed its own twin (only at a vertex of degree one) cannot occur.
-    f.kappa[e] = f.kappa[last];
-    f.film_fresh_until[e] = f.film_fresh_until[last];
+    u.set(f.kappa, e, f.kappa[last]);
+    u.set(f.film_fresh_until, e, f.film_fresh_until[last]);
   }
-  f.kappa.pop_back();
-  f.film_fresh_until.pop_back();
-  f.he_origin.resize(2 * static_cast<size_t>(last));
-  f.he_next.resize(2 * static_cast<size_t>(last));
-  f.he_bubble.resize(2 * static_cast<size_t>(last));
+  u.pop(f.kappa);
+  u.pop(f.film_fresh_until);
+  u.shrink(f.he_origin, 2 * static_cast<size_t>(last));
+  u.shrink(f.he_next, 2 * static_cast<size_t>(last));
+  u.shrink(f.he_bubble, 2 * static_cast<size_t>(last));
   return last;
 }
 
-int32_t remove_bubble(Froth& f, int32_t b) {
+int32_t remove_bubble(Froth& f, int32_t b, UndoLog& u) {
   const int32_t last = f.num_bubbles() - 1;
   if (b != last) {
     H h = f.bubble_he[last];
     do {
-      f.he_bubble[h] = b;
+      u.set(f.he_bubble, h, b);
       h = f.he_next[h];
     } while (h != f.bubble_he[last]);
-    f.gas[b] = f.gas[last];
-    f.bubble_he[b] = f.bubble_he[last];
-    f.bubble_id[b] = f.bubble_id[last];
-    f.bubble_sides_at_ell[b] = f.bubble_sides_at_ell[last];
+    u.set(f.gas, b, f.gas[last]);
+    u.set(f.bubble_he, b, f.bubble_he[last]);
+    u.set(f.bubble_id, b, f.bubble_id[last]);
+    u.set(f.bubble_sides_at_ell, b, f.bubble_sides_at_ell[last]);
   }
-  f.gas.pop_back();
-  f.bubble_he.pop_back();
-  f.bubble_id.pop_back();
-  f.bubble_sides_at_ell.pop_back();
+  u.pop(f.gas);
+  u.pop(f.bubble_he);
+  u.pop(f.bubble_id);
+  u.pop(f.bubble_sides_at_ell);
   return last;
 }
 
@@ -190,13 +191,13 @@ bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S
     const H g = 2 * e, g1 = 2 * e + 1;  // g: M -> w, g1: w -> M
     const Vec2 dir = (1.0 / size[k]) * F[k];
     const Vec2 pw = f.box.wrap(m + sp.length * dir);
-    f.x[w] = pw.x;
-    f.y[w] = pw.y;
-    f.kappa[e] = 0.0;
-    f.film_fresh_until[e] = f.time + p_.fresh_time;
-    f.he_bubble[g] = Fc[kn];
-    f.he_bubble[g1] = Fc[kp];
-    set_vertex(f, w, S[k], S[kn], g1);
+    undo_.set(f.x, w, pw.x);
+    undo_.set(f.y, w, pw.y);
+    undo_.set(f.kappa, e, 0.0);
+    undo_.set(f.film_fresh_until, e, f.time + p_.fresh_time);
+    undo_.set(f.he_bubble, g, Fc[kn]);
+    undo_.set(f.he_bubble, g1, Fc[kp]);
+    set_vertex(f, undo_, w, S[k], S[kn], g1);
     touched.push_back(w);
     // M keeps the others, with g where the pair was; the face between the pair leaves M.
     std::vector<int32_t> S2, F2;
@@ -215,19 +216,20 @@ bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S
   }
   if (Fc[0] == Fc[1] || Fc[1] == Fc[2] || Fc[0] == Fc[2]) return false;
   const Vec2 pm = f.box.wrap(m);
-  f.x[M] = pm.x;
-  f.y[M] = pm.y;
-  set_vertex(f, M, S[0], S[1], S[2]);
+  undo_.set(f.x, M, pm.x);
+  undo_.set(f.y, M, pm.y);
+  set_vertex(f, undo_, M, S[0], S[1], S[2]);
   touched.push_back(M);
   for (int32_t v : touched)
     for (int j = 0; j < 3; ++j) {
       const H s = f.vertex_he[3 * v + j];
-      f.bubble_he[f.he_bubble[s]] = s;
+      undo_.set(f.bubble_he, f.he_bubble[s], s);
     }
   return true;
 }
 
 bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted, std::string& why) {
+  const int64_t id = f.bubble_id[f.he_bubble[2 * e]];
   const H h = 2 * e;
   const int32_t u = f.he_origin[h], v = f.he_origin[h ^ 1];
   H a2, a1, b2, b1;
@@ -246,11 +248,22 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
   reverted = pair == 0 || pair == 2;  // the pair {a2, a1} or {b2, b1}: the old topology
   f.topology.renew();
   changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
+  if (veto_ && veto_(EventKind::T1, id)) {
+    why = "vetoed by a test";
+    return false;
+  }
   return neighbourhood_valid(f, touched, why);
 }
 
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
                         std::string& why, const std::array<int32_t, 2>* walls) {
+  const bool ok = t1_impl(f, e, ell2, events, why, walls);
+  undo_.clear();
+  return ok;
+}
+
+bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
+                             std::string& why, const std::array<int32_t, 2>* walls) {
   const bool forced = walls != nullptr;
   const int32_t A = f.he_bubble[2 * e], B = f.he_bubble[2 * e + 1];
   const int32_t nA = f.sides(A), nB = f.sides(B);
@@ -258,7 +271,7 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
     // A T1 would leave a two-sided bubble: the triangle vanishes instead (T2_3).
     int32_t tri = nA == 3 ? A : B;
     if (nA == 3 && nB == 3 && bubble_area(f, B) < bubble_area(f, A)) tri = B;
-    return t2(f, tri, ell2, events, why);
+    return t2_impl(f, tri, ell2, events, why, 0);
   }
   TopoEvent ev;
   {
@@ -288,14 +301,17 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
     others_ccw(f, 2 * e + 1, b2, b1);
     flat = {a2 >> 1, a1 >> 1, b2 >> 1, b1 >> 1};
   }
-  backup_ = f;
+  const size_t entry = undo_.mark();
+  std::vector<double> k0;
+  for (int32_t w : flat) k0.push_back(f.kappa[w]);
   std::array<Split, 4> rules = repair_rules();
   for (Split& r : rules) r.switch_only = forced;
   constexpr double kScales[] = {1.0, 0.5, 0.25, 0.125, 0.0};
   const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
   for (int k = 0; k < 5; ++k) {
     for (int i = 0; i < 4; ++i) {
-      for (int32_t w : flat) f.kappa[w] = kScales[k] * backup_.kappa[w];
+      if (k > 0)
+        for (size_t j = 0; j < flat.size(); ++j) undo_.set(f.kappa, flat[j], kScales[k] * k0[j]);
       bool reverted = false;
       std::string fail;
       changes_.vertices.resize(log_v);
@@ -307,7 +323,7 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
         events.push_back(ev);
         return true;
       }
-      f = backup_;
+      undo_.rollback(f, entry);
       if (i == 0 && k == 0) why = fail;
     }
   }
@@ -319,6 +335,7 @@ bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>
 
 bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& why) {
   const int32_t n = f.sides(b);
+  const int64_t id = f.bubble_id[b];
   std::vector<H> hb(n);
   {
     H h = f.bubble_he[b];
@@ -366,23 +383,29 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
   };
   std::sort(dead_v.rbegin(), dead_v.rend());
   for (int32_t v : dead_v) {
-    const int32_t from = remove_vertex(f, v);
+    const int32_t from = remove_vertex(f, v, undo_);
     renumber(from, v);
     for (int32_t& w : changes_.vertices)
       if (w == from) w = v;
     changes_.moves.push_back({'v', from, v});
   }
   std::sort(dead_e.rbegin(), dead_e.rend());
-  for (int32_t e : dead_e) changes_.moves.push_back({'e', remove_film(f, e), e});
-  changes_.moves.push_back({'b', remove_bubble(f, b), b});
+  for (int32_t e : dead_e) changes_.moves.push_back({'e', remove_film(f, e, undo_), e});
+  changes_.moves.push_back({'b', remove_bubble(f, b, undo_), b});
   f.topology.renew();
   changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
+  if (veto_ && veto_(EventKind::T2, id)) {
+    why = "vetoed by a test";
+    return false;
+  }
   return neighbourhood_valid(f, touched, why);
 }
 
 bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
                         std::string& why) {
-  return t2_impl(f, b, ell2, events, why, 0);
+  const bool ok = t2_impl(f, b, ell2, events, why, 0);
+  undo_.clear();
+  return ok;
 }
 
 bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
@@ -404,7 +427,7 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
   }
   (void)ell2;
   const int64_t id = f.bubble_id[b];
-  backup_ = f;
+  const size_t entry = undo_.mark(), events_at = events.size();
   const std::array<Split, 4> rules = repair_rules();
   std::string first_fail;
   const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
@@ -417,7 +440,7 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
       events.push_back(ev);
       return true;
     }
-    f = backup_;
+    undo_.rollback(f, entry);
     changes_.vertices.resize(log_v);
     changes_.moves.resize(log_m);
     if (i == 0) first_fail = fail;
@@ -435,10 +458,20 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
           for (TopoEvent& x : inner) ++x.repair.triangle_first;
           events.insert(events.end(), inner.begin(), inner.end());
           // Find the bubble again (ids moved in the compaction).
-          for (int32_t k = 0; k < f.num_bubbles(); ++k)
-            if (f.bubble_id[k] == id) return t2_impl(f, k, ell2, events, why, depth + 1);
+          for (int32_t k = 0; k < f.num_bubbles(); ++k) {
+            if (f.bubble_id[k] != id) continue;
+            if (t2_impl(f, k, ell2, events, why, depth + 1)) return true;
+            // The retry failed too: the triangle comes back, with its events (the froth is
+            // left exactly as it was, as topology.hpp promises).
+            undo_.rollback(f, entry);
+            events.resize(events_at);
+            changes_.vertices.resize(log_v);
+            changes_.moves.resize(log_m);
+            return false;
+          }
           return true;  // it went with the triangle
         }
+        undo_.rollback(f, entry);  // a failed inner T2 has rolled back to its own mark already
         break;
       }
       h = f.he_next[h];

@@ -20,11 +20,13 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "dynamics/model_params.hpp"
 #include "dynamics/processes/events.hpp"
+#include "dynamics/processes/undo.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {
@@ -61,6 +63,12 @@ class TopologyEngine {
 
   explicit TopologyEngine(const ModelParams& p) : p_(p) {}
 
+  // Tests only: a veto on the local check of every try (kind T1 with the id of the film's
+  // left bubble, or T2 with the bubble's id; true fails the try as a crossing would), to
+  // drive each failure path and its undo.
+  using Veto = std::function<bool(EventKind kind, int64_t bubble_id)>;
+  void set_veto_for_tests(Veto v) { veto_ = std::move(v); }
+
   // T1 on film e (a T2 on a three-sided side bubble instead, as MODEL.md §4 asks). Appends
   // the events it carried out. Returns false, with f unchanged and `why` set, if no rule gives
   // a valid froth.
@@ -95,18 +103,24 @@ class TopologyEngine {
   bool resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S, std::vector<int32_t> Fc,
                std::vector<int32_t>& pool_v, std::vector<int32_t>& pool_e, const Split& s,
                std::vector<int32_t>& touched, int& first_pair);
+  bool t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events, std::string& why,
+               const std::array<int32_t, 2>* contact_walls);
   bool t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events, std::string& why,
                int depth);
 
   ModelParams p_;
-  Froth backup_;
+  // Every edit of the process under way (undo.hpp): a failed try is rolled back to the mark
+  // its process took, at the cost of what it changed; cleared when t1() or t2() returns.
+  UndoLog undo_;
   TopoChanges changes_;
+  Veto veto_;
 };
 
 // Compaction after a T2: removes an element no live element refers to, moving the last one
-// into its slot (and updating every reference to it). Return the id the moved one had.
-int32_t remove_vertex(Froth& f, int32_t v);
-int32_t remove_film(Froth& f, int32_t e);
-int32_t remove_bubble(Froth& f, int32_t b);
+// into its slot (and updating every reference to it), every write through the undo log.
+// Return the id the moved one had.
+int32_t remove_vertex(Froth& f, int32_t v, UndoLog& u);
+int32_t remove_film(Froth& f, int32_t e, UndoLog& u);
+int32_t remove_bubble(Froth& f, int32_t b, UndoLog& u);
 
 }  // namespace froth

@@ -445,6 +445,123 @@ TEST(Topology, EventKindsAndRepairsAreWrittenAsTheLogNamesThem) {
   }
 }
 
+namespace {
+
+// Every byte of a froth's state (arrays, time, box, ids, meta), to compare before and after.
+std::string image(const Froth& f) {
+  std::string s;
+  auto put = [&s](const void* p, size_t n) { s.append(static_cast<const char*>(p), n); };
+  auto vec = [&](const auto& v) {
+    const size_t n = v.size();
+    put(&n, sizeof n);
+    put(v.data(), n * sizeof v[0]);
+  };
+  put(&f.box, sizeof f.box);
+  put(&f.time, sizeof f.time);
+  put(&f.next_bubble_id, sizeof f.next_bubble_id);
+  vec(f.x), vec(f.y), vec(f.vertex_he), vec(f.he_origin), vec(f.he_next), vec(f.he_bubble);
+  vec(f.kappa), vec(f.gas), vec(f.bubble_he), vec(f.bubble_id), vec(f.bubble_sides_at_ell);
+  vec(f.film_fresh_until);
+  for (const auto& [k, v] : f.meta) s += k + "=" + v + ";";
+  return s;
+}
+
+// A bubble with n sides that borders a three-sided one (-1 if none); its triangle in tri.
+int32_t next_to_triangle(const Froth& f, int n, int32_t& tri) {
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+    if (f.sides(b) != n) continue;
+    int32_t h = f.bubble_he[b];
+    do {
+      if (f.sides(f.he_bubble[h ^ 1]) == 3) {
+        tri = f.he_bubble[h ^ 1];
+        return b;
+      }
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(Topology, EveryKindOfFailedProcessLeavesTheFrothByteForByte) {
+  // The undo log (undo.hpp) takes back every edit of a failed try; a veto on the local check
+  // makes every try fail after its edits are made.
+  const auto always = [](EventKind, int64_t) { return true; };
+  std::vector<TopoEvent> ev;
+  std::string why;
+  {  // T1, through all four splits and the four flattenings of the walls.
+    Froth f = prepared_t1(40);
+    const std::string before = image(f);
+    TopologyEngine topo(ModelParams{});
+    topo.set_veto_for_tests(always);
+    EXPECT_FALSE(topo.t1(f, 40, 0.1, ev, why));
+    EXPECT_TRUE(ev.empty());
+    EXPECT_EQ(image(f), before);
+    EXPECT_NE(why.find("vetoed"), std::string::npos) << why;
+  }
+  {  // A contact T1 with its two walls.
+    Froth f = prepared_t1(40);
+    const std::vector<int32_t> S = four_spokes(f, 40);
+    const std::array<int32_t, 2> walls = {S[0] >> 1, S[2] >> 1};
+    const std::string before = image(f);
+    TopologyEngine topo(ModelParams{});
+    topo.set_veto_for_tests(always);
+    EXPECT_FALSE(topo.t1(f, 40, 0.1, ev, why, &walls));
+    EXPECT_EQ(image(f), before);
+  }
+  for (int n : {3, 4, 5}) {  // T2 with its compaction (vertices, films and the bubble moved).
+    Froth f = test::random_froth(400, 7);
+    const int32_t b = bubble_with_sides(f, n);
+    ASSERT_GE(b, 0);
+    const std::string before = image(f);
+    TopologyEngine topo(ModelParams{});
+    topo.set_veto_for_tests(always);
+    EXPECT_FALSE(topo.t2(f, b, 0.1, ev, why)) << n;
+    EXPECT_TRUE(ev.empty());
+    EXPECT_EQ(image(f), before) << n;
+  }
+}
+
+TEST(Topology, AFailedRetryAfterItsTriangleBringsTheTriangleBack) {
+  // A T2 that fails makes a neighbouring triangle vanish first and retries. If the retry
+  // fails as well, the froth must be as it was: the triangle back (before the undo log, one
+  // shared backup was overwritten by the retry and the triangle stayed gone).
+  for (int n : {4, 5}) {
+    Froth f;
+    int32_t tri = -1, b = -1;
+    for (uint64_t seed = 1; seed <= 40 && b < 0; ++seed) {  // triangles are rare: look for one
+      f = test::random_froth(400, seed);
+      b = next_to_triangle(f, n, tri);
+    }
+    ASSERT_GE(b, 0) << n;
+    const int64_t id = f.bubble_id[b], tri_id = f.bubble_id[tri];
+    const std::string before = image(f);
+    std::vector<TopoEvent> ev;
+    std::string why;
+    {
+      TopologyEngine topo(ModelParams{});
+      topo.set_veto_for_tests([id](EventKind k, int64_t bubble) { return k == EventKind::T2 && bubble == id; });
+      EXPECT_FALSE(topo.t2(f, b, 0.1, ev, why));
+      EXPECT_TRUE(ev.empty());
+      EXPECT_EQ(image(f), before) << n;
+    }
+    // With only the first tries failing, the retry succeeds: the triangle first, then b.
+    int tries = 0;
+    TopologyEngine topo(ModelParams{});
+    topo.set_veto_for_tests([&](EventKind k, int64_t bubble) {
+      return k == EventKind::T2 && bubble == id && tries++ < 4;
+    });
+    ASSERT_TRUE(topo.t2(f, b, 0.1, ev, why)) << why;
+    ASSERT_EQ(ev.size(), 2u);
+    EXPECT_EQ(ev[0].bubbles[0], tri_id);
+    EXPECT_EQ(ev[0].repair.triangle_first, 1);
+    EXPECT_EQ(ev[1].bubbles[0], id);
+    EXPECT_EQ(f.num_bubbles(), 398);
+    EXPECT_TRUE(validate(f).valid()) << problems(validate(f));
+  }
+}
+
 TEST(Topology, ManySmallRandomFrothsStayValidThroughEveryProcess) {
   // 200 random froths of 24-36 bubbles (mean area 10, so that they coarsen in a few thousand
   // steps at D = 1), each run until 16 bubbles remain, with the full validate after every
