@@ -53,16 +53,28 @@ Vec2 tangent_from(const Froth& f, Vec2 m, H s) {
   return arc_geometry(c, k).ta;
 }
 
+}  // namespace
+
 // The exact local check of a process's neighbourhood; on failure `why` says what broke.
-bool neighbourhood_valid(const Froth& f, const std::vector<int32_t>& touched, std::string& why) {
+bool TopologyEngine::local_valid(const Froth& f, const std::vector<int32_t>& touched,
+                                 std::string& why) {
   ValidationReport r;
-  check_local(f, touched, r);
+  check_local(f, touched, r, use_index_ && index_.built() ? &index_ : nullptr);
   if (r.valid()) return true;
   why = r.problems.front().message;
   return false;
 }
 
-}  // namespace
+void TopologyEngine::touch_index(const Froth& f, size_t vertices_from, size_t moves_from) {
+  if (!index_.built()) return;
+  for (size_t i = vertices_from; i < changes_.vertices.size(); ++i) {
+    const int32_t v = changes_.vertices[i];
+    if (v < 0 || v >= f.num_vertices()) continue;
+    for (int j = 0; j < 3; ++j) index_.touch(f.vertex_he[3 * v + j] >> 1);
+  }
+  for (size_t i = moves_from; i < changes_.moves.size(); ++i)
+    if (changes_.moves[i].kind == 'e') index_.touch(changes_.moves[i].to);
+}
 
 int32_t remove_vertex(Froth& f, int32_t v, UndoLog& u) {
   const int32_t last = f.num_vertices() - 1;
@@ -252,13 +264,16 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
     why = "vetoed by a test";
     return false;
   }
-  return neighbourhood_valid(f, touched, why);
+  return local_valid(f, touched, why);
 }
 
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
                         std::string& why, const std::array<int32_t, 2>* walls) {
+  if (use_index_ && !index_.built()) index_.build(f);  // before any edit of this state
+  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
   const bool ok = t1_impl(f, e, ell2, events, why, walls);
   undo_.clear();
+  if (ok) touch_index(f, log_v, log_m);
   return ok;
 }
 
@@ -398,13 +413,16 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
     why = "vetoed by a test";
     return false;
   }
-  return neighbourhood_valid(f, touched, why);
+  return local_valid(f, touched, why);
 }
 
 bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
                         std::string& why) {
+  if (use_index_ && !index_.built()) index_.build(f);  // before any edit of this state
+  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
   const bool ok = t2_impl(f, b, ell2, events, why, 0);
   undo_.clear();
+  if (ok) touch_index(f, log_v, log_m);
   return ok;
 }
 

@@ -27,6 +27,7 @@
 #include "dynamics/model_params.hpp"
 #include "dynamics/processes/events.hpp"
 #include "dynamics/processes/undo.hpp"
+#include "geometry/exact/exact_checks.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {
@@ -68,6 +69,19 @@ class TopologyEngine {
   // drive each failure path and its undo.
   using Veto = std::function<bool(EventKind kind, int64_t bubble_id)>;
   void set_veto_for_tests(Veto v) { veto_ = std::move(v); }
+
+  // The processes of one state of the froth (a step's), between these two calls, share a
+  // spatial index of its films for their local checks (exact_checks.hpp), built at the first
+  // check; the engine keeps it up to date with what the processes change. Nothing else may
+  // edit the froth in between. Outside them every check scans the whole froth.
+  void begin_processes() {
+    index_.invalidate();
+    use_index_ = true;
+  }
+  void end_processes() {
+    index_.invalidate();
+    use_index_ = false;
+  }
 
   // T1 on film e (a T2 on a three-sided side bubble instead, as MODEL.md §4 asks). Appends
   // the events it carried out. Returns false, with f unchanged and `why` set, if no rule gives
@@ -114,6 +128,11 @@ class TopologyEngine {
   UndoLog undo_;
   TopoChanges changes_;
   Veto veto_;
+  LocalCheckIndex index_;
+  bool use_index_ = false;
+  bool local_valid(const Froth& f, const std::vector<int32_t>& touched, std::string& why);
+  // After a process: the films it changed go into the index (from changes_ since the marks).
+  void touch_index(const Froth& f, size_t vertices_from, size_t moves_from);
 };
 
 // Compaction after a T2: removes an element no live element refers to, moving the last one

@@ -339,7 +339,10 @@ class Driver {
     std::string why;
     if (flanking) {
       const std::array<int32_t, 2> walls = {c.film_a, c.film_b};
-      if (!topo.t1(f, c.between, ell2_now(), events, why, &walls)) {
+      topo.begin_processes();
+      const bool done = topo.t1(f, c.between, ell2_now(), events, why, &walls);
+      topo.end_processes();
+      if (!done) {
         fail("contact: " + c.describe() + "; the T1 on film " + std::to_string(c.between) +
              " failed: " + why);
         return false;
@@ -374,6 +377,12 @@ class Driver {
   // Stage: the topological processes due, one after another, each on the froth the previous
   // one left. False stops the run (a process failed, or a signal between processes).
   bool processes() {
+    topo.begin_processes();
+    const bool ok = process_all();
+    topo.end_processes();
+    return ok;
+  }
+  bool process_all() {
     const auto processes_start = Clock::now();
     for (int guard = 0; eval.flags().triggered() && !eval.flags().failed(); ++guard) {
       // A step can hold hundreds of processes (a fresh froth of 1e6 bubbles: minutes of

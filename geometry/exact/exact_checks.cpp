@@ -334,7 +334,76 @@ bool films_meet_exact(const Froth& f, int32_t e1, int32_t e2, int sx, int sy) {
   return checker.bad(film_info(f, e1), film_info(f, e2), sx, sy);
 }
 
-void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r) {
+void LocalCheckIndex::cell_range(double lo, double hi, double w, int n, int& k0, int& k1) const {
+  k0 = static_cast<int>(std::floor(lo / w));
+  k1 = static_cast<int>(std::floor(hi / w));
+  if (k1 - k0 >= n) {  // the whole period
+    k0 = 0;
+    k1 = n - 1;
+  }
+}
+
+void LocalCheckIndex::build(const Froth& f) {
+  const int32_t E = f.num_films();
+  // Cells of about two mean bubble diameters: a film meets a few of them.
+  const double cell = 2.0 * std::sqrt(f.box.area() / std::max<int32_t>(1, f.num_bubbles()));
+  nx_ = std::max(1, std::min(4096, static_cast<int>(f.box.Lx / cell)));
+  ny_ = std::max(1, std::min(4096, static_cast<int>(f.box.Ly / cell)));
+  wx_ = f.box.Lx / nx_;
+  wy_ = f.box.Ly / ny_;
+  const size_t ncells = static_cast<size_t>(nx_) * ny_;
+  start_.assign(ncells + 1, 0);
+  auto each_cell = [&](const FilmInfo& a, auto&& fn) {
+    int x0, x1, y0, y1;
+    cell_range(a.xmin, a.xmax, wx_, nx_, x0, x1);
+    cell_range(a.ymin, a.ymax, wy_, ny_, y0, y1);
+    for (int cy = y0; cy <= y1; ++cy)
+      for (int cx = x0; cx <= x1; ++cx) {
+        const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
+        fn(static_cast<size_t>(wyc) * nx_ + wxc);
+      }
+  };
+  std::vector<FilmInfo> info(E);
+  for (int32_t e = 0; e < E; ++e) {
+    info[e] = film_info(f, e);
+    each_cell(info[e], [&](size_t c) { ++start_[c + 1]; });
+  }
+  for (size_t c = 0; c < ncells; ++c) start_[c + 1] += start_[c];
+  members_.resize(start_[ncells]);
+  std::vector<int32_t> fill(start_.begin(), start_.end() - 1);
+  for (int32_t e = 0; e < E; ++e) each_cell(info[e], [&](size_t c) { members_[fill[c]++] = e; });
+  seen_.assign(E, 0);
+  query_ = 0;
+  dirty_.clear();
+  built_ = true;
+}
+
+template <class F>
+void LocalCheckIndex::candidates(double x0, double x1, double y0, double y1, int32_t films, F&& visit) {
+  if (seen_.size() < static_cast<size_t>(films)) seen_.resize(films, 0);
+  if (++query_ == 0) {  // wrapped: start the marks afresh
+    std::fill(seen_.begin(), seen_.end(), 0);
+    query_ = 1;
+  }
+  auto offer = [&](int32_t o) {
+    if (o < 0 || o >= films || seen_[o] == query_) return;  // ids past the end were compacted away
+    seen_[o] = query_;
+    visit(o);
+  };
+  int cx0, cx1, cy0, cy1;
+  cell_range(x0, x1, wx_, nx_, cx0, cx1);
+  cell_range(y0, y1, wy_, ny_, cy0, cy1);
+  for (int cy = cy0; cy <= cy1; ++cy)
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
+      const size_t c = static_cast<size_t>(wyc) * nx_ + wxc;
+      for (int32_t k = start_[c]; k < start_[c + 1]; ++k) offer(members_[k]);
+    }
+  for (int32_t o : dirty_) offer(o);
+}
+
+void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r,
+                 LocalCheckIndex* index) {
   const int32_t V = f.num_vertices(), H = f.num_halfedges(), F = f.num_bubbles();
   std::vector<int32_t> films, bubbles;
   for (int32_t v : vertices) {
@@ -385,7 +454,8 @@ void check_local(const Froth& f, const std::vector<int32_t>& vertices, Validatio
     if (!vertex_order_ok(f, v, distinct))
       add_problem(r, "vertex_order", "the films at vertex " + str(v) + " are out of cyclic order", {v});
   }
-  // Films at these vertices against every film whose box comes near (a scan: processes are rare).
+  // Films at these vertices against every film whose box comes near: from the index when
+  // there is one, else a scan.
   std::sort(films.begin(), films.end());
   films.erase(std::unique(films.begin(), films.end()), films.end());
   auto info = [&](int32_t e) { return film_info(f, e); };
@@ -394,25 +464,34 @@ void check_local(const Froth& f, const std::vector<int32_t>& vertices, Validatio
   for (int32_t e : films) {
     const FilmInfo a = info(e);
     const double reach = std::hypot(a.xmax - a.xmin, a.ymax - a.ymin);  // a stays this near its tail
-    for (int32_t o = 0; o < f.num_films(); ++o) {
-      if (o == e) continue;
-      if (std::binary_search(films.begin(), films.end(), o) && o < e) continue;  // pair seen
+    auto test = [&](int32_t o) {
+      if (o == e) return;
+      if (std::binary_search(films.begin(), films.end(), o) && o < e) return;  // pair seen
       // Cheap test first: an arc stays within d/2 * min(1, |kappa| d / 2) of its chord.
       const Vec2 t0 = f.pos(f.he_origin[2 * o]);
       const Vec2 oc = f.chord(2 * o);
       const double d = norm(oc), bulge = 0.5 * d * std::min(1.0, 0.5 * std::fabs(f.kappa[o]) * d);
       const Vec2 rel = f.box.min_image(t0 - f.pos(a.tail));
-      if (norm(rel) > reach + d + bulge + margin + std::fabs(a.h) + 1e-12) continue;
+      if (norm(rel) > reach + d + bulge + margin + std::fabs(a.h) + 1e-12) return;
       const FilmInfo b = info(o);
       int sx, sy;
       f.box.image_shift(f.pos(b.tail) - f.pos(a.tail), sx, sy);
       const Vec2 off = f.box.image_offset(sx, sy);
       if (std::max(a.xmin, b.xmin + off.x) > std::min(a.xmax, b.xmax + off.x) + margin ||
           std::max(a.ymin, b.ymin + off.y) > std::min(a.ymax, b.ymax + off.y) + margin)
-        continue;
+        return;
       if (checker.bad(a, b, sx, sy))
         add_problem(r, "films_cross", "films " + str(std::min(e, o)) + " and " + str(std::max(e, o)) +
                     " cross or overlap away from a shared vertex", {std::min(e, o), std::max(e, o)});
+    };
+    if (index && index->built()) {
+      // A film meeting a, in the image the test above picks, has its box overlapping a's
+      // (the box test above); the index registered every film's box as built, and every
+      // film changed since is touched, so the candidates include every film that can fail.
+      const double pad = 2.0 * margin;
+      index->candidates(a.xmin - pad, a.xmax + pad, a.ymin - pad, a.ymax + pad, f.num_films(), test);
+    } else {
+      for (int32_t o = 0; o < f.num_films(); ++o) test(o);
     }
   }
 }

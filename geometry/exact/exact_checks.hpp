@@ -16,12 +16,45 @@ namespace froth {
 void check_vertex_order_exact(const Froth& f, ValidationReport& r);
 void check_crossings_exact(const Froth& f, ValidationReport& r);
 
+// A spatial index of a froth's films for check_local: a uniform grid of the films' bounding
+// boxes built for one state of the froth, plus the films changed since (touch()), which
+// every query checks as well. Built once for the processes of a step (they move only the
+// films they touch), it makes a local check cost what the neighbourhood holds rather than
+// the froth's size. Whoever edits the froth outside touch() must invalidate() it.
+class LocalCheckIndex {
+ public:
+  void build(const Froth& f);
+  bool built() const { return built_; }
+  void invalidate() {
+    built_ = false;
+    dirty_.clear();
+  }
+  // Film e changed (moved, curved, or an id given to another film) since build().
+  void touch(int32_t e) { dirty_.push_back(e); }
+  // Calls visit(o) once for every film o whose box, as built, reaches into the box
+  // [x0, x1] x [y0, y1] (any periodic image), and for every touched film.
+  template <class F>
+  void candidates(double x0, double x1, double y0, double y1, int32_t films, F&& visit);
+
+ private:
+  bool built_ = false;
+  int nx_ = 1, ny_ = 1;
+  double wx_ = 1.0, wy_ = 1.0;
+  std::vector<int32_t> start_, members_, dirty_;
+  std::vector<uint32_t> seen_;
+  uint32_t query_ = 0;
+  void cell_range(double lo, double hi, double w, int n, int& k0, int& k1) const;
+};
+
 // The checks of a topological process's neighbourhood, for use after every
 // process: around the given vertices, the network is three-fold and consistent, every film
 // separates two different bubbles, every bubble there has at least three sides and a
 // positive area, the films leave each vertex in the cyclic order of the network, and no film
 // at these vertices crosses any other film of the froth (exact predicates).
-void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r);
+// With an index built for this froth, only the films near the neighbourhood are tested for
+// crossings (same result as without: the index is conservative).
+void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r,
+                 LocalCheckIndex* index = nullptr);
 
 // Exact test of one pair of films: true if films e1 and e2 meet anywhere
 // other than at an end they share. e1 is drawn from its stored tail position; e2 from its

@@ -122,6 +122,41 @@ TEST(Validate, StraightCrossingsMatchBruteForce) {
   EXPECT_GT(crossed, 5);  // the test exercised crossings, not only clean froths
 }
 
+TEST(Validate, LocalCheckWithTheIndexFindsWhatTheScanFinds) {
+  // The index is built on the clean froth; then vertices move (up to a film length, across
+  // the box edge too) and films curve, their films touched, as the processes of a step do.
+  // For every vertex, check_local with the index must report exactly what the full scan does.
+  std::mt19937_64 rng(5);
+  int crossed = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Froth f = random_froth(300, 40 + trial, 1);
+    curve_films(f, 0.02, 60 + trial);
+    LocalCheckIndex index;
+    index.build(f);
+    const double len = std::sqrt(f.box.area() / f.num_bubbles());
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = static_cast<int32_t>(rng() % f.num_vertices());
+      const double ang = static_cast<double>(rng() >> 11) * 0x1p-53 * 2 * M_PI;
+      const Vec2 p = f.box.wrap(f.pos(v) + Vec2{0.9 * len * std::cos(ang), 0.9 * len * std::sin(ang)});
+      f.x[v] = p.x;
+      f.y[v] = p.y;
+      for (int j = 0; j < 3; ++j) index.touch(f.vertex_he[3 * v + j] >> 1);
+    }
+    const int32_t e = static_cast<int32_t>(rng() % f.num_films());
+    f.kappa[e] = 1.8 / norm(f.chord(2 * e));  // close to a semicircle: it bulges far
+    index.touch(e);
+    for (int32_t v = 0; v < f.num_vertices(); ++v) {
+      ValidationReport scan, indexed;
+      check_local(f, {v}, scan);
+      check_local(f, {v}, indexed, &index);
+      EXPECT_EQ(reported_crossings(indexed), reported_crossings(scan)) << "trial " << trial << " vertex " << v;
+      EXPECT_EQ(indexed.problems_total, scan.problems_total);
+      crossed += has(scan, "films_cross");
+    }
+  }
+  EXPECT_GT(crossed, 20);  // the comparison saw crossings, not only clean neighbourhoods
+}
+
 TEST(Validate, CurvedCrossingsMatchBruteForceAndArrangement) {
   // Bend one film at a time to 0.999 of a semicircle, to either side: some of these cross a
   // neighbour, most do not. Three independent verdicts must agree: the exact pair test, a
