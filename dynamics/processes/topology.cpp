@@ -70,10 +70,10 @@ void TopologyEngine::touch_index(const Froth& f, size_t vertices_from, size_t mo
   for (size_t i = vertices_from; i < changes_.vertices.size(); ++i) {
     const int32_t v = changes_.vertices[i];
     if (v < 0 || v >= f.num_vertices()) continue;
-    for (int j = 0; j < 3; ++j) index_.touch(f.vertex_he[3 * v + j] >> 1);
+    for (int j = 0; j < 3; ++j) index_.touch(f, f.vertex_he[3 * v + j] >> 1);
   }
   for (size_t i = moves_from; i < changes_.moves.size(); ++i)
-    if (changes_.moves[i].kind == 'e') index_.touch(changes_.moves[i].to);
+    if (changes_.moves[i].kind == 'e') index_.touch(f, changes_.moves[i].to);
 }
 
 int32_t remove_vertex(Froth& f, int32_t v, UndoLog& u) {

@@ -353,29 +353,43 @@ void LocalCheckIndex::build(const Froth& f) {
   wy_ = f.box.Ly / ny_;
   const size_t ncells = static_cast<size_t>(nx_) * ny_;
   start_.assign(ncells + 1, 0);
-  auto each_cell = [&](const FilmInfo& a, auto&& fn) {
-    int x0, x1, y0, y1;
-    cell_range(a.xmin, a.xmax, wx_, nx_, x0, x1);
-    cell_range(a.ymin, a.ymax, wy_, ny_, y0, y1);
-    for (int cy = y0; cy <= y1; ++cy)
-      for (int cx = x0; cx <= x1; ++cx) {
+  ranges_.resize(E);
+  auto each_cell = [&](const CellRange& r, auto&& fn) {
+    for (int cy = r.y0; cy <= r.y1; ++cy)
+      for (int cx = r.x0; cx <= r.x1; ++cx) {
         const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
         fn(static_cast<size_t>(wyc) * nx_ + wxc);
       }
   };
-  std::vector<FilmInfo> info(E);
   for (int32_t e = 0; e < E; ++e) {
-    info[e] = film_info(f, e);
-    each_cell(info[e], [&](size_t c) { ++start_[c + 1]; });
+    const FilmInfo a = film_info(f, e);
+    CellRange& r = ranges_[e];
+    cell_range(a.xmin, a.xmax, wx_, nx_, r.x0, r.x1);
+    cell_range(a.ymin, a.ymax, wy_, ny_, r.y0, r.y1);
+    each_cell(r, [&](size_t c) { ++start_[c + 1]; });
   }
   for (size_t c = 0; c < ncells; ++c) start_[c + 1] += start_[c];
   members_.resize(start_[ncells]);
-  std::vector<int32_t> fill(start_.begin(), start_.end() - 1);
-  for (int32_t e = 0; e < E; ++e) each_cell(info[e], [&](size_t c) { members_[fill[c]++] = e; });
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (int32_t e = 0; e < E; ++e) each_cell(ranges_[e], [&](size_t c) { members_[fill_[c]++] = e; });
   seen_.assign(E, 0);
   query_ = 0;
-  dirty_.clear();
+  extra_.resize(ncells);
+  for (auto& x : extra_) x.clear();
   built_ = true;
+}
+
+void LocalCheckIndex::touch(const Froth& f, int32_t e) {
+  if (!built_ || e < 0 || e >= f.num_films()) return;
+  const FilmInfo a = film_info(f, e);
+  int x0, x1, y0, y1;
+  cell_range(a.xmin, a.xmax, wx_, nx_, x0, x1);
+  cell_range(a.ymin, a.ymax, wy_, ny_, y0, y1);
+  for (int cy = y0; cy <= y1; ++cy)
+    for (int cx = x0; cx <= x1; ++cx) {
+      const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
+      extra_[static_cast<size_t>(wyc) * nx_ + wxc].push_back(e);
+    }
 }
 
 template <class F>
@@ -398,8 +412,8 @@ void LocalCheckIndex::candidates(double x0, double x1, double y0, double y1, int
       const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
       const size_t c = static_cast<size_t>(wyc) * nx_ + wxc;
       for (int32_t k = start_[c]; k < start_[c + 1]; ++k) offer(members_[k]);
+      for (int32_t o : extra_[c]) offer(o);
     }
-  for (int32_t o : dirty_) offer(o);
 }
 
 void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r,

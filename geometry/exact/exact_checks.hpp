@@ -17,22 +17,19 @@ void check_vertex_order_exact(const Froth& f, ValidationReport& r);
 void check_crossings_exact(const Froth& f, ValidationReport& r);
 
 // A spatial index of a froth's films for check_local: a uniform grid of the films' bounding
-// boxes built for one state of the froth, plus the films changed since (touch()), which
-// every query checks as well. Built once for the processes of a step (they move only the
+// boxes built for one state of the froth; a film changed since (touch()) is entered again
+// with its new box (its old entries stay: candidates are a superset). Built once for the processes of a step (they move only the
 // films they touch), it makes a local check cost what the neighbourhood holds rather than
 // the froth's size. Whoever edits the froth outside touch() must invalidate() it.
 class LocalCheckIndex {
  public:
   void build(const Froth& f);
   bool built() const { return built_; }
-  void invalidate() {
-    built_ = false;
-    dirty_.clear();
-  }
-  // Film e changed (moved, curved, or an id given to another film) since build().
-  void touch(int32_t e) { dirty_.push_back(e); }
-  // Calls visit(o) once for every film o whose box, as built, reaches into the box
-  // [x0, x1] x [y0, y1] (any periodic image), and for every touched film.
+  void invalidate() { built_ = false; }
+  // Film e of f changed (moved, curved, or its id given to another film) since build().
+  void touch(const Froth& f, int32_t e);
+  // Calls visit(o) once for every film o whose box, as built or touched, reaches into the
+  // box [x0, x1] x [y0, y1] (any periodic image).
   template <class F>
   void candidates(double x0, double x1, double y0, double y1, int32_t films, F&& visit);
 
@@ -40,7 +37,13 @@ class LocalCheckIndex {
   bool built_ = false;
   int nx_ = 1, ny_ = 1;
   double wx_ = 1.0, wy_ = 1.0;
-  std::vector<int32_t> start_, members_, dirty_;
+  struct CellRange {
+    int32_t x0, x1, y0, y1;
+  };
+  // Buffers kept from build to build (no fresh memory for each step's index).
+  std::vector<CellRange> ranges_;
+  std::vector<int32_t> start_, members_, fill_;
+  std::vector<std::vector<int32_t>> extra_;  // per cell: films entered by touch()
   std::vector<uint32_t> seen_;
   uint32_t query_ = 0;
   void cell_range(double lo, double hi, double w, int n, int& k0, int& k1) const;

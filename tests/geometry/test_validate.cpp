@@ -124,7 +124,8 @@ TEST(Validate, StraightCrossingsMatchBruteForce) {
 
 TEST(Validate, LocalCheckWithTheIndexFindsWhatTheScanFinds) {
   // The index is built on the clean froth; then vertices move (up to a film length, across
-  // the box edge too) and films curve, their films touched, as the processes of a step do.
+  // the box edge too) and a film curves, each changed film touched after its change, as the
+  // processes of a step do.
   // For every vertex, check_local with the index must report exactly what the full scan does.
   std::mt19937_64 rng(5);
   int crossed = 0;
@@ -140,11 +141,11 @@ TEST(Validate, LocalCheckWithTheIndexFindsWhatTheScanFinds) {
       const Vec2 p = f.box.wrap(f.pos(v) + Vec2{0.9 * len * std::cos(ang), 0.9 * len * std::sin(ang)});
       f.x[v] = p.x;
       f.y[v] = p.y;
-      for (int j = 0; j < 3; ++j) index.touch(f.vertex_he[3 * v + j] >> 1);
+      for (int j = 0; j < 3; ++j) index.touch(f, f.vertex_he[3 * v + j] >> 1);
     }
     const int32_t e = static_cast<int32_t>(rng() % f.num_films());
     f.kappa[e] = 1.8 / norm(f.chord(2 * e));  // close to a semicircle: it bulges far
-    index.touch(e);
+    index.touch(f, e);
     for (int32_t v = 0; v < f.num_vertices(); ++v) {
       ValidationReport scan, indexed;
       check_local(f, {v}, scan);
