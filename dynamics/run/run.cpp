@@ -175,6 +175,20 @@ class Driver {
     return r;
   }
 
+  // When an event happens: step, time, bubbles, wall time and the counters, without the
+  // froth-wide statistics of a row (a sum over the froth for every process would make a
+  // process cost of order N).
+  SeriesRow event_time() const {
+    SeriesRow r;
+    r.step = s.step;
+    r.t = f.time;
+    r.t_tilde = run_clock(model, f.time);
+    r.bubbles = f.num_bubbles();
+    r.wall_s = wall_now();
+    r.counts = s.counts;
+    return r;
+  }
+
   // The next due process: the smallest bubble below the T2 area, else the shortest film below
   // the T1 length that is not a fresh one (triggers.hpp). -1 if none.
   int32_t next_trigger(bool& is_t2) const {
@@ -245,7 +259,7 @@ class Driver {
         }
       }
       ++s.events;
-      obs.event(ev, make_row(wall_now()));
+      obs.event(ev, event_time());
     }
   }
 

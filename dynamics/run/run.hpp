@@ -98,7 +98,8 @@ class RunObserver {
   // A validated froth at snapshot_times[index] (index = -1: the final froth).
   virtual void snapshot(const Froth& f, int64_t index) = 0;
   virtual void checkpoint(const Froth& f, const RunState& s) = 0;
-  // One topological process, in the order they happen.
+  // One topological process, in the order they happen. `when` holds step, t, t_tilde,
+  // bubbles, wall_s and the counters after it; its froth-wide statistics are left at zero.
   virtual void event(const TopoEvent& e, const SeriesRow& when) = 0;
   // The froth that failed, before the step that would have used it.
   virtual void failure(const Froth& f, const std::string& message) = 0;
