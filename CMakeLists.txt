@@ -43,6 +43,7 @@ endif()
 
 add_subdirectory(geometry)
 add_subdirectory(dynamics)
+add_subdirectory(analysis)
 add_subdirectory(app)
 if(FROTH_FUZZ)
   add_subdirectory(fuzz)

@@ -32,8 +32,10 @@
 #endif
 
 #include "app/cli.hpp"
+#include "analysis/structure.hpp"
 #include "app/scene.hpp"
 #include "dynamics/processes/topology.hpp"
+#include "dynamics/rates.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
 #include "geometry/io/snapshot.hpp"
@@ -88,6 +90,10 @@ std::string series_header() {
   return h;
 }
 const char* kEventHeader = "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair";
+// The structure by side number at every row of the time series (analysis/structure.hpp).
+const char* kStructureHeader =
+    "row,step,t_tilde,n,count,p,area_ratio,aboav_m,dtheta,dadt,dndt,dndt_von_neumann,"
+    "dndt_angle,below_ell,ell2";
 
 std::string num(double v) {
   char buf[32];
@@ -177,9 +183,10 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
 class DirectoryObserver : public RunObserver {
  public:
   DirectoryObserver(fs::path dir, std::map<std::string, std::string> meta,
-                    std::vector<std::string> rows, bool show_progress)
+                    std::vector<std::string> rows, std::vector<std::string> structure,
+                    const ModelParams& model, bool show_progress)
       : dir_(std::move(dir)), meta_(std::move(meta)), rows_(std::move(rows)),
-        progress_(show_progress) {
+        structure_(std::move(structure)), model_(model), progress_(show_progress) {
     // The event log is appended to (it can hold ~1e5 rows); a resumed run first cut it back
     // to the rows its checkpoint counted (done by the caller), a new run starts it.
     const fs::path log = dir_ / "events.csv";
@@ -198,6 +205,24 @@ class DirectoryObserver : public RunObserver {
     std::string text = series_header() + "\n";
     for (const std::string& line : rows_) text += line + "\n";
     write_text_atomically((dir_ / "timeseries.csv").string(), text);
+    last_row_ = r;
+  }
+  void row_state(const Froth& f, const Rates& rates) override {
+    const RateView view{rates.vx.data(), rates.vy.data(), rates.dkappa.data(), rates.dgas.data()};
+    const Structure s = measure_structure(f, view, model_.sigma, model_.D, model_.rc);
+    const std::string head = std::to_string(rows_.size() - 1) + ',' + std::to_string(last_row_.step) +
+                             ',' + num(last_row_.t_tilde) + ',';
+    for (const SideClass& c : s.classes) {
+      std::ostringstream o;
+      o << head << c.n << ',' << c.count << ',' << num(c.p) << ',' << num(c.area_ratio) << ','
+        << num(c.aboav_m) << ',' << num(c.dtheta) << ',' << num(c.dadt) << ',' << num(c.dndt)
+        << ',' << num(c.dndt_von_neumann) << ',' << num(c.dndt_angle) << ',' << c.below_ell
+        << ',' << num(s.ell2);
+      structure_.push_back(o.str());
+    }
+    std::string text = std::string(kStructureHeader) + "\n";
+    for (const std::string& line : structure_) text += line + "\n";
+    write_text_atomically((dir_ / "structure.csv").string(), text);
   }
   void snapshot(const Froth& f, int64_t index) override {
     Froth g = f;
@@ -257,6 +282,9 @@ class DirectoryObserver : public RunObserver {
   fs::path dir_;
   std::map<std::string, std::string> meta_;
   std::vector<std::string> rows_;
+  std::vector<std::string> structure_;
+  ModelParams model_;
+  SeriesRow last_row_;
   std::ofstream events_;
   bool progress_;
   bool finished_next_ = false;
@@ -328,6 +356,26 @@ std::vector<std::string> read_rows(const fs::path& csv, int64_t keep) {
   return rows;
 }
 
+// The structure lines of the first `keep` rows of the time series. A run directory made
+// before structure.csv existed has none: the file starts at the resumed rows.
+std::vector<std::string> read_structure(const fs::path& csv, int64_t keep) {
+  std::vector<std::string> lines;
+  std::ifstream in(csv);
+  if (!in) return lines;
+  std::string line;
+  std::getline(in, line);
+  if (line != kStructureHeader) throw InputError(csv.string() + ": not a froth structure table");
+  while (std::getline(in, line)) {
+    int64_t row = -1;
+    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), row);
+    if (ec != std::errc() || end == line.data() + line.size() || *end != ',' || row < 0)
+      throw InputError(csv.string() + ": damaged line '" + line.substr(0, 60) + "'");
+    if (row >= keep) break;
+    lines.push_back(line);
+  }
+  return lines;
+}
+
 // Keeps the header and the first `keep` rows of the event log (atomically).
 void truncate_events(const fs::path& log, int64_t keep) {
   std::ifstream in(log);
@@ -347,13 +395,14 @@ void truncate_events(const fs::path& log, int64_t keep) {
 }
 
 int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
-            std::vector<std::string> rows, bool resumed) {
+            std::vector<std::string> rows, std::vector<std::string> structure, bool resumed) {
 #ifdef _OPENMP
   if (scene.run.threads > 0) omp_set_num_threads(scene.run.threads);
 #endif
   std::map<std::string, std::string> meta;
   for (const auto& [k, v] : scene.values) meta["scene." + k] = v;
-  RunningObserver obs(dir, meta, std::move(rows), isatty(STDERR_FILENO) != 0);
+  RunningObserver obs(dir, meta, std::move(rows), std::move(structure), scene.model,
+                      isatty(STDERR_FILENO) != 0);
   g_signal.store(0);
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -441,11 +490,12 @@ int cmd_run(const std::vector<std::string>& args) {
       return kOk;
     }
     std::vector<std::string> rows = read_rows(dir / "timeseries.csv", state.rows);
+    std::vector<std::string> structure = read_structure(dir / "structure.csv", state.rows);
     truncate_events(dir / "events.csv", state.events);
     for (auto it = f.meta.begin(); it != f.meta.end();)
       it = (it->first.rfind("run.", 0) == 0 || it->first.rfind("scene.", 0) == 0) ? f.meta.erase(it) : std::next(it);
     if (!sets.empty()) write_text_atomically((dir / "scene.ini").string(), resolved_ini(scene));
-    return execute(dir, scene, f, state, std::move(rows), true);
+    return execute(dir, scene, f, state, std::move(rows), std::move(structure), true);
   }
 
   if (scene_file.empty()) throw InputError("no scene file given (see --help)");
@@ -465,7 +515,7 @@ int cmd_run(const std::vector<std::string>& args) {
   fs::create_directories(dir);
   const RunLock lock(dir);
   if (force && fs::exists(dir)) {
-    for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "events.csv",
+    for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "events.csv", "structure.csv",
                              "checkpoint.h5", "final.h5", "failure.h5", "summary.json"})
       fs::remove(dir / name);
     fs::remove_all(dir / "snapshots");
@@ -475,7 +525,7 @@ int cmd_run(const std::vector<std::string>& args) {
   f.time = 0.0;
   write_snapshot(f, (dir / "initial.h5").string());
   RunState state;
-  return execute(dir, scene, f, state, {}, false);
+  return execute(dir, scene, f, state, {}, {}, false);
 }
 
 }  // namespace froth::cli

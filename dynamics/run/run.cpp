@@ -476,6 +476,7 @@ class Driver {
     const double clock = run_clock(model, f.time);
     if (s.next_row == 0 || clock >= row_time(p, s.next_row)) {
       obs.row(make_row(wall_now()));
+      obs.row_state(f, rates);
       ++s.rows;
       s.last_row_step = s.step;
       row_done = true;
@@ -511,6 +512,7 @@ class Driver {
     if (reached.empty()) return false;
     if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
       obs.row(make_row(wall_now()));
+      obs.row_state(f, rates);
       ++s.rows;
       s.last_row_step = s.step;
     }

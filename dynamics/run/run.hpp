@@ -72,6 +72,7 @@ struct SeriesRow {
 };
 
 struct TopoEvent;
+struct Rates;
 
 enum class RunEnd { Finished, Interrupted, WallBudget, Failed };
 
@@ -95,6 +96,12 @@ class RunObserver {
  public:
   virtual ~RunObserver() = default;
   virtual void row(const SeriesRow& r) = 0;
+  // Right after row(): the froth and the rates of that instant (rates.hpp), for
+  // measurements that need more than the row (the structure by side number).
+  virtual void row_state(const Froth& f, const Rates& rates) {
+    (void)f;
+    (void)rates;
+  }
   // A validated froth at snapshot_times[index] (index = -1: the final froth).
   virtual void snapshot(const Froth& f, int64_t index) = 0;
   virtual void checkpoint(const Froth& f, const RunState& s) = 0;

@@ -99,7 +99,7 @@ TEST(RunCli, WritesARunDirectory) {
   std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\n" << "threads = 1\n";
   const Result r = run(dir.file("s.ini") + " --set stop.t_tilde=2 -o " + dir.file("out"), dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "checkpoint.h5", "final.h5",
+  for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "structure.csv", "checkpoint.h5", "final.h5",
                            "summary.json", "snapshots"})
     EXPECT_TRUE(fs::exists(dir.file("out/") + name)) << name;
   // The resolved scene lists every key, with the override applied.
@@ -145,6 +145,7 @@ TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {
     const Result r = run("--resume " + out, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), whole) << "signal " << sig;
+    EXPECT_EQ(slurp(out + "/structure.csv"), slurp(dir.file("whole/structure.csv"))) << "signal " << sig;
     EXPECT_EQ(slurp(out + "/final.h5"), final_whole) << "signal " << sig;
     for (const char* s : {"/snapshots/s0000.h5", "/snapshots/s0001.h5"})
       EXPECT_EQ(slurp(out + s), slurp(dir.file("whole") + s)) << s;
@@ -174,6 +175,7 @@ TEST(RunCli, ResumeWithTopologicalProcessesIsBitIdentical) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), series_without_wall(dir.file("whole/timeseries.csv")));
   EXPECT_EQ(slurp(out + "/events.csv"), slurp(dir.file("whole/events.csv")));
+  EXPECT_EQ(slurp(out + "/structure.csv"), slurp(dir.file("whole/structure.csv")));
   EXPECT_EQ(slurp(out + "/final.h5"), slurp(dir.file("whole/final.h5")));
   const std::string log = slurp(out + "/events.csv");
   EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 60);

@@ -1,0 +1,122 @@
+#include "analysis/structure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+
+namespace froth {
+
+double corner_angle(const Froth& f, int32_t h) {
+  // The half-edge arriving at the corner: the one whose next is h around the same bubble.
+  const int32_t v = f.he_origin[h];
+  int32_t in = -1;
+  for (int j = 0; j < 3; ++j) {
+    const int32_t s = f.vertex_he[3 * v + j];
+    if (f.he_next[s ^ 1] == h) in = s ^ 1;
+  }
+  if (in < 0) return std::numeric_limits<double>::quiet_NaN();
+  // Both tangents point away from the corner, into their films (arc.hpp); the bubble is on
+  // the left of h, so the interior angle runs counter-clockwise from h's tangent to the
+  // incoming film's.
+  const Vec2 out_t = f.arc(h).ta, in_t = f.arc(in).tb;
+  double theta = std::atan2(cross(out_t, in_t), dot(out_t, in_t));
+  if (theta < 0.0) theta += 2.0 * std::numbers::pi;
+  return theta;
+}
+
+namespace {
+
+// dS/dt of the segment of film e, signed as seen from half-edge 2e. With x = kappa d / 2 and
+// S = (d^2 / 4) F(x), F(x) = x * area ratio (arc.hpp), F'(x) = 2 / cos(alpha) - 2 (area ratio)
+// (from F = (alpha - x cos alpha) / x^2): dS = [(d / 2) F + (kappa d^2 / 8) F'] dd
+// + (d^3 / 8) F' dkappa.
+double segment_rate(const Froth& f, const RateView& r, int32_t e) {
+  const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
+  const Vec2 c = f.chord(2 * e);
+  const double d = norm(c), k = f.kappa[e];
+  const double x = std::clamp(0.5 * k * d, -1.0, 1.0);
+  const ArcRatios ratio = arc_ratios(x);
+  const double F = x * ratio.area;
+  const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
+  const double Fp = 2.0 / cosa - 2.0 * ratio.area;
+  const Vec2 u = (1.0 / d) * c;
+  const double dd = u.x * (r.vx[b] - r.vx[a]) + u.y * (r.vy[b] - r.vy[a]);
+  return (0.5 * d * F + 0.125 * k * d * d * Fp) * dd + 0.125 * d * d * d * Fp * r.dkappa[e];
+}
+
+}  // namespace
+
+double area_rate(const Froth& f, const RateView& r, int32_t b) {
+  // Polygon: A = 1/2 sum_k p_k x p_(k+1) over the chord walk, so dA/dt = 1/2 sum_k
+  // v_k x (c_(k-1) + c_k) with c_k the chord leaving vertex k; plus the segments, +S of a
+  // film's even half-edge on its left.
+  double poly = 0.0, seg = 0.0;
+  const int32_t h0 = f.bubble_he[b];
+  int32_t prev = h0;
+  do prev = f.he_next[prev];
+  while (f.he_next[prev] != h0);  // the half-edge before h0
+  int32_t h = h0;
+  do {
+    const int32_t v = f.he_origin[h];
+    const Vec2 c = f.chord(h) + f.chord(prev);
+    poly += r.vx[v] * c.y - r.vy[v] * c.x;
+    const double s = segment_rate(f, r, h >> 1);
+    seg += (h & 1) ? -s : s;
+    prev = h;
+    h = f.he_next[h];
+  } while (h != h0);
+  return 0.5 * poly + seg;
+}
+
+Structure measure_structure(const Froth& f, const RateView& r, double sigma, double D, double rc) {
+  Structure out;
+  const int32_t F = f.num_bubbles();
+  if (F == 0) return out;
+  const double mean_area = f.box.area() / F;
+  out.ell2 = rc * std::sqrt(mean_area);
+  struct Sum {
+    int64_t count = 0, corners = 0, below = 0;
+    double area = 0, m = 0, dtheta = 0, dadt = 0, dndt = 0;
+  };
+  std::map<int, Sum> by_n;
+  for (int32_t b = 0; b < F; ++b) {
+    const int n = f.sides(b);
+    Sum& s = by_n[n];
+    ++s.count;
+    const double A = bubble_area(f, b);
+    s.area += A;
+    s.below += A < out.ell2;
+    double neighbours = 0.0;
+    int32_t h = f.bubble_he[b];
+    do {
+      neighbours += f.sides(f.he_bubble[h ^ 1]);
+      s.dtheta += corner_angle(f, h) - 2.0 * std::numbers::pi / 3.0;
+      ++s.corners;
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+    s.m += neighbours / n;
+    s.dadt += area_rate(f, r, b);
+    s.dndt += r.dgas[b];
+  }
+  for (const auto& [n, s] : by_n) {
+    SideClass c;
+    c.n = n;
+    c.count = s.count;
+    const double k = static_cast<double>(s.count);
+    c.p = k / F;
+    c.area_ratio = s.area / k / mean_area;
+    c.aboav_m = s.m / k;
+    c.dtheta = s.dtheta / static_cast<double>(s.corners);
+    c.dadt = s.dadt / k;
+    c.dndt = s.dndt / k;
+    c.dndt_von_neumann = D * sigma * (std::numbers::pi / 3.0) * (n - 6);
+    c.dndt_angle = D * sigma * ((std::numbers::pi / 3.0) * (n - 6) - n * c.dtheta);
+    c.below_ell = s.below;
+    out.classes.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace froth
