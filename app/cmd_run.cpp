@@ -33,6 +33,7 @@
 
 #include "app/cli.hpp"
 #include "analysis/structure.hpp"
+#include "app/run_lock.hpp"
 #include "app/scene.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/rates.hpp"
@@ -50,38 +51,6 @@ std::atomic<int> g_signal{0};
 
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
-// One froth process per run directory: an exclusive flock(2) on RUNDIR/.lock, held for the
-// life of the process. The kernel drops it when the process ends, however it ends, so a
-// killed run leaves no stale lock. (Two processes resuming one directory would interleave
-// and cut back each other's event log.)
-class RunLock {
- public:
-  explicit RunLock(const fs::path& dir) {
-    const std::string path = (dir / ".lock").string();
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError("cannot create " + path + ": " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      char buf[32] = {};
-      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
-      ::close(fd_);
-      std::string holder = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "";
-      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-      throw InputError(dir.string() + " is in use by another froth run" +
-                       (holder.empty() ? "" : " (process " + holder + ")") +
-                       "; let it finish or stop it first");
-    }
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
-      // The pid is only for the message above; the lock itself holds.
-    }
-  }
-  ~RunLock() { ::close(fd_); }
-  RunLock(const RunLock&) = delete;
-  RunLock& operator=(const RunLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 // The time-series columns: the state of the froth, then the event counters (counters.hpp).
 std::string series_header() {

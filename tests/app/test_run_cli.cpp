@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -400,4 +401,84 @@ TEST(RunCli, SceneKeysThatLookLikeBoostPlaceholdersAreRefused) {
   const Result r = run(std::string(FROTH_SOURCE_DIR) + "/data/scenes/demo.ini -o " + dir.file("o2") +
                            " --set 'froth.%canonical_option%=1'", dir);
   EXPECT_EQ(r.status, 2) << r.err;
+}
+
+namespace {
+
+// A small ensemble scene: 80 bubbles coarsening to 40 at D = 1, a fraction of a second each.
+const char* kEnsembleScene =
+    "[froth]\nbubbles = 80\nseed = 5\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
+    "[stop]\nt_tilde = 0\nbubbles = 40\n[output]\ncheckpoint_steps = 1000\ncheckpoint_seconds = 0\n";
+
+Result ensemble(const std::string& args, const ScratchDir& dir) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string(FROTH_EXE) + " ensemble " + args + " > " + out + " 2> " + err;
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+}  // namespace
+
+TEST(Ensemble, RunsEverySampleWithItsOwnRecordedSeed) {
+  ScratchDir dir("ensemble_seeds");
+  std::ofstream(dir.file("e.ini")) << kEnsembleScene;
+  const Result r = ensemble(dir.file("e.ini") + " --samples 3 --jobs 2 -o " + dir.file("ens"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string json = slurp(dir.file("ens/ensemble.json"));
+  EXPECT_NE(json.find("\"samples\": 3"), std::string::npos) << json;
+  std::set<std::string> seeds;
+  for (const char* s : {"sample_000", "sample_001", "sample_002"}) {
+    const std::string scene = slurp(dir.file("ens/") + s + "/scene.ini");
+    const size_t a = scene.find("seed = ");
+    ASSERT_NE(a, std::string::npos);
+    const std::string seed = scene.substr(a + 7, scene.find('\n', a) - a - 7);
+    EXPECT_NE(json.find(seed), std::string::npos) << "seed " << seed << " of " << s << " is recorded";
+    seeds.insert(seed);
+    EXPECT_NE(slurp(dir.file("ens/") + s + "/summary.json").find("\"status\": \"finished\""), std::string::npos);
+  }
+  EXPECT_EQ(seeds.size(), 3u);
+  // Bad requests change nothing.
+  EXPECT_EQ(ensemble(dir.file("e.ini") + " --samples 0 -o " + dir.file("x"), dir).status, 2);
+  EXPECT_FALSE(fs::exists(dir.file("x")));
+  std::ofstream(dir.file("other.ini")) << kEnsembleScene << "[model]\nGamma = 0.7\n";
+  const std::string before = slurp(dir.file("ens/ensemble.json"));
+  const Result other = ensemble(dir.file("other.ini") + " --samples 3 -o " + dir.file("ens"), dir);
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("another scene"), std::string::npos) << other.err;
+  EXPECT_EQ(slurp(dir.file("ens/ensemble.json")), before);
+}
+
+TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRedoingFinishedSamples) {
+  ScratchDir dir("ensemble_resume");
+  std::ofstream(dir.file("e.ini")) << kEnsembleScene;
+  ASSERT_EQ(ensemble(dir.file("e.ini") + " --samples 3 -o " + dir.file("whole"), dir).status, 0);
+  // The same ensemble, one sample at a time, interrupted once its first sample has finished.
+  const std::string out = dir.file("cut");
+  const pid_t pid = spawn({"ensemble", dir.file("e.ini"), "--samples", "3", "-o", out}, dir.file("log.txt"));
+  bool first_done = false;
+  for (int i = 0; i < 3000 && !first_done; ++i) {
+    first_done = slurp(out + "/sample_000/summary.json").find("finished") != std::string::npos &&
+                 fs::exists(out + "/sample_001/checkpoint.h5");
+    if (!first_done) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(first_done) << slurp(dir.file("log.txt"));
+  kill(pid, SIGINT);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st)) << slurp(dir.file("log.txt"));
+  if (WEXITSTATUS(st) == 0) GTEST_SKIP() << "the ensemble finished before the signal arrived";
+  ASSERT_EQ(WEXITSTATUS(st), 3) << slurp(dir.file("log.txt"));
+  const std::string final0 = slurp(out + "/sample_000/final.h5");
+  const auto mtime0 = fs::last_write_time(out + "/sample_000/final.h5");
+  const std::string log0 = slurp(out + "/sample_000.log");
+  const Result r = ensemble(dir.file("e.ini") + " --samples 3 -o " + out, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The finished sample was not run again; the others equal the uninterrupted ensemble's.
+  EXPECT_EQ(slurp(out + "/sample_000/final.h5"), final0);
+  EXPECT_EQ(fs::last_write_time(out + "/sample_000/final.h5"), mtime0);
+  EXPECT_EQ(slurp(out + "/sample_000.log"), log0);
+  for (const char* s : {"sample_000", "sample_001", "sample_002"}) {
+    EXPECT_EQ(slurp(out + "/" + s + "/final.h5"), slurp(dir.file("whole/") + s + "/final.h5")) << s;
+    EXPECT_EQ(slurp(out + "/" + s + "/events.csv"), slurp(dir.file("whole/") + s + "/events.csv")) << s;
+  }
 }

@@ -1,0 +1,282 @@
+// froth ensemble: K independent samples of one scene (MODEL.md §5: statistics come from
+// ensembles), each a run directory of its own, J at a time on this machine.
+//
+//   DIR/scene.ini        the resolved scene every sample runs (its froth.seed is the base seed)
+//   DIR/ensemble.json    samples and the seed of each, written before any sample starts
+//   DIR/sample_NNN/      a run directory (froth run), its output in DIR/sample_NNN.log
+//
+// Seeds are derived from the base seed and the sample's index alone (splitmix64), so an
+// ensemble of more samples extends a smaller one with the same first samples. Running the
+// command again on DIR continues: finished samples are left alone, interrupted ones resume from
+// their checkpoints, the rest start. Each sample is a child process `froth run` holding its run
+// directory's lock, and the ensemble holds DIR's, so no sample ever runs twice at once.
+// SIGINT or SIGTERM reach the running samples, which checkpoint and stop; the ensemble then
+// exits 3 and continues when run again.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/cli.hpp"
+#include "app/run_lock.hpp"
+#include "app/scene.hpp"
+#include "geometry/errors.hpp"
+#include "geometry/io/atomic_file.hpp"
+
+namespace froth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<int> g_stop{0};
+extern "C" void on_stop(int sig) { g_stop.store(sig); }
+
+// The seed of sample k: splitmix64 of the base seed and k, cut to 53 bits (exact in JSON).
+uint64_t sample_seed(uint64_t base, int64_t k) {
+  uint64_t z = base + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(k + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return z >> 11;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string sample_name(int64_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "sample_%03lld", static_cast<long long>(k));
+  return buf;
+}
+
+// "finished", "failed", "interrupted", ... from a run directory's summary.json; "" if none.
+std::string run_status(const fs::path& dir) {
+  const std::string s = slurp(dir / "summary.json");
+  const std::string key = "\"status\": \"";
+  const size_t a = s.find(key);
+  if (a == std::string::npos) return "";
+  const size_t b = s.find('"', a + key.size());
+  return b == std::string::npos ? "" : s.substr(a + key.size(), b - a - key.size());
+}
+
+double run_wall(const fs::path& dir) {
+  const std::string s = slurp(dir / "summary.json");
+  const size_t a = s.find("\"wall_s\": ");
+  return a == std::string::npos ? 0.0 : std::strtod(s.c_str() + a + 10, nullptr);
+}
+
+struct Child {
+  pid_t pid = -1;
+  int64_t sample = -1;
+  std::chrono::steady_clock::time_point start;
+};
+
+// Starts `froth ARGS` with stdout and stderr to log.
+pid_t start(const std::vector<std::string>& args, const fs::path& log) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw ResourceError(std::string("cannot start a sample: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+    }
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    std::vector<std::string> all = {"froth"};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv("/proc/self/exe", argv.data());
+    std::fprintf(stderr, "froth ensemble: cannot run /proc/self/exe: %s\n", std::strerror(errno));
+    _exit(kResumable);
+  }
+  return pid;
+}
+
+}  // namespace
+
+int cmd_ensemble(const std::vector<std::string>& args) {
+  std::string scene_file, out;
+  std::vector<std::string> sets;
+  int64_t samples = 0;
+  int jobs = 1;
+  po::options_description o("ensemble options");
+  o.add_options()
+      ("scene", po::value<std::string>(&scene_file), "scene file (INI)")
+      ("samples", po::value<int64_t>(&samples), "number of samples K (>= 1)")
+      ("jobs,j", po::value<int>(&jobs), "samples run at a time (default 1)")
+      ("output,o", po::value<std::string>(&out), "ensemble directory (default: runs/<scene name>_ensemble)")
+      ("set", po::value<std::vector<std::string>>(&sets)->composing(),
+       "override a scene key for every sample: --set section.key=value (repeatable)")
+      ("help,h", "this help");
+  po::positional_options_description pos;
+  pos.add("scene", 1);
+  po::variables_map vm;
+  const std::string usage =
+      "usage: froth ensemble SCENE.ini --samples K [--jobs J] [-o DIR] [--set section.key=value ...]\n"
+      "Runs K samples of the scene, each with its own seed (derived from the scene's froth.seed\n"
+      "and the sample's index, recorded in DIR/ensemble.json), J at a time, each in its own run\n"
+      "directory DIR/sample_NNN. The same command again continues an interrupted ensemble:\n"
+      "finished samples are kept, interrupted ones resume, a larger K adds samples.\n"
+      "Exit status: 0 every sample finished, 1 a sample failed (see its log), 2 bad input,\n"
+      "3 interrupted (SIGINT/SIGTERM reach the samples, which checkpoint): run it again.\n";
+  if (!parse(args, o, pos, vm, usage)) return kOk;
+  if (scene_file.empty()) throw InputError("no scene file given (see --help)");
+  if (samples < 1 || samples > 100000) throw InputError("--samples must be between 1 and 100000");
+  if (jobs < 1 || jobs > 1024) throw InputError("--jobs must be between 1 and 1024");
+  Scene scene = load_scene(scene_file, sets);
+  if (!scene.input.empty())
+    throw InputError("froth.input is set: every sample would start from the same froth (an "
+                     "ensemble generates its samples; leave froth.input empty)");
+  const fs::path dir = out.empty() ? fs::path("runs") / (fs::path(scene_file).stem().string() + "_ensemble")
+                                   : fs::path(out);
+  const std::string resolved = resolved_ini(scene);
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(dir.string() + " exists and is not a directory");
+  if (fs::exists(dir / "ensemble.json")) {
+    if (slurp(dir / "scene.ini") != resolved)
+      throw InputError(dir.string() + " holds an ensemble of another scene (its scene.ini differs); "
+                       "use another -o, or the same scene and --set values");
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw InputError(dir.string() + " exists and is not an ensemble directory; use another -o");
+  }
+  fs::create_directories(dir);
+  const RunLock lock(dir, "froth ensemble");
+  write_text_atomically((dir / "scene.ini").string(), resolved);
+  const uint64_t base = scene.generate.seed;
+  {
+    std::ostringstream j;
+    j << "{\n  \"scene\": \"scene.ini\",\n  \"base_seed\": " << base << ",\n  \"samples\": " << samples
+      << ",\n  \"seeds\": [";
+    for (int64_t k = 0; k < samples; ++k) j << (k ? ", " : "") << sample_seed(base, k);
+    j << "],\n  \"dirs\": [";
+    for (int64_t k = 0; k < samples; ++k) j << (k ? ", " : "") << '"' << sample_name(k) << '"';
+    j << "]\n}\n";
+    write_text_atomically((dir / "ensemble.json").string(), j.str());
+  }
+
+  // What each sample needs.
+  std::vector<int64_t> todo;
+  int64_t done = 0, failed = 0;
+  std::vector<double> walls;
+  for (int64_t k = 0; k < samples; ++k) {
+    const fs::path sd = dir / sample_name(k);
+    const std::string st = run_status(sd);
+    if (st == "finished") {
+      ++done;
+      walls.push_back(run_wall(sd));
+    } else if (st == "failed") {  // deterministic: running it again fails again
+      ++failed;
+      std::cerr << "froth ensemble: " << sample_name(k) << " failed before (see "
+                << (dir / (sample_name(k) + ".log")).string() << "); not run again\n";
+    } else {
+      todo.push_back(k);
+    }
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  g_stop.store(0);
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  std::vector<Child> running;
+  size_t next = 0;
+  bool stopping = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_progress = t0 - std::chrono::seconds(10);
+  auto progress = [&](bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty || (!force && now - last_progress < std::chrono::seconds(1))) return;
+    last_progress = now;
+    const int64_t left = samples - done - failed;
+    std::ostringstream line;
+    line << "\rsamples: " << done << " done, " << running.size() << " running, " << failed
+         << " failed, " << left - static_cast<int64_t>(running.size()) << " waiting";
+    if (!walls.empty() && left > 0) {
+      double mean = 0.0;
+      for (double w : walls) mean += w;
+      mean /= static_cast<double>(walls.size());
+      const long eta = std::lround(mean * std::ceil(static_cast<double>(left) / jobs));
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "  ETA %ld:%02ld:%02ld", eta / 3600, (eta / 60) % 60, eta % 60);
+      line << buf;
+    }
+    std::cerr << line.str() << "    " << std::flush;
+  };
+  while (!running.empty() || (next < todo.size() && !stopping)) {
+    if (g_stop.load() && !stopping) {
+      stopping = true;
+      for (const Child& c : running) kill(c.pid, SIGTERM);
+    }
+    while (!stopping && next < todo.size() && static_cast<int>(running.size()) < jobs) {
+      const int64_t k = todo[next++];
+      const fs::path sd = dir / sample_name(k);
+      std::vector<std::string> a;
+      if (fs::exists(sd / "checkpoint.h5") && fs::exists(sd / "scene.ini")) {
+        a = {"run", "--resume", sd.string()};
+      } else {
+        a = {"run", (dir / "scene.ini").string(), "-o", sd.string(), "--force", "--set",
+             "froth.seed=" + std::to_string(sample_seed(base, k))};
+      }
+      running.push_back({start(a, dir / (sample_name(k) + ".log")), k, std::chrono::steady_clock::now()});
+    }
+    progress(false);
+    int st = 0;
+    const pid_t pid = waitpid(-1, &st, WNOHANG);
+    if (pid <= 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    for (size_t i = 0; i < running.size(); ++i) {
+      if (running[i].pid != pid) continue;
+      const fs::path sd = dir / sample_name(running[i].sample);
+      const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      if (code == kOk && run_status(sd) == "finished") {
+        ++done;
+        walls.push_back(run_wall(sd));
+      } else if (code == kResumable || (!WIFEXITED(st) && stopping)) {
+        // Interrupted, or the machine failed a write: resumes next time.
+      } else {
+        ++failed;
+        std::cerr << (tty ? "\n" : "") << "froth ensemble: " << sample_name(running[i].sample)
+                  << " ended with status " << code << " (see " << (dir / (sample_name(running[i].sample) + ".log")).string()
+                  << ")\n";
+      }
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      break;
+    }
+  }
+  progress(true);
+  if (tty) std::cerr << '\n';
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  const int64_t left = samples - done - failed;
+  std::cout << dir.string() << ": " << done << " of " << samples << " samples finished";
+  if (failed) std::cout << ", " << failed << " failed";
+  if (left) std::cout << ", " << left << " to go (run the same command again to continue)";
+  std::cout << " (" << std::lround(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())
+            << " s)\n";
+  if (failed) return kInvalid;
+  return left ? kResumable : kOk;
+}
+
+}  // namespace froth::cli
