@@ -33,5 +33,6 @@ int cmd_validate(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);
 int cmd_run(const std::vector<std::string>& args);
 int cmd_ensemble(const std::vector<std::string>& args);
+int cmd_analyze(const std::vector<std::string>& args);
 
 }  // namespace froth::cli

@@ -24,6 +24,7 @@ const char* const kUsage =
     "  export     write a froth as SVG, VTK PolyData, CGAL arrangement or Surface Evolver file\n"
     "  run        run the force-based vertex model on a scene into a run directory\n"
     "  ensemble   run many samples of a scene (seeds derived from its seed), J at a time\n"
+    "  analyze    scaling values with errors and binned time series of runs or ensembles\n"
     "\n"
     "exit status: 0 success (valid froth), 1 invalid froth or failed run, 2 unusable input\n"
     "(nothing was changed), 3 interrupted, or the machine failed (full disk, file size limit,\n"
@@ -46,6 +47,7 @@ int dispatch(const std::vector<std::string>& argv) {
     if (cmd == "export") return cmd_export(args);
     if (cmd == "run") return cmd_run(args);
     if (cmd == "ensemble") return cmd_ensemble(args);
+    if (cmd == "analyze") return cmd_analyze(args);
     std::cerr << "froth: unknown command '" << cmd << "'\n\n" << kUsage << '\n';
     return kBadInput;
   } catch (const InputError& e) {

@@ -437,6 +437,24 @@ TEST(Ensemble, RunsEverySampleWithItsOwnRecordedSeed) {
     EXPECT_NE(slurp(dir.file("ens/") + s + "/summary.json").find("\"status\": \"finished\""), std::string::npos);
   }
   EXPECT_EQ(seeds.size(), 3u);
+  // The analysis of the ensemble: every key with value, error and samples.
+  {
+    const std::string cmd = std::string(FROTH_EXE) + " analyze " + dir.file("ens") + " -o " +
+                            dir.file("ana") + " > " + dir.file("a.txt") + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir.file("a.txt"));
+    const std::string a = slurp(dir.file("ana/analysis.json"));
+    for (const char* key : {"\"growth_amplitude\": {\"value\"", "\"energy_ratio\"", "\"mu2\"", "\"p\"",
+                            "\"t2_fraction\"", "\"t1_t2_ratio\"", "\"dtheta_scaled\"", "\"dtheta5_exponent\"",
+                            "\"aboav_a\"", "\"window\"", "\"samples\": 3"})
+      EXPECT_NE(a.find(key), std::string::npos) << key << " in " << a;
+    EXPECT_TRUE(fs::exists(dir.file("ana/bins.csv")));
+    EXPECT_TRUE(fs::exists(dir.file("ana/classes.csv")));
+    const std::string bad = std::string(FROTH_EXE) + " analyze " + dir.file("nothing") + " -o " +
+                            dir.file("ana2") + " > /dev/null 2>&1";
+    const int raw = std::system(bad.c_str());
+    EXPECT_EQ(WEXITSTATUS(raw), 2);
+    EXPECT_FALSE(fs::exists(dir.file("ana2")));
+  }
   // Bad requests change nothing.
   EXPECT_EQ(ensemble(dir.file("e.ini") + " --samples 0 -o " + dir.file("x"), dir).status, 2);
   EXPECT_FALSE(fs::exists(dir.file("x")));

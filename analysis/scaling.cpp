@@ -1,0 +1,200 @@
+#include "analysis/scaling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace froth {
+
+namespace {
+
+bool in(double t, double from, double to) { return t >= from && t <= to; }
+
+// Per n, the sample's mean of `field` over its structure lines in the window.
+std::map<int, double> class_means(const Sample& s, double from, double to, double SampleClass::*field) {
+  std::map<int, std::pair<double, int>> acc;
+  for (const SampleClass& c : s.classes)
+    if (in(c.t_tilde, from, to)) {
+      auto& a = acc[c.n];
+      a.first += c.*field;
+      ++a.second;
+    }
+  std::map<int, double> out;
+  for (const auto& [n, a] : acc) out[n] = a.first / a.second;
+  return out;
+}
+
+}  // namespace
+
+ScalingValues scaling_values(const std::vector<Sample>& samples, double from, double to) {
+  // Side numbers of the T2s in the window, over all samples (a sample without one of them
+  // has fraction 0 there).
+  std::set<int> t2_sides = {3, 4, 5};
+  for (const Sample& s : samples)
+    for (const SampleEvent& ev : s.events)
+      if (ev.kind == "T2" && in(ev.t_tilde, from, to)) t2_sides.insert(ev.sides_at_ell);
+  ScalingValues v;
+  v.from = from;
+  v.to = to;
+  v.samples = static_cast<int64_t>(samples.size());
+  std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
+  std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
+  for (const Sample& s : samples) {
+    std::vector<double> t, A;
+    double e = 0, m = 0;
+    int rows = 0;
+    for (const SampleRow& r : s.rows)
+      if (in(r.t_tilde, from, to)) {
+        t.push_back(r.t_tilde);
+        A.push_back(r.mean_area);
+        e += r.energy_ratio;
+        m += r.mu2;
+        ++rows;
+      }
+    if (rows >= 3) {
+      const LineFit g = fit_line(t, A);
+      if (std::isfinite(g.slope)) growth.push_back(g.slope);
+    }
+    if (rows > 0) {
+      energy.push_back(e / rows);
+      mu2.push_back(m / rows);
+    }
+    // p(n): over the sample's structure rows in the window, 0 at rows without n-sided bubbles.
+    std::map<int, double> pn;
+    {
+      std::set<double> times;
+      for (const SampleClass& c : s.classes)
+        if (in(c.t_tilde, from, to)) {
+          times.insert(c.t_tilde);
+          pn[c.n] += c.p;
+        }
+      for (auto& [n, x] : pn) x /= static_cast<double>(times.size());
+    }
+    const std::map<int, double> dn = class_means(s, from, to, &SampleClass::dtheta);
+    const std::map<int, double> an = class_means(s, from, to, &SampleClass::area_ratio);
+    const std::map<int, double> mn = class_means(s, from, to, &SampleClass::aboav_m);
+    for (const auto& [n, x] : pn) p[n].push_back(x);
+    for (const auto& [n, x] : dn) dtheta[n].push_back(x);
+    const auto five = dn.find(5);
+    if (five != dn.end() && five->second != 0.0)
+      for (const auto& [n, x] : dn) scaled[n].push_back(x / std::fabs(five->second));
+    // |<Delta_theta_5>| against t~ on log-log axes.
+    {
+      std::vector<double> lt, ld;
+      for (const SampleClass& c : s.classes)
+        if (c.n == 5 && in(c.t_tilde, from, to) && c.t_tilde > 0 && c.dtheta != 0.0) {
+          lt.push_back(std::log(c.t_tilde));
+          ld.push_back(std::log(std::fabs(c.dtheta)));
+        }
+      if (lt.size() >= 3) {
+        const LineFit g = fit_line(lt, ld);
+        if (std::isfinite(g.slope)) exponent.push_back(g.slope);
+      }
+    }
+    // Aboav-Weaire and Lewis over the side numbers present (at least three).
+    if (mn.size() >= 3) {
+      std::vector<double> n, nm, ar;
+      for (const auto& [k, x] : mn) {
+        n.push_back(k);
+        nm.push_back(k * x);
+        ar.push_back(an.at(k));
+      }
+      const LineFit aw = fit_line(n, nm), lw = fit_line(n, ar);
+      if (std::isfinite(aw.slope)) aboav.push_back(6.0 - aw.slope);
+      if (std::isfinite(lw.slope)) lewis.push_back(lw.slope);
+    }
+    // Events in the window.
+    std::map<int, int> t2n;
+    int t2 = 0, t1 = 0;
+    for (const SampleEvent& ev : s.events) {
+      if (!in(ev.t_tilde, from, to)) continue;
+      if (ev.kind == "T2") {
+        ++t2n[ev.sides_at_ell];
+        ++t2;
+      } else if ((ev.kind == "T1" || ev.kind == "contact") && ev.macroscopic) {
+        ++t1;
+      }
+    }
+    v.t1_macro += t1;
+    v.t2 += t2;
+    if (t2 > 0) {
+      for (int n : t2_sides) t2frac[n].push_back(static_cast<double>(t2n[n]) / t2);
+      ratio.push_back(static_cast<double>(t1) / t2);
+    }
+  }
+  v.growth_amplitude = mean_error(growth);
+  v.energy_ratio = mean_error(energy);
+  v.mu2 = mean_error(mu2);
+  v.dtheta5_exponent = mean_error(exponent);
+  v.aboav_a = mean_error(aboav);
+  v.lewis_slope = mean_error(lewis);
+  v.t1_t2_ratio = mean_error(ratio);
+  for (const auto& [n, x] : p) v.p[n] = mean_error(x);
+  for (const auto& [n, x] : dtheta) v.dtheta[n] = mean_error(x);
+  for (const auto& [n, x] : scaled) v.dtheta_scaled[n] = mean_error(x);
+  for (const auto& [n, x] : t2frac) v.t2_fraction[n] = mean_error(x);
+  if (growth.size() < samples.size())
+    v.notes.push_back("growth amplitude: " + std::to_string(samples.size() - growth.size()) +
+                      " sample(s) have fewer than 3 rows in the window");
+  if (v.t2 < 10)
+    v.notes.push_back("only " + std::to_string(v.t2) + " T2s in the window: the T2 fractions and "
+                      "R_T1/R_T2 mean little");
+  if (samples.size() < 2)
+    v.notes.push_back("one sample: no error bars (an ensemble gives them)");
+  return v;
+}
+
+std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decade) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const Sample& s : samples)
+    for (const SampleRow& r : s.rows)
+      if (r.t_tilde > 0) {
+        lo = std::min(lo, r.t_tilde);
+        hi = std::max(hi, r.t_tilde);
+      }
+  const std::vector<double> edges = log_bin_edges(lo, hi * (1 + 1e-12), per_decade);
+  std::vector<Bin> bins;
+  for (size_t k = 0; k + 1 < edges.size(); ++k) {
+    Bin b;
+    b.lo = edges[k];
+    b.hi = edges[k + 1];
+    std::vector<double> nb, A, E, M, D5;
+    for (const Sample& s : samples) {
+      double n = 0, a = 0, e = 0, m = 0;
+      int rows = 0;
+      for (const SampleRow& r : s.rows)
+        if (r.t_tilde >= b.lo && r.t_tilde < b.hi) {
+          n += r.bubbles;
+          a += r.mean_area;
+          e += r.energy_ratio;
+          m += r.mu2;
+          ++rows;
+        }
+      if (rows) {
+        nb.push_back(n / rows);
+        A.push_back(a / rows);
+        E.push_back(e / rows);
+        M.push_back(m / rows);
+      }
+      double d = 0;
+      int lines = 0;
+      for (const SampleClass& c : s.classes)
+        if (c.n == 5 && c.t_tilde >= b.lo && c.t_tilde < b.hi) {
+          d += std::fabs(c.dtheta);
+          ++lines;
+        }
+      if (lines) D5.push_back(d / lines);
+    }
+    if (nb.empty()) continue;
+    b.bubbles = mean_error(nb);
+    b.mean_area = mean_error(A);
+    b.energy_ratio = mean_error(E);
+    b.mu2 = mean_error(M);
+    b.dtheta5 = mean_error(D5);
+    bins.push_back(b);
+  }
+  return bins;
+}
+
+}  // namespace froth

@@ -1,0 +1,67 @@
+// The scaling state of an ensemble of runs (MODEL.md §5) over a window [from, to] of t~, and
+// the ensemble's time series in log-spaced bins of t~. Every value is an ensemble mean of
+// one value per sample with its standard error across samples (Estimate), so that the error
+// is the sample-to-sample spread and not the (correlated) scatter within one run.
+//   growth_amplitude  slope of <A> against t~ (free t~_0) fitted in each sample
+//   energy_ratio, mu2 the sample's mean over its rows in the window
+//   p                 p(n) (structure.csv) likewise, 0 at rows without n-sided bubbles
+//   dtheta            <Delta_theta_n> over the rows that have n-sided bubbles
+//   dtheta_scaled     <Delta_theta_n> / |<Delta_theta_5>| of each sample, by n
+//   dtheta5_exponent  slope of log |<Delta_theta_5>| against log t~ in each sample
+//   aboav_a           a of Aboav-Weaire, n m(n) = (6 - a) n + 6 a + mu2, fitted over n
+//   lewis_slope       slope of <A_n>/<A> against n
+//   t2_fraction       T2s by the side number at ell^2, over all T2s of the sample's window
+//                     (3, 4, 5 and any other n seen; samples without T2s give none)
+//   t1_t2_ratio       macroscopic T1s over T2s in the sample's window
+// A value no sample can give (no rows, no events in the window) has samples = 0.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/estimators.hpp"
+
+namespace froth {
+
+struct SampleRow {
+  double t_tilde = 0, bubbles = 0, mean_area = 0, energy_ratio = 0, mu2 = 0;
+};
+struct SampleClass {  // one line of structure.csv
+  double t_tilde = 0;
+  int n = 0;
+  double p = 0, area_ratio = 0, aboav_m = 0, dtheta = 0;
+};
+struct SampleEvent {  // one line of events.csv
+  double t_tilde = 0;
+  std::string kind;
+  int sides_at_ell = 0;
+  bool macroscopic = false;
+};
+struct Sample {
+  std::string name;
+  std::vector<SampleRow> rows;
+  std::vector<SampleClass> classes;
+  std::vector<SampleEvent> events;
+};
+
+struct ScalingValues {
+  double from = 0, to = 0;
+  int64_t samples = 0;
+  Estimate growth_amplitude, energy_ratio, mu2, dtheta5_exponent, aboav_a, lewis_slope, t1_t2_ratio;
+  std::map<int, Estimate> p, dtheta, dtheta_scaled, t2_fraction;
+  int64_t t1_macro = 0, t2 = 0;  // events in the window, all samples
+  std::vector<std::string> notes;  // what could not be estimated, and why
+};
+
+ScalingValues scaling_values(const std::vector<Sample>& samples, double from, double to);
+
+struct Bin {
+  double lo = 0, hi = 0;
+  Estimate bubbles, mean_area, energy_ratio, mu2, dtheta5;
+};
+// The ensemble's rows in log-spaced bins of t~ (t~ > 0): per sample the mean of its rows in
+// the bin, then the ensemble mean and standard error.
+std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decade);
+
+}  // namespace froth

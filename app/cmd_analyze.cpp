@@ -1,0 +1,276 @@
+// froth analyze: the scaling values of one run, many runs or ensembles (analysis/scaling.hpp)
+// over a window of t~, and the ensemble's time series in log-spaced bins.
+//   OUT/analysis.json   window, samples, every scaling value as {value, error, samples}
+//   OUT/bins.csv        per bin of t~: samples, mean and standard error of N, <A>, E/E_hex,
+//                       mu2 and |<Delta_theta_5>|
+//   OUT/classes.csv     per side number in the window: p(n), <Delta_theta_n>, the scaled
+//                       deviation and the T2 fraction, each with its error
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "analysis/scaling.hpp"
+#include "app/cli.hpp"
+#include "geometry/errors.hpp"
+#include "geometry/io/atomic_file.hpp"
+
+namespace froth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, sep)) out.push_back(cell);
+  if (!line.empty() && line.back() == sep) out.emplace_back();
+  return out;
+}
+
+// A CSV file as rows of named columns; the columns asked for must be there.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  size_t column(const std::string& name, const fs::path& file) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    throw InputError(file.string() + ": no column '" + name + "'");
+  }
+};
+
+Table read_csv(const fs::path& file, bool required) {
+  Table t;
+  std::ifstream in(file);
+  if (!in) {
+    if (required) throw InputError(file.string() + ": cannot read it");
+    return t;
+  }
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(file.string() + ": empty");
+  t.header = split(line, ',');
+  while (std::getline(in, line))
+    if (!line.empty()) t.rows.push_back(split(line, ','));
+  return t;
+}
+
+double number(const std::string& s, const fs::path& file) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0') throw InputError(file.string() + ": '" + s + "' is not a number");
+  return v;
+}
+
+Sample read_sample(const fs::path& dir) {
+  Sample s;
+  s.name = dir.string();
+  {
+    const fs::path file = dir / "timeseries.csv";
+    const Table t = read_csv(file, true);
+    const size_t ct = t.column("t_tilde", file), cb = t.column("bubbles", file),
+                 ca = t.column("mean_area", file), ce = t.column("energy_ratio", file),
+                 cm = t.column("mu2", file);
+    for (const auto& r : t.rows) {
+      if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
+      s.rows.push_back({number(r[ct], file), number(r[cb], file), number(r[ca], file),
+                        number(r[ce], file), number(r[cm], file)});
+    }
+  }
+  {
+    const fs::path file = dir / "structure.csv";
+    const Table t = read_csv(file, false);
+    if (!t.header.empty()) {
+      const size_t ct = t.column("t_tilde", file), cn = t.column("n", file), cp = t.column("p", file),
+                   ca = t.column("area_ratio", file), cm = t.column("aboav_m", file),
+                   cd = t.column("dtheta", file);
+      for (const auto& r : t.rows) {
+        if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
+        s.classes.push_back({number(r[ct], file), static_cast<int>(number(r[cn], file)), number(r[cp], file),
+                             number(r[ca], file), number(r[cm], file), number(r[cd], file)});
+      }
+    }
+  }
+  {
+    const fs::path file = dir / "events.csv";
+    const Table t = read_csv(file, false);
+    if (!t.header.empty()) {
+      const size_t ct = t.column("t_tilde", file), ck = t.column("kind", file),
+                   cs = t.column("sides_at_ell", file), cm = t.column("macroscopic", file);
+      for (const auto& r : t.rows) {
+        if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
+        s.events.push_back({number(r[ct], file), r[ck], static_cast<int>(number(r[cs], file)), r[cm] == "1"});
+      }
+    }
+  }
+  return s;
+}
+
+// The run directories a path stands for: an ensemble's samples, or one run.
+std::vector<fs::path> run_dirs(const fs::path& p) {
+  if (fs::exists(p / "ensemble.json")) {
+    std::vector<fs::path> out;
+    for (const auto& entry : fs::directory_iterator(p))
+      if (entry.is_directory() && entry.path().filename().string().rfind("sample_", 0) == 0 &&
+          slurp(entry.path() / "summary.json").find("\"status\": \"finished\"") != std::string::npos)
+        out.push_back(entry.path());
+    std::sort(out.begin(), out.end());
+    if (out.empty()) throw InputError(p.string() + ": an ensemble with no finished sample yet");
+    return out;
+  }
+  if (fs::exists(p / "timeseries.csv")) return {p};
+  throw InputError(p.string() + ": neither a run directory (timeseries.csv) nor an ensemble (ensemble.json)");
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string json(const Estimate& e) {
+  return "{\"value\": " + num(e.value) + ", \"error\": " + num(e.error) + ", \"samples\": " +
+         std::to_string(e.samples) + "}";
+}
+
+std::string json(const std::map<int, Estimate>& m) {
+  std::string s = "{";
+  bool first = true;
+  for (const auto& [n, e] : m) {
+    s += std::string(first ? "" : ", ") + "\"" + std::to_string(n) + "\": " + json(e);
+    first = false;
+  }
+  return s + "}";
+}
+
+std::string csv_pair(const Estimate& e) { return num(e.value) + "," + num(e.error); }
+
+}  // namespace
+
+int cmd_analyze(const std::vector<std::string>& args) {
+  std::vector<std::string> inputs;
+  std::string out;
+  double from = -1, to = -1;
+  int per_decade = 5;
+  po::options_description o("analyze options");
+  o.add_options()
+      ("dirs", po::value<std::vector<std::string>>(&inputs), "run or ensemble directories")
+      ("from", po::value<double>(&from), "start of the window in t~ (default: a tenth of its end)")
+      ("to", po::value<double>(&to), "end of the window in t~ (default: the earliest end of a sample)")
+      ("bins-per-decade", po::value<int>(&per_decade), "bins of the time series per decade of t~ (default 5)")
+      ("output,o", po::value<std::string>(&out), "output directory (default: analysis)")
+      ("help,h", "this help");
+  po::positional_options_description pos;
+  pos.add("dirs", -1);
+  po::variables_map vm;
+  const std::string usage =
+      "usage: froth analyze DIR... [--from T1] [--to T2] [-o OUT]\n"
+      "Reads runs or ensembles (their finished samples) and writes the scaling values over the\n"
+      "window [T1, T2] of t~ with errors from the spread over samples (OUT/analysis.json,\n"
+      "OUT/classes.csv) and the time series in log-spaced bins of t~ (OUT/bins.csv).\n";
+  if (!parse(args, o, pos, vm, usage)) return kOk;
+  if (inputs.empty()) throw InputError("no run or ensemble directory given (see --help)");
+  if (per_decade < 1 || per_decade > 100) throw InputError("--bins-per-decade must be between 1 and 100");
+  if (vm.count("from") && !(from >= 0.0 && std::isfinite(from))) throw InputError("--from must be a time >= 0");
+  if (vm.count("to") && !(to > 0.0 && std::isfinite(to))) throw InputError("--to must be a time > 0");
+  std::vector<Sample> samples;
+  std::set<fs::path> seen;
+  for (const std::string& in : inputs)
+    for (const fs::path& d : run_dirs(in))
+      if (seen.insert(fs::weakly_canonical(d)).second) samples.push_back(read_sample(d));
+  double end = std::numeric_limits<double>::infinity();
+  for (const Sample& s : samples)
+    if (!s.rows.empty()) end = std::min(end, s.rows.back().t_tilde);
+  if (!std::isfinite(end) || !(end > 0)) throw InputError("the runs have no rows after t~ = 0");
+  if (!vm.count("to")) to = end;
+  if (!vm.count("from")) from = to / 10.0;
+  if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
+  const ScalingValues v = scaling_values(samples, from, to);
+  const std::vector<Bin> bins = binned_series(samples, per_decade);
+
+  const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
+  fs::create_directories(dir);
+  std::ostringstream j;
+  j << "{\n  \"window\": {\"from\": " << num(from) << ", \"to\": " << num(to) << "},\n"
+    << "  \"samples\": " << v.samples << ",\n"
+    << "  \"growth_amplitude\": " << json(v.growth_amplitude) << ",\n"
+    << "  \"energy_ratio\": " << json(v.energy_ratio) << ",\n"
+    << "  \"mu2\": " << json(v.mu2) << ",\n"
+    << "  \"p\": " << json(v.p) << ",\n"
+    << "  \"dtheta\": " << json(v.dtheta) << ",\n"
+    << "  \"dtheta_scaled\": " << json(v.dtheta_scaled) << ",\n"
+    << "  \"dtheta5_exponent\": " << json(v.dtheta5_exponent) << ",\n"
+    << "  \"aboav_a\": " << json(v.aboav_a) << ",\n"
+    << "  \"lewis_slope\": " << json(v.lewis_slope) << ",\n"
+    << "  \"t2_fraction\": " << json(v.t2_fraction) << ",\n"
+    << "  \"t1_t2_ratio\": " << json(v.t1_t2_ratio) << ",\n"
+    << "  \"events\": {\"t1_macro\": " << v.t1_macro << ", \"t2\": " << v.t2 << "},\n"
+    << "  \"notes\": [";
+  for (size_t i = 0; i < v.notes.size(); ++i) {
+    std::string note;
+    for (char c : v.notes[i]) note += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    j << (i ? ", " : "") << '"' << note << '"';
+  }
+  j << "]\n}\n";
+  write_text_atomically((dir / "analysis.json").string(), j.str());
+  std::ostringstream b;
+  b << "t_lo,t_hi,samples,bubbles,bubbles_err,mean_area,mean_area_err,energy_ratio,energy_ratio_err,"
+       "mu2,mu2_err,dtheta5,dtheta5_err\n";
+  for (const Bin& x : bins)
+    b << num(x.lo) << ',' << num(x.hi) << ',' << x.bubbles.samples << ',' << csv_pair(x.bubbles) << ','
+      << csv_pair(x.mean_area) << ',' << csv_pair(x.energy_ratio) << ',' << csv_pair(x.mu2) << ','
+      << csv_pair(x.dtheta5) << '\n';
+  write_text_atomically((dir / "bins.csv").string(), b.str());
+  std::ostringstream c;
+  c << "n,p,p_err,dtheta,dtheta_err,dtheta_scaled,dtheta_scaled_err,t2_fraction,t2_fraction_err\n";
+  std::set<int> ns;
+  for (const auto& [n, e] : v.p) ns.insert(n);
+  for (const auto& [n, e] : v.t2_fraction) ns.insert(n);
+  auto get = [](const std::map<int, Estimate>& m, int n) {
+    const auto it = m.find(n);
+    return it == m.end() ? Estimate{std::nan(""), std::nan(""), 0} : it->second;
+  };
+  for (int n : ns)
+    c << n << ',' << csv_pair(get(v.p, n)) << ',' << csv_pair(get(v.dtheta, n)) << ','
+      << csv_pair(get(v.dtheta_scaled, n)) << ',' << csv_pair(get(v.t2_fraction, n)) << '\n';
+  write_text_atomically((dir / "classes.csv").string(), c.str());
+
+  auto line = [](const char* name, const Estimate& e) {
+    std::printf("  %-18s %12.6g +- %-10.3g (%lld samples)\n", name, e.value, e.error,
+                static_cast<long long>(e.samples));
+  };
+  std::printf("%lld samples, window t~ in [%g, %g]; %lld macroscopic T1s and %lld T2s in it\n",
+              static_cast<long long>(v.samples), from, to, static_cast<long long>(v.t1_macro),
+              static_cast<long long>(v.t2));
+  line("growth amplitude", v.growth_amplitude);
+  line("E/E_hex", v.energy_ratio);
+  line("mu2", v.mu2);
+  line("R_T1/R_T2", v.t1_t2_ratio);
+  line("Aboav-Weaire a", v.aboav_a);
+  line("dtheta5 exponent", v.dtheta5_exponent);
+  for (const auto& [n, e] : v.t2_fraction) {
+    const std::string name = "T2_" + std::to_string(n) + " fraction";
+    line(name.c_str(), e);
+  }
+  for (const std::string& note : v.notes) std::printf("  note: %s\n", note.c_str());
+  std::printf("tables: %s, %s, %s\n", (dir / "analysis.json").c_str(), (dir / "bins.csv").c_str(),
+              (dir / "classes.csv").c_str());
+  return kOk;
+}
+
+}  // namespace froth::cli

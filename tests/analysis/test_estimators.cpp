@@ -1,0 +1,124 @@
+// Estimators and the scaling analysis on synthetic data with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "analysis/estimators.hpp"
+#include "analysis/scaling.hpp"
+
+namespace froth {
+namespace {
+
+TEST(Estimators, MeanAndStandardErrorByHand) {
+  // {1, 2, 3, 4}: mean 2.5, s^2 = (2.25 + 0.25 + 0.25 + 2.25) / 3 = 5/3, SE = sqrt(5/3 / 4).
+  const Estimate e = mean_error({1, 2, 3, 4});
+  EXPECT_DOUBLE_EQ(e.value, 2.5);
+  EXPECT_NEAR(e.error, std::sqrt(5.0 / 12.0), 1e-15);
+  EXPECT_EQ(e.samples, 4);
+  EXPECT_TRUE(std::isnan(mean_error({7}).error));
+  EXPECT_TRUE(std::isnan(mean_error({}).value));
+}
+
+TEST(Estimators, LineFitRecoversSlopeAndItsError) {
+  // y = 3 x - 2 exactly: slope and intercept to round-off, zero error.
+  std::vector<double> x, y;
+  for (int i = 0; i < 10; ++i) {
+    x.push_back(i);
+    y.push_back(3.0 * i - 2.0);
+  }
+  LineFit f = fit_line(x, y);
+  EXPECT_NEAR(f.slope, 3.0, 1e-14);
+  EXPECT_NEAR(f.intercept, -2.0, 1e-13);
+  EXPECT_NEAR(f.slope_error, 0.0, 1e-14);
+  // Residuals +d, -d alternating on x = 0..9 (they are orthogonal to 1 and nearly to x): by
+  // hand the fitted slope moves by sum (x - 4.5) r / Sxx = -5 d / 82.5 and the error is
+  // sqrt(RSS / 8 / Sxx) with RSS = 10 d^2 - the part the fit takes up.
+  const double d = 0.1;
+  for (int i = 0; i < 10; ++i) y[i] += (i % 2 ? -d : d);
+  f = fit_line(x, y);
+  const double sxx = 82.5, shift = -5.0 * d / sxx;
+  EXPECT_NEAR(f.slope, 3.0 + shift, 1e-14);
+  const double rss = 10 * d * d - shift * shift * sxx;
+  EXPECT_NEAR(f.slope_error, std::sqrt(rss / 8.0 / sxx), 1e-14);
+  EXPECT_TRUE(std::isnan(fit_line({1}, {2}).slope));
+}
+
+TEST(Estimators, LogBinEdgesAreAlignedToDecades) {
+  const std::vector<double> e = log_bin_edges(0.5, 20.0, 2);
+  // 10^(k/2) from 10^(-1/2) = 0.316 (at or below 0.5) to 10^(3/2) = 31.6 (at or above 20).
+  ASSERT_EQ(e.size(), 5u);
+  EXPECT_NEAR(e.front(), std::pow(10.0, -0.5), 1e-15);
+  EXPECT_NEAR(e[1], 1.0, 1e-15);
+  EXPECT_NEAR(e.back(), std::pow(10.0, 1.5), 1e-13);
+}
+
+// A sample whose rows and structure follow known laws: <A> = a (t~ - t0), E/E_hex = 0.95,
+// mu2 = 1.4; |<Delta_theta_5>| = c t~^(-1/2), <Delta_theta_n> = (n - 6) c t~^(-1/2) / 1 for
+// n != 5 scaled; Aboav-Weaire with a given a; Lewis slope l.
+Sample synthetic(double a, double t0, double aboav, double lewis, double c) {
+  Sample s;
+  const double mu2 = 1.4;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 10.0 * std::pow(10.0, k / 20.0);  // 10 .. 1000
+    s.rows.push_back({t, 1e6 / (a * (t - t0)), a * (t - t0), 0.95, mu2});
+    for (int n = 4; n <= 8; ++n) {
+      SampleClass cl;
+      cl.t_tilde = t;
+      cl.n = n;
+      cl.p = n == 6 ? 0.4 : 0.15;
+      cl.area_ratio = 1.0 + lewis * (n - 6);
+      cl.aboav_m = ((6.0 - aboav) * n + 6.0 * aboav + mu2) / n;
+      cl.dtheta = (n == 5 ? -1.0 : 0.5 * (n - 6)) * c / std::sqrt(t);
+      s.classes.push_back(cl);
+    }
+  }
+  return s;
+}
+
+TEST(Scaling, RecoversTheLawsItWasGiven) {
+  const std::vector<Sample> samples = {synthetic(0.6, 5.0, 1.2, 0.25, 0.3),
+                                       synthetic(0.7, 2.0, 1.0, 0.35, 0.4)};
+  const ScalingValues v = scaling_values(samples, 100.0, 1000.0);
+  // Exact laws: the fits recover them to round-off (relative 1e-12), and the errors are the
+  // spread of the two samples' values: SE = |x1 - x2| / 2.
+  EXPECT_NEAR(v.growth_amplitude.value, 0.65, 1e-12);
+  EXPECT_NEAR(v.growth_amplitude.error, 0.05, 1e-12);
+  EXPECT_NEAR(v.aboav_a.value, 1.1, 1e-12);
+  EXPECT_NEAR(v.aboav_a.error, 0.1, 1e-12);
+  EXPECT_NEAR(v.lewis_slope.value, 0.3, 1e-12);
+  EXPECT_NEAR(v.dtheta5_exponent.value, -0.5, 1e-12);
+  EXPECT_NEAR(v.energy_ratio.value, 0.95, 1e-15);
+  EXPECT_NEAR(v.mu2.value, 1.4, 1e-15);
+  EXPECT_NEAR(v.p.at(6).value, 0.4, 1e-15);
+  // Scaled deviations: -1 at n = 5 by construction, (n - 6) / 2 elsewhere.
+  EXPECT_NEAR(v.dtheta_scaled.at(5).value, -1.0, 1e-15);
+  EXPECT_NEAR(v.dtheta_scaled.at(8).value, 1.0, 1e-12);
+  EXPECT_NEAR(v.dtheta_scaled.at(4).value, -1.0, 1e-12);
+}
+
+TEST(Scaling, ProportionsAndRatiosFromAConstructedEventLog) {
+  // Sample 1, in the window: T2s with sides at ell^2 3, 3, 4, 5; T1s: two macroscopic, one
+  // not, one macroscopic contact T1; outside the window: a T2 of 3 and a macroscopic T1.
+  // Fractions 1/2, 1/4, 1/4; R_T1/R_T2 = 3 / 4. Sample 2: T2s 4, 4 and one macroscopic T1:
+  // fractions 0, 1, 0; ratio 1/2. Ensemble: the means and SE = |x1 - x2| / 2.
+  Sample a, b;
+  a.events = {{20, "T2", 3, false}, {30, "T2", 3, false}, {40, "T2", 4, false}, {50, "T2", 5, false},
+              {21, "T1", 0, true},  {22, "T1", 0, true},  {23, "T1", 0, false}, {24, "contact", 0, true},
+              {5, "T2", 3, false},  {500, "T1", 0, true}};
+  b.events = {{60, "T2", 4, false}, {70, "T2", 4, false}, {80, "T1", 0, true}};
+  const ScalingValues v = scaling_values({a, b}, 10.0, 100.0);
+  EXPECT_EQ(v.t2, 6);
+  EXPECT_EQ(v.t1_macro, 4);
+  EXPECT_NEAR(v.t2_fraction.at(3).value, 0.25, 1e-15);
+  EXPECT_NEAR(v.t2_fraction.at(3).error, 0.25, 1e-15);
+  EXPECT_NEAR(v.t2_fraction.at(4).value, 0.625, 1e-15);
+  EXPECT_NEAR(v.t2_fraction.at(4).error, 0.375, 1e-15);
+  EXPECT_NEAR(v.t2_fraction.at(5).value, 0.125, 1e-15);
+  EXPECT_NEAR(v.t1_t2_ratio.value, 0.625, 1e-15);
+  EXPECT_NEAR(v.t1_t2_ratio.error, 0.125, 1e-15);
+  EXPECT_FALSE(v.notes.empty());  // six T2s: too few to mean much, and it says so
+}
+
+}  // namespace
+}  // namespace froth
