@@ -40,6 +40,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.samples = static_cast<int64_t>(samples.size());
   std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
   std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
+  std::map<int, std::vector<double>> byn_area, byn_m, byn_dadt, byn_dndt, byn_vn, byn_angle;
   for (const Sample& s : samples) {
     std::vector<double> t, A;
     double e = 0, m = 0;
@@ -75,6 +76,12 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
     const std::map<int, double> an = class_means(s, from, to, &SampleClass::area_ratio);
     const std::map<int, double> mn = class_means(s, from, to, &SampleClass::aboav_m);
     for (const auto& [n, x] : pn) p[n].push_back(x);
+    for (const auto& [n, x] : an) byn_area[n].push_back(x);
+    for (const auto& [n, x] : mn) byn_m[n].push_back(x);
+    for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dadt)) byn_dadt[n].push_back(x);
+    for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt)) byn_dndt[n].push_back(x);
+    for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt_von_neumann)) byn_vn[n].push_back(x);
+    for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt_angle)) byn_angle[n].push_back(x);
     for (const auto& [n, x] : dn) dtheta[n].push_back(x);
     const auto five = dn.find(5);
     if (five != dn.end() && five->second != 0.0)
@@ -134,6 +141,12 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   for (const auto& [n, x] : dtheta) v.dtheta[n] = mean_error(x);
   for (const auto& [n, x] : scaled) v.dtheta_scaled[n] = mean_error(x);
   for (const auto& [n, x] : t2frac) v.t2_fraction[n] = mean_error(x);
+  for (const auto& [n, x] : byn_area) v.area_ratio[n] = mean_error(x);
+  for (const auto& [n, x] : byn_m) v.aboav_m[n] = mean_error(x);
+  for (const auto& [n, x] : byn_dadt) v.dadt[n] = mean_error(x);
+  for (const auto& [n, x] : byn_dndt) v.dndt[n] = mean_error(x);
+  for (const auto& [n, x] : byn_vn) v.dndt_von_neumann[n] = mean_error(x);
+  for (const auto& [n, x] : byn_angle) v.dndt_angle[n] = mean_error(x);
   if (growth.size() < samples.size())
     v.notes.push_back("growth amplitude: " + std::to_string(samples.size() - growth.size()) +
                       " sample(s) have fewer than 3 rows in the window");
@@ -159,7 +172,7 @@ std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decad
     Bin b;
     b.lo = edges[k];
     b.hi = edges[k + 1];
-    std::vector<double> nb, A, E, M, D5;
+    std::vector<double> nb, A, E, M, D5, f3, f4, f5, R;
     for (const Sample& s : samples) {
       double n = 0, a = 0, e = 0, m = 0;
       int rows = 0;
@@ -185,6 +198,24 @@ std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decad
           ++lines;
         }
       if (lines) D5.push_back(d / lines);
+      int t2 = 0, t1 = 0, k3 = 0, k4 = 0, k5 = 0;
+      for (const SampleEvent& ev : s.events) {
+        if (!(ev.t_tilde >= b.lo && ev.t_tilde < b.hi)) continue;
+        if (ev.kind == "T2") {
+          ++t2;
+          k3 += ev.sides_at_ell == 3;
+          k4 += ev.sides_at_ell == 4;
+          k5 += ev.sides_at_ell == 5;
+        } else if ((ev.kind == "T1" || ev.kind == "contact") && ev.macroscopic) {
+          ++t1;
+        }
+      }
+      if (t2 > 0) {
+        f3.push_back(static_cast<double>(k3) / t2);
+        f4.push_back(static_cast<double>(k4) / t2);
+        f5.push_back(static_cast<double>(k5) / t2);
+        R.push_back(static_cast<double>(t1) / t2);
+      }
     }
     if (nb.empty()) continue;
     b.bubbles = mean_error(nb);
@@ -192,6 +223,10 @@ std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decad
     b.energy_ratio = mean_error(E);
     b.mu2 = mean_error(M);
     b.dtheta5 = mean_error(D5);
+    b.t2_3 = mean_error(f3);
+    b.t2_4 = mean_error(f4);
+    b.t2_5 = mean_error(f5);
+    b.t1_t2_ratio = mean_error(R);
     bins.push_back(b);
   }
   return bins;

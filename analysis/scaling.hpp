@@ -31,6 +31,7 @@ struct SampleClass {  // one line of structure.csv
   double t_tilde = 0;
   int n = 0;
   double p = 0, area_ratio = 0, aboav_m = 0, dtheta = 0;
+  double dadt = 0, dndt = 0, dndt_von_neumann = 0, dndt_angle = 0;
 };
 struct SampleEvent {  // one line of events.csv
   double t_tilde = 0;
@@ -50,6 +51,8 @@ struct ScalingValues {
   int64_t samples = 0;
   Estimate growth_amplitude, energy_ratio, mu2, dtheta5_exponent, aboav_a, lewis_slope, t1_t2_ratio;
   std::map<int, Estimate> p, dtheta, dtheta_scaled, t2_fraction;
+  // By n, the sample's means over the window (for Lewis, Aboav-Weaire and von Neumann plots).
+  std::map<int, Estimate> area_ratio, aboav_m, dadt, dndt, dndt_von_neumann, dndt_angle;
   int64_t t1_macro = 0, t2 = 0;  // events in the window, all samples
   std::vector<std::string> notes;  // what could not be estimated, and why
 };
@@ -59,6 +62,8 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
 struct Bin {
   double lo = 0, hi = 0;
   Estimate bubbles, mean_area, energy_ratio, mu2, dtheta5;
+  // Events in the bin, per sample: T2 fractions by sides at ell^2 (3, 4, 5) and R_T1/R_T2.
+  Estimate t2_3, t2_4, t2_5, t1_t2_ratio;
 };
 // The ensemble's rows in log-spaced bins of t~ (t~ > 0): per sample the mean of its rows in
 // the bin, then the ensemble mean and standard error.

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -76,6 +77,23 @@ double number(const std::string& s, const fs::path& file) {
   return v;
 }
 
+// section.key -> value of a run's resolved scene.ini (empty if there is none).
+std::map<std::string, std::string> scene_values(const fs::path& file) {
+  std::map<std::string, std::string> m;
+  std::ifstream in(file);
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      section = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    const size_t eq = line.find(" = ");
+    if (eq != std::string::npos) m[section + "." + line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return m;
+}
+
 Sample read_sample(const fs::path& dir) {
   Sample s;
   s.name = dir.string();
@@ -97,11 +115,14 @@ Sample read_sample(const fs::path& dir) {
     if (!t.header.empty()) {
       const size_t ct = t.column("t_tilde", file), cn = t.column("n", file), cp = t.column("p", file),
                    ca = t.column("area_ratio", file), cm = t.column("aboav_m", file),
-                   cd = t.column("dtheta", file);
+                   cd = t.column("dtheta", file), cA = t.column("dadt", file), cN = t.column("dndt", file),
+                   cv = t.column("dndt_von_neumann", file), cg = t.column("dndt_angle", file);
       for (const auto& r : t.rows) {
         if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
         s.classes.push_back({number(r[ct], file), static_cast<int>(number(r[cn], file)), number(r[cp], file),
-                             number(r[ca], file), number(r[cm], file), number(r[cd], file)});
+                             number(r[ca], file), number(r[cm], file), number(r[cd], file),
+                             number(r[cA], file), number(r[cN], file), number(r[cv], file),
+                             number(r[cg], file)});
       }
     }
   }
@@ -160,6 +181,18 @@ std::string json(const std::map<int, Estimate>& m) {
 
 std::string csv_pair(const Estimate& e) { return num(e.value) + "," + num(e.error); }
 
+// scripts/figures.py of this froth: $FROTH_SCRIPTS, else beside the source tree the binary was
+// built in (build/<preset>/app/froth), else none.
+fs::path figures_script() {
+  if (const char* env = std::getenv("FROTH_SCRIPTS")) return fs::path(env) / "figures.py";
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
+    if (fs::exists(p / "scripts" / "figures.py")) return p / "scripts" / "figures.py";
+  return {};
+}
+
 }  // namespace
 
 int cmd_analyze(const std::vector<std::string>& args) {
@@ -174,6 +207,7 @@ int cmd_analyze(const std::vector<std::string>& args) {
       ("to", po::value<double>(&to), "end of the window in t~ (default: the earliest end of a sample)")
       ("bins-per-decade", po::value<int>(&per_decade), "bins of the time series per decade of t~ (default 5)")
       ("output,o", po::value<std::string>(&out), "output directory (default: analysis)")
+      ("no-figures", "write the tables only")
       ("help,h", "this help");
   po::positional_options_description pos;
   pos.add("dirs", -1);
@@ -201,6 +235,12 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!vm.count("from")) from = to / 10.0;
   if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
   const ScalingValues v = scaling_values(samples, from, to);
+  // The model of the first sample (the figures scale the angle deviations by gamma / D).
+  const std::map<std::string, std::string> model = scene_values(fs::path(samples.front().name) / "scene.ini");
+  auto model_value = [&](const char* key) {
+    const auto it = model.find(key);
+    return it == model.end() ? std::string("null") : it->second;
+  };
   const std::vector<Bin> bins = binned_series(samples, per_decade);
 
   const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
@@ -208,6 +248,9 @@ int cmd_analyze(const std::vector<std::string>& args) {
   std::ostringstream j;
   j << "{\n  \"window\": {\"from\": " << num(from) << ", \"to\": " << num(to) << "},\n"
     << "  \"samples\": " << v.samples << ",\n"
+    << "  \"model\": {\"sigma\": " << model_value("model.sigma") << ", \"gamma\": "
+    << model_value("model.gamma") << ", \"D\": " << model_value("model.D") << ", \"rc\": "
+    << model_value("model.rc") << "},\n"
     << "  \"growth_amplitude\": " << json(v.growth_amplitude) << ",\n"
     << "  \"energy_ratio\": " << json(v.energy_ratio) << ",\n"
     << "  \"mu2\": " << json(v.mu2) << ",\n"
@@ -230,14 +273,18 @@ int cmd_analyze(const std::vector<std::string>& args) {
   write_text_atomically((dir / "analysis.json").string(), j.str());
   std::ostringstream b;
   b << "t_lo,t_hi,samples,bubbles,bubbles_err,mean_area,mean_area_err,energy_ratio,energy_ratio_err,"
-       "mu2,mu2_err,dtheta5,dtheta5_err\n";
+       "mu2,mu2_err,dtheta5,dtheta5_err,t2_3,t2_3_err,t2_4,t2_4_err,t2_5,t2_5_err,t1_t2_ratio,"
+       "t1_t2_ratio_err\n";
   for (const Bin& x : bins)
     b << num(x.lo) << ',' << num(x.hi) << ',' << x.bubbles.samples << ',' << csv_pair(x.bubbles) << ','
       << csv_pair(x.mean_area) << ',' << csv_pair(x.energy_ratio) << ',' << csv_pair(x.mu2) << ','
-      << csv_pair(x.dtheta5) << '\n';
+      << csv_pair(x.dtheta5) << ',' << csv_pair(x.t2_3) << ',' << csv_pair(x.t2_4) << ','
+      << csv_pair(x.t2_5) << ',' << csv_pair(x.t1_t2_ratio) << '\n';
   write_text_atomically((dir / "bins.csv").string(), b.str());
   std::ostringstream c;
-  c << "n,p,p_err,dtheta,dtheta_err,dtheta_scaled,dtheta_scaled_err,t2_fraction,t2_fraction_err\n";
+  c << "n,p,p_err,dtheta,dtheta_err,dtheta_scaled,dtheta_scaled_err,t2_fraction,t2_fraction_err,"
+       "area_ratio,area_ratio_err,aboav_m,aboav_m_err,dadt,dadt_err,dndt,dndt_err,"
+       "dndt_von_neumann,dndt_von_neumann_err,dndt_angle,dndt_angle_err\n";
   std::set<int> ns;
   for (const auto& [n, e] : v.p) ns.insert(n);
   for (const auto& [n, e] : v.t2_fraction) ns.insert(n);
@@ -247,7 +294,10 @@ int cmd_analyze(const std::vector<std::string>& args) {
   };
   for (int n : ns)
     c << n << ',' << csv_pair(get(v.p, n)) << ',' << csv_pair(get(v.dtheta, n)) << ','
-      << csv_pair(get(v.dtheta_scaled, n)) << ',' << csv_pair(get(v.t2_fraction, n)) << '\n';
+      << csv_pair(get(v.dtheta_scaled, n)) << ',' << csv_pair(get(v.t2_fraction, n)) << ','
+      << csv_pair(get(v.area_ratio, n)) << ',' << csv_pair(get(v.aboav_m, n)) << ','
+      << csv_pair(get(v.dadt, n)) << ',' << csv_pair(get(v.dndt, n)) << ','
+      << csv_pair(get(v.dndt_von_neumann, n)) << ',' << csv_pair(get(v.dndt_angle, n)) << '\n';
   write_text_atomically((dir / "classes.csv").string(), c.str());
 
   auto line = [](const char* name, const Estimate& e) {
@@ -270,6 +320,20 @@ int cmd_analyze(const std::vector<std::string>& args) {
   for (const std::string& note : v.notes) std::printf("  note: %s\n", note.c_str());
   std::printf("tables: %s, %s, %s\n", (dir / "analysis.json").c_str(), (dir / "bins.csv").c_str(),
               (dir / "classes.csv").c_str());
+  std::fflush(stdout);
+  if (vm.count("no-figures")) return kOk;
+  // Figures by scripts/figures.py (matplotlib); without it the tables stand alone.
+  const fs::path script = figures_script();
+  if (script.empty() || !fs::exists("/usr/bin/python3")) {
+    std::printf("figures: not made (no scripts/figures.py or no /usr/bin/python3; set FROTH_SCRIPTS "
+                "to froth's scripts folder and apt-get install python3-matplotlib)\n");
+    return kOk;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "'";
+  const int status = std::system(cmd.c_str());
+  if (status != 0)
+    std::printf("figures: not made (%s failed; it needs python3-matplotlib: apt-get install "
+                "python3-matplotlib); the tables are written\n", script.c_str());
   return kOk;
 }
 

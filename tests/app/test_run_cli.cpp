@@ -439,7 +439,7 @@ TEST(Ensemble, RunsEverySampleWithItsOwnRecordedSeed) {
   EXPECT_EQ(seeds.size(), 3u);
   // The analysis of the ensemble: every key with value, error and samples.
   {
-    const std::string cmd = std::string(FROTH_EXE) + " analyze " + dir.file("ens") + " -o " +
+    const std::string cmd = std::string(FROTH_EXE) + " analyze --no-figures " + dir.file("ens") + " -o " +
                             dir.file("ana") + " > " + dir.file("a.txt") + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir.file("a.txt"));
     const std::string a = slurp(dir.file("ana/analysis.json"));

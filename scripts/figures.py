@@ -1,0 +1,172 @@
+#!/usr/bin/python3
+"""Figures of a froth analysis (the tables `froth analyze` writes), as PNG and SVG in the
+analysis directory. Called by `froth analyze`; by hand:
+
+  scripts/figures.py ANALYSIS_DIR
+
+Needs Debian's python3-matplotlib for /usr/bin/python3. Every ensemble point carries its
+standard error across samples as an error bar (none where one sample gives it).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    sys.exit("figures.py: matplotlib is missing for /usr/bin/python3 "
+             "(apt-get install python3-matplotlib); the tables are written all the same")
+
+
+def table(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+
+    def value(x):
+        return float("nan") if x in ("", "null") else float(x)
+
+    return {k: [value(r[k]) for r in rows] for k in (rows[0] if rows else [])}
+
+
+def errorbar(ax, x, y, e, **kw):
+    e = [0.0 if math.isnan(v) else v for v in e]
+    ax.errorbar(x, y, yerr=e, fmt=kw.pop("fmt", "o"), ms=4, capsize=2, **kw)
+
+
+def save(fig, out, name):
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=110)
+    plt.close(fig)
+    return name
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    out = sys.argv[1]
+    with open(os.path.join(out, "analysis.json")) as f:
+        a = json.load(f)
+    b = table(os.path.join(out, "bins.csv"))
+    c = table(os.path.join(out, "classes.csv"))
+    t = [math.sqrt(lo * hi) for lo, hi in zip(b["t_lo"], b["t_hi"])]
+    lo, hi = a["window"]["from"], a["window"]["to"]
+    title = f"{a['samples']} samples; window t~ in [{lo:.3g}, {hi:.3g}]"
+    made = []
+
+    def val(key):
+        v = a.get(key, {})
+        return v.get("value"), v.get("error")
+
+    # <A> against t~ (linear axes: the scaling state is a straight line), with the fit.
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    errorbar(ax, t, b["mean_area"], b["mean_area_err"], label="ensemble, binned")
+    g, ge = val("growth_amplitude")
+    win = [(x, y) for x, y in zip(t, b["mean_area"]) if lo <= x <= hi and not math.isnan(y)]
+    if g is not None and len(win) >= 2:
+        mx = sum(x for x, _ in win) / len(win)
+        my = sum(y for _, y in win) / len(win)
+        xs = [lo, hi]
+        ax.plot(xs, [my + g * (x - mx) for x in xs], "k-",
+                label=f"slope {g:.4g} ± {ge if ge is not None else float('nan'):.2g}")
+    ax.axvspan(lo, hi, color="0.9", zorder=0)
+    ax.set_xlabel("t~ = t D sigma")
+    ax.set_ylabel("<A>")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
+    made.append(save(fig, out, "mean_area"))
+
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    errorbar(ax, t, b["bubbles"], b["bubbles_err"])
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("t~")
+    ax.set_ylabel("N (bubbles)")
+    ax.set_title(title, fontsize=9)
+    made.append(save(fig, out, "bubbles"))
+
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    errorbar(ax, t, b["energy_ratio"], b["energy_ratio_err"], label="E / E_hex")
+    errorbar(ax, t, b["mu2"], b["mu2_err"], fmt="s", label="mu2")
+    ax.axvspan(lo, hi, color="0.9", zorder=0)
+    ax.set_xscale("log")
+    ax.set_xlabel("t~")
+    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=9)
+    made.append(save(fig, out, "energy_mu2"))
+
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for n, fmt in ((3, "o"), (4, "s"), (5, "^")):
+        errorbar(ax, t, b[f"t2_{n}"], b[f"t2_{n}_err"], fmt=fmt, label=f"T2_{n} fraction")
+    errorbar(ax, t, b["t1_t2_ratio"], b["t1_t2_ratio_err"], fmt="D", label="R_T1 / R_T2")
+    ax.set_xscale("log")
+    ax.set_xlabel("t~")
+    ax.legend(fontsize=8)
+    ax.set_title(title + " (sides at ell^2; bins without T2s left out)", fontsize=8)
+    made.append(save(fig, out, "events"))
+
+    gamma, D = a["model"].get("gamma"), a["model"].get("D")
+    scale = gamma / D if gamma and D else 1.0
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    y = [v * scale for v in b["dtheta5"]]
+    e = [v * scale for v in b["dtheta5_err"]]
+    errorbar(ax, t, y, e, label="|<Delta theta_5>| gamma / D")
+    pts = [(x, v) for x, v in zip(t, y) if lo <= x <= hi and v > 0]
+    if pts:
+        x0, y0 = pts[len(pts) // 2]
+        xs = [min(t), max(t)]
+        ax.plot(xs, [y0 * (x / x0) ** -0.5 for x in xs], "k--", label="t~^(-1/2)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("t~")
+    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=9)
+    made.append(save(fig, out, "dtheta5"))
+
+    n = c["n"]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    errorbar(ax, n, c["dtheta_scaled"], c["dtheta_scaled_err"])
+    ax.axhline(0, color="0.6", lw=0.8)
+    ax.set_xlabel("n (sides)")
+    ax.set_ylabel("<Delta theta_n> / |<Delta theta_5>|")
+    ax.set_title(title, fontsize=9)
+    made.append(save(fig, out, "dtheta_scaled"))
+
+    fig, axs = plt.subplots(1, 3, figsize=(12, 4))
+    errorbar(axs[0], n, c["p"], c["p_err"])
+    axs[0].set_xlabel("n")
+    axs[0].set_ylabel("p(n)")
+    errorbar(axs[1], n, c["area_ratio"], c["area_ratio_err"])
+    axs[1].set_xlabel("n")
+    axs[1].set_ylabel("<A_n> / <A> (Lewis)")
+    errorbar(axs[2], n, [k * m for k, m in zip(n, c["aboav_m"])],
+             [k * m for k, m in zip(n, c["aboav_m_err"])])
+    aw, awe = val("aboav_a")
+    axs[2].set_xlabel("n")
+    axs[2].set_ylabel("n m(n) (Aboav-Weaire)")
+    if aw is not None:
+        axs[2].set_title(f"a = {aw:.3g} ± {awe if awe is not None else float('nan'):.2g}", fontsize=9)
+    fig.suptitle(title, fontsize=9)
+    made.append(save(fig, out, "structure"))
+
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    errorbar(ax, n, c["dndt"], c["dndt_err"], label="measured <dN/dt>_n")
+    ax.plot(n, c["dndt_von_neumann"], "k-", label="von Neumann D sigma (pi/3)(n-6)")
+    errorbar(ax, n, c["dndt_angle"], c["dndt_angle_err"], fmt="x", label="angle-corrected")
+    errorbar(ax, n, c["dadt"], c["dadt_err"], fmt="s", mfc="none", label="measured <dA/dt>_n")
+    ax.axhline(0, color="0.6", lw=0.8)
+    ax.set_xlabel("n (sides)")
+    ax.set_ylabel("rate")
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=9)
+    made.append(save(fig, out, "von_neumann"))
+    print("figures: " + ", ".join(os.path.join(out, m + ".png") for m in made))
+
+
+if __name__ == "__main__":
+    main()
