@@ -22,7 +22,10 @@ void ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) 
     f.x[v] = x;
     f.y[v] = y;
   };
-  VertexMotion* m = motion_ && motion_->path.size() == static_cast<size_t>(V) ? motion_ : nullptr;
+  VertexMotion* m = motion_ && motion_->path.size() == static_cast<size_t>(V) &&
+                            motion_->block_over.size() == VertexMotion::blocks(V)
+                        ? motion_
+                        : nullptr;
   int64_t over = 0;
   // The path of one step, bounded by (|vx| + |vy|) dt >= |v| dt (no square root: it cost more
   // than the screen's rechecks that the looser bound adds), rounded up: a few roundings of
@@ -34,12 +37,22 @@ void ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) 
     if (m) {
       double* path = m->path.data();
       const float* limit = m->limit.data();
+      uint8_t* block_over = m->block_over.data();
+      const int32_t K = VertexMotion::kBlock, blocks = static_cast<int32_t>(VertexMotion::blocks(V));
 #pragma omp for schedule(static) nowait reduction(+ : over)
-      for (int32_t v = 0; v < V; ++v) {
-        move(v);
-        const double p = path[v] + step * (std::fabs(r.vx[v]) + std::fabs(r.vy[v])) + rounding;
-        path[v] = p;
-        over += p > static_cast<double>(limit[v]);
+      for (int32_t blk = 0; blk < blocks; ++blk) {
+        const int32_t end = std::min(V, (blk + 1) * K);
+        int64_t local = 0;
+        for (int32_t v = blk * K; v < end; ++v) {
+          move(v);
+          const double p = path[v] + step * (std::fabs(r.vx[v]) + std::fabs(r.vy[v])) + rounding;
+          path[v] = p;
+          local += p > static_cast<double>(limit[v]);
+        }
+        if (local) {
+          block_over[blk] = 1;
+          over += local;
+        }
       }
     } else {
 #pragma omp for schedule(static) nowait

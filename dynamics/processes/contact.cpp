@@ -254,6 +254,7 @@ bool ContactScreen::full_check(const Froth& f, Contact& c) {
   ref_.assign(2 * static_cast<size_t>(E), 0.0);
   motion_.path.assign(V, 0.0);
   motion_.limit.assign(V, 0.0f);
+  motion_.block_over.assign(VertexMotion::blocks(V), 0);
   motion_.over = 0;
   for (int32_t e = 0; e < E; ++e) reset_envelope(f, e);
   stamp_ = f.topology.value();
@@ -278,7 +279,8 @@ bool ContactScreen::sized_for(const Froth& f) const {
          ref_.size() == 2 * static_cast<size_t>(f.num_films()) &&
          budget_.size() == static_cast<size_t>(f.num_bubbles()) &&
          motion_.path.size() == static_cast<size_t>(f.num_vertices()) &&
-         motion_.limit.size() == static_cast<size_t>(f.num_vertices());
+         motion_.limit.size() == static_cast<size_t>(f.num_vertices()) &&
+         motion_.block_over.size() == VertexMotion::blocks(f.num_vertices());
 }
 
 bool ContactScreen::recheck_todo(const Froth& f, Contact& c) {
@@ -319,6 +321,8 @@ bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, 
       budget_.pop_back();
     }
   }
+  // Fewer vertices may mean fewer blocks; a flag kept on a block is only a look too many.
+  motion_.block_over.resize(VertexMotion::blocks(motion_.path.size()));
   if (!sized_for(f)) {
     stamp_ = 0;
     return false;
@@ -347,10 +351,16 @@ bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c
       todo_.push_back(f.he_bubble[2 * e + 1]);
     }
   if (motion_.over > 0) {
-    const int32_t V = f.num_vertices();
-    for (int32_t v = 0; v < V; ++v)
-      if (motion_.path[v] > static_cast<double>(motion_.limit[v]))
-        for (int j = 0; j < 3; ++j) todo_.push_back(f.he_bubble[f.vertex_he[3 * v + j]]);
+    // Only the blocks the integrator flagged hold vertices past their limit.
+    const int32_t V = f.num_vertices(), K = VertexMotion::kBlock;
+    for (size_t blk = 0; blk < motion_.block_over.size(); ++blk) {
+      if (!motion_.block_over[blk]) continue;
+      motion_.block_over[blk] = 0;
+      const int32_t end = std::min<int32_t>(V, static_cast<int32_t>(blk + 1) * K);
+      for (int32_t v = static_cast<int32_t>(blk) * K; v < end; ++v)
+        if (motion_.path[v] > static_cast<double>(motion_.limit[v]))
+          for (int j = 0; j < 3; ++j) todo_.push_back(f.he_bubble[f.vertex_he[3 * v + j]]);
+    }
     motion_.over = 0;
   }
   if (todo_.empty()) return false;

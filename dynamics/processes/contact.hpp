@@ -74,6 +74,11 @@ struct VertexMotion {
   std::vector<float> limit;   // path at which a bubble at this vertex is due for a check
                               // (rounded down; a float is read faster than a double)
   int64_t over = 0;           // vertices past their limit after the last step
+  // Blocks of kBlock vertices holding one past its limit (set by the integrator per block,
+  // so the screen looks only there instead of scanning every vertex).
+  static constexpr int32_t kBlock = 256;
+  std::vector<uint8_t> block_over;
+  static size_t blocks(size_t vertices) { return (vertices + kBlock - 1) / kBlock; }
 };
 
 constexpr int kMaxChain = 3;
