@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
-# The main job on a small default scene: set up (packages + build), then run
-# data/scenes/demo.ini (1000 bubbles coarsening, about 10 s) into runs/demo/, validate its
-# final froth and draw it (runs/demo/final.svg and final.png).
+# The main job on a small default scene: set up (packages + build), then run a small ensemble
+# that coarsens through T1s and T2s (data/scenes/demo_ensemble.ini: 6 samples of 300 random
+# bubbles down to 30 with the reference model, 2 at a time, about 2 minutes here) into
+# runs/demo/, analyse it (scaling values with errors, figures in runs/demo/analysis/), and
+# validate and draw the final froth of its first sample.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 froth=build/release/app/froth
-"$froth" run data/scenes/demo.ini -o runs/demo --force
-"$froth" validate runs/demo/final.h5
-"$froth" export runs/demo/final.h5 --format svg -o runs/demo/final.svg --force
+"$froth" ensemble data/scenes/demo_ensemble.ini --samples 6 --jobs 2 -o runs/demo
+"$froth" analyze runs/demo -o runs/demo/analysis
+"$froth" validate runs/demo/sample_000/final.h5
+"$froth" export runs/demo/sample_000/final.h5 --format svg -o runs/demo/final.svg --force
 if command -v rsvg-convert >/dev/null; then
   rsvg-convert runs/demo/final.svg -o runs/demo/final.png
-  echo "picture: runs/demo/final.png"
+  echo "picture of a coarsened froth: runs/demo/final.png"
 fi
+echo "scaling table: runs/demo/analysis/analysis.json; figures: runs/demo/analysis/*.png"
