@@ -65,6 +65,27 @@ bool TopologyEngine::local_valid(const Froth& f, const std::vector<int32_t>& tou
   return false;
 }
 
+bool TopologyEngine::finish_try(Froth& f, const std::vector<int32_t>& touched, EventKind kind,
+                                int64_t id, std::string& why) {
+  f.topology.renew();
+  changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
+  if (veto_ && veto_(kind, id)) {
+    why = "vetoed by a test";
+    return false;
+  }
+  return local_valid(f, touched, why);
+}
+
+template <class Impl>
+bool TopologyEngine::process(const Froth& f, Impl&& impl) {
+  if (use_index_ && !index_.built()) index_.build(f);  // before any edit of this state
+  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
+  const bool ok = impl();
+  undo_.clear();
+  if (ok) touch_index(f, log_v, log_m);
+  return ok;
+}
+
 void TopologyEngine::touch_index(const Froth& f, size_t vertices_from, size_t moves_from) {
   if (!index_.built()) return;
   for (size_t i = vertices_from; i < changes_.vertices.size(); ++i) {
@@ -258,23 +279,12 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
     return false;
   }
   reverted = pair == 0 || pair == 2;  // the pair {a2, a1} or {b2, b1}: the old topology
-  f.topology.renew();
-  changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
-  if (veto_ && veto_(EventKind::T1, id)) {
-    why = "vetoed by a test";
-    return false;
-  }
-  return local_valid(f, touched, why);
+  return finish_try(f, touched, EventKind::T1, id, why);
 }
 
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
                         std::string& why, const std::array<int32_t, 2>* walls) {
-  if (use_index_ && !index_.built()) index_.build(f);  // before any edit of this state
-  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
-  const bool ok = t1_impl(f, e, ell2, events, why, walls);
-  undo_.clear();
-  if (ok) touch_index(f, log_v, log_m);
-  return ok;
+  return process(f, [&] { return t1_impl(f, e, ell2, events, why, walls); });
 }
 
 bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
@@ -407,23 +417,12 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
   std::sort(dead_e.rbegin(), dead_e.rend());
   for (int32_t e : dead_e) changes_.moves.push_back({'e', remove_film(f, e, undo_), e});
   changes_.moves.push_back({'b', remove_bubble(f, b, undo_), b});
-  f.topology.renew();
-  changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
-  if (veto_ && veto_(EventKind::T2, id)) {
-    why = "vetoed by a test";
-    return false;
-  }
-  return local_valid(f, touched, why);
+  return finish_try(f, touched, EventKind::T2, id, why);
 }
 
 bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
                         std::string& why) {
-  if (use_index_ && !index_.built()) index_.build(f);  // before any edit of this state
-  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
-  const bool ok = t2_impl(f, b, ell2, events, why, 0);
-  undo_.clear();
-  if (ok) touch_index(f, log_v, log_m);
-  return ok;
+  return process(f, [&] { return t2_impl(f, b, ell2, events, why, 0); });
 }
 
 bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,

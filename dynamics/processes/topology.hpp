@@ -133,6 +133,13 @@ class TopologyEngine {
   bool local_valid(const Froth& f, const std::vector<int32_t>& touched, std::string& why);
   // After a process: the films it changed go into the index (from changes_ since the marks).
   void touch_index(const Froth& f, size_t vertices_from, size_t moves_from);
+  // The end of every try: the edits logged, the test veto, the local exact check.
+  bool finish_try(Froth& f, const std::vector<int32_t>& touched, EventKind kind, int64_t id,
+                  std::string& why);
+  // One public process: the index built for this state if due, impl() run, the undo log
+  // cleared, the films it changed touched in the index.
+  template <class Impl>
+  bool process(const Froth& f, Impl&& impl);
 };
 
 // Compaction after a T2: removes an element no live element refers to, moving the last one
