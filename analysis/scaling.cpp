@@ -155,6 +155,12 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
                       "R_T1/R_T2 mean little");
   if (samples.size() < 2)
     v.notes.push_back("one sample: no error bars (an ensemble gives them)");
+  size_t without = 0;
+  for (const Sample& s : samples) without += s.classes.empty();
+  if (without > 0)
+    v.notes.push_back(std::to_string(without) + " sample(s) have no structure.csv (runs made before "
+                      "froth measured it): p(n), angle deviations, Lewis and Aboav-Weaire come "
+                      "from the others only");
   return v;
 }
 

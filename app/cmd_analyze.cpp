@@ -6,6 +6,8 @@
 //   OUT/classes.csv     per side number in the window: p(n), <Delta_theta_n>, the scaled
 //                       deviation and the T2 fraction, each with its error
 #include <algorithm>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -331,9 +333,13 @@ int cmd_analyze(const std::vector<std::string>& args) {
   }
   const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "'";
   const int status = std::system(cmd.c_str());
-  if (status != 0)
-    std::printf("figures: not made (%s failed; it needs python3-matplotlib: apt-get install "
-                "python3-matplotlib); the tables are written\n", script.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == 3)
+    std::printf("figures: not made: they need matplotlib (apt-get install python3-matplotlib); "
+                "the tables are written\n");
+  else if (code != 0)
+    std::printf("figures: %s failed (status %d, its message above); the tables are written\n",
+                script.c_str(), code);
   return kOk;
 }
 

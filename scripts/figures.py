@@ -19,8 +19,9 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 except ImportError:
-    sys.exit("figures.py: matplotlib is missing for /usr/bin/python3 "
-             "(apt-get install python3-matplotlib); the tables are written all the same")
+    print("figures.py: matplotlib is missing for /usr/bin/python3 "
+          "(apt-get install python3-matplotlib); the tables are written all the same", file=sys.stderr)
+    sys.exit(3)  # froth analyze tells the user how to get the figures
 
 
 def table(path):
@@ -36,6 +37,11 @@ def table(path):
 def errorbar(ax, x, y, e, **kw):
     e = [0.0 if math.isnan(v) else v for v in e]
     ax.errorbar(x, y, yerr=e, fmt=kw.pop("fmt", "o"), ms=4, capsize=2, **kw)
+
+
+def some(values):
+    """Whether any value is a finite positive-or-negative number (a figure has data)."""
+    return any(not math.isnan(v) for v in values)
 
 
 def save(fig, out, name):
@@ -100,18 +106,29 @@ def main():
     ax.set_title(title, fontsize=9)
     made.append(save(fig, out, "energy_mu2"))
 
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
     for n, fmt in ((3, "o"), (4, "s"), (5, "^")):
-        errorbar(ax, t, b[f"t2_{n}"], b[f"t2_{n}_err"], fmt=fmt, label=f"T2_{n} fraction")
-    errorbar(ax, t, b["t1_t2_ratio"], b["t1_t2_ratio_err"], fmt="D", label="R_T1 / R_T2")
-    ax.set_xscale("log")
-    ax.set_xlabel("t~")
-    ax.legend(fontsize=8)
-    ax.set_title(title + " (sides at ell^2; bins without T2s left out)", fontsize=8)
+        errorbar(axs[0], t, b[f"t2_{n}"], b[f"t2_{n}_err"], fmt=fmt, label=f"T2_{n}")
+    axs[0].set_ylim(-0.02, 1.02)
+    axs[0].set_ylabel("fraction of T2s (sides at ell^2)")
+    errorbar(axs[1], t, b["t1_t2_ratio"], b["t1_t2_ratio_err"], fmt="D", color="C3")
+    axs[1].set_ylabel("R_T1 / R_T2 (macroscopic T1s per T2)")
+    for ax in axs:
+        ax.set_xscale("log")
+        ax.set_xlabel("t~")
+        ax.axvspan(lo, hi, color="0.9", zorder=0)
+    axs[0].legend(fontsize=8)
+    fig.suptitle(title + " (bins without T2s left out)", fontsize=9)
     made.append(save(fig, out, "events"))
 
     gamma, D = a["model"].get("gamma"), a["model"].get("D")
     scale = gamma / D if gamma and D else 1.0
+    n = c.get("n", [])
+    if not some(b["dtheta5"]) or not n:
+        # Runs made before structure.csv existed: no angle deviations or structure laws.
+        print("figures: no structure by side number in these runs: only the time series drawn")
+        print("figures: " + ", ".join(os.path.join(out, m + ".png") for m in made))
+        return
     fig, ax = plt.subplots(figsize=(6, 4.2))
     y = [v * scale for v in b["dtheta5"]]
     e = [v * scale for v in b["dtheta5_err"]]
@@ -128,7 +145,6 @@ def main():
     ax.set_title(title, fontsize=9)
     made.append(save(fig, out, "dtheta5"))
 
-    n = c["n"]
     fig, ax = plt.subplots(figsize=(6, 4.2))
     errorbar(ax, n, c["dtheta_scaled"], c["dtheta_scaled_err"])
     ax.axhline(0, color="0.6", lw=0.8)
