@@ -523,6 +523,55 @@ TEST(Topology, EveryKindOfFailedProcessLeavesTheFrothByteForByte) {
   }
 }
 
+TEST(Topology, ForcedProcessesOnALargeFrothWithTheIndexEqualTheScan) {
+  // 10^5 bubbles with K films squeezed below rc, spread over the froth (as froth_bench_process
+  // does), then K forced T1s through one engine as one step's processes: with the spatial
+  // index (begin_processes) and without it (every check scans the froth), the froths must be
+  // the same byte for byte, and valid. Then 1000 such processes with the index, validated.
+  Froth base = test::random_froth(100000, 3);
+  auto squeeze = [](Froth& f, int32_t K) {
+    std::vector<int32_t> films;
+    const int32_t E = f.num_films();
+    for (int32_t k = 0; k < K; ++k) {
+      const int32_t e = static_cast<int32_t>(static_cast<int64_t>(k) * E / K);
+      const int32_t u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+      const Vec2 c = f.chord(2 * e), mid = f.pos(u) + 0.5 * c, half = (0.0025 / norm(c)) * c;
+      const Vec2 pu = f.box.wrap(mid - half), pv = f.box.wrap(mid + half);
+      f.x[u] = pu.x, f.y[u] = pu.y, f.x[v] = pv.x, f.y[v] = pv.y;
+      films.push_back(e);
+    }
+    return films;
+  };
+  auto run_all = [](Froth& f, const std::vector<int32_t>& films, bool indexed) {
+    TopologyEngine topo(ModelParams{});
+    std::vector<TopoEvent> ev;
+    std::string why;
+    int64_t done = 0;
+    if (indexed) topo.begin_processes();
+    for (int32_t e : films) {
+      if (e >= f.num_films() || norm(f.chord(2 * e)) >= 0.01) continue;  // gone in a T2
+      done += topo.t1(f, e, 0.1, ev, why);
+      topo.changes().clear();
+    }
+    if (indexed) topo.end_processes();
+    return done;
+  };
+  {
+    Froth a = base;
+    const std::vector<int32_t> films = squeeze(a, 100);
+    Froth b = a;
+    const int64_t na = run_all(a, films, true), nb = run_all(b, films, false);
+    EXPECT_EQ(na, nb);
+    EXPECT_GT(na, 90);
+    EXPECT_EQ(image(a), image(b));
+    ASSERT_TRUE(validate(a).valid()) << problems(validate(a));
+  }
+  Froth f = base;
+  const std::vector<int32_t> films = squeeze(f, 1000);
+  EXPECT_GT(run_all(f, films, true), 950);
+  EXPECT_TRUE(validate(f).valid()) << problems(validate(f));
+}
+
 TEST(Topology, AFailedRetryAfterItsTriangleBringsTheTriangleBack) {
   // A T2 that fails makes a neighbouring triangle vanish first and retries. If the retry
   // fails as well, the froth must be as it was: the triangle back (before the undo log, one
