@@ -24,6 +24,7 @@
 
 #include "analysis/scaling.hpp"
 #include "app/cli.hpp"
+#include "app/run_files.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
 
@@ -31,11 +32,6 @@ namespace froth::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out;
@@ -149,7 +145,7 @@ std::vector<fs::path> run_dirs(const fs::path& p) {
     std::vector<fs::path> out;
     for (const auto& entry : fs::directory_iterator(p))
       if (entry.is_directory() && entry.path().filename().string().rfind("sample_", 0) == 0 &&
-          slurp(entry.path() / "summary.json").find("\"status\": \"finished\"") != std::string::npos)
+          run_status(entry.path()) == "finished")
         out.push_back(entry.path());
     std::sort(out.begin(), out.end());
     if (out.empty()) throw InputError(p.string() + ": an ensemble with no finished sample yet");

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "app/cli.hpp"
+#include "app/run_files.hpp"
 #include "app/run_lock.hpp"
 #include "app/scene.hpp"
 #include "geometry/errors.hpp"
@@ -53,29 +54,14 @@ uint64_t sample_seed(uint64_t base, int64_t k) {
   return z >> 11;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 std::string sample_name(int64_t k) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "sample_%03lld", static_cast<long long>(k));
   return buf;
 }
 
-// "finished", "failed", "interrupted", ... from a run directory's summary.json; "" if none.
-std::string run_status(const fs::path& dir) {
-  const std::string s = slurp(dir / "summary.json");
-  const std::string key = "\"status\": \"";
-  const size_t a = s.find(key);
-  if (a == std::string::npos) return "";
-  const size_t b = s.find('"', a + key.size());
-  return b == std::string::npos ? "" : s.substr(a + key.size(), b - a - key.size());
-}
-
 double run_wall(const fs::path& dir) {
-  const std::string s = slurp(dir / "summary.json");
+  const std::string s = read_text(dir / "summary.json");
   const size_t a = s.find("\"wall_s\": ");
   return a == std::string::npos ? 0.0 : std::strtod(s.c_str() + a + 10, nullptr);
 }
@@ -151,7 +137,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
   const std::string resolved = resolved_ini(scene);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(dir.string() + " exists and is not a directory");
   if (fs::exists(dir / "ensemble.json")) {
-    if (slurp(dir / "scene.ini") != resolved)
+    if (read_text(dir / "scene.ini") != resolved)
       throw InputError(dir.string() + " holds an ensemble of another scene (its scene.ini differs); "
                        "use another -o, or the same scene and --set values");
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
