@@ -12,19 +12,29 @@
 // directory's lock, and the ensemble holds DIR's, so no sample ever runs twice at once.
 // SIGINT or SIGTERM reach the running samples, which checkpoint and stop; the ensemble then
 // exits 3 and continues when run again.
+//
+// On a cluster, `--emit slurm` prepares DIR the same way and writes DIR/ensemble.sbatch, a
+// Slurm job array with one task per unfinished sample. Each task runs `froth ensemble ...
+// --sample K`: that one sample, in the foreground, without DIR's lock (the tasks share DIR;
+// the sample's own run lock keeps a sample from running twice). Slurm sends the task SIGTERM
+// shortly before its time limit and on preemption, the sample checkpoints, and a requeued or
+// resubmitted task resumes it. The analysis is `froth analyze DIR`, as for a local ensemble.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -97,13 +107,100 @@ pid_t start(const std::vector<std::string>& args, const fs::path& log) {
   return pid;
 }
 
+// True for values that go into an #SBATCH line as they are.
+bool sbatch_safe(const std::string& v) {
+  for (char c : v)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && !std::strchr("-_:.,", c)) return false;
+  return true;
+}
+
+// A word for bash, in single quotes.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// "0-3,5,7-9" for Slurm's --array.
+std::string array_spec(const std::vector<int64_t>& ks) {
+  std::string spec;
+  for (size_t i = 0; i < ks.size();) {
+    size_t j = i;
+    while (j + 1 < ks.size() && ks[j + 1] == ks[j] + 1) ++j;
+    if (!spec.empty()) spec += ',';
+    spec += std::to_string(ks[i]);
+    if (j > i) spec += '-' + std::to_string(ks[j]);
+    i = j + 1;
+  }
+  return spec;
+}
+
+struct SlurmOptions {
+  std::string time, partition, mem;
+  int threads = 1;  // the scene's integrator.threads (0: all the task's CPUs)
+};
+
+// Writes DIR/ensemble.sbatch: a job array of the samples not yet finished (or failed).
+int emit_slurm(const fs::path& dir, int64_t samples, const SlurmOptions& so) {
+  std::vector<int64_t> left;
+  for (int64_t k = 0; k < samples; ++k) {
+    const std::string st = run_status(dir / sample_name(k));
+    if (st != "finished" && st != "failed") left.push_back(k);
+  }
+  const fs::path abs = fs::absolute(dir).lexically_normal();
+  const fs::path script = abs / "ensemble.sbatch";
+  if (left.empty()) {
+    std::cout << dir.string() << ": every sample has finished or failed; nothing to submit "
+              << "(froth analyze " << dir.string() << ")\n";
+    std::error_code ec;
+    fs::remove(script, ec);
+    return kOk;
+  }
+  fs::create_directories(abs / "slurm");
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
+  std::ostringstream b;
+  b << "#!/bin/bash\n"
+    << "# froth ensemble " << abs.string() << " as a Slurm job array: one task per sample not yet\n"
+    << "# finished, written by froth ensemble --emit slurm. Submit: sbatch " << script.string() << "\n"
+    << "# A task at its time limit or preempted gets SIGTERM 120 s before it is killed; its sample\n"
+    << "# checkpoints, and the requeued or resubmitted task resumes it. Finished samples are never\n"
+    << "# run again. When the array is done: froth analyze " << abs.string() << "\n"
+    << "#SBATCH --job-name=froth-" << abs.filename().string() << "\n"
+    << "#SBATCH --array=" << array_spec(left) << "\n"
+    << "#SBATCH --output=" << (abs / "slurm" / "sample_%3a.out").string() << "\n"
+    << "#SBATCH --open-mode=append\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=" << (so.threads > 0 ? so.threads : 1) << "\n"
+    << "#SBATCH --mem=" << so.mem << "\n";
+  if (!so.time.empty()) b << "#SBATCH --time=" << so.time << "\n";
+  if (!so.partition.empty()) b << "#SBATCH --partition=" << so.partition << "\n";
+  b << "#SBATCH --requeue\n"
+    << "#SBATCH --signal=B:TERM@120\n";
+  if (so.threads == 0) b << "export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}\n";
+  b << "echo \"froth: sample $SLURM_ARRAY_TASK_ID, attempt $((${SLURM_RESTART_COUNT:-0} + 1)), on $(hostname), "
+       "$(date -u +%FT%TZ)\"\n";
+  b << "exec " << shell_quote(exe) << " ensemble " << shell_quote((abs / "scene.ini").string())
+    << " --samples " << samples << " -o " << shell_quote(abs.string())
+    << " --sample \"$SLURM_ARRAY_TASK_ID\"\n";
+  write_text_atomically(script.string(), b.str());
+  fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                  fs::perm_options::add);
+  std::cout << script.string() << ": a job array of " << left.size() << " of " << samples
+            << " samples; submit it with\n  sbatch " << script.string() << "\nand when it is done: froth analyze "
+            << dir.string() << "\n";
+  if (left.back() >= 1000)
+    std::cout << "(array indices reach " << left.back() << ": Slurm's MaxArraySize must exceed that)\n";
+  return kOk;
+}
+
 }  // namespace
 
 int cmd_ensemble(const std::vector<std::string>& args) {
   std::string scene_file, out;
   std::vector<std::string> sets;
-  int64_t samples = 0;
+  int64_t samples = 0, only = -1;
   int jobs = 1;
+  std::string emit, slurm_time, partition, mem;
   po::options_description o("ensemble options");
   o.add_options()
       ("scene", po::value<std::string>(&scene_file), "scene file (INI)")
@@ -112,6 +209,11 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       ("output,o", po::value<std::string>(&out), "ensemble directory (default: runs/<scene name>_ensemble)")
       ("set", po::value<std::vector<std::string>>(&sets)->composing(),
        "override a scene key for every sample: --set section.key=value (repeatable)")
+      ("emit", po::value<std::string>(&emit), "write a batch script instead of running: slurm")
+      ("time", po::value<std::string>(&slurm_time), "with --emit slurm: time limit of each task (sbatch --time, e.g. 2:00:00)")
+      ("partition", po::value<std::string>(&partition), "with --emit slurm: partition (sbatch --partition)")
+      ("mem", po::value<std::string>(&mem), "with --emit slurm: memory of each task (sbatch --mem, e.g. 2G; default 1G)")
+      ("sample", po::value<int64_t>(&only), "run only sample K (0-based), in the foreground: what each Slurm task runs")
       ("help,h", "this help");
   po::positional_options_description pos;
   pos.add("scene", 1);
@@ -123,11 +225,23 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       "directory DIR/sample_NNN. The same command again continues an interrupted ensemble:\n"
       "finished samples are kept, interrupted ones resume, a larger K adds samples.\n"
       "Exit status: 0 every sample finished, 1 a sample failed (see its log), 2 bad input,\n"
-      "3 interrupted (SIGINT/SIGTERM reach the samples, which checkpoint): run it again.\n";
+      "3 interrupted (SIGINT/SIGTERM reach the samples, which checkpoint): run it again.\n"
+      "On a cluster: --emit slurm [--time T] [--partition P] [--mem M] writes DIR/ensemble.sbatch,\n"
+      "a Slurm job array of the unfinished samples (submit it with sbatch; submit it again after\n"
+      "time limits to continue), then froth analyze DIR.\n";
   if (!parse(args, o, pos, vm, usage)) return kOk;
   if (scene_file.empty()) throw InputError("no scene file given (see --help)");
   if (samples < 1 || samples > 100000) throw InputError("--samples must be between 1 and 100000");
   if (jobs < 1 || jobs > 1024) throw InputError("--jobs must be between 1 and 1024");
+  if (!emit.empty() && emit != "slurm") throw InputError("--emit: unknown batch system '" + emit + "' (known: slurm)");
+  if (emit.empty() && !(slurm_time.empty() && partition.empty() && mem.empty()))
+    throw InputError("--time, --partition and --mem go with --emit slurm");
+  if (!emit.empty() && only >= 0) throw InputError("--emit and --sample do not go together");
+  if (vm.count("sample") && (only < 0 || only >= samples))
+    throw InputError("--sample must be between 0 and --samples - 1");
+  for (const std::string* v : {&slurm_time, &partition, &mem})
+    if (!sbatch_safe(*v))
+      throw InputError("--time, --partition and --mem take letters, digits and - _ : . , only");
   Scene scene = load_scene(scene_file, sets);
   if (!scene.input.empty())
     throw InputError("froth.input is set: every sample would start from the same froth (an "
@@ -143,11 +257,17 @@ int cmd_ensemble(const std::vector<std::string>& args) {
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
     throw InputError(dir.string() + " exists and is not an ensemble directory; use another -o");
   }
+  const bool task = only >= 0;
+  if (task && !fs::exists(dir / "ensemble.json"))
+    throw InputError(dir.string() + " holds no ensemble; --sample runs one sample of an ensemble "
+                     "prepared by --emit slurm (or by a local froth ensemble)");
   fs::create_directories(dir);
-  const RunLock lock(dir, "froth ensemble");
-  write_text_atomically((dir / "scene.ini").string(), resolved);
+  // The tasks of a Slurm array share DIR; each one's sample lock keeps samples apart.
+  std::optional<RunLock> lock;
+  if (!task) lock.emplace(dir, "froth ensemble");
   const uint64_t base = scene.generate.seed;
-  {
+  if (!task) {
+    write_text_atomically((dir / "scene.ini").string(), resolved);
     std::ostringstream j;
     j << "{\n  \"scene\": \"scene.ini\",\n  \"base_seed\": " << base << ",\n  \"samples\": " << samples
       << ",\n  \"seeds\": [";
@@ -157,12 +277,17 @@ int cmd_ensemble(const std::vector<std::string>& args) {
     j << "]\n}\n";
     write_text_atomically((dir / "ensemble.json").string(), j.str());
   }
+  if (!emit.empty()) {
+    SlurmOptions so{slurm_time, partition, mem.empty() ? "1G" : mem, scene.run.threads};
+    return emit_slurm(dir, samples, so);
+  }
 
   // What each sample needs.
   std::vector<int64_t> todo;
   int64_t done = 0, failed = 0;
   std::vector<double> walls;
-  for (int64_t k = 0; k < samples; ++k) {
+  const int64_t first = task ? only : 0, count = task ? 1 : samples;
+  for (int64_t k = first; k < first + count; ++k) {
     const fs::path sd = dir / sample_name(k);
     const std::string st = run_status(sd);
     if (st == "finished") {
@@ -193,7 +318,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
     const auto now = std::chrono::steady_clock::now();
     if (!tty || (!force && now - last_progress < std::chrono::seconds(1))) return;
     last_progress = now;
-    const int64_t left = samples - done - failed;
+    const int64_t left = count - done - failed;
     std::ostringstream line;
     line << "\rsamples: " << done << " done, " << running.size() << " running, " << failed
          << " failed, " << left - static_cast<int64_t>(running.size()) << " waiting";
@@ -255,8 +380,9 @@ int cmd_ensemble(const std::vector<std::string>& args) {
   if (tty) std::cerr << '\n';
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
-  const int64_t left = samples - done - failed;
-  std::cout << dir.string() << ": " << done << " of " << samples << " samples finished";
+  const int64_t left = count - done - failed;
+  std::cout << (task ? (dir / sample_name(only)).string() : dir.string()) << ": " << done << " of "
+            << count << (count == 1 ? " sample" : " samples") << " finished";
   if (failed) std::cout << ", " << failed << " failed";
   if (left) std::cout << ", " << left << " to go (run the same command again to continue)";
   std::cout << " (" << std::lround(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())

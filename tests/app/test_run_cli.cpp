@@ -500,3 +500,50 @@ TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRedoingFinishedSamples) {
     EXPECT_EQ(slurp(out + "/" + s + "/events.csv"), slurp(dir.file("whole/") + s + "/events.csv")) << s;
   }
 }
+
+// --emit slurm: the script is an array of the unfinished samples, each task running
+// `--sample K`, which runs that one sample exactly as the local ensemble does. (The script on a
+// real Slurm, with a requeued task: scripts/test_slurm.sh.)
+TEST(Ensemble, TheSlurmScriptRunsTheUnfinishedSamplesOneTaskEach) {
+  ScratchDir dir("ensemble_slurm");
+  std::ofstream(dir.file("e.ini")) << kEnsembleScene;
+  const std::string ens = dir.file("ens");
+  Result r = ensemble(dir.file("e.ini") + " --samples 4 -o " + ens +
+                          " --emit slurm --time 1:00:00 --partition short --mem 2G", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string script = slurp(ens + "/ensemble.sbatch");
+  for (const char* line : {"#!/bin/bash\n", "#SBATCH --array=0-3\n", "#SBATCH --time=1:00:00\n",
+                           "#SBATCH --partition=short\n", "#SBATCH --mem=2G\n", "#SBATCH --cpus-per-task=1\n",
+                           "#SBATCH --requeue\n", "#SBATCH --signal=B:TERM@120\n", "/slurm/sample_%3a.out\n",
+                           " --sample \"$SLURM_ARRAY_TASK_ID\"\n"})
+    EXPECT_NE(script.find(line), std::string::npos) << line << " in\n" << script;
+  EXPECT_TRUE(fs::is_directory(ens + "/slurm"));
+  EXPECT_FALSE(fs::exists(ens + "/sample_000")) << "--emit runs nothing";
+
+  // What a task runs: one sample, the others untouched.
+  r = ensemble(ens + "/scene.ini --samples 4 -o " + ens + " --sample 2", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(ens + "/sample_002/summary.json").find("\"status\": \"finished\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(ens + "/sample_000"));
+  r = ensemble(ens + "/scene.ini --samples 4 -o " + ens + " --sample 0", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  // Emitted again, the array holds only what is left; the samples equal a local ensemble's.
+  r = ensemble(dir.file("e.ini") + " --samples 4 -o " + ens + " --emit slurm", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  script = slurp(ens + "/ensemble.sbatch");
+  EXPECT_NE(script.find("#SBATCH --array=1,3\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --mem=1G\n"), std::string::npos) << script;
+  ASSERT_EQ(ensemble(dir.file("e.ini") + " --samples 4 --jobs 2 -o " + dir.file("local"), dir).status, 0);
+  for (const char* s : {"sample_000", "sample_002"})
+    EXPECT_EQ(slurp(ens + "/" + s + "/final.h5"), slurp(dir.file("local/") + s + "/final.h5")) << s;
+
+  // Bad requests: exit 2, nothing changed.
+  const std::string before = slurp(ens + "/ensemble.sbatch");
+  for (const std::string bad : {" --emit pbs", " --emit slurm --time '1:00;rm -rf /'", " --time 1:00",
+                                " --sample 4", " --sample -1", " --emit slurm --sample 1"})
+    EXPECT_EQ(ensemble(dir.file("e.ini") + " --samples 4 -o " + ens + bad, dir).status, 2) << bad;
+  EXPECT_EQ(ensemble(dir.file("e.ini") + " --samples 4 -o " + dir.file("none") + " --sample 1", dir).status, 2);
+  EXPECT_FALSE(fs::exists(dir.file("none")));
+  EXPECT_EQ(slurp(ens + "/ensemble.sbatch"), before);
+}
