@@ -148,6 +148,9 @@ def main():
     fig, ax = plt.subplots(figsize=(6, 4.2))
     errorbar(ax, n, c["dtheta_scaled"], c["dtheta_scaled_err"])
     ax.axhline(0, color="0.6", lw=0.8)
+    # Linear within +-1 (n = 5 sits at -1 by construction), logarithmic beyond: the few
+    # triangles' large deviations would otherwise flatten every other class onto zero.
+    ax.set_yscale("symlog", linthresh=1.0)
     ax.set_xlabel("n (sides)")
     ax.set_ylabel("<Delta theta_n> / |<Delta theta_5>|")
     ax.set_title(title, fontsize=9)
