@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics/film_pass.hpp"
 #include "dynamics/parallel.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
@@ -10,7 +11,12 @@
 namespace froth {
 namespace {
 
-enum : uint8_t { kShort = 1, kSmall = 2, kBeyond = 4, kBadArea = 8, kNotFinite = 16, kEnvelope = 32 };
+using film_pass::kBadArea;
+using film_pass::kBeyond;
+using film_pass::kEnvelope;
+using film_pass::kNotFinite;
+using film_pass::kShort;
+using film_pass::kSmall;
 
 }  // namespace
 
@@ -70,7 +76,6 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const double sigma = p_.sigma, gamma = p_.gamma, Gamma = p_.Gamma, D = p_.D;
   const double* X = f.x.data();
   const double* Y = f.y.data();
-  const int32_t* origin = f.he_origin.data();
   const double* kappa = f.kappa.data();
   int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0, n_ell = 0, n_env = 0;
   // The contact screen's curvature envelopes (contact.hpp), when they fit this froth.
@@ -85,48 +90,22 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   double* block_length = block_length_.data();
   double* block_area = block_area_.data();
   double* block_gas = block_gas_.data();
+  static_assert(sizeof(HalfWalk) == 4 * sizeof(double) && sizeof(Tangent) == 2 * sizeof(double));
+  const film_pass::Input films{X, Y, f.he_origin.data(), kappa, env_center, env_width, rc, box.Lx, box.Ly,
+                               at_he_.data(), slot_he_.data(), reinterpret_cast<double*>(walk_.data()),
+                               reinterpret_cast<double*>(tangent_.data()), film_flag_.data()};
 
   // Threads cost more than they save on small froths.
   maybe_parallel(F > 256, [&] {
-    // Pass 1, films: chord, arc, tangents, length, segment area.
+    // Pass 1, films: chord, arc, tangents, length, segment area (film_pass.hpp: vectorised).
 #pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, n_env)
     for (int32_t blk = 0; blk < film_blocks; ++blk) {
-      const int32_t e_end = std::min(E, (blk + 1) * kSumBlock);
-      double length = 0.0;
-      for (int32_t e = blk * kSumBlock; e < e_end; ++e) {
-        const int32_t a = origin[2 * e], b = origin[2 * e + 1];
-        const Vec2 c = box.min_image_in_box({X[b] - X[a], Y[b] - Y[a]});
-        const double cx = c.x, cy = c.y;
-        const double d = std::sqrt(cx * cx + cy * cy);
-        const double k = kappa[e];
-        uint8_t flag = 0;
-        double x = 0.5 * k * d;
-        if (std::fabs(x) > 1.0) {
-          flag |= kBeyond;
-          x = std::copysign(1.0, x);
-        }
-        if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
-        if (envelope && std::fabs(x - static_cast<double>(env_center[e])) > env_width) flag |= kEnvelope;
-        if (d < rc) flag |= kShort;
-        const double inv_d = 1.0 / d;
-        const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
-        // Straight films need no branch: the ratios are exactly 1 and 2/3 at x = 0, so s = d,
-        // S = 0 and cos(alpha) = 1 exactly.
-        const ArcRatios ratio = arc_ratios(x);
-        const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
-        const double s = d * ratio.length, S = 0.25 * d * d * x * ratio.area;
-        walk_[at_he_[2 * e]] = {cx, cy, S, s};
-        walk_[at_he_[2 * e + 1]] = {-cx, -cy, -S, s};
-        tangent_[slot_he_[2 * e]] = {cosa * ux + x * uy, cosa * uy - x * ux};
-        tangent_[slot_he_[2 * e + 1]] = {-cosa * ux + x * uy, -cosa * uy - x * ux};
-        film_flag_[e] = flag;
-        n_short += (flag & kShort) != 0;
-        n_beyond += (flag & kBeyond) != 0;
-        n_nan += (flag & kNotFinite) != 0;
-        n_env += (flag & kEnvelope) != 0;
-        length += s;
-      }
-      block_length[blk] = length;
+      const film_pass::Result res = film_pass::run(films, blk * kSumBlock, std::min(E, (blk + 1) * kSumBlock));
+      n_short += res.short_films;
+      n_beyond += res.beyond;
+      n_nan += res.not_finite;
+      n_env += res.envelope;
+      block_length[blk] = res.length;
     }
 
     // Pass 2, bubbles: area by walking the boundary (polygon of chords + segments), pressure.

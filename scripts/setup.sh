@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ccache libcgal-dev libboost-program-options-dev libeigen3-dev
-  libgmp-dev libmpfr-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libgmp-dev libmpfr-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libhwy-dev
   python3-matplotlib python3-h5py evolver-nox librsvg2-bin time)
 missing=()
 for p in "${packages[@]}"; do

@@ -2,10 +2,11 @@ find_package(GTest REQUIRED)
 add_executable(froth_tests
   geometry/test_arc.cpp geometry/test_generate.cpp geometry/test_validate.cpp
   geometry/test_snapshot.cpp geometry/test_export.cpp app/test_cli.cpp
-  dynamics/test_rates.cpp dynamics/test_physics.cpp dynamics/test_topology.cpp dynamics/test_contact.cpp dynamics/test_determinism.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
+  dynamics/test_rates.cpp dynamics/test_film_pass.cpp dynamics/test_physics.cpp dynamics/test_topology.cpp dynamics/test_contact.cpp dynamics/test_determinism.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
   app/test_run_cli.cpp)
+find_package(hwy REQUIRED)
 target_link_libraries(froth_tests PRIVATE froth_geometry froth_dynamics froth_analysis froth_warnings
-  GTest::gtest_main CGAL::CGAL ${HDF5_C_LIBRARIES})
+  hwy::hwy GTest::gtest_main CGAL::CGAL ${HDF5_C_LIBRARIES})
 target_include_directories(froth_tests PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(froth_tests PRIVATE
   FROTH_EXE="$<TARGET_FILE:froth>" FROTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,12 +7,16 @@
 
 #include <chrono>
 
+#include "dynamics/film_pass.hpp"
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/processes/contact.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"
+#include "geometry/layout.hpp"
 
 namespace {
+
+bool g_ordered = getenv("FROTH_BENCH_ORDERED") != nullptr;
 
 // A froth in the middle of coarsening: Lloyd-relaxed, then 2000 steps (t = 20, ten
 // curvature relaxation times 1/(Gamma sigma)) so that films carry their Laplace curvatures and
@@ -26,6 +30,7 @@ froth::Froth prepared(int64_t n) {
   g.bubbles = n;
   g.lloyd = 4;
   froth::Froth f = froth::generate_froth(g);
+  if (g_ordered) froth::order_spatially(f);
   froth::ModelParams m;
   froth::RateEvaluator eval(m);
   froth::Rates r;
@@ -78,7 +83,13 @@ void step_benchmark(benchmark::State& state, int parts) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_EulerStep(benchmark::State& state) { step_benchmark(state, 0); }
+// simd = 0: the film pass's scalar reference instead of its vectorised code (film_pass.hpp).
+void BM_EulerStep(benchmark::State& state) {
+  froth::film_pass::set_simd(state.range(2) != 0);
+  step_benchmark(state, 0);
+  froth::film_pass::set_simd(true);
+  state.SetLabel(state.range(2) ? froth::film_pass::target_name() : "scalar");
+}
 void BM_EulerStepWithContacts(benchmark::State& state) {
   step_benchmark(state, static_cast<int>(state.range(2)));
 }
@@ -137,8 +148,9 @@ BENCHMARK(BM_EulerStepWithContacts)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EulerStep)
-    ->ArgsProduct({{1'000, 10'000, 100'000}, {1, 0}})
-    ->ArgNames({"bubbles", "threads"})
+    ->ArgsProduct({{1'000, 10'000, 100'000}, {1, 0}, {1}})
+    ->ArgsProduct({{1'000, 10'000, 100'000}, {1}, {0}})
+    ->ArgNames({"bubbles", "threads", "simd"})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -1,0 +1,247 @@
+// The film pass, scalar and vectorised (film_pass.hpp). Highway compiles the part between
+// HWY_BEFORE_NAMESPACE and HWY_AFTER_NAMESPACE once per x86 target (foreach_target.h
+// re-includes this file); run() picks the best one this machine supports.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "dynamics/film_pass.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "dynamics/film_pass.hpp"
+#include "geometry/arc.hpp"
+
+#ifndef FROTH_FILM_PASS_ONCE
+#define FROTH_FILM_PASS_ONCE
+namespace froth::film_pass {
+namespace {
+
+// Films [e0, e1), adding to res: the reference code, one film at a time.
+void scalar_range(const Input& in, int32_t e0, int32_t e1, Result& res) {
+  const double hLx = 0.5 * in.Lx, hLy = 0.5 * in.Ly;
+  for (int32_t e = e0; e < e1; ++e) {
+    const int32_t a = in.origin[2 * e], b = in.origin[2 * e + 1];
+    double cx = in.x[b] - in.x[a], cy = in.y[b] - in.y[a];
+    if (cx > hLx) cx -= in.Lx;
+    else if (cx < -hLx) cx += in.Lx;
+    if (cy > hLy) cy -= in.Ly;
+    else if (cy < -hLy) cy += in.Ly;
+    const double d = std::sqrt(cx * cx + cy * cy);
+    const double k = in.kappa[e];
+    uint8_t flag = 0;
+    double x = 0.5 * k * d;
+    if (std::fabs(x) > 1.0) {
+      flag |= kBeyond;
+      x = std::copysign(1.0, x);
+    }
+    if (!std::isfinite(x) || !(d > 0.0)) flag |= kNotFinite;
+    if (in.env_center && std::fabs(x - static_cast<double>(in.env_center[e])) > in.env_width) flag |= kEnvelope;
+    if (d < in.rc) flag |= kShort;
+    const double inv_d = 1.0 / d;
+    const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
+    // Straight films need no branch: the ratios are exactly 1 and 2/3 at x = 0, so s = d,
+    // S = 0 and cos(alpha) = 1 exactly.
+    const ArcRatios ratio = arc_ratios(x);
+    const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
+    const double s = d * ratio.length, S = 0.25 * d * d * x * ratio.area;
+    double* w0 = in.walk + 4 * static_cast<int64_t>(in.at_he[2 * e]);
+    double* w1 = in.walk + 4 * static_cast<int64_t>(in.at_he[2 * e + 1]);
+    w0[0] = cx, w0[1] = cy, w0[2] = S, w0[3] = s;
+    w1[0] = -cx, w1[1] = -cy, w1[2] = -S, w1[3] = s;
+    double* t0 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e]);
+    double* t1 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e + 1]);
+    t0[0] = cosa * ux + x * uy, t0[1] = cosa * uy - x * ux;
+    t1[0] = -cosa * ux + x * uy, t1[1] = -cosa * uy - x * ux;
+    in.flag[e] = flag;
+    res.short_films += (flag & kShort) != 0;
+    res.beyond += (flag & kBeyond) != 0;
+    res.not_finite += (flag & kNotFinite) != 0;
+    res.envelope += (flag & kEnvelope) != 0;
+    res.length += s;
+  }
+}
+
+}  // namespace
+}  // namespace froth::film_pass
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace froth::film_pass {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The arc series of geometry/arc.hpp (arc_ratios_series) lane by lane: the same coefficients
+// and the same Estrin tree, so each lane equals the scalar pair's result.
+template <class D, class V>
+HWY_INLINE void series(D d, V u, V& length, V& area) {
+  static constexpr double cl[18] = {
+      1.0, 0.16666666666666666, 0.075, 0.044642857142857144, 0.030381944444444444,
+      0.022372159090909092, 0.017352764423076924, 0.01396484375, 0.011551800896139705,
+      0.009761609529194078, 0.008390335809616815, 0.0073125258735988454, 0.006447210311889649,
+      0.005740037670841924, 0.005153309682319905, 0.004660143486915096, 0.004240907093679363,
+      0.003880964558837669};
+  static constexpr double ca[18] = {
+      0.6666666666666666, 0.2, 0.10714285714285714, 0.06944444444444445, 0.04971590909090909,
+      0.03786057692307692, 0.030078125, 0.024643841911764705, 0.02067164370888158,
+      0.017663864862351192, 0.015321482782778532, 0.013455047607421874, 0.011939278355351201,
+      0.010688346007774616, 0.009641676179824336, 0.008755421096628363, 0.007997139090938228,
+      0.007342365381584779};
+  const V u2 = u * u, u4 = u2 * u2, u8 = u4 * u4, u16 = u8 * u8;
+  auto tree = [&](const double* c) {
+    V q[9];
+    for (int i = 0; i < 9; ++i) q[i] = hn::Set(d, c[2 * i]) + hn::Set(d, c[2 * i + 1]) * u;
+    const V r0 = q[0] + q[1] * u2, r1 = q[2] + q[3] * u2, r2 = q[4] + q[5] * u2, r3 = q[6] + q[7] * u2;
+    return ((r0 + r1 * u4) + (r2 + r3 * u4) * u8) + q[8] * u16;
+  };
+  length = tree(cl);
+  area = tree(ca);
+}
+
+Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<int32_t, decltype(d)> di32;
+  const hn::Rebind<int64_t, decltype(d)> di64;
+  const hn::Rebind<float, decltype(d)> df32;
+  using V = hn::Vec<decltype(d)>;
+  constexpr int32_t kMax = 16;
+  const int32_t N = static_cast<int32_t>(hn::Lanes(d));
+  Result res;
+  if (N > kMax || N < 2) {
+    scalar_range(in, e0, e1, res);
+    return res;
+  }
+  const V Lx = hn::Set(d, in.Lx), Ly = hn::Set(d, in.Ly);
+  const V hLx = hn::Set(d, 0.5 * in.Lx), hLy = hn::Set(d, 0.5 * in.Ly);
+  const V mhLx = hn::Neg(hLx), mhLy = hn::Neg(hLy);
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5), quarter = hn::Set(d, 0.25);
+  const V rc = hn::Set(d, in.rc), width = hn::Set(d, in.env_width), series_u = hn::Set(d, kArcSeriesU);
+  HWY_ALIGN double w0buf[4 * kMax], w1buf[4 * kMax], t0buf[2 * kMax], t1buf[2 * kMax];
+  HWY_ALIGN double bx[kMax], bl[kMax], ba[kMax];
+  // The arrays in locals: the stores below could alias `in` as far as the compiler knows.
+  const double* HWY_RESTRICT X = in.x;
+  const double* HWY_RESTRICT Y = in.y;
+  const int32_t* HWY_RESTRICT origin = in.origin;
+  const double* HWY_RESTRICT kappa = in.kappa;
+  const float* HWY_RESTRICT env_center = in.env_center;
+  const int32_t* HWY_RESTRICT at_he = in.at_he;
+  const int32_t* HWY_RESTRICT slot_he = in.slot_he;
+  double* HWY_RESTRICT walk = in.walk;
+  double* HWY_RESTRICT tangent = in.tangent;
+  uint8_t* HWY_RESTRICT flag = in.flag;
+  double total = 0.0;  // arc lengths in film order, as the scalar code adds them
+  int32_t e = e0;
+  for (; e + N <= e1; e += N) {
+    hn::Vec<decltype(di32)> ia, ib;
+    hn::LoadInterleaved2(di32, origin + 2 * e, ia, ib);
+    const auto a = hn::PromoteTo(di64, ia), b = hn::PromoteTo(di64, ib);
+    V cx = hn::GatherIndex(d, X, b) - hn::GatherIndex(d, X, a);
+    V cy = hn::GatherIndex(d, Y, b) - hn::GatherIndex(d, Y, a);
+    cx = hn::IfThenElse(cx > hLx, cx - Lx, hn::IfThenElse(cx < mhLx, cx + Lx, cx));
+    cy = hn::IfThenElse(cy > hLy, cy - Ly, hn::IfThenElse(cy < mhLy, cy + Ly, cy));
+    const V dd = hn::Sqrt(cx * cx + cy * cy);
+    V x = half * hn::LoadU(d, kappa + e) * dd;
+    const auto beyond = hn::Abs(x) > one;
+    x = hn::IfThenElse(beyond, hn::CopySign(one, x), x);
+    const auto not_finite = hn::Or(hn::Not(hn::IsFinite(x)), hn::Not(dd > zero));
+    auto envelope = hn::FirstN(d, 0);
+    if (env_center) envelope = hn::Abs(x - hn::PromoteTo(d, hn::LoadU(df32, env_center + e))) > width;
+    const auto short_film = dd < rc;
+    const V inv_d = one / dd;
+    const V ux = cx * inv_d, uy = cy * inv_d;
+    const V u = x * x;
+    V length, area;
+    series(d, u, length, area);
+    const auto outside = hn::Not(u <= series_u);
+    if (!hn::AllFalse(d, outside)) {  // rare: the closed forms, film by film
+      hn::Store(x, d, bx);
+      hn::Store(length, d, bl);
+      hn::Store(area, d, ba);
+      for (int32_t i = 0; i < N; ++i) {
+        if (bx[i] * bx[i] <= kArcSeriesU) continue;
+        const ArcRatios r = arc_ratios(bx[i]);
+        bl[i] = r.length;
+        ba[i] = r.area;
+      }
+      length = hn::Load(d, bl);
+      area = hn::Load(d, ba);
+    }
+    const V one_minus = one - u;
+    const V cosa = hn::Sqrt(hn::IfThenElse(zero < one_minus, one_minus, zero));  // std::max(0, .)
+    const V s = dd * length, S = quarter * dd * dd * x * area;
+    const V cu = cosa * ux, cv = cosa * uy, xu = x * ux, xv = x * uy;
+    // Each film's two walk entries and two tangents as contiguous records, copied whole.
+    hn::StoreInterleaved4(cx, cy, S, s, d, w0buf);
+    hn::StoreInterleaved4(hn::Neg(cx), hn::Neg(cy), hn::Neg(S), s, d, w1buf);
+    hn::StoreInterleaved2(cu + xv, cv - xu, d, t0buf);
+    // (-cos) u, not -(cos u): the same NaN sign as the scalar code when u is NaN.
+    const V mcosa = hn::Neg(cosa);
+    hn::StoreInterleaved2(mcosa * ux + xv, mcosa * uy - xu, d, t1buf);
+    for (int32_t i = 0; i < N; ++i) {
+      const int32_t f = e + i;
+      std::memcpy(walk + 4 * static_cast<int64_t>(at_he[2 * f]), w0buf + 4 * i, 4 * sizeof(double));
+      std::memcpy(walk + 4 * static_cast<int64_t>(at_he[2 * f + 1]), w1buf + 4 * i, 4 * sizeof(double));
+      std::memcpy(tangent + 2 * static_cast<int64_t>(slot_he[2 * f]), t0buf + 2 * i, 2 * sizeof(double));
+      std::memcpy(tangent + 2 * static_cast<int64_t>(slot_he[2 * f + 1]), t1buf + 2 * i, 2 * sizeof(double));
+      total += w0buf[4 * i + 3];
+    }
+    const auto any = hn::Or(hn::Or(beyond, not_finite), hn::Or(envelope, short_film));
+    if (hn::AllFalse(d, any)) {
+      std::memset(flag + e, 0, static_cast<size_t>(N));
+      continue;
+    }
+    uint8_t m[4][8] = {};
+    hn::StoreMaskBits(d, short_film, m[0]);
+    hn::StoreMaskBits(d, beyond, m[1]);
+    hn::StoreMaskBits(d, not_finite, m[2]);
+    hn::StoreMaskBits(d, envelope, m[3]);
+    for (int32_t i = 0; i < N; ++i) {
+      const int bit = (m[0][i / 8] >> (i % 8)) & 1, bb = (m[1][i / 8] >> (i % 8)) & 1,
+                bn = (m[2][i / 8] >> (i % 8)) & 1, be = (m[3][i / 8] >> (i % 8)) & 1;
+      flag[e + i] = static_cast<uint8_t>(bit * kShort | bb * kBeyond | bn * kNotFinite | be * kEnvelope);
+    }
+    res.short_films += static_cast<int64_t>(hn::CountTrue(d, short_film));
+    res.beyond += static_cast<int64_t>(hn::CountTrue(d, beyond));
+    res.not_finite += static_cast<int64_t>(hn::CountTrue(d, not_finite));
+    res.envelope += static_cast<int64_t>(hn::CountTrue(d, envelope));
+  }
+  res.length = total;
+  scalar_range(in, e, e1, res);
+  return res;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace froth::film_pass
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace froth::film_pass {
+
+HWY_EXPORT(RunSimd);
+
+namespace {
+bool g_simd = true;
+}
+
+Result run(const Input& in, int32_t e0, int32_t e1) {
+  if (!g_simd) return run_scalar(in, e0, e1);
+  return HWY_DYNAMIC_DISPATCH(RunSimd)(in, e0, e1);
+}
+
+Result run_scalar(const Input& in, int32_t e0, int32_t e1) {
+  Result res;
+  scalar_range(in, e0, e1, res);
+  return res;
+}
+
+void set_simd(bool on) { g_simd = on; }
+bool simd() { return g_simd; }
+
+const char* target_name() {
+  const int64_t t = hwy::SupportedTargets() & HWY_TARGETS;
+  return hwy::TargetName(t & -t);  // the lowest bit is the best target
+}
+
+}  // namespace froth::film_pass
+#endif
