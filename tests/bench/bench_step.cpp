@@ -12,11 +12,8 @@
 #include "dynamics/processes/contact.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"
-#include "geometry/layout.hpp"
 
 namespace {
-
-bool g_ordered = getenv("FROTH_BENCH_ORDERED") != nullptr;
 
 // A froth in the middle of coarsening: Lloyd-relaxed, then 2000 steps (t = 20, ten
 // curvature relaxation times 1/(Gamma sigma)) so that films carry their Laplace curvatures and
@@ -30,7 +27,6 @@ froth::Froth prepared(int64_t n) {
   g.bubbles = n;
   g.lloyd = 4;
   froth::Froth f = froth::generate_froth(g);
-  if (g_ordered) froth::order_spatially(f);
   froth::ModelParams m;
   froth::RateEvaluator eval(m);
   froth::Rates r;

@@ -17,8 +17,6 @@
 #include "dynamics/rates.hpp"
 #include "geometry/arc.hpp"
 #include "geometry/generate.hpp"
-#include "geometry/layout.hpp"
-#include "geometry/validate.hpp"
 
 namespace {
 
@@ -176,63 +174,4 @@ TEST(FilmPass, SteppingWithAndWithoutSimdGivesTheSameFroth) {
   EXPECT_TRUE(same_bits(a.gas, b.gas));
   const double la = ea.total_length(), lb = eb.total_length();
   EXPECT_EQ(std::memcmp(&la, &lb, sizeof(double)), 0);
-}
-
-// order_spatially renumbers without changing the froth: it validates, every bubble keeps its
-// id, gas and area to the bit, and stepping the renumbered froth gives each element the same
-// bits as stepping the original (no processes: their order follows the numbering).
-TEST(Layout, SpatialOrderIsARelabellingThatStepsIdentically) {
-  omp_set_num_threads(1);
-  froth::GenerateParams g;
-  g.bubbles = 600;
-  g.seed = 11;
-  froth::Froth a = froth::generate_froth(g);
-  froth::ModelParams m;
-  froth::RateEvaluator ea(m), eb(m);
-  froth::Rates ra, rb;
-  froth::ForwardEuler euler;
-  for (int k = 0; k < 50; ++k) {  // curved films first
-    ea.evaluate(a, ra);
-    euler.advance(a, ra, ea, 0.01);
-  }
-  froth::Froth b = a;
-  froth::order_spatially(b);
-  {
-    const froth::ValidationReport rep = froth::validate(b);
-    ASSERT_TRUE(rep.valid()) << rep.problems_total << " problems";
-  }
-  ASSERT_EQ(a.num_bubbles(), b.num_bubbles());
-  // Bubbles matched by id; films by the bubbles on their two sides and the vertex they start at.
-  std::vector<int32_t> bubble_of_id(static_cast<size_t>(a.next_bubble_id), -1);
-  for (int32_t i = 0; i < b.num_bubbles(); ++i) bubble_of_id[b.bubble_id[i]] = i;
-  for (int k = 0; k < 200; ++k) {
-    ea.evaluate(a, ra);
-    euler.advance(a, ra, ea, 0.01);
-    eb.evaluate(b, rb);
-    euler.advance(b, rb, eb, 0.01);
-  }
-  ea.evaluate(a, ra);
-  eb.evaluate(b, rb);
-  int64_t moved = 0;
-  for (int32_t i = 0; i < a.num_bubbles(); ++i) {
-    const int32_t j = bubble_of_id[a.bubble_id[i]];
-    ASSERT_GE(j, 0);
-    moved += i != j;
-    EXPECT_EQ(std::memcmp(&a.gas[i], &b.gas[j], sizeof(double)), 0) << "bubble id " << a.bubble_id[i];
-    EXPECT_EQ(std::memcmp(&ea.area()[i], &eb.area()[j], sizeof(double)), 0);
-    // The bubble's first boundary vertex sits at the same bits.
-    const int32_t va = a.he_origin[a.bubble_he[i]], vb = b.he_origin[b.bubble_he[j]];
-    EXPECT_EQ(std::memcmp(&a.x[va], &b.x[vb], sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(&a.y[va], &b.y[vb], sizeof(double)), 0);
-  }
-  EXPECT_GT(moved, a.num_bubbles() / 2) << "the order changed";
-  // Neighbours in the array are neighbours in space: consecutive bubbles' first vertices are
-  // a few bubble diameters apart on average, against a third of the box for random order.
-  double step = 0.0;
-  for (int32_t j = 1; j < b.num_bubbles(); ++j)
-    step += froth::norm(b.box.min_image(b.pos(b.he_origin[b.bubble_he[j]]) - b.pos(b.he_origin[b.bubble_he[j - 1]])));
-  step /= b.num_bubbles() - 1;
-  EXPECT_LT(step, 3.0 * std::sqrt(1000.0)) << "mean area 1000";
-  EXPECT_EQ(froth::hilbert_index(0, 0, 2), 0u);
-  EXPECT_EQ(froth::hilbert_index(3, 0, 2), 15u);  // the curve ends at the other bottom corner
 }
