@@ -116,6 +116,8 @@ void for_each_state_field(State& s, F&& f) {
 void put_state(std::map<std::string, std::string>& m, const RunState& s, bool finished) {
   for_each_state_field(s, [&](const std::string& key, int64_t v) { m[key] = std::to_string(v); });
   m["run.wall_s"] = num(s.wall_s);
+  m["run.t"] = num(s.t);
+  m["run.dt"] = num(s.dt);
   m["run.finished"] = finished ? "1" : "0";
 }
 
@@ -144,6 +146,20 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
     s.wall_s = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0' || !std::isfinite(s.wall_s) || s.wall_s < 0.0)
       throw InputError(file + ": damaged checkpoint: run.wall_s = '" + text + "' is not a time");
+  }
+  // Model time and step size (absent from checkpoints of froth before they were recorded:
+  // then the froth's time and the scene's dt, which is what those runs used).
+  for (auto [key, field] : {std::pair{"run.t", &RunState::t}, std::pair{"run.dt", &RunState::dt}}) {
+    const auto it = m.find(key);
+    if (it == m.end()) continue;
+    const std::string& text = it->second;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    const bool ok = !text.empty() && *end == '\0' && std::isfinite(v) &&
+                    (std::string(key) == "run.t" ? v >= 0.0 : v > 0.0);
+    if (!ok) throw InputError(file + ": damaged checkpoint: " + key + " = '" + text + "' is not a " +
+                              (std::string(key) == "run.t" ? "time >= 0" : "step size > 0"));
+    s.*field = v;
   }
   finished = need("run.finished") == "1";
   return s;

@@ -31,7 +31,7 @@ const std::vector<SceneKey>& scene_keys() {
       {"model.fresh_time", "0.1",
        "films made by a topological process are exempt from the T1 trigger this long (model "
        "time) unless shorter than rc/4"},
-      {"integrator.method", "euler", "time integrator (euler)"},
+      {"integrator.method", "euler", "time integrator: euler (first order, the paper's), heun (second order, two rate evaluations a step)"},
       {"integrator.dt", "0.01", "time step"},
       {"integrator.threads", "0", "OpenMP threads (0: all)"},
       {"integrator.contacts", "1", "1: screen every step for films touching away from a vertex and do the contact T1 (0: off, to study what it prevents)"},

@@ -9,7 +9,7 @@
 
 namespace froth {
 
-void ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) {
+StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) {
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
   const Box box = f.box;
   auto move = [&](int32_t v) {
@@ -64,11 +64,62 @@ void ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) 
     for (int32_t b = 0; b < F; ++b) f.gas[b] += dt * r.dgas[b];
   });
   if (m) m->over += over;
+  return {true, 0.0, dt};
+}
+
+void ForwardEuler::step_back(Froth& f, const Rates& r, double dt) {
+  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+  for (int32_t v = 0; v < V; ++v) {
+    const Vec2 w = f.box.wrap({f.x[v] - dt * r.vx[v], f.y[v] - dt * r.vy[v]});
+    f.x[v] = w.x;
+    f.y[v] = w.y;
+  }
+  for (int32_t e = 0; e < E; ++e) f.kappa[e] -= dt * r.dkappa[e];
+  for (int32_t b = 0; b < F; ++b) f.gas[b] -= dt * r.dgas[b];
+}
+
+StepResult Heun::advance(Froth& f, const Rates& k1, RateEvaluator& eval, double dt) {
+  x0_ = f.x;  // copies into kept buffers: no allocation once sized
+  y0_ = f.y;
+  kappa0_ = f.kappa;
+  gas0_ = f.gas;
+  predictor_.advance(f, k1, eval, dt);  // no motion budget: only the final state counts
+  eval.evaluate(f, k2_);
+  const bool ok = !eval.flags().failed();
+  f.x = x0_;
+  f.y = y0_;
+  f.kappa = kappa0_;
+  f.gas = gas0_;
+  mean_.resize(f);
+  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+  double err = 0.0;
+  for (int32_t v = 0; v < V; ++v) {
+    mean_.vx[v] = 0.5 * (k1.vx[v] + k2_.vx[v]);
+    mean_.vy[v] = 0.5 * (k1.vy[v] + k2_.vy[v]);
+    err = std::max(err, std::max(std::fabs(k2_.vx[v] - k1.vx[v]), std::fabs(k2_.vy[v] - k1.vy[v])));
+  }
+  for (int32_t e = 0; e < E; ++e) mean_.dkappa[e] = 0.5 * (k1.dkappa[e] + k2_.dkappa[e]);
+  for (int32_t b = 0; b < F; ++b) mean_.dgas[b] = 0.5 * (k1.dgas[b] + k2_.dgas[b]);
+  corrector_.set_motion(motion_);
+  corrector_.advance(f, mean_, eval, dt);
+  return {ok, 0.5 * dt * err, dt};
+}
+
+void Heun::step_back(Froth& f, const Rates&, double) {
+  f.x = x0_;
+  f.y = y0_;
+  f.kappa = kappa0_;
+  f.gas = gas0_;
 }
 
 std::unique_ptr<Integrator> make_integrator(const std::string& name) {
   if (name == "euler") return std::make_unique<ForwardEuler>();
-  throw InputError("unknown integrator '" + name + "' (available: euler)");
+  if (name == "heun") return std::make_unique<Heun>();
+  throw InputError("integrator.method: unknown integrator '" + name + "' (available: " +
+                   integrator_names() + ")");
+}
+
+const char* integrator_names() { return "euler, heun";
 }
 
 }  // namespace froth

@@ -1,10 +1,13 @@
-// Time integrators of the continuous dynamics. The driver evaluates the rates at the start of
-// every step itself (to find triggers and failures before moving), then asks the integrator
-// to advance; an integrator with more stages evaluates the others itself.
+// Time integrators of the continuous dynamics (MODEL.md §3). The driver evaluates the rates
+// at the start of every step itself (to find triggers and failures before moving), then asks
+// the integrator to advance; an integrator with more stages evaluates the others itself, on
+// the froth's own arrays (the evolving state: positions, curvatures and gas), and leaves the
+// froth at the end of the step.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dynamics/rates.hpp"
 
@@ -14,12 +17,27 @@ struct VertexMotion;
 
 namespace froth {
 
+// What one advance did.
+struct StepResult {
+  // False when a stage of the step met a state the model cannot evaluate (a film beyond a
+  // semicircle, a non-finite value): the step must not be used.
+  bool accepted = true;
+  // Estimate of the step's local error, the largest over positions (length units); 0 for a
+  // method without one.
+  double error = 0.0;
+  // The step the method proposes next (a fixed-step method: the same).
+  double dt_next = 0.0;
+};
+
 class Integrator {
  public:
   virtual ~Integrator() = default;
   // Advances positions, curvatures and gas of f by dt. `start` holds the rates at f on entry,
   // evaluated by `eval`. Model time is set by the caller.
-  virtual void advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) = 0;
+  virtual StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) = 0;
+  // Takes the last advance back (a contact found in the state it made: the driver redoes the
+  // step after a process on the state before). `start` and dt are what that advance was given.
+  virtual void step_back(Froth& f, const Rates& start, double dt) = 0;
   virtual std::string name() const = 0;
   // Order of accuracy in dt (for reports and convergence tests).
   virtual int order() const = 0;
@@ -35,12 +53,34 @@ class Integrator {
 // Forward Euler (the reference integrator of MODEL.md §3): all state from one evaluation.
 class ForwardEuler final : public Integrator {
  public:
-  void advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
+  StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
+  // State minus dt times the rates (not bit for bit the state before: the paper's reference
+  // runs were made this way, and changing it would change their trajectories at contacts).
+  void step_back(Froth& f, const Rates& start, double dt) override;
   std::string name() const override { return "euler"; }
   int order() const override { return 1; }
 };
 
+// Heun's method (the explicit trapezoidal rule), second order at a fixed step: an Euler
+// predictor, the rates there, and the step with the mean of the two rates. The difference
+// from the Euler step, dt |k2 - k1| / 2, is its error estimate. Two evaluations a step.
+class Heun final : public Integrator {
+ public:
+  StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
+  // Exact: the state before the step is kept.
+  void step_back(Froth& f, const Rates& start, double dt) override;
+  std::string name() const override { return "heun"; }
+  int order() const override { return 2; }
+
+ private:
+  std::vector<double> x0_, y0_, kappa0_, gas0_;
+  Rates k2_, mean_;
+  ForwardEuler predictor_, corrector_;
+};
+
 // The integrator called `name`; throws InputError for an unknown name.
 std::unique_ptr<Integrator> make_integrator(const std::string& name);
+// The names make_integrator knows, for messages and help ("euler, heun").
+const char* integrator_names();
 
 }  // namespace froth

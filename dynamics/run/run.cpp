@@ -98,6 +98,8 @@ class Driver {
         wall_base(state.wall_s), last_checkpoint_time(t0), last_progress(t0),
         progress_step(state.step) {
     rates.resize(f);
+    s.t = f.time;
+    if (!(s.dt > 0.0)) s.dt = p.dt;
     if (p.contacts) {
       eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
       integrator->set_motion(&screen.motion());
@@ -147,6 +149,7 @@ class Driver {
   const Thresholds th;
   std::vector<TopoEvent> events;
   bool stepped = false;       // the state is one step from the one `prev` was evaluated at
+  bool stage_failed = false;  // a stage inside the last step met a state the model cannot evaluate
   int64_t contact_guard = 0;  // contacts handled without an accepted step in between
   const Clock::time_point t0;
   const double wall_base;  // wall time of earlier invocations
@@ -288,16 +291,10 @@ class Driver {
   //  - anything else (a bubble pinched between two films far apart on its boundary) would
   //    need a pinch-off, which froth does not model: the run stops at this step.
   void step_back() {
-    const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
-    for (int32_t v = 0; v < V; ++v) {
-      const Vec2 w = f.box.wrap({f.x[v] - p.dt * prev.vx[v], f.y[v] - p.dt * prev.vy[v]});
-      f.x[v] = w.x;
-      f.y[v] = w.y;
-    }
-    for (int32_t e = 0; e < E; ++e) f.kappa[e] -= p.dt * prev.dkappa[e];
-    for (int32_t b = 0; b < F; ++b) f.gas[b] -= p.dt * prev.dgas[b];
+    integrator->step_back(f, prev, p.dt);
     --s.step;
     f.time = static_cast<double>(s.step) * p.dt;
+    s.t = f.time;
     stepped = false;
     screen.invalidate();
   }
@@ -457,6 +454,13 @@ class Driver {
 
   // Stage: a numerical failure found by the evaluation stops the run, naming the elements.
   bool numerics() {
+    if (stage_failed) {
+      fail("numerical failure inside step " + std::to_string(s.step) + " of the " + integrator->name() +
+           " integrator: one of its stages met a film beyond a semicircle or a non-finite value "
+           "(is dt below the stability limit l_min / (gamma sigma)?); the froth is kept as it was "
+           "before that step");
+      return false;
+    }
     if (!eval.flags().failed()) return true;
     std::vector<std::string> parts;
     if (!eval.failing_vertices(f).empty())
@@ -569,10 +573,17 @@ class Driver {
 
   // Stage: one step.
   void advance() {
-    integrator->advance(f, rates, eval, p.dt);
+    const StepResult r = integrator->advance(f, rates, eval, p.dt);
+    if (!r.accepted) {  // back to where the step started; numerics() stops the run there
+      integrator->step_back(f, rates, p.dt);
+      stage_failed = true;
+      return;
+    }
     stepped = true;
     ++s.step;
     f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
+    s.t = f.time;
+    s.dt = r.dt_next;
   }
 };
 

@@ -60,6 +60,10 @@ struct RunState {
   int64_t events = 0;  // rows of the event log
   EventCounts counts;  // by kind (counters.hpp)
   double wall_s = 0.0;        // wall time of all invocations before this one
+  // Model time and the step size the integrator will take next (a fixed-step method: the
+  // scene's dt). Checkpointed exactly, so that a method whose step varies resumes bit for bit.
+  double t = 0.0;
+  double dt = 0.0;
 };
 
 struct SeriesRow {

@@ -317,9 +317,12 @@ TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
   ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("out") + " --set stop.t_tilde=2", dir).status, 0);
   const std::string ckpt = dir.file("out/checkpoint.h5");
   const froth::Froth good = froth::read_snapshot(ckpt);
+  // The model time and step size are recorded exactly (%.17g of t = 2 / (D sigma) = 10).
+  EXPECT_EQ(good.meta.at("run.dt"), "0.01");
+  EXPECT_EQ(std::stod(good.meta.at("run.t")), good.time);
   for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
            {"run.step", "abc"}, {"run.wall_s", "nan"}, {"run.wall_s", "x"}, {"run.events", "-1"},
-           {"run.rows", "-3"}, {"run.step", "12abc"}}) {
+           {"run.rows", "-3"}, {"run.step", "12abc"}, {"run.t", "-1"}, {"run.dt", "0"}, {"run.dt", "inf"}}) {
     froth::Froth bad = good;
     bad.meta[key] = value;
     fs::remove(ckpt);
@@ -546,4 +549,43 @@ TEST(Ensemble, TheSlurmScriptRunsTheUnfinishedSamplesOneTaskEach) {
   EXPECT_EQ(ensemble(dir.file("e.ini") + " --samples 4 -o " + dir.file("none") + " --sample 1", dir).status, 2);
   EXPECT_FALSE(fs::exists(dir.file("none")));
   EXPECT_EQ(slurp(ens + "/ensemble.sbatch"), before);
+}
+
+// Heun at the paper's step against forward Euler at a tenth of it, on a run with topological
+// processes (200 bubbles, D = 1, to t~ = 120: two T2s and two T1s, then a T1 and a T2 at
+// t~ = 118): the same processes on the same bubbles, each within two steps of dt = 0.01 of
+// Euler's time (a trigger is seen at a step's end, so an event time is known to a step).
+TEST(Integrators, HeunMatchesEulerAtSmallStepsThroughProcesses) {
+  ScratchDir dir("heun_events");
+  std::ofstream(dir.file("h.ini")) << "[froth]\nbubbles = 200\nseed = 4\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
+                                      "[stop]\nt_tilde = 120\nbubbles = 0\n[output]\nvalidate_steps = 100\n";
+  ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("heun") + " --set integrator.method=heun", dir).status, 0);
+  ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("euler") + " --set integrator.dt=0.001", dir).status, 0);
+  auto rows = [](const std::string& csv) {
+    std::vector<std::vector<std::string>> out;
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::istringstream l(line);
+      std::string c;
+      while (std::getline(l, c, ',')) cells.push_back(c);
+      out.push_back(cells);
+    }
+    return out;
+  };
+  const auto h = rows(slurp(dir.file("heun/events.csv"))), e = rows(slurp(dir.file("euler/events.csv")));
+  ASSERT_GE(h.size(), 5u);
+  ASSERT_EQ(h.size(), e.size());
+  for (size_t i = 0; i < h.size(); ++i) {
+    EXPECT_EQ(h[i][3], e[i][3]) << "event " << i << " kind";
+    EXPECT_EQ(h[i][6], e[i][6]) << "event " << i << " bubbles";
+    EXPECT_NEAR(std::stod(h[i][1]), std::stod(e[i][1]), 0.02) << "event " << i << " time";
+  }
+  EXPECT_NE(slurp(dir.file("heun/summary.json")).find("\"status\": \"finished\""), std::string::npos);
+  // An unknown method names the key.
+  const Result bad = run(dir.file("h.ini") + " -o " + dir.file("bad") + " --set integrator.method=rk9", dir);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("integrator.method"), std::string::npos) << bad.err;
 }

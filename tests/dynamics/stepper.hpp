@@ -2,28 +2,38 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
+#include <string>
 
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/rates.hpp"
 
 namespace froth::test {
 
-// Takes n Euler steps of size dt; calls each(step, evaluator) after every evaluation (before
-// the step is applied) if given. Fails the test if a trigger or a failure shows up.
-inline void euler_steps(Froth& f, const ModelParams& p, double dt, int64_t n,
-                        const std::function<void(int64_t, const RateEvaluator&, const Rates&)>& each = {}) {
+// Takes n steps of size dt with integrator `method`; calls each(step, evaluator) after every
+// evaluation (before the step is applied) if given. Fails the test if a trigger or a failure
+// shows up, or a stage of a step is refused.
+inline void integrate_steps(Froth& f, const ModelParams& p, Integrator& method, double dt, int64_t n,
+                            const std::function<void(int64_t, const RateEvaluator&, const Rates&)>& each = {}) {
   RateEvaluator eval(p);
   Rates r;
-  ForwardEuler euler;
   const int64_t first = static_cast<int64_t>(std::llround(f.time / dt));
   for (int64_t k = 0; k < n; ++k) {
     eval.evaluate(f, r);
     if (eval.flags().failed() || eval.flags().triggered())
       throw std::runtime_error("trigger or failure at step " + std::to_string(k));
     if (each) each(k, eval, r);
-    euler.advance(f, r, eval, dt);
+    if (!method.advance(f, r, eval, dt).accepted)
+      throw std::runtime_error("a stage of step " + std::to_string(k) + " failed");
     f.time = static_cast<double>(first + k + 1) * dt;
   }
+}
+
+// The same with forward Euler.
+inline void euler_steps(Froth& f, const ModelParams& p, double dt, int64_t n,
+                        const std::function<void(int64_t, const RateEvaluator&, const Rates&)>& each = {}) {
+  ForwardEuler euler;
+  integrate_steps(f, p, euler, dt, n, each);
 }
 
 }  // namespace froth::test

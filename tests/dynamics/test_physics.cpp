@@ -205,16 +205,17 @@ TEST(Physics, VonNeumannLawHoldsAfterTransients) {
   EXPECT_GE(defects, 4 + 20);  // the law was tested on bubbles with n != 6, not only hexagons
 }
 
-TEST(Physics, ForwardEulerConvergesAtFirstOrder) {
-  // One short trajectory (t = 2 from a straight, relaxed random froth: films start to curve,
-  // vertices to turn toward 120 degrees, gas to flow) at dt = 0.04 ... 0.0025. Differences
-  // between successive halvings of dt fall as dt^p; forward Euler has p = 1, with a correction
-  // of order lambda dt from the fastest rate lambda ~ 2 gamma sigma / l_min of the froth
-  // (about 0.5 here, so below 2% at the largest step): the fitted order must be 1 +- 0.05.
+namespace {
+
+// The order of convergence of `method` on one short trajectory (t = 2 from a straight,
+// relaxed random froth: films start to curve, vertices to turn toward 120 degrees, gas to
+// flow) at dt = 0.04 ... 0.0025: differences between successive halvings of dt fall as dt^p.
+// Returns the least-squares p and the differences.
+double measured_order(Integrator& method, std::vector<double>& diff) {
   const Froth start = test::random_froth(50, 9, 6);
   auto state = [&](double dt) {
     Froth f = start;
-    euler_steps(f, ModelParams{}, dt, std::llround(2.0 / dt));
+    test::integrate_steps(f, ModelParams{}, method, dt, std::llround(2.0 / dt));
     return f;
   };
   auto distance = [](const Froth& a, const Froth& b) {
@@ -225,10 +226,10 @@ TEST(Physics, ForwardEulerConvergesAtFirstOrder) {
     for (int32_t k = 0; k < a.num_bubbles(); ++k) d = std::max(d, 1e-2 * std::fabs(a.gas[k] - b.gas[k]));
     return d;
   };
-  std::vector<double> dts = {0.04, 0.02, 0.01, 0.005, 0.0025};
+  const std::vector<double> dts = {0.04, 0.02, 0.01, 0.005, 0.0025};
   std::vector<Froth> runs;
   for (double dt : dts) runs.push_back(state(dt));
-  std::vector<double> diff;
+  diff.clear();
   for (size_t k = 0; k + 1 < runs.size(); ++k) diff.push_back(distance(runs[k], runs[k + 1]));
   // Least-squares slope of log(diff) against log(dt).
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -241,7 +242,46 @@ TEST(Physics, ForwardEulerConvergesAtFirstOrder) {
     sxy += x * y;
   }
   const double order = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  std::printf("Euler order %.4f (differences %.3g %.3g %.3g %.3g)\n", order, diff[0], diff[1], diff[2], diff[3]);
-  EXPECT_NEAR(order, 1.0, 0.05);
+  std::printf("%s order %.4f (differences %.3g %.3g %.3g %.3g)\n", method.name().c_str(), order, diff[0],
+              diff[1], diff[2], diff[3]);
+  return order;
+}
+
+}  // namespace
+
+TEST(Physics, ForwardEulerConvergesAtFirstOrder) {
+  // Forward Euler has p = 1, with a correction of order lambda dt from the fastest rate
+  // lambda ~ 2 gamma sigma / l_min of the froth (about 0.5 here, so below 2% at the largest
+  // step): the fitted order must be 1 +- 0.05, each halving 2 +- 0.1.
+  ForwardEuler euler;
+  std::vector<double> diff;
+  EXPECT_NEAR(measured_order(euler, diff), 1.0, 0.05);
   for (size_t k = 0; k + 1 < diff.size(); ++k) EXPECT_NEAR(diff[k] / diff[k + 1], 2.0, 0.1);
+}
+
+TEST(Physics, HeunConvergesAtSecondOrder) {
+  // Heun's method has p = 2; the leading correction to each halving's ratio 4 is again of
+  // relative order lambda dt (2% at the largest step), doubled for a ratio of squares: the
+  // fitted order must be 2 +- 0.1, each halving 4 +- 0.4.
+  Heun heun;
+  std::vector<double> diff;
+  EXPECT_NEAR(measured_order(heun, diff), 2.0, 0.1);
+  for (size_t k = 0; k + 1 < diff.size(); ++k) EXPECT_NEAR(diff[k] / diff[k + 1], 4.0, 0.4);
+}
+
+TEST(Physics, HeunConservesAreaAndGasAsEulerDoes) {
+  // The same bounds as AreaAndGasAreConservedAtEveryStep: the mean of two rates moves gas by
+  // exact negatives per film as each rate does, and areas come from the geometry.
+  Froth f = test::random_froth(300, 6, 6);
+  double gas0 = 0.0;
+  for (double n : f.gas) gas0 += n;
+  double worst_area = 0.0, worst_gas = 0.0;
+  Heun heun;
+  test::integrate_steps(f, ModelParams{}, heun, 0.01, 2000, [&](int64_t, const RateEvaluator& e, const Rates&) {
+    worst_area = std::max(worst_area, std::fabs(e.total_area() - f.box.area()) / f.box.area());
+    worst_gas = std::max(worst_gas, std::fabs(e.total_gas() - gas0) / gas0);
+  });
+  EXPECT_LT(worst_area, 1e-12);
+  EXPECT_LT(worst_gas, 1e-13);
+  EXPECT_TRUE(validate(f).valid());
 }
