@@ -21,8 +21,11 @@ cmake --preset fuzz >/dev/null || exit 2
 cmake --build build/fuzz -j "$(nproc)" --target fuzz_snapshot fuzz_scene fuzz_resume fuzz_corpus >/dev/null || exit 2
 found=0
 # HDF5 keeps library-wide allocations until exit; leaks are checked by LeakSanitizer at the end
-# of each run, not per input.
-export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1
+# of each run, not per input. A 32 MB quarantine (default 256) and 4-frame allocation stacks
+# made fuzz_resume 4x faster here (50 -> 200 executions/s): most of its time was AddressSanitizer
+# recycling its quarantine and recording allocation stacks. Overflows are caught as before; a
+# use after free only while the freed block is among the last 32 MB freed.
+export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1:malloc_context_size=4:quarantine_size_mb=32
 # Scratch files on a tmpfs: every input is written, read and (export) fsynced there.
 [[ -d /dev/shm && -w /dev/shm ]] && export TMPDIR=${TMPDIR:-/dev/shm}
 for t in snapshot scene resume; do
