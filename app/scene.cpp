@@ -28,6 +28,9 @@ const std::vector<SceneKey>& scene_keys() {
       {"model.Gamma", "0.5", "curvature mobility"},
       {"model.D", "0.2", "gas diffusion constant"},
       {"model.rc", "0.01", "microscopic length: T1 below rc, T2 below 10 rc^2"},
+      {"model.curvature", "dynamic",
+       "films: dynamic (curvature relaxes toward the Laplace value at rate Gamma sigma) or "
+       "straight (kappa = 0, no curvature computed)"},
       {"model.fresh_time", "0.1",
        "films made by a topological process are exempt from the T1 trigger this long (model "
        "time) unless shorter than rc/4"},
@@ -186,6 +189,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.model.D = to_double("model.D", get("model.D"));
   s.model.rc = to_double("model.rc", get("model.rc"));
   s.model.fresh_time = to_double("model.fresh_time", get("model.fresh_time"));
+  s.model.curvature = parse_curvature_level(get("model.curvature"));
   s.run.integrator = get("integrator.method");
   s.run.dt = to_double("integrator.dt", get("integrator.dt"));
   // More threads than this are a typing error (libgomp crashes or runs out of memory on them).

@@ -23,4 +23,18 @@ void check_model_params(const ModelParams& p) {
   positive(p.fresh_time, "fresh_time");  // 0: a new film of length rc flips back at once
 }
 
+const char* curvature_level_name(CurvatureLevel c) {
+  switch (c) {
+    case CurvatureLevel::Dynamic: return "dynamic";
+    case CurvatureLevel::Straight: return "straight";
+  }
+  return "dynamic";
+}
+
+CurvatureLevel parse_curvature_level(const std::string& text) {
+  for (CurvatureLevel c : {CurvatureLevel::Dynamic, CurvatureLevel::Straight})
+    if (text == curvature_level_name(c)) return c;
+  throw InputError("model.curvature: unknown level '" + text + "' (dynamic or straight)");
+}
+
 }  // namespace froth

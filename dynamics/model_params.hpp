@@ -6,6 +6,12 @@
 
 namespace froth {
 
+// How films carry curvature (MODEL.md §7's model levels).
+enum class CurvatureLevel {
+  Dynamic,   // the full model: dkappa/dt = Gamma ((P_left - P_right) - sigma kappa)
+  Straight,  // kappa = 0: straight films, no curvature computed
+};
+
 struct ModelParams {
   double sigma = 1.0;   // film tension
   double gamma = 1.0;   // vertex mobility
@@ -15,7 +21,13 @@ struct ModelParams {
   // Films made by a topological process are exempt from the T1 trigger for this long (model
   // time, > 0) unless they shrink below rc / 4 (processes/triggers.hpp).
   double fresh_time = 0.1;
+  CurvatureLevel curvature = CurvatureLevel::Dynamic;
 };
+
+// "dynamic", "straight"; parse_curvature_level throws InputError naming
+// model.curvature for anything else.
+const char* curvature_level_name(CurvatureLevel c);
+CurvatureLevel parse_curvature_level(const std::string& text);
 
 // Throws InputError naming the first parameter that is not physical (non-positive sigma or
 // rc; negative gamma, Gamma or D; anything non-finite). gamma = 0 holds the vertices fixed,

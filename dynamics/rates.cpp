@@ -68,7 +68,21 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     resize(f);
   if (stamp_ != f.topology.value() || offset_.size() != static_cast<size_t>(f.num_bubbles()) + 1)
     build_boundaries(f);
+  const CurvatureLevel level = p_.curvature;
+  const bool gas_flows = p_.D != 0.0;
+  const KappaRule rule = level == CurvatureLevel::Dynamic ? KappaRule::Rate : KappaRule::Fixed;
+  const bool fresh = r.dkappa.size() != static_cast<size_t>(f.num_films()) ||
+                     r.dgas.size() != static_cast<size_t>(f.num_bubbles()) || r.kappa_rule != rule ||
+                     r.gas_flows != gas_flows;
   r.resize(f);
+  r.kappa_rule = rule;
+  r.gas_flows = gas_flows;
+  // The rates of switched-off physics are zero: set when this Rates is first used for them,
+  // then kept (resizing keeps zeros and adds zeros), not rewritten every step.
+  if (fresh) {
+    if (rule != KappaRule::Rate) std::fill(r.dkappa.begin(), r.dkappa.end(), 0.0);
+    if (!gas_flows) std::fill(r.dgas.begin(), r.dgas.end(), 0.0);
+  }
   const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   const Box box = f.box;
   const Thresholds th(p_);
@@ -148,8 +162,9 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
 
     // Pass 3, bubbles: gas through every film, in proportion to its length and pressure jump.
     // Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
+    // (Not done at D = 0: the rates are zero, set once by the caller.)
 #pragma omp for schedule(static) nowait
-    for (int32_t bub = 0; bub < F; ++bub) {
+    for (int32_t bub = 0; bub < (gas_flows ? F : 0); ++bub) {
       const double P = pressure_[bub];
       double flux = 0.0;
       for (int32_t k = offset_[bub]; k < offset_[bub + 1]; ++k)
@@ -161,11 +176,14 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     // (Done inside pass 3 on each film's even half-edge it cost 15 ns per bubble more at 1e5,
     // likely from the parity branch, a coin flip for the predictor, and from gathering kappa
     // and scattering the rates.)
+    // Straight films: nothing to do.
     const int32_t* left_right = f.he_bubble.data();
+    if (level == CurvatureLevel::Dynamic) {
 #pragma omp for schedule(static) nowait
-    for (int32_t e = 0; e < E; ++e) {
-      const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
-      r.dkappa[e] = Gamma * (jump - sigma * kappa[e]);
+      for (int32_t e = 0; e < E; ++e) {
+        const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
+        r.dkappa[e] = Gamma * (jump - sigma * kappa[e]);
+      }
     }
 
     // Pass 4, vertices: the vector sum of the tensions of the three films. It needs only

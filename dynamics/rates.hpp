@@ -21,11 +21,19 @@
 
 namespace froth {
 
+// How a step changes curvatures (ModelParams::curvature).
+enum class KappaRule : uint8_t {
+  Rate,   // kappa += dt dkappa (dynamic)
+  Fixed,  // kappa stays (straight: zero)
+};
+
 // Derivatives of the integrated state, indexed like the froth's arrays.
 struct Rates {
   std::vector<double> vx, vy;  // per vertex
-  std::vector<double> dkappa;  // per film
-  std::vector<double> dgas;    // per bubble
+  std::vector<double> dkappa;  // per film (zero unless kappa_rule is Rate)
+  std::vector<double> dgas;    // per bubble (zero when gas does not flow)
+  KappaRule kappa_rule = KappaRule::Rate;
+  bool gas_flows = true;  // false: D = 0, gas stays where it is
   void resize(const Froth& f);
 };
 

@@ -58,10 +58,14 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, doubl
 #pragma omp for schedule(static) nowait
       for (int32_t v = 0; v < V; ++v) move(v);
     }
+    if (r.kappa_rule == KappaRule::Rate) {
 #pragma omp for schedule(static) nowait
-    for (int32_t e = 0; e < E; ++e) f.kappa[e] += dt * r.dkappa[e];
+      for (int32_t e = 0; e < E; ++e) f.kappa[e] += dt * r.dkappa[e];
+    }
+    if (r.gas_flows) {
 #pragma omp for schedule(static) nowait
-    for (int32_t b = 0; b < F; ++b) f.gas[b] += dt * r.dgas[b];
+      for (int32_t b = 0; b < F; ++b) f.gas[b] += dt * r.dgas[b];
+    }
   });
   if (m) m->over += over;
   return {true, 0.0, dt};
@@ -74,8 +78,10 @@ void ForwardEuler::step_back(Froth& f, const Rates& r, double dt) {
     f.x[v] = w.x;
     f.y[v] = w.y;
   }
-  for (int32_t e = 0; e < E; ++e) f.kappa[e] -= dt * r.dkappa[e];
-  for (int32_t b = 0; b < F; ++b) f.gas[b] -= dt * r.dgas[b];
+  if (r.kappa_rule == KappaRule::Rate)
+    for (int32_t e = 0; e < E; ++e) f.kappa[e] -= dt * r.dkappa[e];
+  if (r.gas_flows)
+    for (int32_t b = 0; b < F; ++b) f.gas[b] -= dt * r.dgas[b];
 }
 
 StepResult Heun::advance(Froth& f, const Rates& k1, RateEvaluator& eval, double dt) {
@@ -98,8 +104,12 @@ StepResult Heun::advance(Froth& f, const Rates& k1, RateEvaluator& eval, double 
     mean_.vy[v] = 0.5 * (k1.vy[v] + k2_.vy[v]);
     err = std::max(err, std::max(std::fabs(k2_.vx[v] - k1.vx[v]), std::fabs(k2_.vy[v] - k1.vy[v])));
   }
-  for (int32_t e = 0; e < E; ++e) mean_.dkappa[e] = 0.5 * (k1.dkappa[e] + k2_.dkappa[e]);
-  for (int32_t b = 0; b < F; ++b) mean_.dgas[b] = 0.5 * (k1.dgas[b] + k2_.dgas[b]);
+  mean_.kappa_rule = k1.kappa_rule;
+  mean_.gas_flows = k1.gas_flows;
+  if (k1.kappa_rule == KappaRule::Rate)
+    for (int32_t e = 0; e < E; ++e) mean_.dkappa[e] = 0.5 * (k1.dkappa[e] + k2_.dkappa[e]);
+  if (k1.gas_flows)
+    for (int32_t b = 0; b < F; ++b) mean_.dgas[b] = 0.5 * (k1.dgas[b] + k2_.dgas[b]);
   corrector_.set_motion(motion_);
   corrector_.advance(f, mean_, eval, dt);
   return {ok, 0.5 * dt * err, dt};

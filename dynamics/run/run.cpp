@@ -268,6 +268,8 @@ class Driver {
 
   // Stage: the rates of the current state.
   void evaluate() {
+    // Straight films: whatever curvature the input or a topological process gave a film.
+    if (model.curvature == CurvatureLevel::Straight) std::fill(f.kappa.begin(), f.kappa.end(), 0.0);
     std::swap(rates, prev);
     eval.set_ell2(ell2_now());
     eval.evaluate(f, rates);

@@ -588,4 +588,12 @@ TEST(Integrators, HeunMatchesEulerAtSmallStepsThroughProcesses) {
   const Result bad = run(dir.file("h.ini") + " -o " + dir.file("bad") + " --set integrator.method=rk9", dir);
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("integrator.method"), std::string::npos) << bad.err;
+  const Result level = run(dir.file("h.ini") + " -o " + dir.file("bad2") + " --set model.curvature=bent", dir);
+  EXPECT_EQ(level.status, 2);
+  EXPECT_NE(level.err.find("model.curvature"), std::string::npos) << level.err;
+  // Straight films: a run whose snapshots hold only kappa = 0.
+  ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("straight") +
+                    " --set model.curvature=straight --set stop.t_tilde=20",
+                dir).status, 0);
+  for (double k : froth::read_snapshot(dir.file("straight/final.h5")).kappa) ASSERT_EQ(k, 0.0);
 }

@@ -21,7 +21,12 @@ inline void integrate_steps(Froth& f, const ModelParams& p, Integrator& method, 
   for (int64_t k = 0; k < n; ++k) {
     eval.evaluate(f, r);
     if (eval.flags().failed() || eval.flags().triggered())
-      throw std::runtime_error("trigger or failure at step " + std::to_string(k));
+      throw std::runtime_error("trigger or failure at step " + std::to_string(k) + ": short films " +
+                               std::to_string(eval.flags().short_films) + ", small bubbles " +
+                               std::to_string(eval.flags().small_bubbles) + ", beyond a semicircle " +
+                               std::to_string(eval.flags().beyond_semicircle) + ", bad areas " +
+                               std::to_string(eval.flags().bad_area) + ", not finite " +
+                               std::to_string(eval.flags().not_finite));
     if (each) each(k, eval, r);
     if (!method.advance(f, r, eval, dt).accepted)
       throw std::runtime_error("a stage of step " + std::to_string(k) + " failed");

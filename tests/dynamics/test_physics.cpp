@@ -285,3 +285,34 @@ TEST(Physics, HeunConservesAreaAndGasAsEulerDoes) {
   EXPECT_LT(worst_gas, 1e-13);
   EXPECT_TRUE(validate(f).valid());
 }
+
+TEST(ModelLevels, StraightIsTheFullModelWithFrozenStraightFilms) {
+  // The full model with Gamma = 0 from straight films keeps them straight (dkappa = 0), so it
+  // must give the straight level's trajectory to the last bit.
+  Froth a = test::random_froth(80, 8, 6);
+  std::fill(a.kappa.begin(), a.kappa.end(), 0.0);
+  Froth b = a;
+  ModelParams frozen, straight;
+  frozen.Gamma = 0.0;
+  straight.curvature = CurvatureLevel::Straight;
+  test::euler_steps(a, frozen, 0.01, 500);
+  test::euler_steps(b, straight, 0.01, 500);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.gas, b.gas);
+  for (double k : b.kappa) EXPECT_EQ(k, 0.0);
+}
+
+TEST(ModelLevels, WithoutDiffusionGasStaysPutAndItsRatesAreZero) {
+  Froth f = test::random_froth(80, 8, 6);
+  const std::vector<double> gas0 = f.gas;
+  ModelParams m;
+  m.D = 0.0;
+  bool all_zero = true;
+  test::euler_steps(f, m, 0.01, 300, [&](int64_t, const RateEvaluator&, const Rates& r) {
+    EXPECT_FALSE(r.gas_flows);
+    for (double g : r.dgas) all_zero = all_zero && g == 0.0;
+  });
+  EXPECT_TRUE(all_zero);
+  EXPECT_EQ(f.gas, gas0);
+}
