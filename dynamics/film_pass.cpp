@@ -76,18 +76,6 @@ namespace hn = hwy::HWY_NAMESPACE;
 // and the same Estrin tree, so each lane equals the scalar pair's result.
 template <class D, class V>
 HWY_INLINE void series(D d, V u, V& length, V& area) {
-  static constexpr double cl[18] = {
-      1.0, 0.16666666666666666, 0.075, 0.044642857142857144, 0.030381944444444444,
-      0.022372159090909092, 0.017352764423076924, 0.01396484375, 0.011551800896139705,
-      0.009761609529194078, 0.008390335809616815, 0.0073125258735988454, 0.006447210311889649,
-      0.005740037670841924, 0.005153309682319905, 0.004660143486915096, 0.004240907093679363,
-      0.003880964558837669};
-  static constexpr double ca[18] = {
-      0.6666666666666666, 0.2, 0.10714285714285714, 0.06944444444444445, 0.04971590909090909,
-      0.03786057692307692, 0.030078125, 0.024643841911764705, 0.02067164370888158,
-      0.017663864862351192, 0.015321482782778532, 0.013455047607421874, 0.011939278355351201,
-      0.010688346007774616, 0.009641676179824336, 0.008755421096628363, 0.007997139090938228,
-      0.007342365381584779};
   const V u2 = u * u, u4 = u2 * u2, u8 = u4 * u4, u16 = u8 * u8;
   auto tree = [&](const double* c) {
     V q[9];
@@ -95,8 +83,8 @@ HWY_INLINE void series(D d, V u, V& length, V& area) {
     const V r0 = q[0] + q[1] * u2, r1 = q[2] + q[3] * u2, r2 = q[4] + q[5] * u2, r3 = q[6] + q[7] * u2;
     return ((r0 + r1 * u4) + (r2 + r3 * u4) * u8) + q[8] * u16;
   };
-  length = tree(cl);
-  area = tree(ca);
+  length = tree(kArcLengthSeries);
+  area = tree(kArcAreaSeries);
 }
 
 Result RunSimd(const Input& in, int32_t e0, int32_t e1) {

@@ -58,31 +58,61 @@ struct ArcRatios {
 constexpr double kArcSeriesU = 0.15;
 inline ArcRatios arc_ratios(double x);
 
+// The coefficients of the two series, c_n / (2n + 1) and 2 c_n / (2n + 3) (also summed lane
+// by lane in the vectorised film pass, dynamics/film_pass.cpp).
+inline constexpr double kArcLengthSeries[18] = {
+    1.0,
+    0.16666666666666666,
+    0.075,
+    0.044642857142857144,
+    0.030381944444444444,
+    0.022372159090909092,
+    0.017352764423076924,
+    0.01396484375,
+    0.011551800896139705,
+    0.009761609529194078,
+    0.008390335809616815,
+    0.0073125258735988454,
+    0.006447210311889649,
+    0.005740037670841924,
+    0.005153309682319905,
+    0.004660143486915096,
+    0.004240907093679363,
+    0.003880964558837669};
+inline constexpr double kArcAreaSeries[18] = {
+    0.6666666666666666,
+    0.2,
+    0.10714285714285714,
+    0.06944444444444445,
+    0.04971590909090909,
+    0.03786057692307692,
+    0.030078125,
+    0.024643841911764705,
+    0.02067164370888158,
+    0.017663864862351192,
+    0.015321482782778532,
+    0.013455047607421874,
+    0.011939278355351201,
+    0.010688346007774616,
+    0.009641676179824336,
+    0.008755421096628363,
+    0.007997139090938228,
+    0.007342365381584779};
+
 // Both series at once: the coefficient pairs are summed as two-lane vectors (SSE2 on
 // x86-64, scalar pairs elsewhere) by Estrin's scheme, a dependency chain of five
 // multiply-adds instead of seventeen.
 inline ArcRatios arc_ratios_series(double u) {
   using Pair = double __attribute__((vector_size(16)));
   static constexpr Pair c[18] = {
-      {1.0, 0.6666666666666666},
-      {0.16666666666666666, 0.2},
-      {0.075, 0.10714285714285714},
-      {0.044642857142857144, 0.06944444444444445},
-      {0.030381944444444444, 0.04971590909090909},
-      {0.022372159090909092, 0.03786057692307692},
-      {0.017352764423076924, 0.030078125},
-      {0.01396484375, 0.024643841911764705},
-      {0.011551800896139705, 0.02067164370888158},
-      {0.009761609529194078, 0.017663864862351192},
-      {0.008390335809616815, 0.015321482782778532},
-      {0.0073125258735988454, 0.013455047607421874},
-      {0.006447210311889649, 0.011939278355351201},
-      {0.005740037670841924, 0.010688346007774616},
-      {0.005153309682319905, 0.009641676179824336},
-      {0.004660143486915096, 0.008755421096628363},
-      {0.004240907093679363, 0.007997139090938228},
-      {0.003880964558837669, 0.007342365381584779},
+#define FROTH_ARC_PAIR(i) {kArcLengthSeries[i], kArcAreaSeries[i]}
+      FROTH_ARC_PAIR(0),  FROTH_ARC_PAIR(1),  FROTH_ARC_PAIR(2),  FROTH_ARC_PAIR(3),  FROTH_ARC_PAIR(4),
+      FROTH_ARC_PAIR(5),  FROTH_ARC_PAIR(6),  FROTH_ARC_PAIR(7),  FROTH_ARC_PAIR(8),  FROTH_ARC_PAIR(9),
+      FROTH_ARC_PAIR(10), FROTH_ARC_PAIR(11), FROTH_ARC_PAIR(12), FROTH_ARC_PAIR(13), FROTH_ARC_PAIR(14),
+      FROTH_ARC_PAIR(15), FROTH_ARC_PAIR(16), FROTH_ARC_PAIR(17),
+#undef FROTH_ARC_PAIR
   };
+
   const double u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
   const Pair p1{u, u}, p2{u2, u2}, p4{u4, u4}, p8{u8, u8}, p16{u8 * u8, u8 * u8};
   Pair q[9];
