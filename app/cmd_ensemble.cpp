@@ -304,6 +304,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
   struct sigaction sa {};
   sa.sa_handler = on_stop;
   sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // a signal only sets a flag: reads and writes carry on
   struct sigaction old_int {}, old_term {};
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);

@@ -392,6 +392,7 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // a signal only sets a flag: reads and writes carry on
   struct sigaction old_int {}, old_term {};
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);

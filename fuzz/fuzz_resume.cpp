@@ -33,6 +33,18 @@ const fs::path& pristine() {
   return dir;
 }
 
+// fs::copy_file, again when a signal cut it short: libFuzzer's timeout alarm (SIGALRM, every
+// second) interrupts the copy's sendfile with EINTR, which copy_file reports as an error. (It
+// did once in 139,268 executions, crashing the harness before froth ran.)
+void copy_retrying(const fs::path& from, const fs::path& to) {
+  for (int attempt = 0;; ++attempt) {
+    std::error_code ec;
+    fs::remove(to, ec);
+    if (fs::copy_file(from, to, ec)) return;
+    if (ec != std::errc::interrupted || attempt == 100) throw fs::filesystem_error("fuzz_resume: copy", from, to, ec);
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -41,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fs::remove_all(dir);
   fs::create_directories(dir / "snapshots");
   for (const char* f : {"scene.ini", "initial.h5", "timeseries.csv", "events.csv"})
-    fs::copy_file(src / f, dir / f);
+    copy_retrying(src / f, dir / f);
   froth::fuzz::put((dir / "checkpoint.h5").string(), data, size);
   const std::string series = slurp(dir / "timeseries.csv");
   const int s = froth::cli::dispatch({"run", "--resume", dir.string(), "--set", "stop.steps=60",
