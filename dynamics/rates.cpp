@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <string>
 
 #include "dynamics/film_pass.hpp"
 #include "dynamics/parallel.hpp"
@@ -28,24 +30,32 @@ void Rates::resize(const Froth& f) {
 }
 
 void RateEvaluator::resize(const Froth& f) {
-  const size_t E = f.num_films(), F = f.num_bubbles();
-  walk_.resize(2 * E);
+  const size_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   tangent_.resize(2 * E);
   film_flag_.resize(E);
   area_.resize(F);
   pressure_.resize(F);
   sides_.resize(F);
   bubble_flag_.resize(F);
-  block_length_.resize((E + kSumBlock - 1) / kSumBlock);
-  block_area_.resize((F + kSumBlock - 1) / kSumBlock);
-  block_gas_.resize(block_area_.size());
+  const size_t film_blocks = (E + kSumBlock - 1) / kSumBlock, bubble_blocks = (F + kSumBlock - 1) / kSumBlock,
+               vertex_blocks = (V + kSumBlock - 1) / kSumBlock;
+  block_length_.resize(film_blocks);
+  film_counts_.resize(film_blocks);
+  block_area_.resize(bubble_blocks);
+  block_gas_.resize(bubble_blocks);
+  bubble_counts_.resize(bubble_blocks);
+  block_vmax2_.resize(vertex_blocks);
 }
 
 void RateEvaluator::build_boundaries(const Froth& f) {
-  offset_.resize(static_cast<size_t>(f.num_bubbles()) + 1);
-  across_.resize(f.he_origin.size());
-  at_he_.resize(f.he_origin.size());
-  slot_he_.resize(f.he_origin.size());
+  const size_t H = f.he_origin.size();
+  walk_.resize(H);
+  offset_.resize(f.num_bubbles());
+  len_.resize(f.num_bubbles());
+  cap_.resize(f.num_bubbles());
+  across_.resize(H);
+  at_he_.resize(H);
+  slot_he_.resize(H);
   for (int32_t k = 0; k < 3 * f.num_vertices(); ++k) slot_he_[f.vertex_he[k]] = k;
   int32_t k = 0;
   for (int32_t b = 0; b < f.num_bubbles(); ++b) {
@@ -57,22 +67,142 @@ void RateEvaluator::build_boundaries(const Froth& f) {
       ++k;
       h = f.he_next[h];
     } while (h != f.bubble_he[b] && k < static_cast<int32_t>(across_.size()));
+    len_[b] = cap_[b] = k - offset_[b];
   }
-  offset_[f.num_bubbles()] = k;
+  garbage_ = 0;
   stamp_ = f.topology.value();
 }
 
+film_pass::Input RateEvaluator::film_input(const Froth& f) {
+  // The contact screen's curvature envelopes (contact.hpp), when they fit this froth.
+  const bool envelope = env_center_ && env_center_->size() == static_cast<size_t>(f.num_films());
+  return {f.x.data(),        f.y.data(),
+          f.he_origin.data(), f.kappa.data(),
+          envelope ? env_center_->data() : nullptr,
+          env_width_,         Thresholds(p_).t1_length,
+          f.box.Lx,           f.box.Ly,
+          at_he_.data(),      slot_he_.data(),
+          reinterpret_cast<double*>(walk_.data()), reinterpret_cast<double*>(tangent_.data()),
+          film_flag_.data()};
+}
+
+// Pass 2 on one block of bubbles: area by walking the boundary (polygon of chords +
+// segments), pressure, side number, flags, and the block's sums.
+void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
+  const Thresholds th(p_);
+  const double small_area = th.t2_area, ell2 = ell2_;
+  const int32_t* recorded = f.bubble_sides_at_ell.data();
+  const int32_t b_end = std::min(f.num_bubbles(), (blk + 1) * kSumBlock);
+  double total_area = 0.0, total_gas = 0.0;
+  BubbleCounts c;
+  for (int32_t bub = blk * kSumBlock; bub < b_end; ++bub) {
+    const int32_t lo = offset_[bub], n = len_[bub], hi = lo + n;
+    double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
+    for (int32_t k = lo; k < hi; ++k) {
+      const HalfWalk& w = walk_[k];
+      const double qx = px + w.cx, qy = py + w.cy;
+      poly += px * qy - qx * py;
+      seg += w.S;
+      px = qx;
+      py = qy;
+    }
+    const double A = 0.5 * poly + seg;
+    const double N = f.gas[bub];
+    uint8_t flag = 0;
+    if (!(A > 0.0) || !std::isfinite(A)) flag |= kBadArea;
+    if (!std::isfinite(N)) flag |= kNotFinite;
+    // A bubble that has lost all its gas vanishes as a T2 too: explicit steps can empty a
+    // small high-pressure bubble before its area falls below 10 rc^2.
+    if (A < small_area || !(N > 0.0)) flag |= kSmall;
+    area_[bub] = A;
+    pressure_[bub] = N / A;
+    sides_[bub] = n;
+    bubble_flag_[bub] = flag;
+    c.small += (flag & kSmall) != 0;
+    c.ell += (A < ell2 && recorded[bub] == 0);
+    c.bad += (flag & (kBadArea | kNotFinite)) != 0;
+    total_area += A;
+    total_gas += N;
+  }
+  block_area_[blk] = total_area;
+  block_gas_[blk] = total_gas;
+  bubble_counts_[blk] = c;
+}
+
+// Pass 4 on one block of vertices: the vector sum of the tensions of the three films.
+void RateEvaluator::vertex_block(const Froth& f, Rates& r, int32_t blk) {
+  const double gs = p_.gamma * p_.sigma;
+  const int32_t v_end = std::min(f.num_vertices(), (blk + 1) * kSumBlock);
+  double vmax2 = 0.0;
+  for (int32_t v = blk * kSumBlock; v < v_end; ++v) {
+    double sx = 0.0, sy = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      sx += tangent_[3 * v + j].x;
+      sy += tangent_[3 * v + j].y;
+    }
+    const double vx = gs * sx, vy = gs * sy;
+    r.vx[v] = vx;
+    r.vy[v] = vy;
+    vmax2 = std::max(vmax2, vx * vx + vy * vy);
+  }
+  block_vmax2_[blk] = vmax2;
+}
+
+// The froth-wide counts and sums from the blocks, in block order.
+void RateEvaluator::add_up() {
+  EvalFlags g;
+  total_length_ = total_area_ = total_gas_ = 0.0;
+  for (size_t blk = 0; blk < block_length_.size(); ++blk) {
+    const FilmCounts& c = film_counts_[blk];
+    g.short_films += c.short_films;
+    g.beyond_semicircle += c.beyond;
+    g.not_finite += c.not_finite;
+    g.envelope += c.envelope;
+    total_length_ += block_length_[blk];
+  }
+  for (size_t blk = 0; blk < block_area_.size(); ++blk) {
+    const BubbleCounts& c = bubble_counts_[blk];
+    g.small_bubbles += c.small;
+    g.bad_area += c.bad;
+    g.newly_below_ell += c.ell;
+    total_area_ += block_area_[blk];
+    total_gas_ += block_gas_[blk];
+  }
+  // A non-finite position or curvature shows up as a non-finite chord or arc in pass 1, a
+  // non-finite gas in pass 2 (counted there with the bad areas).
+  double vmax2 = 0.0;
+  for (double m : block_vmax2_) vmax2 = std::max(vmax2, m);
+  flags_ = g;
+  max_speed_ = std::sqrt(vmax2);
+}
+
+namespace {
+
+// Pass 3 for one bubble: gas through every film, in proportion to its length and pressure
+// jump. Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
+template <class Walk>
+inline double gas_rate(const Walk* walk, const int32_t* across, const double* pressure, int32_t lo,
+                       int32_t hi, double P, double D) {
+  double flux = 0.0;
+  for (int32_t k = lo; k < hi; ++k) flux += (pressure[across[k]] - P) * walk[k].s;  // (P_other - P_b) s_e
+  return D * flux;
+}
+
+}  // namespace
+
 void RateEvaluator::evaluate(const Froth& f, Rates& r) {
-  if (walk_.size() != 2 * static_cast<size_t>(f.num_films()) ||
-      area_.size() != static_cast<size_t>(f.num_bubbles()))
-    resize(f);
-  if (stamp_ != f.topology.value() || offset_.size() != static_cast<size_t>(f.num_bubbles()) + 1)
+  const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
+  const bool sized = film_flag_.size() == static_cast<size_t>(E) && area_.size() == static_cast<size_t>(F) &&
+                     block_vmax2_.size() == static_cast<size_t>((V + kSumBlock - 1) / kSumBlock);
+  if (!sized) resize(f);
+  if (!sized || stamp_ != f.topology.value() || offset_.size() != static_cast<size_t>(F) ||
+      16 * garbage_ > static_cast<int64_t>(walk_.size()))
     build_boundaries(f);
   const CurvatureLevel level = p_.curvature;
   const bool gas_flows = p_.D != 0.0;
   const KappaRule rule = level == CurvatureLevel::Dynamic ? KappaRule::Rate : KappaRule::Fixed;
-  const bool fresh = r.dkappa.size() != static_cast<size_t>(f.num_films()) ||
-                     r.dgas.size() != static_cast<size_t>(f.num_bubbles()) || r.kappa_rule != rule ||
+  const bool fresh = r.dkappa.size() != static_cast<size_t>(E) ||
+                     r.dgas.size() != static_cast<size_t>(F) || r.kappa_rule != rule ||
                      r.gas_flows != gas_flows;
   r.resize(f);
   r.kappa_rule = rule;
@@ -83,94 +213,34 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     if (rule != KappaRule::Rate) std::fill(r.dkappa.begin(), r.dkappa.end(), 0.0);
     if (!gas_flows) std::fill(r.dgas.begin(), r.dgas.end(), 0.0);
   }
-  const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
-  const Box box = f.box;
-  const Thresholds th(p_);
-  const double rc = th.t1_length, small_area = th.t2_area;
-  const double sigma = p_.sigma, gamma = p_.gamma, Gamma = p_.Gamma, D = p_.D;
-  const double* X = f.x.data();
-  const double* Y = f.y.data();
+  const double sigma = p_.sigma, Gamma = p_.Gamma, D = p_.D;
   const double* kappa = f.kappa.data();
-  int64_t n_short = 0, n_small = 0, n_beyond = 0, n_bad = 0, n_nan = 0, n_ell = 0, n_env = 0;
-  // The contact screen's curvature envelopes (contact.hpp), when they fit this froth.
-  const bool envelope = env_center_ && env_center_->size() == static_cast<size_t>(E);
-  const float* env_center = envelope ? env_center_->data() : nullptr;
-  const double env_width = env_width_;
-  const double ell2 = ell2_;
-  const int32_t* recorded = f.bubble_sides_at_ell.data();
-  double vmax2 = 0.0;
   const int32_t film_blocks = static_cast<int32_t>(block_length_.size());
   const int32_t bubble_blocks = static_cast<int32_t>(block_area_.size());
-  double* block_length = block_length_.data();
-  double* block_area = block_area_.data();
-  double* block_gas = block_gas_.data();
+  const int32_t vertex_blocks = static_cast<int32_t>(block_vmax2_.size());
   static_assert(sizeof(HalfWalk) == 4 * sizeof(double) && sizeof(Tangent) == 2 * sizeof(double));
-  const film_pass::Input films{X, Y, f.he_origin.data(), kappa, env_center, env_width, rc, box.Lx, box.Ly,
-                               at_he_.data(), slot_he_.data(), reinterpret_cast<double*>(walk_.data()),
-                               reinterpret_cast<double*>(tangent_.data()), film_flag_.data()};
+  const film_pass::Input films = film_input(f);
 
   // Threads cost more than they save on small froths.
   maybe_parallel(F > 256, [&] {
     // Pass 1, films: chord, arc, tangents, length, segment area (film_pass.hpp: vectorised).
-#pragma omp for schedule(static) reduction(+ : n_short, n_beyond, n_nan, n_env)
+#pragma omp for schedule(static)
     for (int32_t blk = 0; blk < film_blocks; ++blk) {
       const film_pass::Result res = film_pass::run(films, blk * kSumBlock, std::min(E, (blk + 1) * kSumBlock));
-      n_short += res.short_films;
-      n_beyond += res.beyond;
-      n_nan += res.not_finite;
-      n_env += res.envelope;
-      block_length[blk] = res.length;
+      film_counts_[blk] = {res.short_films, res.beyond, res.not_finite, res.envelope};
+      block_length_[blk] = res.length;
     }
 
-    // Pass 2, bubbles: area by walking the boundary (polygon of chords + segments), pressure.
-#pragma omp for schedule(static) reduction(+ : n_small, n_bad, n_ell)
-    for (int32_t blk = 0; blk < bubble_blocks; ++blk) {
-      const int32_t b_end = std::min(F, (blk + 1) * kSumBlock);
-      double total_area = 0.0, total_gas = 0.0;
-      for (int32_t bub = blk * kSumBlock; bub < b_end; ++bub) {
-        const int32_t lo = offset_[bub], hi = offset_[bub + 1], n = hi - lo;
-        double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
-        for (int32_t k = lo; k < hi; ++k) {
-          const HalfWalk& w = walk_[k];
-          const double qx = px + w.cx, qy = py + w.cy;
-          poly += px * qy - qx * py;
-          seg += w.S;
-          px = qx;
-          py = qy;
-        }
-        const double A = 0.5 * poly + seg;
-        const double N = f.gas[bub];
-        uint8_t flag = 0;
-        if (!(A > 0.0) || !std::isfinite(A)) flag |= kBadArea;
-        if (!std::isfinite(N)) flag |= kNotFinite;
-        // A bubble that has lost all its gas vanishes as a T2 too: explicit steps can empty a
-        // small high-pressure bubble before its area falls below 10 rc^2.
-        if (A < small_area || !(N > 0.0)) flag |= kSmall;
-        area_[bub] = A;
-        pressure_[bub] = N / A;
-        sides_[bub] = n;
-        bubble_flag_[bub] = flag;
-        n_small += (flag & kSmall) != 0;
-        n_ell += (A < ell2 && recorded[bub] == 0);
-        n_bad += (flag & (kBadArea | kNotFinite)) != 0;
-        total_area += A;
-        total_gas += N;
-      }
-      block_area[blk] = total_area;
-      block_gas[blk] = total_gas;
-    }
+    // Pass 2, bubbles: area, pressure, sides, flags.
+#pragma omp for schedule(static)
+    for (int32_t blk = 0; blk < bubble_blocks; ++blk) bubble_block(f, blk);
 
-    // Pass 3, bubbles: gas through every film, in proportion to its length and pressure jump.
-    // Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
-    // (Not done at D = 0: the rates are zero, set once by the caller.)
+    // Pass 3, bubbles: gas through every film (not done at D = 0: the rates are zero, set
+    // once above).
 #pragma omp for schedule(static) nowait
-    for (int32_t bub = 0; bub < (gas_flows ? F : 0); ++bub) {
-      const double P = pressure_[bub];
-      double flux = 0.0;
-      for (int32_t k = offset_[bub]; k < offset_[bub + 1]; ++k)
-        flux += (pressure_[across_[k]] - P) * walk_[k].s;  // (P_other - P_b) s_e
-      r.dgas[bub] = D * flux;
-    }
+    for (int32_t bub = 0; bub < (gas_flows ? F : 0); ++bub)
+      r.dgas[bub] = gas_rate(walk_.data(), across_.data(), pressure_.data(), offset_[bub],
+                             offset_[bub] + len_[bub], pressure_[bub], D);
 
     // Pass 3b, films: curvature relaxation toward the Laplace value, streaming in film order.
     // (Done inside pass 3 on each film's even half-edge it cost 15 ns per bubble more at 1e5,
@@ -186,30 +256,218 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       }
     }
 
-    // Pass 4, vertices: the vector sum of the tensions of the three films. It needs only
-    // pass 1, so passes 3, 3b and 4 run without barriers between them.
-    // (A non-finite position shows up as a non-finite chord in pass 1.)
-#pragma omp for schedule(static) reduction(max : vmax2) nowait
-    for (int32_t v = 0; v < V; ++v) {
-      double sx = 0.0, sy = 0.0;
-      for (int j = 0; j < 3; ++j) {
-        sx += tangent_[3 * v + j].x;
-        sy += tangent_[3 * v + j].y;
-      }
-      const double vx = gamma * sigma * sx, vy = gamma * sigma * sy;
-      r.vx[v] = vx;
-      r.vy[v] = vy;
-      vmax2 = std::max(vmax2, vx * vx + vy * vy);
-    }
+    // Pass 4, vertices. It needs only pass 1, so passes 3, 3b and 4 run without barriers
+    // between them.
+#pragma omp for schedule(static) nowait
+    for (int32_t blk = 0; blk < vertex_blocks; ++blk) vertex_block(f, r, blk);
   });
-  flags_ = {n_short, n_small, n_beyond, n_bad, n_nan, n_ell, n_env};
-  total_length_ = total_area_ = total_gas_ = 0.0;
-  for (int32_t blk = 0; blk < film_blocks; ++blk) total_length_ += block_length[blk];
-  for (int32_t blk = 0; blk < bubble_blocks; ++blk) {
-    total_area_ += block_area[blk];
-    total_gas_ += block_gas[blk];
+  add_up();
+}
+
+void RateEvaluator::place_bubble(const Froth& f, int32_t b) {
+  const int32_t start = f.bubble_he[b], H = static_cast<int32_t>(f.he_origin.size());
+  int32_t n = 0, h = start;
+  do {
+    ++n;
+    h = f.he_next[h];
+  } while (h != start && n < H);
+  // garbage_ = positions in the layout minus the bubbles' lengths.
+  if (n > cap_[b]) {  // grown past its range: a new one at the end
+    garbage_ += len_[b];
+    offset_[b] = static_cast<int32_t>(walk_.size());
+    cap_[b] = n;
+    walk_.resize(walk_.size() + n);
+    across_.resize(across_.size() + n);
+  } else {
+    garbage_ += len_[b] - n;
   }
-  max_speed_ = std::sqrt(vmax2);
+  len_[b] = n;
+  int32_t k = offset_[b];
+  h = start;
+  for (int32_t i = 0; i < n; ++i, ++k) {
+    across_[k] = f.he_bubble[h ^ 1];
+    at_he_[h] = k;
+    const int32_t v = f.he_origin[h];
+    for (int j = 0; j < 3; ++j) slot_he_[f.vertex_he[3 * v + j]] = 3 * v + j;
+    h = f.he_next[h];
+  }
+}
+
+void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>& vertices,
+                           size_t vertices_from, const std::vector<TopoChanges::Move>& moves,
+                           size_t moves_from) {
+  const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
+  const int32_t F0 = static_cast<int32_t>(offset_.size());
+  // Without a layout of the froth before the processes: all of it.
+  if (stamp_ == 0 || static_cast<int32_t>(area_.size()) != F0 ||
+      r.dgas.size() != static_cast<size_t>(F0)) {
+    evaluate(f, r);
+    return;
+  }
+  // The compaction moves, in order, on the bubbles' ranges (a moved bubble keeps its range;
+  // the removed one's is garbage).
+  for (size_t i = moves_from; i < moves.size(); ++i) {
+    const TopoChanges::Move& m = moves[i];
+    if (m.kind != 'b') continue;
+    const size_t from = static_cast<size_t>(m.from), to = static_cast<size_t>(m.to);
+    if (from + 1 != offset_.size() || to > from) {  // not the compaction this layout knows
+      evaluate(f, r);
+      return;
+    }
+    garbage_ += len_[to];
+    offset_[to] = offset_[from];
+    len_[to] = len_[from];
+    cap_[to] = cap_[from];
+    offset_.pop_back();
+    len_.pop_back();
+    cap_.pop_back();
+  }
+  if (offset_.size() != static_cast<size_t>(F) || 2 * static_cast<size_t>(E) != f.he_origin.size()) {
+    evaluate(f, r);
+    return;
+  }
+  resize(f);
+  r.resize(f);
+  at_he_.resize(2 * static_cast<size_t>(E));
+  slot_he_.resize(2 * static_cast<size_t>(E));
+  const int32_t film_blocks = static_cast<int32_t>(block_length_.size());
+  const int32_t bubble_blocks = static_cast<int32_t>(block_area_.size());
+  const int32_t vertex_blocks = static_cast<int32_t>(block_vmax2_.size());
+  bubble_mark_.resize(F, 0);
+  film_block_mark_.resize(film_blocks, 0);
+  bubble_block_mark_.resize(bubble_blocks, 0);
+  vertex_block_mark_.resize(vertex_blocks, 0);
+  if (mark_ >= 0xfffffff0u) {
+    std::fill(bubble_mark_.begin(), bubble_mark_.end(), 0);
+    std::fill(film_block_mark_.begin(), film_block_mark_.end(), 0);
+    std::fill(bubble_block_mark_.begin(), bubble_block_mark_.end(), 0);
+    std::fill(vertex_block_mark_.begin(), vertex_block_mark_.end(), 0);
+    mark_ = 0;
+  }
+  mark_ += 2;
+  const uint32_t dirty_mark = mark_, ring_mark = mark_ + 1;  // ring: a neighbour of a dirty bubble
+  dirty_.clear();
+  ring_.clear();
+  auto add = [&](int32_t b) {
+    if (b >= 0 && b < F && bubble_mark_[b] != dirty_mark) {
+      bubble_mark_[b] = dirty_mark;
+      dirty_.push_back(b);
+    }
+  };
+  auto add_around = [&](int32_t v) {
+    if (v >= 0 && v < V)
+      for (int j = 0; j < 3; ++j) add(f.he_bubble[f.vertex_he[3 * v + j]]);
+  };
+  // The bubbles whose boundary or gas changed: around every vertex the processes moved or
+  // made; on both sides of every film and around every vertex that took another's id; every
+  // bubble that did, and its neighbours (their across_ names it).
+  for (size_t i = vertices_from; i < vertices.size(); ++i) add_around(vertices[i]);
+  for (size_t i = moves_from; i < moves.size(); ++i) {
+    const TopoChanges::Move& m = moves[i];
+    if (m.kind == 'v') {
+      add_around(m.to);
+    } else if (m.kind == 'e' && m.to < E) {
+      add(f.he_bubble[2 * m.to]);
+      add(f.he_bubble[2 * m.to + 1]);
+    } else if (m.kind == 'b' && m.to < F) {
+      add(m.to);
+      const int32_t start = f.bubble_he[m.to];
+      int32_t h = start, n = 0;
+      do {
+        add(f.he_bubble[h ^ 1]);
+        h = f.he_next[h];
+      } while (h != start && ++n < 2 * E);
+    }
+  }
+  for (int32_t b : dirty_) place_bubble(f, b);
+  // What depends on them: the blocks of their films, of themselves and of their vertices,
+  // the gas rates of their neighbours, the curvature rates of their films. The last block of
+  // each kind too (its sums change when the froth shrinks).
+  auto mark_block = [&](std::vector<uint32_t>& marks, int32_t blk) {
+    if (marks[blk] == dirty_mark) return false;
+    marks[blk] = dirty_mark;
+    return true;
+  };
+  std::vector<int32_t>& fblocks = film_blocks_todo_;
+  std::vector<int32_t>& bblocks = bubble_blocks_todo_;
+  std::vector<int32_t>& vblocks = vertex_blocks_todo_;
+  fblocks.clear();
+  bblocks.clear();
+  vblocks.clear();
+  films_todo_.clear();
+  for (int32_t b : dirty_) {
+    if (mark_block(bubble_block_mark_, b / kSumBlock)) bblocks.push_back(b / kSumBlock);
+    int32_t h = f.bubble_he[b];
+    for (int32_t i = 0; i < len_[b]; ++i) {
+      const int32_t e = h >> 1, v = f.he_origin[h];
+      films_todo_.push_back(e);
+      if (mark_block(film_block_mark_, e / kSumBlock)) fblocks.push_back(e / kSumBlock);
+      if (mark_block(vertex_block_mark_, v / kSumBlock)) vblocks.push_back(v / kSumBlock);
+      const int32_t o = across_[offset_[b] + i];
+      if (bubble_mark_[o] != dirty_mark && bubble_mark_[o] != ring_mark) {
+        bubble_mark_[o] = ring_mark;
+        ring_.push_back(o);
+      }
+      h = f.he_next[h];
+    }
+  }
+  if (film_blocks > 0 && mark_block(film_block_mark_, film_blocks - 1)) fblocks.push_back(film_blocks - 1);
+  if (bubble_blocks > 0 && mark_block(bubble_block_mark_, bubble_blocks - 1)) bblocks.push_back(bubble_blocks - 1);
+  if (vertex_blocks > 0 && mark_block(vertex_block_mark_, vertex_blocks - 1)) vblocks.push_back(vertex_blocks - 1);
+
+  const film_pass::Input films = film_input(f);
+  for (int32_t blk : fblocks) {
+    const film_pass::Result res = film_pass::run(films, blk * kSumBlock, std::min(E, (blk + 1) * kSumBlock));
+    film_counts_[blk] = {res.short_films, res.beyond, res.not_finite, res.envelope};
+    block_length_[blk] = res.length;
+  }
+  for (int32_t blk : bblocks) bubble_block(f, blk);
+  if (r.gas_flows) {
+    for (const std::vector<int32_t>* list : {&dirty_, &ring_})
+      for (int32_t b : *list)
+        r.dgas[b] = gas_rate(walk_.data(), across_.data(), pressure_.data(), offset_[b],
+                             offset_[b] + len_[b], pressure_[b], p_.D);
+  }
+  if (r.kappa_rule == KappaRule::Rate) {
+    const int32_t* left_right = f.he_bubble.data();
+    for (int32_t e : films_todo_) {
+      const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
+      r.dkappa[e] = p_.Gamma * (jump - p_.sigma * f.kappa[e]);
+    }
+  }
+  for (int32_t blk : vblocks) vertex_block(f, r, blk);
+  stamp_ = f.topology.value();
+  add_up();
+}
+
+std::string RateEvaluator::compare(const RateEvaluator& o, const Rates& mine, const Rates& theirs) const {
+  auto same = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
+  };
+  if (!same(mine.vx, theirs.vx) || !same(mine.vy, theirs.vy)) return "vertex velocities";
+  if (!same(mine.dkappa, theirs.dkappa)) return "curvature rates";
+  if (!same(mine.dgas, theirs.dgas)) return "gas rates";
+  if (!same(area_, o.area_)) return "areas";
+  if (!same(pressure_, o.pressure_)) return "pressures";
+  if (!same(sides_, o.sides_)) return "side numbers";
+  if (!same(bubble_flag_, o.bubble_flag_)) return "bubble flags";
+  if (film_flag_.size() != o.film_flag_.size()) return "film flags";
+  for (size_t e = 0; e < film_flag_.size(); ++e)
+    if ((film_flag_[e] ^ o.film_flag_[e]) & ~kEnvelope) return "film flags";
+  const EvalFlags &a = flags_, &b = o.flags_;
+  if (a.short_films != b.short_films || a.small_bubbles != b.small_bubbles ||
+      a.beyond_semicircle != b.beyond_semicircle || a.bad_area != b.bad_area || a.not_finite != b.not_finite)
+    return "flag counts";
+  auto bits = [](double x) {
+    uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  if (bits(total_area_) != bits(o.total_area_) || bits(total_gas_) != bits(o.total_gas_) ||
+      bits(total_length_) != bits(o.total_length_))
+    return "totals";
+  if (bits(max_speed_) != bits(o.max_speed_)) return "maximum speed";
+  return "";
 }
 
 namespace {

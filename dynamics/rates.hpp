@@ -14,9 +14,12 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "dynamics/film_pass.hpp"
 #include "dynamics/model_params.hpp"
+#include "dynamics/processes/changes.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {
@@ -57,6 +60,21 @@ class RateEvaluator {
 
   // Evaluates all derivatives of f into r (resized if the froth changed size).
   void evaluate(const Froth& f, Rates& r);
+  // The same after topological processes, at the cost of what they changed: the last
+  // evaluation (evaluate or update, into the same r) was of the froth just before them, and
+  // `vertices` and `moves` are what they changed since (TopoChanges: the vertices they moved or
+  // made, the compaction moves in order). Only the bubbles around those vertices and
+  // elements are walked again, the films, bubbles and vertices next to them re-evaluated (a
+  // block of 256 around each, so that the block sums are those of a full evaluation), the
+  // totals added up again from the blocks. Everything the run reads before its next step is
+  // then what evaluate() gives, bit for bit: the rates, areas, pressures, sides, totals, the
+  // maximum speed, and every flag and count except two that are read only after the next
+  // full evaluation: the envelope flags (the screen has not caught up with the processes yet)
+  // and newly_below_ell (counted with ell^2 at the evaluation of each block; after a process,
+  // scan the bubbles instead). Tested against evaluate() after every process of long runs
+  // (RunParams::audit_local_rates).
+  void update(const Froth& f, Rates& r, const std::vector<int32_t>& vertices, size_t vertices_from,
+              const std::vector<TopoChanges::Move>& moves, size_t moves_from);
 
   const ModelParams& params() const { return p_; }
   // ell^2 = rc L(t) for the newly_below_ell count (0: not counted).
@@ -81,6 +99,9 @@ class RateEvaluator {
   double total_gas() const { return total_gas_; }
   double total_length() const { return total_length_; }
   double max_speed() const { return max_speed_; }
+  // Tests and audits: "" if this evaluation (rates `mine`) gives what `other` (rates
+  // `theirs`) gives, bit for bit, in everything update() promises; else what differs.
+  std::string compare(const RateEvaluator& other, const Rates& mine, const Rates& theirs) const;
   // Elements behind the flags (scanned only when asked for, which is rare).
   std::vector<int32_t> short_films() const;
   std::vector<int32_t> small_bubbles() const;
@@ -92,6 +113,13 @@ class RateEvaluator {
  private:
   void resize(const Froth& f);
   void build_boundaries(const Froth& f);
+  // Boundary positions of bubble b, from bubble_he[b] (appended at the end of the layout if
+  // they no longer fit its range), and the vertex slots of its vertices.
+  void place_bubble(const Froth& f, int32_t b);
+  void bubble_block(const Froth& f, int32_t blk);
+  void vertex_block(const Froth& f, Rates& r, int32_t blk);
+  void add_up();
+  film_pass::Input film_input(const Froth& f);
 
   ModelParams p_;
   double ell2_ = 0.0;
@@ -113,18 +141,36 @@ class RateEvaluator {
   std::vector<int32_t> at_he_;     // boundary position of each half-edge
   std::vector<int32_t> slot_he_;   // vertex slot of each half-edge
   // Bubble boundaries as contiguous ranges of boundary positions (bubble b: offset_[b] ..
-  // offset_[b+1]), so that the bubble passes stream instead of chasing he_next; across_ is the
-  // bubble on the other side of each position. Rebuilt when the froth's topology stamp
-  // changes.
-  std::vector<int32_t> offset_, across_;
+  // offset_[b] + len_[b]), so that the bubble passes stream instead of chasing he_next;
+  // across_ is the bubble on the other side of each position. Laid out in bubble order when
+  // the froth's topology stamp changes; after a process (update) a bubble whose boundary grew
+  // past its range (cap_) moves to the end, and the layout is laid out afresh at the next
+  // evaluate() once such garbage exceeds 1/16 of it.
+  std::vector<int32_t> offset_, len_, cap_, across_;
+  int64_t garbage_ = 0;
   uint64_t stamp_ = 0;
   std::vector<uint8_t> film_flag_;
   // Bubbles.
   std::vector<double> area_, pressure_;
   // Sums of length, area and gas over fixed blocks of kSumBlock films or bubbles, added up in
   // block order after the passes: the totals do not depend on the number of threads.
+  // Per block also its flag counts and (vertices) its largest speed squared, so that update()
+  // re-evaluates blocks and adds up.
   static constexpr int32_t kSumBlock = 256;
-  std::vector<double> block_length_, block_area_, block_gas_;
+  std::vector<double> block_length_, block_area_, block_gas_, block_vmax2_;
+  struct FilmCounts {
+    int64_t short_films = 0, beyond = 0, not_finite = 0, envelope = 0;
+  };
+  struct BubbleCounts {
+    int64_t small = 0, bad = 0, ell = 0;
+  };
+  std::vector<FilmCounts> film_counts_;
+  std::vector<BubbleCounts> bubble_counts_;
+  // update(): marks of the bubbles, blocks and vertices it visits.
+  std::vector<uint32_t> bubble_mark_, film_block_mark_, bubble_block_mark_, vertex_block_mark_;
+  uint32_t mark_ = 0;
+  std::vector<int32_t> dirty_, ring_, films_todo_;
+  std::vector<int32_t> film_blocks_todo_, bubble_blocks_todo_, vertex_blocks_todo_;
   std::vector<int32_t> sides_;
   std::vector<uint8_t> bubble_flag_;
   EvalFlags flags_;

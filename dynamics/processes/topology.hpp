@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "dynamics/model_params.hpp"
+#include "dynamics/processes/changes.hpp"
 #include "dynamics/processes/events.hpp"
 #include "dynamics/processes/undo.hpp"
 #include "geometry/exact/exact_checks.hpp"
@@ -40,22 +41,6 @@ struct TopoEvent {
   std::vector<double> areas;         // their areas before the process
   bool macroscopic = false;          // T1: all four bubbles above ell^2
   Repair repair;                     // the rules that made it valid (none: !repair.any())
-};
-
-// What the processes since the last clear() changed, for the contact screen to catch up
-// locally: the vertices they moved or made (final ids), and the compaction moves in the order
-// done (element `from`, the last one, moved into slot `to`, then the last slot dropped).
-struct TopoChanges {
-  std::vector<int32_t> vertices;
-  struct Move {
-    char kind;  // 'v' vertex, 'e' film, 'b' bubble
-    int32_t from, to;
-  };
-  std::vector<Move> moves;
-  void clear() {
-    vertices.clear();
-    moves.clear();
-  }
 };
 
 class TopologyEngine {

@@ -109,6 +109,7 @@ class Driver {
   RunResult go() {
     for (;;) {
       evaluate();
+      if (audit_failed) break;
       const Screened c = screen_contacts();
       if (c == Screened::Stop) break;
       if (c == Screened::Again) continue;  // evaluate again on the new topology, step again
@@ -143,6 +144,10 @@ class Driver {
   RunObserver& obs;
   const std::unique_ptr<Integrator> integrator;
   RateEvaluator eval;
+  RateEvaluator audit_eval{model};  // RunParams::audit_local_rates
+  Rates audit;
+  bool processed = false;  // the step had topological processes
+  bool audit_failed = false;
   Rates rates, prev;  // prev: the rates the last step advanced with (to step back on a contact)
   ContactScreen screen;
   TopologyEngine topo;
@@ -273,6 +278,8 @@ class Driver {
     std::swap(rates, prev);
     eval.set_ell2(ell2_now());
     eval.evaluate(f, rates);
+    // The layout update() left (bubbles moved to its end) evaluated in full, against a fresh one.
+    if (p.audit_local_rates && processed && !audit_rates()) audit_failed = true;
   }
 
   // A contact (contact.hpp) found in the state the last step made. Every rule works on the
@@ -397,6 +404,7 @@ class Driver {
   }
   bool process_all() {
     const auto processes_start = Clock::now();
+    processed = false;
     for (int guard = 0; eval.flags().triggered() && !eval.flags().failed(); ++guard) {
       // A step can hold hundreds of processes (a fresh froth of 1e6 bubbles: minutes of
       // them). Once they have taken p.interrupt_processes_after_s, a signal stops the run
@@ -422,16 +430,31 @@ class Driver {
       events.clear();
       std::string why;
       const double ell2 = ell2_now();
+      const TopoChanges& ch = topo.changes();
+      const size_t vertices_from = ch.vertices.size(), moves_from = ch.moves.size();
       const bool ok = is_t2 ? topo.t2(f, which, ell2, events, why) : topo.t1(f, which, ell2, events, why);
       if (!ok) {
         fail("topological process failed: " + why);
         return false;
       }
+      // The rates again, where the process changed them (the same bits as a full evaluation).
       eval.set_ell2(ell2_now());
-      eval.evaluate(f, rates);
+      eval.update(f, rates, ch.vertices, vertices_from, ch.moves, moves_from);
+      processed = true;
+      if (p.audit_local_rates && !audit_rates()) return false;
       record(false);
     }
     return true;
+  }
+
+  // RunParams::audit_local_rates: the local re-evaluation against a full one.
+  bool audit_rates() {
+    audit_eval.set_ell2(ell2_now());
+    audit_eval.evaluate(f, audit);
+    const std::string d = eval.compare(audit_eval, rates, audit);
+    if (d.empty()) return true;
+    fail("rate audit: after a topological process the evaluation differs from a full one in the " + d);
+    return false;
   }
 
   // Stage: after the processes of the step.
@@ -446,7 +469,8 @@ class Driver {
     topo.changes().clear();
     if (p.validate_processes && !events.empty() && !check("after a topological process")) return false;
     // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
-    if (eval.flags().newly_below_ell > 0) {
+    // After processes the count is not kept (RateEvaluator::update): scan.
+    if (eval.flags().newly_below_ell > 0 || processed) {
       const double ell2 = ell2_now();
       for (int32_t b = 0; b < f.num_bubbles(); ++b)
         if (f.bubble_sides_at_ell[b] == 0 && eval.area()[b] < ell2) f.bubble_sides_at_ell[b] = eval.sides()[b];

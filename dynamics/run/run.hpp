@@ -40,6 +40,9 @@ struct RunParams {
   // Tests only: after every step, check the whole froth with a fresh screen too and stop if
   // it finds a contact the running (incremental) screen did not.
   bool audit_contacts = false;
+  // Tests only: after every topological process, evaluate the whole froth too and stop if
+  // the local re-evaluation (RateEvaluator::update) differs from it in any bit.
+  bool audit_local_rates = false;
   // A signal stops the run between two topological processes of one step once the step's
   // processes have taken this long (seconds); before that, at the end of the step.
   double interrupt_processes_after_s = 1.0;

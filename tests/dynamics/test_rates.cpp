@@ -5,8 +5,13 @@
 
 #include <cmath>
 #include <limits>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "dynamics/rates.hpp"
+#include "dynamics/run/run.hpp"
+#include "geometry/validate.hpp"
 #include "geometry/stats.hpp"
 #include "support.hpp"
 
@@ -101,4 +106,63 @@ TEST(Rates, TriggersAndFailuresAreFlagged) {
   EXPECT_TRUE(ok.flags().failed());
   EXPECT_EQ(ok.failing_films(), std::vector<int32_t>{7});
   EXPECT_EQ(ok.failing_bubbles(), std::vector<int32_t>{3});
+}
+
+namespace {
+
+struct QuietRun : RunObserver {
+  void row(const SeriesRow&) override {}
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void event(const TopoEvent&, const SeriesRow&) override { ++events; }
+  void failure(const Froth&, const std::string&) override {}
+  int64_t events = 0;
+};
+
+}  // namespace
+
+TEST(Rates, LocalUpdateAfterProcessesGivesTheBitsOfAFullEvaluation) {
+  // After every topological process the driver re-evaluates only what it changed
+  // (RateEvaluator::update); with audit_local_rates it evaluates the whole froth as well,
+  // after every process and at the start of the next step (where the layout update() left,
+  // with bubbles moved to its end, is evaluated in full), and stops at the first bit that
+  // differs. Unrelaxed random froths coarsening fast (D = 1) have hundreds of T1s and T2s;
+  // 1200 bubbles span several blocks of 256 films, bubbles and vertices. Each model level.
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+#endif
+  struct Case {
+    int bubbles;
+    uint64_t seed;
+    CurvatureLevel level;
+    double D, mean_area;
+    int64_t stop_bubbles, steps;
+  };
+  for (const Case& c : {Case{1200, 5, CurvatureLevel::Dynamic, 1.0, 30.0, 600, 20000},
+                        Case{400, 6, CurvatureLevel::Dynamic, 1.0, 30.0, 60, 20000},
+                        Case{400, 7, CurvatureLevel::Straight, 1.0, 30.0, 100, 20000},
+                        Case{400, 8, CurvatureLevel::Dynamic, 0.0, 100.0, 0, 3000}}) {
+    Froth f = test::random_froth(c.bubbles, c.seed, 0, c.mean_area);
+    ModelParams m;
+    m.D = c.D;
+    m.curvature = c.level;
+    RunParams p;
+    p.t_tilde_end = 0;
+    p.stop_bubbles = c.stop_bubbles;
+    p.max_steps = c.steps;
+    p.checkpoint_steps = 0;
+    p.checkpoint_seconds = 0;
+    p.validate_steps = 0;
+    p.audit_local_rates = true;
+    RunState s;
+    QuietRun q;
+    const RunResult r = run(f, m, p, s, q);
+    EXPECT_EQ(r.end, RunEnd::Finished) << "seed " << c.seed << ": " << r.reason;
+    EXPECT_GE(q.events, c.D > 0 ? 100 : 5) << "seed " << c.seed;
+    EXPECT_TRUE(validate(f).valid());
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
 }
