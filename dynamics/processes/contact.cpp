@@ -290,7 +290,7 @@ bool ContactScreen::recheck_todo(const Froth& f, Contact& c) {
     ++stats_.bubble_checks;
     const double B = bubble_budget(f, b, c);
     if (B < 0.0) {
-      stamp_ = 0;
+      pending_ = todo_;  // all of them: their limits are not updated yet
       return true;
     }
     budget_[b] = B;
@@ -300,9 +300,37 @@ bool ContactScreen::recheck_todo(const Froth& f, Contact& c) {
   return false;
 }
 
+void ContactScreen::take_pending(const Froth& f, const TopoChanges* changes) {
+  if (changes)  // the bubbles' ids after the compaction moves
+    for (const TopoChanges::Move& m : changes->moves)
+      if (m.kind == 'b')
+        for (int32_t& b : pending_)
+          if (b == m.from) b = m.to;
+  for (int32_t b : pending_)
+    if (b >= 0 && b < f.num_bubbles()) todo_.push_back(b);
+  pending_.clear();
+}
+
+void ContactScreen::add_motion(const Froth& f, const std::vector<double>& x0, const std::vector<double>& y0) {
+  const int32_t V = f.num_vertices();
+  if (stamp_ == 0 || motion_.path.size() != static_cast<size_t>(V) || x0.size() != static_cast<size_t>(V) ||
+      motion_.block_over.size() != VertexMotion::blocks(V))
+    return;  // a full check is due anyway
+  const double rounding = 1e-15 * std::max(f.box.Lx, f.box.Ly);
+  for (int32_t v = 0; v < V; ++v) {
+    const Vec2 d = f.box.min_image(f.pos(v) - Vec2{x0[v], y0[v]});
+    const double p = motion_.path[v] + (std::fabs(d.x) + std::fabs(d.y)) * (1.0 + 1e-14) + rounding;
+    motion_.path[v] = p;
+    if (p > static_cast<double>(motion_.limit[v])) {
+      motion_.block_over[v / VertexMotion::kBlock] = 1;
+      ++motion_.over;
+    }
+  }
+}
+
 bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, Contact& c) {
   if (stamp_ == 0) return false;  // a full check is due anyway
-  if (changes.vertices.empty() && changes.moves.empty()) return false;
+  if (changes.vertices.empty() && changes.moves.empty() && pending_.empty()) return false;
   for (const TopoChanges::Move& m : changes.moves) {
     const size_t from = static_cast<size_t>(m.from), to = static_cast<size_t>(m.to);
     if (m.kind == 'v' && from < motion_.path.size()) {
@@ -328,6 +356,7 @@ bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, 
     return false;
   }
   todo_.clear();
+  take_pending(f, &changes);
   for (int32_t v : changes.vertices) {
     if (v < 0 || v >= f.num_vertices()) continue;
     for (int j = 0; j < 3; ++j) {
@@ -342,8 +371,12 @@ bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, 
 }
 
 bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c) {
-  if (stamp_ == 0 || stamp_ != f.topology.value() || !sized_for(f)) return full_check(f, c);
+  if (stamp_ == 0 || stamp_ != f.topology.value() || !sized_for(f)) {
+    pending_.clear();
+    return full_check(f, c);
+  }
   todo_.clear();
+  take_pending(f, nullptr);
   if (eval.flags().envelope > 0)
     for (int32_t e : eval.envelope_films()) {
       reset_envelope(f, e);

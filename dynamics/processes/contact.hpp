@@ -55,7 +55,10 @@
 // the compaction moves on its own arrays, resets the envelopes of the films at every vertex
 // the processes moved or made, and checks the bubbles around them afresh; every other bubble
 // kept its vertices and films, so its budget still holds. Any other change of topology or
-// size, and invalidate(), make the next update check the whole froth.
+// size, and invalidate(), make the next update check the whole froth. A contact found by an
+// update leaves the rest of that update's bubbles pending; the driver takes the step back
+// (add_motion: the way back counts as travel), handles the contact and calls
+// after_processes, which checks them with the bubbles around the contact's process.
 #pragma once
 
 #include <cstdint>
@@ -118,6 +121,11 @@ class ContactScreen {
   // own exact checks make that a failure of theirs).
   bool after_processes(const Froth& f, const TopoChanges& changes, Contact& c);
 
+  // The vertices were moved outside the integrator (the driver taking a step back): adds
+  // the travel from (x0, y0) to their present positions to their paths, so that every
+  // budget still holds.
+  void add_motion(const Froth& f, const std::vector<double>& x0, const std::vector<double>& y0);
+
   VertexMotion& motion() { return motion_; }
   // The films' x envelopes: |x - center[e]| <= envelope_width() (within [-1, 1]).
   const std::vector<float>& envelope_center() const { return center_; }
@@ -136,6 +144,7 @@ class ContactScreen {
   void mark_checked(const Froth& f, int32_t b);
   void update_limits(const Froth& f, int32_t b);
   void set_limit(int32_t v, double lim);
+  void take_pending(const Froth& f, const TopoChanges* changes);
 
   double width_;
   uint64_t stamp_ = 0;
@@ -146,6 +155,10 @@ class ContactScreen {
   ContactStats stats_;
   // Scratch, reused.
   std::vector<int32_t> todo_, hs_;
+  // The bubbles of a recheck cut short by a contact: checked again first at the next update
+  // or after_processes (the contact is handled in between), so that a contact costs what it
+  // touches rather than a check of the whole froth.
+  std::vector<int32_t> pending_;
   struct Side {
     Vec2 p, c;       // start in the bubble's frame, chord
     double d, H, K;  // chord length, sagitta envelope (distance), its ratio to d

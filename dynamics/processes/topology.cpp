@@ -78,7 +78,10 @@ bool TopologyEngine::finish_try(Froth& f, const std::vector<int32_t>& touched, E
 
 template <class Impl>
 bool TopologyEngine::process(const Froth& f, Impl&& impl) {
-  if (use_index_ && !index_.built()) index_.build(f);  // before any edit of this state
+  if (use_index_ && !index_.built()) {  // before any edit of this state
+    index_.build(f, keep_index_);
+    moved_ = 0.0;
+  }
   const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
   const bool ok = impl();
   undo_.clear();

@@ -60,12 +60,38 @@ class TopologyEngine {
   // check; the engine keeps it up to date with what the processes change. Nothing else may
   // edit the froth in between. Outside them every check scans the whole froth.
   void begin_processes() {
-    index_.invalidate();
+    if (!keep_index_) index_.invalidate();
     use_index_ = true;
   }
   void end_processes() {
-    index_.invalidate();
+    if (!keep_index_) index_.invalidate();
     use_index_ = false;
+  }
+  // A run keeps the index from one step's processes to the next (keep_index(true)): it is
+  // then built with boxes that hold every film while no vertex has moved more than half its
+  // margin (LocalCheckIndex::build, persistent), and whoever moves the vertices between
+  // processes reports a bound of how far any of them went (moved; a step of dt moves a
+  // vertex by at most 3 gamma sigma dt, three unit tensions). Past half the margin the index
+  // is built again at the next process. Curvatures may change freely meanwhile; any other
+  // edit of the froth outside the engine needs forget_index().
+  void keep_index(bool on) {
+    keep_index_ = on;
+    index_.invalidate();
+  }
+  void moved(double d) {
+    moved_ += d;
+    if (!(moved_ <= 0.5 * index_.margin())) index_.invalidate();
+  }
+  void forget_index() { index_.invalidate(); }
+  // check_local around `vertices` after a change of curvatures only (the driver flattening
+  // two films on a contact), with the kept index when there is one (its boxes allow any
+  // curvature), else scanning the froth.
+  void check_curvatures(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r) {
+    if (keep_index_ && !index_.built()) {
+      index_.build(f, true);
+      moved_ = 0.0;
+    }
+    check_local(f, vertices, r, keep_index_ ? &index_ : nullptr);
   }
 
   // T1 on film e (a T2 on a three-sided side bubble instead, as MODEL.md §4 asks). Appends
@@ -115,6 +141,8 @@ class TopologyEngine {
   Veto veto_;
   LocalCheckIndex index_;
   bool use_index_ = false;
+  bool keep_index_ = false;
+  double moved_ = 0.0;  // bound of the vertices' travel since the index was built
   bool local_valid(const Froth& f, const std::vector<int32_t>& touched, std::string& why);
   // After a process: the films it changed go into the index (from changes_ since the marks).
   void touch_index(const Froth& f, size_t vertices_from, size_t moves_from);

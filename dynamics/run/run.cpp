@@ -98,6 +98,7 @@ class Driver {
         wall_base(state.wall_s), last_checkpoint_time(t0), last_progress(t0),
         progress_step(state.step) {
     rates.resize(f);
+    topo.keep_index(true);
     s.t = f.time;
     if (!(s.dt > 0.0)) s.dt = p.dt;
     if (p.contacts) {
@@ -148,6 +149,7 @@ class Driver {
   Rates audit;
   bool processed = false;  // the step had topological processes
   bool audit_failed = false;
+  std::vector<double> back_x, back_y;  // step_back(): the positions it leaves
   Rates rates, prev;  // prev: the rates the last step advanced with (to step back on a contact)
   ContactScreen screen;
   TopologyEngine topo;
@@ -300,12 +302,15 @@ class Driver {
   //  - anything else (a bubble pinched between two films far apart on its boundary) would
   //    need a pinch-off, which froth does not model: the run stops at this step.
   void step_back() {
+    topo.moved(step_reach());
+    back_x = f.x;  // kept buffers: no allocation once sized
+    back_y = f.y;
     integrator->step_back(f, prev, p.dt);
+    screen.add_motion(f, back_x, back_y);  // the way back is travel too: every budget holds
     --s.step;
     f.time = static_cast<double>(s.step) * p.dt;
     s.t = f.time;
     stepped = false;
-    screen.invalidate();
   }
 
   bool flatten(const Contact& c, std::string& why) {
@@ -331,7 +336,7 @@ class Driver {
     for (int k = 0; k < 5; ++k) {
       for (int i = 0; i < 2; ++i) f.kappa[films[i]] = kScales[k] * k0[i];
       ValidationReport r;
-      check_local(f, ends, r);
+      topo.check_curvatures(f, ends, r);
       if (r.valid()) {
         ev.repair.scale = kScales[k];
         events.push_back(ev);
@@ -371,7 +376,21 @@ class Driver {
       fail("contact: " + c.describe() + "; no flattening of the two films clears them: " + why);
       return false;
     }
-    topo.changes().clear();  // the screen checks the whole froth next
+    // The screen catches up around the process (and the bubbles its update had still to
+    // check when it found the contact). A contact left there has no step to take back.
+    if (!flanking) {
+      TopoChanges& ch = topo.changes();
+      for (int32_t e : {c.film_a, c.film_b})
+        for (int k = 0; k < 2; ++k) ch.vertices.push_back(f.he_origin[2 * e + k]);
+    }
+    Contact left;
+    const bool touching = screen.after_processes(f, topo.changes(), left);
+    topo.changes().clear();
+    if (touching) {
+      fail("contact: " + left.describe() + ", left after the contact " + c.describe() +
+           " was handled; there is no step to take back");
+      return false;
+    }
     record(true);
     if (p.validate_processes && !check("after a contact process")) return false;
     return true;
@@ -598,7 +617,12 @@ class Driver {
   }
 
   // Stage: one step.
+  // How far a step of dt can move any vertex (the local-check index is kept while the sum
+  // stays below its margin): the velocity is gamma sigma times a sum of three unit tensions.
+  double step_reach() const { return 3.0 * model.gamma * model.sigma * p.dt * (1.0 + 1e-9); }
+
   void advance() {
+    topo.moved(step_reach());  // (a rejected step moves the vertices and back)
     const StepResult r = integrator->advance(f, rates, eval, p.dt);
     if (!r.accepted) {  // back to where the step started; numerics() stops the run there
       integrator->step_back(f, rates, p.dt);

@@ -343,10 +343,29 @@ void LocalCheckIndex::cell_range(double lo, double hi, double w, int n, int& k0,
   }
 }
 
-void LocalCheckIndex::build(const Froth& f) {
+LocalCheckIndex::CellRange LocalCheckIndex::cells_of(const Froth& f, int32_t e) const {
+  const FilmInfo a = film_info(f, e);
+  double x0 = a.xmin, x1 = a.xmax, y0 = a.ymin, y1 = a.ymax;
+  if (margin_ > 0.0) {
+    const Vec2 mid = f.pos(a.tail) + 0.5 * a.c;
+    const double r = 0.5 * norm(a.c) + margin_;
+    x0 = std::min(x0, mid.x - r);
+    x1 = std::max(x1, mid.x + r);
+    y0 = std::min(y0, mid.y - r);
+    y1 = std::max(y1, mid.y + r);
+  }
+  CellRange r;
+  cell_range(x0, x1, wx_, nx_, r.x0, r.x1);
+  cell_range(y0, y1, wy_, ny_, r.y0, r.y1);
+  return r;
+}
+
+void LocalCheckIndex::build(const Froth& f, bool persistent) {
   const int32_t E = f.num_films();
-  // Cells of about two mean bubble diameters: a film meets a few of them.
+  // Cells of about two mean bubble diameters: a film meets a few of them. A persistent index
+  // widens every box by an eighth of a cell.
   const double cell = 2.0 * std::sqrt(f.box.area() / std::max<int32_t>(1, f.num_bubbles()));
+  margin_ = persistent ? cell / 8.0 : 0.0;
   nx_ = std::max(1, std::min(4096, static_cast<int>(f.box.Lx / cell)));
   ny_ = std::max(1, std::min(4096, static_cast<int>(f.box.Ly / cell)));
   wx_ = f.box.Lx / nx_;
@@ -362,11 +381,8 @@ void LocalCheckIndex::build(const Froth& f) {
       }
   };
   for (int32_t e = 0; e < E; ++e) {
-    const FilmInfo a = film_info(f, e);
-    CellRange& r = ranges_[e];
-    cell_range(a.xmin, a.xmax, wx_, nx_, r.x0, r.x1);
-    cell_range(a.ymin, a.ymax, wy_, ny_, r.y0, r.y1);
-    each_cell(r, [&](size_t c) { ++start_[c + 1]; });
+    ranges_[e] = cells_of(f, e);
+    each_cell(ranges_[e], [&](size_t c) { ++start_[c + 1]; });
   }
   for (size_t c = 0; c < ncells; ++c) start_[c + 1] += start_[c];
   members_.resize(start_[ncells]);
@@ -381,12 +397,9 @@ void LocalCheckIndex::build(const Froth& f) {
 
 void LocalCheckIndex::touch(const Froth& f, int32_t e) {
   if (!built_ || e < 0 || e >= f.num_films()) return;
-  const FilmInfo a = film_info(f, e);
-  int x0, x1, y0, y1;
-  cell_range(a.xmin, a.xmax, wx_, nx_, x0, x1);
-  cell_range(a.ymin, a.ymax, wy_, ny_, y0, y1);
-  for (int cy = y0; cy <= y1; ++cy)
-    for (int cx = x0; cx <= x1; ++cx) {
+  const CellRange r = cells_of(f, e);
+  for (int cy = r.y0; cy <= r.y1; ++cy)
+    for (int cx = r.x0; cx <= r.x1; ++cx) {
       const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
       extra_[static_cast<size_t>(wyc) * nx_ + wxc].push_back(e);
     }
@@ -414,6 +427,13 @@ void LocalCheckIndex::candidates(double x0, double x1, double y0, double y1, int
       for (int32_t k = start_[c]; k < start_[c + 1]; ++k) offer(members_[k]);
       for (int32_t o : extra_[c]) offer(o);
     }
+}
+
+std::vector<int32_t> LocalCheckIndex::candidate_list(double x0, double x1, double y0, double y1,
+                                                     int32_t films) {
+  std::vector<int32_t> out;
+  candidates(x0, x1, y0, y1, films, [&](int32_t o) { out.push_back(o); });
+  return out;
 }
 
 void check_local(const Froth& f, const std::vector<int32_t>& vertices, ValidationReport& r,

@@ -23,7 +23,13 @@ void check_crossings_exact(const Froth& f, ValidationReport& r);
 // the froth's size. Whoever edits the froth outside touch() must invalidate() it.
 class LocalCheckIndex {
  public:
-  void build(const Froth& f);
+  // persistent: each film is registered with a box that still holds it after its vertices
+  // have moved by up to margin() / 2 and its curvature changed in any way that keeps it within
+  // a semicircle (such an arc lies in the disc on its chord: the disc's box, widened by the
+  // margin), so that the index can serve the processes of later steps; otherwise the film's
+  // own box, good for the state it was built for.
+  void build(const Froth& f, bool persistent = false);
+  double margin() const { return margin_; }
   bool built() const { return built_; }
   void invalidate() { built_ = false; }
   // Film e of f changed (moved, curved, or its id given to another film) since build().
@@ -32,9 +38,12 @@ class LocalCheckIndex {
   // box [x0, x1] x [y0, y1] (any periodic image).
   template <class F>
   void candidates(double x0, double x1, double y0, double y1, int32_t films, F&& visit);
+  // The same as a list (tests).
+  std::vector<int32_t> candidate_list(double x0, double x1, double y0, double y1, int32_t films);
 
  private:
   bool built_ = false;
+  double margin_ = 0.0;
   int nx_ = 1, ny_ = 1;
   double wx_ = 1.0, wy_ = 1.0;
   struct CellRange {
@@ -47,6 +56,7 @@ class LocalCheckIndex {
   std::vector<uint32_t> seen_;
   uint32_t query_ = 0;
   void cell_range(double lo, double hi, double w, int n, int& k0, int& k1) const;
+  CellRange cells_of(const Froth& f, int32_t e) const;
 };
 
 // The checks of a topological process's neighbourhood, for use after every

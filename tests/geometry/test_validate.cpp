@@ -262,3 +262,57 @@ TEST(Validate, StructuralDamageIsNamed) {
     EXPECT_TRUE(has(validate(f), "gas"));
   }
 }
+
+TEST(LocalCheckIndex, APersistentIndexHoldsEveryFilmWhileTheFrothMovesLessThanHalfItsMargin) {
+  // A run keeps the index of its local checks from step to step (TopologyEngine::keep_index)
+  // while no vertex has moved more than half its margin. Built on a random froth, then every
+  // vertex moved by a random displacement of length 0.49 margin and every film given a random
+  // curvature up to 0.95 of a semicircle: for every query box (the box of a film's chord disc,
+  // which holds its arc), every film whose disc box meets it, in any periodic image, must be
+  // among the candidates. Moves of four margins (half a grid cell) must break it for some
+  // pair: the test sees a stale index.
+  for (double fraction : {0.49, 4.0}) {
+    Froth f = test::random_froth(3000, 11);
+    LocalCheckIndex index;
+    index.build(f, true);
+    const double margin = index.margin();
+    ASSERT_GT(margin, 0.0);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int32_t v = 0; v < f.num_vertices(); ++v) {
+      // The worst case for the bound: both ends of a film moving apart along it. Random
+      // directions, each vertex the full distance.
+      const double a = 2.0 * M_PI * u(rng), d = fraction * margin;
+      const Vec2 p = f.box.wrap({f.x[v] + d * std::cos(a), f.y[v] + d * std::sin(a)});
+      f.x[v] = p.x;
+      f.y[v] = p.y;
+    }
+    for (int32_t e = 0; e < f.num_films(); ++e)
+      f.kappa[e] = (2.0 * u(rng) - 1.0) * 0.95 * 2.0 / norm(f.chord(2 * e));
+    auto disc = [&](int32_t e, Vec2& mid, double& r) {
+      const Vec2 c = f.chord(2 * e);
+      mid = f.pos(f.he_origin[2 * e]) + 0.5 * c;
+      r = 0.5 * norm(c);
+    };
+    int64_t needed = 0, missing = 0;
+    for (int32_t e = 0; e < f.num_films(); e += 7) {
+      Vec2 me;
+      double re;
+      disc(e, me, re);
+      const std::vector<int32_t> got = index.candidate_list(me.x - re, me.x + re, me.y - re, me.y + re, f.num_films());
+      const std::set<int32_t> have(got.begin(), got.end());
+      for (int32_t o = 0; o < f.num_films(); ++o) {
+        Vec2 mo;
+        double ro;
+        disc(o, mo, ro);
+        const Vec2 d = f.box.min_image(mo - me);
+        if (std::fabs(d.x) > re + ro || std::fabs(d.y) > re + ro) continue;
+        ++needed;
+        missing += !have.count(o);
+      }
+    }
+    EXPECT_GT(needed, 10000);
+    if (fraction < 0.5) EXPECT_EQ(missing, 0) << "of " << needed;
+    else EXPECT_GT(missing, 0) << "of " << needed;
+  }
+}
