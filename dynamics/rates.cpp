@@ -49,6 +49,10 @@ void RateEvaluator::resize(const Froth& f) {
 
 void RateEvaluator::build_boundaries(const Froth& f) {
   const size_t H = f.he_origin.size();
+  // Room for the bubbles update() moves to the end (a froth of 1e6 bubbles has 200 MB of
+  // layout: growing it in place of a process would copy it all).
+  walk_.reserve(H + H / 8 + 64);
+  across_.reserve(H + H / 8 + 64);
   walk_.resize(H);
   offset_.resize(f.num_bubbles());
   len_.resize(f.num_bubbles());
@@ -148,32 +152,32 @@ void RateEvaluator::vertex_block(const Froth& f, Rates& r, int32_t blk) {
   block_vmax2_[blk] = vmax2;
 }
 
-// The froth-wide counts and sums from the blocks, in block order.
-void RateEvaluator::add_up() {
-  EvalFlags g;
+void RateEvaluator::add_up() const {
   total_length_ = total_area_ = total_gas_ = 0.0;
-  for (size_t blk = 0; blk < block_length_.size(); ++blk) {
-    const FilmCounts& c = film_counts_[blk];
-    g.short_films += c.short_films;
-    g.beyond_semicircle += c.beyond;
-    g.not_finite += c.not_finite;
-    g.envelope += c.envelope;
-    total_length_ += block_length_[blk];
-  }
+  for (double l : block_length_) total_length_ += l;
   for (size_t blk = 0; blk < block_area_.size(); ++blk) {
-    const BubbleCounts& c = bubble_counts_[blk];
-    g.small_bubbles += c.small;
-    g.bad_area += c.bad;
-    g.newly_below_ell += c.ell;
     total_area_ += block_area_[blk];
     total_gas_ += block_gas_[blk];
   }
-  // A non-finite position or curvature shows up as a non-finite chord or arc in pass 1, a
-  // non-finite gas in pass 2 (counted there with the bad areas).
   double vmax2 = 0.0;
   for (double m : block_vmax2_) vmax2 = std::max(vmax2, m);
-  flags_ = g;
   max_speed_ = std::sqrt(vmax2);
+  sums_stale_ = false;
+}
+
+void RateEvaluator::count_film_block(int32_t blk, int sign) {
+  const FilmCounts& c = film_counts_[blk];
+  flags_.short_films += sign * c.short_films;
+  flags_.beyond_semicircle += sign * c.beyond;
+  flags_.not_finite += sign * c.not_finite;
+  flags_.envelope += sign * c.envelope;
+}
+
+void RateEvaluator::count_bubble_block(int32_t blk, int sign) {
+  const BubbleCounts& c = bubble_counts_[blk];
+  flags_.small_bubbles += sign * c.small;
+  flags_.bad_area += sign * c.bad;
+  flags_.newly_below_ell += sign * c.ell;
 }
 
 namespace {
@@ -261,6 +265,11 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
 #pragma omp for schedule(static) nowait
     for (int32_t blk = 0; blk < vertex_blocks; ++blk) vertex_block(f, r, blk);
   });
+  // A non-finite position or curvature shows up as a non-finite chord or arc in pass 1, a
+  // non-finite gas in pass 2 (counted there with the bad areas).
+  flags_ = {};
+  for (int32_t blk = 0; blk < film_blocks; ++blk) count_film_block(blk, 1);
+  for (int32_t blk = 0; blk < bubble_blocks; ++blk) count_bubble_block(blk, 1);
   add_up();
 }
 
@@ -326,6 +335,11 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
     evaluate(f, r);
     return;
   }
+  // The counts of blocks the froth no longer reaches (it shrank) out of the froth's.
+  for (int32_t blk = (E + kSumBlock - 1) / kSumBlock; blk < static_cast<int32_t>(film_counts_.size()); ++blk)
+    count_film_block(blk, -1);
+  for (int32_t blk = (F + kSumBlock - 1) / kSumBlock; blk < static_cast<int32_t>(bubble_counts_.size()); ++blk)
+    count_bubble_block(blk, -1);
   resize(f);
   r.resize(f);
   at_he_.resize(2 * static_cast<size_t>(E));
@@ -417,11 +431,17 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
 
   const film_pass::Input films = film_input(f);
   for (int32_t blk : fblocks) {
+    count_film_block(blk, -1);
     const film_pass::Result res = film_pass::run(films, blk * kSumBlock, std::min(E, (blk + 1) * kSumBlock));
     film_counts_[blk] = {res.short_films, res.beyond, res.not_finite, res.envelope};
     block_length_[blk] = res.length;
+    count_film_block(blk, 1);
   }
-  for (int32_t blk : bblocks) bubble_block(f, blk);
+  for (int32_t blk : bblocks) {
+    count_bubble_block(blk, -1);
+    bubble_block(f, blk);
+    count_bubble_block(blk, 1);
+  }
   if (r.gas_flows) {
     for (const std::vector<int32_t>* list : {&dirty_, &ring_})
       for (int32_t b : *list)
@@ -437,7 +457,7 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
   }
   for (int32_t blk : vblocks) vertex_block(f, r, blk);
   stamp_ = f.topology.value();
-  add_up();
+  sums_stale_ = true;
 }
 
 std::string RateEvaluator::compare(const RateEvaluator& o, const Rates& mine, const Rates& theirs) const {
@@ -463,10 +483,10 @@ std::string RateEvaluator::compare(const RateEvaluator& o, const Rates& mine, co
     std::memcpy(&u, &x, sizeof u);
     return u;
   };
-  if (bits(total_area_) != bits(o.total_area_) || bits(total_gas_) != bits(o.total_gas_) ||
-      bits(total_length_) != bits(o.total_length_))
+  if (bits(total_area()) != bits(o.total_area()) || bits(total_gas()) != bits(o.total_gas()) ||
+      bits(total_length()) != bits(o.total_length()))
     return "totals";
-  if (bits(max_speed_) != bits(o.max_speed_)) return "maximum speed";
+  if (bits(max_speed()) != bits(o.max_speed())) return "maximum speed";
   return "";
 }
 

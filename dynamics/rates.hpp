@@ -95,10 +95,11 @@ class RateEvaluator {
   double arc_length(int32_t e) const { return walk_[at_he_[2 * e]].s; }
   const std::vector<int32_t>& sides() const { return sides_; }
   // Reductions of the last evaluation.
-  double total_area() const { return total_area_; }
-  double total_gas() const { return total_gas_; }
-  double total_length() const { return total_length_; }
-  double max_speed() const { return max_speed_; }
+  // (After update() they are added up from the blocks when first asked for.)
+  double total_area() const { return sums().total_area_; }
+  double total_gas() const { return sums().total_gas_; }
+  double total_length() const { return sums().total_length_; }
+  double max_speed() const { return sums().max_speed_; }
   // Tests and audits: "" if this evaluation (rates `mine`) gives what `other` (rates
   // `theirs`) gives, bit for bit, in everything update() promises; else what differs.
   std::string compare(const RateEvaluator& other, const Rates& mine, const Rates& theirs) const;
@@ -118,7 +119,16 @@ class RateEvaluator {
   void place_bubble(const Froth& f, int32_t b);
   void bubble_block(const Froth& f, int32_t blk);
   void vertex_block(const Froth& f, Rates& r, int32_t blk);
-  void add_up();
+  // The froth-wide sums and largest speed from the blocks, in block order.
+  void add_up() const;
+  const RateEvaluator& sums() const {
+    if (sums_stale_) add_up();
+    return *this;
+  }
+  // update(): the flag counts of a block about to be evaluated again (or dropped) out of the
+  // froth's counts, and its new ones in.
+  void count_film_block(int32_t blk, int sign);
+  void count_bubble_block(int32_t blk, int sign);
   film_pass::Input film_input(const Froth& f);
 
   ModelParams p_;
@@ -174,7 +184,8 @@ class RateEvaluator {
   std::vector<int32_t> sides_;
   std::vector<uint8_t> bubble_flag_;
   EvalFlags flags_;
-  double total_area_ = 0, total_gas_ = 0, total_length_ = 0, max_speed_ = 0;
+  mutable double total_area_ = 0, total_gas_ = 0, total_length_ = 0, max_speed_ = 0;
+  mutable bool sums_stale_ = false;
 };
 
 }  // namespace froth

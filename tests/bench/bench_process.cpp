@@ -2,15 +2,19 @@
 // froth of N bubbles has K films (K = min(1000, N / 10), spread over the froth) squeezed
 // below rc; the timed part does the K T1s one after another through one TopologyEngine, as
 // the processes of one step are done (one spatial index for all, undo records instead of
-// copies); with indexed = 0 every local check scans the whole froth instead (what each
-// check cost before the index; K = min(100, N / 10) there). Counters: us_per_process (goal: flat in N; it includes the index built once for
-// the K processes, index_build_us / K of it), done (processes that succeeded), and
-// evaluate_us, the cost of one full rate evaluation at this N, which the run driver still pays
-// after every process. Run:
+// copies), each followed by the local re-evaluation of the rates the run driver does
+// (RateEvaluator::update); with indexed = 0 every local check scans the whole froth instead
+// (what each check cost before the index; K = min(100, N / 10) there). Counters:
+// us_per_process (goal: flat in N; it includes the index built once for the K processes,
+// index_build_us / K of it, which a run builds once every hundred steps or so), update_us
+// (the re-evaluation's part of it), done (processes that succeeded), and evaluate_us, the
+// cost of one full rate evaluation at this N (what the driver paid after every process
+// before the local re-evaluation). Run:
 //   build/release/tests/froth_bench_process
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -55,11 +59,15 @@ void BM_ProcessCost(benchmark::State& state) {
   const Scene s = squeezed(state.range(0), indexed ? 1000 : 100);
   froth::ModelParams m;
   int64_t done = 0, tried = 0;
-  double seconds = 0.0;
+  double seconds = 0.0, update_seconds = 0.0;
+  std::vector<double> update_each, process_each;
   for (auto _ : state) {
     state.PauseTiming();
     froth::Froth f = s.froth;
     froth::TopologyEngine topo(m);
+    froth::RateEvaluator eval(m);
+    froth::Rates rates;
+    eval.evaluate(f, rates);
     std::vector<froth::TopoEvent> events;
     std::string why;
     state.ResumeTiming();
@@ -69,8 +77,16 @@ void BM_ProcessCost(benchmark::State& state) {
       if (e >= f.num_films() || froth::norm(f.chord(2 * e)) >= m.rc) continue;  // gone in a T2
       ++tried;
       events.clear();
+      const froth::TopoChanges& ch = topo.changes();
+      const size_t v0 = ch.vertices.size(), m0 = ch.moves.size();
+      const auto p0 = std::chrono::steady_clock::now();
       done += topo.t1(f, e, 0.1, events, why);
-      topo.changes().clear();
+      const auto u0 = std::chrono::steady_clock::now();
+      process_each.push_back(1e6 * std::chrono::duration<double>(u0 - p0).count());
+      eval.update(f, rates, ch.vertices, v0, ch.moves, m0);
+      const double us = std::chrono::duration<double>(std::chrono::steady_clock::now() - u0).count();
+      update_seconds += us;
+      update_each.push_back(1e6 * us);
     }
     topo.end_processes();
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -91,6 +107,14 @@ void BM_ProcessCost(benchmark::State& state) {
   state.counters["evaluate_us"] =
       1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 3;
   state.counters["us_per_process"] = 1e6 * seconds / static_cast<double>(std::max<int64_t>(1, tried));
+  state.counters["update_us"] = 1e6 * update_seconds / static_cast<double>(std::max<int64_t>(1, tried));
+  std::sort(update_each.begin(), update_each.end());
+  if (!update_each.empty()) {
+    state.counters["update_median_us"] = update_each[update_each.size() / 2];
+    state.counters["update_max_us"] = update_each.back();
+    std::sort(process_each.begin(), process_each.end());
+    state.counters["t1_median_us"] = process_each[process_each.size() / 2];
+  }
   state.counters["done"] = static_cast<double>(done) / static_cast<double>(state.iterations());
   state.counters["tried"] = static_cast<double>(tried) / static_cast<double>(state.iterations());
 }
