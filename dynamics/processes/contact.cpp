@@ -286,11 +286,14 @@ bool ContactScreen::sized_for(const Froth& f) const {
 bool ContactScreen::recheck_todo(const Froth& f, Contact& c) {
   std::sort(todo_.begin(), todo_.end());
   todo_.erase(std::unique(todo_.begin(), todo_.end()), todo_.end());
-  for (int32_t b : todo_) {
+  for (size_t i = 0; i < todo_.size(); ++i) {
+    const int32_t b = todo_[i];
     ++stats_.bubble_checks;
     const double B = bubble_budget(f, b, c);
     if (B < 0.0) {
-      pending_ = todo_;  // all of them: their limits are not updated yet
+      // The ones checked hold (their limits set now); the rest, this one first, wait.
+      for (size_t j = 0; j < i; ++j) update_limits(f, todo_[j]);
+      pending_.assign(todo_.begin() + static_cast<std::ptrdiff_t>(i), todo_.end());
       return true;
     }
     budget_[b] = B;

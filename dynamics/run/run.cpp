@@ -108,22 +108,32 @@ class Driver {
   }
 
   RunResult go() {
+    Clock::time_point mark = Clock::now();
+    auto lap = [&](int stage) {  // the time since the last lap goes to `stage`
+      const Clock::time_point now = Clock::now();
+      result.stage_seconds[stage] += std::chrono::duration<double>(now - mark).count();
+      mark = now;
+    };
     for (;;) {
       evaluate();
+      lap(0);
       if (audit_failed) break;
       const Screened c = screen_contacts();
+      lap(1);
       if (c == Screened::Stop) break;
       if (c == Screened::Again) continue;  // evaluate again on the new topology, step again
       contact_guard = 0;
-      if (!processes()) break;
-      if (!settle()) break;
+      const bool processed_ok = processes() && settle();
+      lap(2);
+      if (!processed_ok) break;
       if (!numerics()) break;
       bool row_done = false;
-      if (!outputs(row_done)) break;
-      if (end(row_done)) break;
-      if (checkpoint()) break;
-      progress();
+      const bool go_on = outputs(row_done) && !end(row_done) && !checkpoint();
+      if (go_on) progress();
+      lap(3);
+      if (!go_on) break;
       advance();
+      lap(4);
     }
     result.contact_full_checks = screen.stats().full_checks;
     result.contact_local_checks = screen.stats().local_checks;

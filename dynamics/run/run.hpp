@@ -97,7 +97,16 @@ struct RunResult {
   // checked again, pairs decided with exact predicates.
   int64_t contact_full_checks = 0, contact_local_checks = 0, contact_bubble_checks = 0,
           contact_exact_tests = 0;
+  // Where this invocation's wall time went, by stage of the driver (kStageNames): the rate
+  // evaluation at the start of each step, the contact screen (with the contacts it found,
+  // each a step taken back and a process), the topological processes (with the re-evaluation
+  // after each and the screen's catching up), the outputs (rows with their structure
+  // measurements, snapshots, checkpoints, validation), and the integrator's step.
+  static constexpr int kStages = 5;
+  double stage_seconds[kStages] = {};
 };
+inline constexpr const char* kStageNames[RunResult::kStages] = {"evaluate", "contacts", "processes",
+                                                               "outputs", "step"};
 
 class RunObserver {
  public:

@@ -144,7 +144,7 @@ BENCHMARK(BM_EulerStepWithContacts)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EulerStep)
-    ->ArgsProduct({{1'000, 10'000, 100'000}, {1, 0}, {1}})
+    ->ArgsProduct({{1'000, 10'000, 100'000, 1'000'000}, {1, 0}, {1}})
     ->ArgsProduct({{1'000, 10'000, 100'000}, {1}, {0}})
     ->ArgNames({"bubbles", "threads", "simd"})
     ->UseRealTime()
