@@ -34,8 +34,14 @@ const std::vector<SceneKey>& scene_keys() {
       {"model.fresh_time", "0.1",
        "films made by a topological process are exempt from the T1 trigger this long (model "
        "time) unless shorter than rc/4"},
-      {"integrator.method", "euler", "time integrator: euler (first order, the paper's), heun (second order, two rate evaluations a step)"},
-      {"integrator.dt", "0.01", "time step"},
+      {"integrator.method", "euler", "time integrator: euler (first order, the paper's), heun (second order, two rate evaluations a step), adaptive (Heun with its Euler step as error estimate: steps chosen to meet the tolerances below)"},
+      {"integrator.dt", "0.01", "time step (adaptive: the first step)"},
+      {"integrator.rtol", "1e-3", "adaptive: relative tolerance of each step's error on curvatures and gas"},
+      {"integrator.atol", "1e-3", "adaptive: absolute tolerance on vertex positions (length)"},
+      {"integrator.atol_kappa", "1e-5", "adaptive: absolute tolerance on curvatures (1/length)"},
+      {"integrator.atol_gas", "1e-3", "adaptive: absolute tolerance on gas"},
+      {"integrator.max_shrink", "0.25", "adaptive: no film shortens, no bubble loses gas, by more than this fraction in one step (so that no T1 or T2 trigger is stepped over)"},
+      {"integrator.dt_max", "10", "adaptive: largest step"},
       {"integrator.threads", "0", "OpenMP threads (0: all)"},
       {"integrator.contacts", "1", "1: screen every step for films touching away from a vertex and do the contact T1 (0: off, to study what it prevents)"},
       {"stop.t_tilde", "10000", "end at this t~ = t D sigma (t if D = 0); 0: no time limit"},
@@ -192,6 +198,12 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.model.curvature = parse_curvature_level(get("model.curvature"));
   s.run.integrator = get("integrator.method");
   s.run.dt = to_double("integrator.dt", get("integrator.dt"));
+  s.run.adaptive.rtol = to_double("integrator.rtol", get("integrator.rtol"));
+  s.run.adaptive.atol = to_double("integrator.atol", get("integrator.atol"));
+  s.run.adaptive.atol_kappa = to_double("integrator.atol_kappa", get("integrator.atol_kappa"));
+  s.run.adaptive.atol_gas = to_double("integrator.atol_gas", get("integrator.atol_gas"));
+  s.run.adaptive.max_shrink = to_double("integrator.max_shrink", get("integrator.max_shrink"));
+  s.run.adaptive.dt_max = to_double("integrator.dt_max", get("integrator.dt_max"));
   // More threads than this are a typing error (libgomp crashes or runs out of memory on them).
   s.run.threads = static_cast<int>(to_int_in("integrator.threads", get("integrator.threads"), 0, 1024));
   s.run.t_tilde_end = to_double("stop.t_tilde", get("stop.t_tilde"));

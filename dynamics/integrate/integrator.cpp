@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dynamics/parallel.hpp"
 #include "dynamics/processes/contact.hpp"
@@ -68,7 +69,7 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, doubl
     }
   });
   if (m) m->over += over;
-  return {true, 0.0, dt};
+  return {true, 0.0, dt, dt};
 }
 
 void ForwardEuler::step_back(Froth& f, const Rates& r, double dt) {
@@ -112,7 +113,7 @@ StepResult Heun::advance(Froth& f, const Rates& k1, RateEvaluator& eval, double 
     for (int32_t b = 0; b < F; ++b) mean_.dgas[b] = 0.5 * (k1.dgas[b] + k2_.dgas[b]);
   corrector_.set_motion(motion_);
   corrector_.advance(f, mean_, eval, dt);
-  return {ok, 0.5 * dt * err, dt};
+  return {ok, 0.5 * dt * err, dt, dt};
 }
 
 void Heun::step_back(Froth& f, const Rates&, double) {
@@ -122,14 +123,110 @@ void Heun::step_back(Froth& f, const Rates&, double) {
   f.gas = gas0_;
 }
 
-std::unique_ptr<Integrator> make_integrator(const std::string& name) {
+void check_adaptive_params(const AdaptiveParams& a) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw InputError(what);
+  };
+  need(a.rtol >= 0.0 && std::isfinite(a.rtol), "integrator.rtol must be a number >= 0");
+  need(a.atol > 0.0 && std::isfinite(a.atol), "integrator.atol must be a positive number");
+  need(a.atol_kappa > 0.0 && std::isfinite(a.atol_kappa), "integrator.atol_kappa must be a positive number");
+  need(a.atol_gas > 0.0 && std::isfinite(a.atol_gas), "integrator.atol_gas must be a positive number");
+  need(a.max_shrink > 0.0 && a.max_shrink < 1.0, "integrator.max_shrink must be between 0 and 1");
+  need(a.dt_max > 0.0 && std::isfinite(a.dt_max), "integrator.dt_max must be a positive number");
+}
+
+double AdaptiveHeun::shrink_bound(const Froth& f, const Rates& r) const {
+  double bound = std::numeric_limits<double>::infinity();
+  const int32_t E = f.num_films(), F = f.num_bubbles();
+  for (int32_t e = 0; e < E; ++e) {
+    const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
+    const Vec2 c = f.chord(2 * e);
+    const double d2 = dot(c, c);
+    // d d/dt = c . (v_b - v_a) / d; the film shortens when that is negative.
+    const double rate_d = c.x * (r.vx[b] - r.vx[a]) + c.y * (r.vy[b] - r.vy[a]);  // = d * dd/dt
+    if (rate_d < 0.0) bound = std::min(bound, a_.max_shrink * d2 / -rate_d);
+  }
+  if (r.gas_flows)
+    for (int32_t k = 0; k < F; ++k)
+      if (r.dgas[k] < 0.0) bound = std::min(bound, a_.max_shrink * f.gas[k] / -r.dgas[k]);
+  return bound;
+}
+
+StepResult AdaptiveHeun::advance(Froth& f, const Rates& k1, RateEvaluator& eval, double dt) {
+  x0_ = f.x;
+  y0_ = f.y;
+  kappa0_ = f.kappa;
+  gas0_ = f.gas;
+  auto restore = [&] {
+    f.x = x0_;
+    f.y = y0_;
+    f.kappa = kappa0_;
+    f.gas = gas0_;
+  };
+  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+  double h = std::min({dt, a_.dt_max, shrink_bound(f, k1)});
+  for (int tries = 0; tries < 60 && h >= a_.dt_min; ++tries) {
+    predictor_.advance(f, k1, eval, h);
+    eval.evaluate(f, k2_);
+    const bool ok = !eval.flags().failed();
+    restore();
+    if (!ok) {
+      h *= 0.25;
+      continue;
+    }
+    // The largest error ratio over every component.
+    double ratio = 0.0;
+    const double half = 0.5 * h;
+    for (int32_t v = 0; v < V; ++v)
+      ratio = std::max(ratio, half * std::max(std::fabs(k2_.vx[v] - k1.vx[v]), std::fabs(k2_.vy[v] - k1.vy[v])) / a_.atol);
+    if (k1.kappa_rule == KappaRule::Rate)
+      for (int32_t e = 0; e < E; ++e)
+        ratio = std::max(ratio, half * std::fabs(k2_.dkappa[e] - k1.dkappa[e]) /
+                                    (a_.atol_kappa + a_.rtol * std::fabs(kappa0_[e])));
+    if (k1.gas_flows)
+      for (int32_t b = 0; b < F; ++b)
+        ratio = std::max(ratio, half * std::fabs(k2_.dgas[b] - k1.dgas[b]) / (a_.atol_gas + a_.rtol * std::fabs(gas0_[b])));
+    if (!(ratio <= 1.0)) {  // (a NaN ratio is a rejection too)
+      h *= std::isfinite(ratio) ? std::max(0.2, 0.9 / std::sqrt(ratio)) : 0.25;
+      continue;
+    }
+    mean_.resize(f);
+    for (int32_t v = 0; v < V; ++v) {
+      mean_.vx[v] = 0.5 * (k1.vx[v] + k2_.vx[v]);
+      mean_.vy[v] = 0.5 * (k1.vy[v] + k2_.vy[v]);
+    }
+    mean_.kappa_rule = k1.kappa_rule;
+    mean_.gas_flows = k1.gas_flows;
+    if (k1.kappa_rule == KappaRule::Rate)
+      for (int32_t e = 0; e < E; ++e) mean_.dkappa[e] = 0.5 * (k1.dkappa[e] + k2_.dkappa[e]);
+    if (k1.gas_flows)
+      for (int32_t b = 0; b < F; ++b) mean_.dgas[b] = 0.5 * (k1.dgas[b] + k2_.dgas[b]);
+    corrector_.set_motion(motion_);
+    corrector_.advance(f, mean_, eval, h);
+    const double grow = ratio > 0.0 ? std::min(5.0, std::max(0.2, 0.9 / std::sqrt(ratio))) : 5.0;
+    return {true, ratio, std::min(a_.dt_max, h * grow), h};
+  }
+  return {false, 0.0, h, h};
+}
+
+void AdaptiveHeun::step_back(Froth& f, const Rates&, double) {
+  f.x = x0_;
+  f.y = y0_;
+  f.kappa = kappa0_;
+  f.gas = gas0_;
+}
+
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a) {
   if (name == "euler") return std::make_unique<ForwardEuler>();
   if (name == "heun") return std::make_unique<Heun>();
+  if (name == "adaptive") {
+    check_adaptive_params(a);
+    return std::make_unique<AdaptiveHeun>(a);
+  }
   throw InputError("integrator.method: unknown integrator '" + name + "' (available: " +
                    integrator_names() + ")");
 }
 
-const char* integrator_names() { return "euler, heun";
-}
+const char* integrator_names() { return "euler, heun, adaptive"; }
 
 }  // namespace froth

@@ -27,7 +27,22 @@ struct StepResult {
   double error = 0.0;
   // The step the method proposes next (a fixed-step method: the same).
   double dt_next = 0.0;
+  // The step it took (an adaptive method may take less than it was offered).
+  double dt = 0.0;
 };
+
+// The settings of the adaptive method (scene keys integrator.rtol and so on).
+struct AdaptiveParams {
+  double rtol = 1e-3;         // relative, on curvatures and gas
+  double atol = 1e-3;         // absolute on positions (length units)
+  double atol_kappa = 1e-5;   // absolute on curvatures (1 / length)
+  double atol_gas = 1e-3;     // absolute on gas
+  double max_shrink = 0.25;   // no film shortens, no bubble loses gas, by more than this fraction in a step
+  double dt_max = 10.0;       // largest step
+  double dt_min = 1e-10;      // a step that must be smaller than this fails
+};
+// Throws InputError naming the key of the first unusable setting.
+void check_adaptive_params(const AdaptiveParams& a);
 
 class Integrator {
  public:
@@ -41,6 +56,8 @@ class Integrator {
   virtual std::string name() const = 0;
   // Order of accuracy in dt (for reports and convergence tests).
   virtual int order() const = 0;
+  // True if the method chooses its own steps (advance's dt is then an upper bound).
+  virtual bool adaptive() const { return false; }
   // When set, every advance adds to motion->path[v] an upper bound of the path vertex v
   // travelled and counts in motion->over the vertices that passed motion->limit[v] (the
   // contact screen's budgets, contact.hpp). Ignored while its size does not match the froth.
@@ -78,9 +95,37 @@ class Heun final : public Integrator {
   ForwardEuler predictor_, corrector_;
 };
 
+// Heun's method with its Euler step as the embedded lower-order solution and error control
+// (the Heun-Euler pair, orders 2 and 1): the error estimate dt |k2 - k1| / 2 of each
+// component is measured against its tolerance (positions: atol; curvatures: atol_kappa +
+// rtol |kappa|; gas: atol_gas + rtol N), a step whose largest ratio exceeds 1 is taken again
+// smaller, and the next step is 0.9 ratio^(-1/2) times this one (between 0.2 and 5 times).
+// Before any of that the step is bounded so that no film shortens by more than max_shrink of
+// its length and no bubble loses more than max_shrink of its gas at the rates at its start
+// (the step bound): a film cannot jump past the T1 length, nor a bubble's gas past zero, in
+// one step, so every trigger of MODEL.md §4 is met within a step of when it is crossed.
+// A stage that meets a state the model cannot evaluate is taken again at a quarter of the step.
+class AdaptiveHeun final : public Integrator {
+ public:
+  explicit AdaptiveHeun(const AdaptiveParams& a) : a_(a) {}
+  StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
+  void step_back(Froth& f, const Rates& start, double dt) override;
+  std::string name() const override { return "adaptive"; }
+  int order() const override { return 2; }
+  bool adaptive() const override { return true; }
+  // The step bound at f with rates r (infinite if nothing shrinks).
+  double shrink_bound(const Froth& f, const Rates& r) const;
+
+ private:
+  AdaptiveParams a_;
+  std::vector<double> x0_, y0_, kappa0_, gas0_;
+  Rates k2_, mean_;
+  ForwardEuler predictor_, corrector_;
+};
+
 // The integrator called `name`; throws InputError for an unknown name.
-std::unique_ptr<Integrator> make_integrator(const std::string& name);
-// The names make_integrator knows, for messages and help ("euler, heun").
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a = {});
+// The names make_integrator knows, for messages and help ("euler, heun, adaptive").
 const char* integrator_names();
 
 }  // namespace froth

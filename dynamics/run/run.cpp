@@ -48,7 +48,8 @@ void check_run_params(const RunParams& p) {
   need(p.checkpoint_steps >= 0 && p.checkpoint_seconds >= 0.0,
        "output.checkpoint_steps and output.checkpoint_seconds must be >= 0");
   need(p.validate_steps >= 0, "output.validate_steps must be >= 0");
-  make_integrator(p.integrator);  // throws for an unknown name
+  check_adaptive_params(p.adaptive);  // whatever the method: a bad tolerance is a mistake
+  make_integrator(p.integrator, p.adaptive);  // throws for an unknown name
 }
 
 namespace {
@@ -94,7 +95,7 @@ class Driver {
   Driver(Froth& froth, const ModelParams& m, const RunParams& params, RunState& state,
          RunObserver& observer)
       : f(froth), model(m), p(params), s(state), obs(observer),
-        integrator(make_integrator(params.integrator)), eval(m), topo(m), th(m), t0(Clock::now()),
+        integrator(make_integrator(params.integrator, params.adaptive)), eval(m), topo(m), th(m), t0(Clock::now()),
         wall_base(state.wall_s), last_checkpoint_time(t0), last_progress(t0),
         progress_step(state.step) {
     rates.resize(f);
@@ -160,6 +161,7 @@ class Driver {
   bool processed = false;  // the step had topological processes
   bool audit_failed = false;
   std::vector<double> back_x, back_y;  // step_back(): the positions it leaves
+  double last_dt = 0.0, t_before = 0.0;  // the last step: its size, the time before it
   Rates rates, prev;  // prev: the rates the last step advanced with (to step back on a contact)
   ContactScreen screen;
   TopologyEngine topo;
@@ -312,13 +314,13 @@ class Driver {
   //  - anything else (a bubble pinched between two films far apart on its boundary) would
   //    need a pinch-off, which froth does not model: the run stops at this step.
   void step_back() {
-    topo.moved(step_reach());
+    topo.moved(step_reach(last_dt));
     back_x = f.x;  // kept buffers: no allocation once sized
     back_y = f.y;
-    integrator->step_back(f, prev, p.dt);
+    integrator->step_back(f, prev, last_dt);
     screen.add_motion(f, back_x, back_y);  // the way back is travel too: every budget holds
     --s.step;
-    f.time = static_cast<double>(s.step) * p.dt;
+    f.time = integrator->adaptive() ? t_before : static_cast<double>(s.step) * p.dt;
     s.t = f.time;
     stepped = false;
   }
@@ -629,20 +631,49 @@ class Driver {
   // Stage: one step.
   // How far a step of dt can move any vertex (the local-check index is kept while the sum
   // stays below its margin): the velocity is gamma sigma times a sum of three unit tensions.
-  double step_reach() const { return 3.0 * model.gamma * model.sigma * p.dt * (1.0 + 1e-9); }
+  double step_reach(double dt) const { return 3.0 * model.gamma * model.sigma * dt * (1.0 + 1e-9); }
+
+  // An adaptive method's next output or end (a row, a snapshot, stop.t_tilde) as model time,
+  // if it comes within dt: the step is cut to land on it exactly. Infinite if none.
+  double landing(double dt) const {
+    double clock = std::numeric_limits<double>::infinity();
+    if (s.next_row > 0 && s.next_row < std::numeric_limits<int64_t>::max()) clock = row_time(p, s.next_row);
+    if (s.next_snapshot < static_cast<int64_t>(p.snapshot_times.size()))
+      clock = std::min(clock, p.snapshot_times[s.next_snapshot]);
+    if (p.t_tilde_end > 0.0) clock = std::min(clock, p.t_tilde_end);
+    if (!std::isfinite(clock)) return clock;
+    const double scale = run_clock(model, 1.0);
+    double t = clock / scale;
+    while (run_clock(model, t) < clock) t = std::nextafter(t, std::numeric_limits<double>::infinity());
+    return t > s.t && t - s.t <= dt ? t : std::numeric_limits<double>::infinity();
+  }
 
   void advance() {
-    topo.moved(step_reach());  // (a rejected step moves the vertices and back)
-    const StepResult r = integrator->advance(f, rates, eval, p.dt);
+    const bool adaptive = integrator->adaptive();
+    double h = p.dt, target = std::numeric_limits<double>::infinity();
+    if (adaptive) {
+      h = s.dt;
+      target = landing(h);
+      if (std::isfinite(target)) h = target - s.t;
+    }
+    topo.moved(step_reach(h));  // (a rejected step moves the vertices and back)
+    const StepResult r = integrator->advance(f, rates, eval, h);
+    last_dt = r.dt;
     if (!r.accepted) {  // back to where the step started; numerics() stops the run there
-      integrator->step_back(f, rates, p.dt);
+      integrator->step_back(f, rates, r.dt);
       stage_failed = true;
       return;
     }
     stepped = true;
     ++s.step;
-    f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
-    s.t = f.time;
+    t_before = s.t;
+    if (adaptive) {
+      s.t = r.dt == h && std::isfinite(target) ? target : s.t + r.dt;
+      f.time = s.t;
+    } else {
+      f.time = static_cast<double>(s.step) * p.dt;  // not accumulated: the same after a resume
+      s.t = f.time;
+    }
     s.dt = r.dt_next;
   }
 };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/integrate/integrator.hpp"
 #include "dynamics/model_params.hpp"
 #include "dynamics/run/counters.hpp"
 #include "geometry/froth.hpp"
@@ -15,6 +16,7 @@ namespace froth {
 
 struct RunParams {
   std::string integrator = "euler";
+  AdaptiveParams adaptive;  // integrator = adaptive: its tolerances and bounds (dt: its first step)
   double dt = 0.01;
   int threads = 0;  // OpenMP threads, 0 = all
   // End: whichever comes first; 0 switches a condition off. The run's clock is

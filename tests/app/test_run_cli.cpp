@@ -597,3 +597,81 @@ TEST(Integrators, HeunMatchesEulerAtSmallStepsThroughProcesses) {
                 dir).status, 0);
   for (double k : froth::read_snapshot(dir.file("straight/final.h5")).kappa) ASSERT_EQ(k, 0.0);
 }
+
+// The adaptive method at its default tolerances against forward Euler at a tenth of the
+// paper's step, on the run of HeunMatchesEulerAtSmallStepsThroughProcesses: the same
+// processes on the same bubbles, each within 0.5 of Euler's time (a trigger is seen at the
+// end of the step that crosses it, and the adaptive steps there are up to about 0.3 long;
+// measured: within 0.1), in far fewer steps.
+TEST(Integrators, AdaptiveMatchesEulerAtSmallStepsThroughProcesses) {
+  ScratchDir dir("adaptive_events");
+  std::ofstream(dir.file("h.ini")) << "[froth]\nbubbles = 200\nseed = 4\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
+                                      "[stop]\nt_tilde = 120\nbubbles = 0\n[output]\nvalidate_steps = 100\n";
+  ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("adaptive") + " --set integrator.method=adaptive", dir).status, 0);
+  ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("euler") + " --set integrator.dt=0.001", dir).status, 0);
+  auto rows = [](const std::string& csv) {
+    std::vector<std::vector<std::string>> out;
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::istringstream l(line);
+      std::string c;
+      while (std::getline(l, c, ',')) cells.push_back(c);
+      out.push_back(cells);
+    }
+    return out;
+  };
+  const auto a = rows(slurp(dir.file("adaptive/events.csv"))), e = rows(slurp(dir.file("euler/events.csv")));
+  ASSERT_GE(a.size(), 5u);
+  ASSERT_EQ(a.size(), e.size());
+  double worst = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i][3], e[i][3]) << "event " << i << " kind";
+    EXPECT_EQ(a[i][6], e[i][6]) << "event " << i << " bubbles";
+    EXPECT_NEAR(std::stod(a[i][1]), std::stod(e[i][1]), 0.5) << "event " << i << " time";
+    worst = std::max(worst, std::fabs(std::stod(a[i][1]) - std::stod(e[i][1])));
+  }
+  std::printf("largest event time difference %.3g\n", worst);
+  const std::string summary = slurp(dir.file("adaptive/summary.json"));
+  EXPECT_NE(summary.find("\"status\": \"finished\""), std::string::npos);
+  EXPECT_NE(summary.find("\"t_tilde\": 120,"), std::string::npos) << "the last step lands on the end time";
+  const auto steps = [](const std::string& s) {
+    const size_t k = s.find("\"step\": ");
+    return std::stoll(s.substr(k + 8));
+  };
+  EXPECT_LT(steps(summary), steps(slurp(dir.file("euler/summary.json"))) / 20);
+  // Bad settings name their key and change nothing.
+  for (const char* bad : {"integrator.rtol=-1", "integrator.atol=0", "integrator.max_shrink=1",
+                          "integrator.atol_kappa=nan", "integrator.dt_max=-2"}) {
+    const Result r = run(dir.file("h.ini") + " -o " + dir.file("bad") + " --set integrator.method=adaptive --set " + bad, dir);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find('='))), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
+  }
+}
+
+TEST(RunCli, AnAdaptiveRunResumesBitIdentically) {
+  // Its time and next step are in the checkpoint (run.t, run.dt): a run killed after a
+  // checkpoint and resumed gives the same series, events and final froth.
+  ScratchDir dir("adaptive_resume");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 3\n[model]\nD = 1\n"
+                                      "[integrator]\nthreads = 1\nmethod = adaptive\nrtol = 1e-5\natol = 1e-5\n"
+                                      "[stop]\nt_tilde = 0\nbubbles = 60\n"
+                                      "[output]\ncheckpoint_steps = 1000\ncheckpoint_seconds = 0\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("whole"), dir).status, 0);
+  const std::string out = dir.file("kill");
+  const pid_t pid = spawn({"run", dir.file("s.ini"), "-o", out}, dir.file("log.txt"));
+  ASSERT_TRUE(wait_for(out + "/checkpoint.h5", pid));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFSIGNALED(st)) << "the run ended before it could be killed";
+  const Result r = run("--resume " + out, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), series_without_wall(dir.file("whole/timeseries.csv")));
+  EXPECT_EQ(slurp(out + "/events.csv"), slurp(dir.file("whole/events.csv")));
+  EXPECT_EQ(slurp(out + "/final.h5"), slurp(dir.file("whole/final.h5")));
+}
