@@ -9,6 +9,25 @@
 #include "geometry/errors.hpp"
 
 namespace froth {
+namespace {
+
+// Heun's rates: the mean of the rates at the start (a) and at the Euler predictor (b).
+void mean_rates(const Froth& f, const Rates& a, const Rates& b, Rates& mean) {
+  mean.resize(f);
+  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+  for (int32_t v = 0; v < V; ++v) {
+    mean.vx[v] = 0.5 * (a.vx[v] + b.vx[v]);
+    mean.vy[v] = 0.5 * (a.vy[v] + b.vy[v]);
+  }
+  mean.kappa_rule = a.kappa_rule;
+  mean.gas_flows = a.gas_flows;
+  if (a.kappa_rule == KappaRule::Rate)
+    for (int32_t e = 0; e < E; ++e) mean.dkappa[e] = 0.5 * (a.dkappa[e] + b.dkappa[e]);
+  if (a.gas_flows)
+    for (int32_t k = 0; k < F; ++k) mean.dgas[k] = 0.5 * (a.dgas[k] + b.dgas[k]);
+}
+
+}  // namespace
 
 StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) {
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
@@ -97,20 +116,10 @@ StepResult Heun::advance(Froth& f, const Rates& k1, RateEvaluator& eval, double 
   f.y = y0_;
   f.kappa = kappa0_;
   f.gas = gas0_;
-  mean_.resize(f);
-  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
   double err = 0.0;
-  for (int32_t v = 0; v < V; ++v) {
-    mean_.vx[v] = 0.5 * (k1.vx[v] + k2_.vx[v]);
-    mean_.vy[v] = 0.5 * (k1.vy[v] + k2_.vy[v]);
+  for (int32_t v = 0; v < f.num_vertices(); ++v)
     err = std::max(err, std::max(std::fabs(k2_.vx[v] - k1.vx[v]), std::fabs(k2_.vy[v] - k1.vy[v])));
-  }
-  mean_.kappa_rule = k1.kappa_rule;
-  mean_.gas_flows = k1.gas_flows;
-  if (k1.kappa_rule == KappaRule::Rate)
-    for (int32_t e = 0; e < E; ++e) mean_.dkappa[e] = 0.5 * (k1.dkappa[e] + k2_.dkappa[e]);
-  if (k1.gas_flows)
-    for (int32_t b = 0; b < F; ++b) mean_.dgas[b] = 0.5 * (k1.dgas[b] + k2_.dgas[b]);
+  mean_rates(f, k1, k2_, mean_);
   corrector_.set_motion(motion_);
   corrector_.advance(f, mean_, eval, dt);
   return {ok, 0.5 * dt * err, dt, dt};
@@ -190,17 +199,7 @@ StepResult AdaptiveHeun::advance(Froth& f, const Rates& k1, RateEvaluator& eval,
       h *= std::isfinite(ratio) ? std::max(0.2, 0.9 / std::sqrt(ratio)) : 0.25;
       continue;
     }
-    mean_.resize(f);
-    for (int32_t v = 0; v < V; ++v) {
-      mean_.vx[v] = 0.5 * (k1.vx[v] + k2_.vx[v]);
-      mean_.vy[v] = 0.5 * (k1.vy[v] + k2_.vy[v]);
-    }
-    mean_.kappa_rule = k1.kappa_rule;
-    mean_.gas_flows = k1.gas_flows;
-    if (k1.kappa_rule == KappaRule::Rate)
-      for (int32_t e = 0; e < E; ++e) mean_.dkappa[e] = 0.5 * (k1.dkappa[e] + k2_.dkappa[e]);
-    if (k1.gas_flows)
-      for (int32_t b = 0; b < F; ++b) mean_.dgas[b] = 0.5 * (k1.dgas[b] + k2_.dgas[b]);
+    mean_rates(f, k1, k2_, mean_);
     corrector_.set_motion(motion_);
     corrector_.advance(f, mean_, eval, h);
     const double grow = ratio > 0.0 ? std::min(5.0, std::max(0.2, 0.9 / std::sqrt(ratio))) : 5.0;

@@ -551,31 +551,41 @@ TEST(Ensemble, TheSlurmScriptRunsTheUnfinishedSamplesOneTaskEach) {
   EXPECT_EQ(slurp(ens + "/ensemble.sbatch"), before);
 }
 
+namespace {
+
+// The rows of an events.csv, split into cells (header dropped).
+std::vector<std::vector<std::string>> event_rows(const std::string& csv) {
+  std::vector<std::vector<std::string>> out;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    std::string c;
+    while (std::getline(l, c, ',')) cells.push_back(c);
+    out.push_back(cells);
+  }
+  return out;
+}
+
+// A run with topological processes for comparing integrators: 200 bubbles at D = 1 to t~ = 120.
+constexpr const char* kEventScene =
+    "[froth]\nbubbles = 200\nseed = 4\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
+    "[stop]\nt_tilde = 120\nbubbles = 0\n[output]\nvalidate_steps = 100\n";
+
+}  // namespace
+
 // Heun at the paper's step against forward Euler at a tenth of it, on a run with topological
 // processes (200 bubbles, D = 1, to t~ = 120: two T2s and two T1s, then a T1 and a T2 at
 // t~ = 118): the same processes on the same bubbles, each within two steps of dt = 0.01 of
 // Euler's time (a trigger is seen at a step's end, so an event time is known to a step).
 TEST(Integrators, HeunMatchesEulerAtSmallStepsThroughProcesses) {
   ScratchDir dir("heun_events");
-  std::ofstream(dir.file("h.ini")) << "[froth]\nbubbles = 200\nseed = 4\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
-                                      "[stop]\nt_tilde = 120\nbubbles = 0\n[output]\nvalidate_steps = 100\n";
+  std::ofstream(dir.file("h.ini")) << kEventScene;
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("heun") + " --set integrator.method=heun", dir).status, 0);
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("euler") + " --set integrator.dt=0.001", dir).status, 0);
-  auto rows = [](const std::string& csv) {
-    std::vector<std::vector<std::string>> out;
-    std::istringstream in(csv);
-    std::string line;
-    std::getline(in, line);  // header
-    while (std::getline(in, line)) {
-      std::vector<std::string> cells;
-      std::istringstream l(line);
-      std::string c;
-      while (std::getline(l, c, ',')) cells.push_back(c);
-      out.push_back(cells);
-    }
-    return out;
-  };
-  const auto h = rows(slurp(dir.file("heun/events.csv"))), e = rows(slurp(dir.file("euler/events.csv")));
+  const auto h = event_rows(slurp(dir.file("heun/events.csv"))), e = event_rows(slurp(dir.file("euler/events.csv")));
   ASSERT_GE(h.size(), 5u);
   ASSERT_EQ(h.size(), e.size());
   for (size_t i = 0; i < h.size(); ++i) {
@@ -605,25 +615,10 @@ TEST(Integrators, HeunMatchesEulerAtSmallStepsThroughProcesses) {
 // measured: within 0.1), in far fewer steps.
 TEST(Integrators, AdaptiveMatchesEulerAtSmallStepsThroughProcesses) {
   ScratchDir dir("adaptive_events");
-  std::ofstream(dir.file("h.ini")) << "[froth]\nbubbles = 200\nseed = 4\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
-                                      "[stop]\nt_tilde = 120\nbubbles = 0\n[output]\nvalidate_steps = 100\n";
+  std::ofstream(dir.file("h.ini")) << kEventScene;
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("adaptive") + " --set integrator.method=adaptive", dir).status, 0);
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("euler") + " --set integrator.dt=0.001", dir).status, 0);
-  auto rows = [](const std::string& csv) {
-    std::vector<std::vector<std::string>> out;
-    std::istringstream in(csv);
-    std::string line;
-    std::getline(in, line);  // header
-    while (std::getline(in, line)) {
-      std::vector<std::string> cells;
-      std::istringstream l(line);
-      std::string c;
-      while (std::getline(l, c, ',')) cells.push_back(c);
-      out.push_back(cells);
-    }
-    return out;
-  };
-  const auto a = rows(slurp(dir.file("adaptive/events.csv"))), e = rows(slurp(dir.file("euler/events.csv")));
+  const auto a = event_rows(slurp(dir.file("adaptive/events.csv"))), e = event_rows(slurp(dir.file("euler/events.csv")));
   ASSERT_GE(a.size(), 5u);
   ASSERT_EQ(a.size(), e.size());
   double worst = 0.0;
