@@ -156,6 +156,32 @@ TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {
   }
 }
 
+namespace {
+
+// Runs scene s.ini in dir whole, then again killed (SIGKILL) once it has written a checkpoint
+// and resumed, and expects the same series, event log, structure and final froth. Returns
+// the event log.
+std::string kill_resume_and_compare(ScratchDir& dir) {
+  EXPECT_EQ(run(dir.file("s.ini") + " -o " + dir.file("whole"), dir).status, 0);
+  const std::string out = dir.file("kill");
+  const pid_t pid = spawn({"run", dir.file("s.ini"), "-o", out}, dir.file("log.txt"));
+  EXPECT_TRUE(wait_for(out + "/checkpoint.h5", pid));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  EXPECT_TRUE(WIFSIGNALED(st)) << "the run ended before it could be killed";
+  const Result r = run("--resume " + out, dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), series_without_wall(dir.file("whole/timeseries.csv")));
+  EXPECT_EQ(slurp(out + "/events.csv"), slurp(dir.file("whole/events.csv")));
+  EXPECT_EQ(slurp(out + "/structure.csv"), slurp(dir.file("whole/structure.csv")));
+  EXPECT_EQ(slurp(out + "/final.h5"), slurp(dir.file("whole/final.h5")));
+  return slurp(out + "/events.csv");
+}
+
+}  // namespace
+
 TEST(RunCli, ResumeWithTopologicalProcessesIsBitIdentical) {
   // A run full of T1s and T2s (100 bubbles down to 60 at D = 1), killed after its first
   // checkpoint and resumed: the same time series, the same event log, the same final froth.
@@ -163,22 +189,7 @@ TEST(RunCli, ResumeWithTopologicalProcessesIsBitIdentical) {
   std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 3\n[model]\nD = 1\n"
                                       "[integrator]\nthreads = 1\n[stop]\nt_tilde = 0\nbubbles = 60\n"
                                       "[output]\ncheckpoint_steps = 5000\ncheckpoint_seconds = 0\n";
-  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("whole"), dir).status, 0);
-  const std::string out = dir.file("kill");
-  const pid_t pid = spawn({"run", dir.file("s.ini"), "-o", out}, dir.file("log.txt"));
-  ASSERT_TRUE(wait_for(out + "/checkpoint.h5", pid));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  kill(pid, SIGKILL);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFSIGNALED(st)) << "the run ended before it could be killed";
-  const Result r = run("--resume " + out, dir);
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), series_without_wall(dir.file("whole/timeseries.csv")));
-  EXPECT_EQ(slurp(out + "/events.csv"), slurp(dir.file("whole/events.csv")));
-  EXPECT_EQ(slurp(out + "/structure.csv"), slurp(dir.file("whole/structure.csv")));
-  EXPECT_EQ(slurp(out + "/final.h5"), slurp(dir.file("whole/final.h5")));
-  const std::string log = slurp(out + "/events.csv");
+  const std::string log = kill_resume_and_compare(dir);
   EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 60);
 }
 
@@ -655,18 +666,6 @@ TEST(RunCli, AnAdaptiveRunResumesBitIdentically) {
                                       "[integrator]\nthreads = 1\nmethod = adaptive\nrtol = 1e-5\natol = 1e-5\n"
                                       "[stop]\nt_tilde = 0\nbubbles = 60\n"
                                       "[output]\ncheckpoint_steps = 1000\ncheckpoint_seconds = 0\n";
-  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("whole"), dir).status, 0);
-  const std::string out = dir.file("kill");
-  const pid_t pid = spawn({"run", dir.file("s.ini"), "-o", out}, dir.file("log.txt"));
-  ASSERT_TRUE(wait_for(out + "/checkpoint.h5", pid));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  kill(pid, SIGKILL);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFSIGNALED(st)) << "the run ended before it could be killed";
-  const Result r = run("--resume " + out, dir);
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), series_without_wall(dir.file("whole/timeseries.csv")));
-  EXPECT_EQ(slurp(out + "/events.csv"), slurp(dir.file("whole/events.csv")));
-  EXPECT_EQ(slurp(out + "/final.h5"), slurp(dir.file("whole/final.h5")));
+  const std::string log = kill_resume_and_compare(dir);
+  EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 40);
 }
