@@ -580,6 +580,23 @@ std::vector<std::vector<std::string>> event_rows(const std::string& csv) {
   return out;
 }
 
+// Expects two event logs to hold the same processes on the same bubbles, each within `dt`
+// in time; returns the largest time difference.
+double expect_same_events(const std::string& a_csv, const std::string& b_csv, double dt) {
+  const auto a = event_rows(a_csv), b = event_rows(b_csv);
+  EXPECT_GE(a.size(), 5u);
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    EXPECT_EQ(a[i][3], b[i][3]) << "event " << i << " kind";
+    EXPECT_EQ(a[i][6], b[i][6]) << "event " << i << " bubbles";
+    const double d = std::fabs(std::stod(a[i][1]) - std::stod(b[i][1]));
+    EXPECT_LE(d, dt) << "event " << i << " time";
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
+
 // A run with topological processes for comparing integrators: 200 bubbles at D = 1 to t~ = 120.
 constexpr const char* kEventScene =
     "[froth]\nbubbles = 200\nseed = 4\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
@@ -596,14 +613,7 @@ TEST(Integrators, HeunMatchesEulerAtSmallStepsThroughProcesses) {
   std::ofstream(dir.file("h.ini")) << kEventScene;
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("heun") + " --set integrator.method=heun", dir).status, 0);
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("euler") + " --set integrator.dt=0.001", dir).status, 0);
-  const auto h = event_rows(slurp(dir.file("heun/events.csv"))), e = event_rows(slurp(dir.file("euler/events.csv")));
-  ASSERT_GE(h.size(), 5u);
-  ASSERT_EQ(h.size(), e.size());
-  for (size_t i = 0; i < h.size(); ++i) {
-    EXPECT_EQ(h[i][3], e[i][3]) << "event " << i << " kind";
-    EXPECT_EQ(h[i][6], e[i][6]) << "event " << i << " bubbles";
-    EXPECT_NEAR(std::stod(h[i][1]), std::stod(e[i][1]), 0.02) << "event " << i << " time";
-  }
+  expect_same_events(slurp(dir.file("heun/events.csv")), slurp(dir.file("euler/events.csv")), 0.02);
   EXPECT_NE(slurp(dir.file("heun/summary.json")).find("\"status\": \"finished\""), std::string::npos);
   // An unknown method names the key.
   const Result bad = run(dir.file("h.ini") + " -o " + dir.file("bad") + " --set integrator.method=rk9", dir);
@@ -629,16 +639,8 @@ TEST(Integrators, AdaptiveMatchesEulerAtSmallStepsThroughProcesses) {
   std::ofstream(dir.file("h.ini")) << kEventScene;
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("adaptive") + " --set integrator.method=adaptive", dir).status, 0);
   ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("euler") + " --set integrator.dt=0.001", dir).status, 0);
-  const auto a = event_rows(slurp(dir.file("adaptive/events.csv"))), e = event_rows(slurp(dir.file("euler/events.csv")));
-  ASSERT_GE(a.size(), 5u);
-  ASSERT_EQ(a.size(), e.size());
-  double worst = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i][3], e[i][3]) << "event " << i << " kind";
-    EXPECT_EQ(a[i][6], e[i][6]) << "event " << i << " bubbles";
-    EXPECT_NEAR(std::stod(a[i][1]), std::stod(e[i][1]), 0.5) << "event " << i << " time";
-    worst = std::max(worst, std::fabs(std::stod(a[i][1]) - std::stod(e[i][1])));
-  }
+  const double worst =
+      expect_same_events(slurp(dir.file("adaptive/events.csv")), slurp(dir.file("euler/events.csv")), 0.5);
   std::printf("largest event time difference %.3g\n", worst);
   const std::string summary = slurp(dir.file("adaptive/summary.json"));
   EXPECT_NE(summary.find("\"status\": \"finished\""), std::string::npos);
