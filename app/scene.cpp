@@ -34,14 +34,16 @@ const std::vector<SceneKey>& scene_keys() {
       {"model.fresh_time", "0.1",
        "films made by a topological process are exempt from the T1 trigger this long (model "
        "time) unless shorter than rc/4"},
-      {"integrator.method", "euler", "time integrator: euler (first order, the paper's), heun (second order, two rate evaluations a step), adaptive (Heun with its Euler step as error estimate: steps chosen to meet the tolerances below)"},
-      {"integrator.dt", "0.01", "time step (adaptive: the first step)"},
+      {"integrator.method", "euler", "time integrator: euler (first order, the paper's), heun (second order, two rate evaluations a step), adaptive (Heun with its Euler step as error estimate: steps chosen to meet the tolerances below), multirate (Euler at dt, with substeps only for the vertices of short films)"},
+      {"integrator.dt", "0.01", "time step (adaptive: the first step; multirate: the slow step)"},
       {"integrator.rtol", "1e-3", "adaptive: relative tolerance of each step's error on curvatures and gas"},
       {"integrator.atol", "1e-3", "adaptive: absolute tolerance on vertex positions (length)"},
       {"integrator.atol_kappa", "1e-5", "adaptive: absolute tolerance on curvatures (1/length)"},
       {"integrator.atol_gas", "1e-3", "adaptive: absolute tolerance on gas"},
       {"integrator.max_shrink", "0.25", "adaptive: no film shortens, no bubble loses gas, by more than this fraction in one step (so that no T1 or T2 trigger is stepped over)"},
       {"integrator.dt_max", "10", "adaptive: largest step"},
+      {"integrator.fast_factor", "3", "multirate: films shorter than this times gamma sigma dt (now or by the step's end) are fast: their vertices take substeps"},
+      {"integrator.substep", "0.5", "multirate: the fast vertices' substep is at most this times the shortest fast film / (gamma sigma)"},
       {"integrator.threads", "0", "OpenMP threads (0: all)"},
       {"integrator.contacts", "1", "1: screen every step for films touching away from a vertex and do the contact T1 (0: off, to study what it prevents)"},
       {"stop.t_tilde", "10000", "end at this t~ = t D sigma (t if D = 0); 0: no time limit"},
@@ -204,6 +206,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.run.adaptive.atol_gas = to_double("integrator.atol_gas", get("integrator.atol_gas"));
   s.run.adaptive.max_shrink = to_double("integrator.max_shrink", get("integrator.max_shrink"));
   s.run.adaptive.dt_max = to_double("integrator.dt_max", get("integrator.dt_max"));
+  s.run.adaptive.fast_factor = to_double("integrator.fast_factor", get("integrator.fast_factor"));
+  s.run.adaptive.substep = to_double("integrator.substep", get("integrator.substep"));
   // More threads than this are a typing error (libgomp crashes or runs out of memory on them).
   s.run.threads = static_cast<int>(to_int_in("integrator.threads", get("integrator.threads"), 0, 1024));
   s.run.t_tilde_end = to_double("stop.t_tilde", get("stop.t_tilde"));

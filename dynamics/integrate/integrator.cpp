@@ -142,6 +142,8 @@ void check_adaptive_params(const AdaptiveParams& a) {
   need(a.atol_gas > 0.0 && std::isfinite(a.atol_gas), "integrator.atol_gas must be a positive number");
   need(a.max_shrink > 0.0 && a.max_shrink < 1.0, "integrator.max_shrink must be between 0 and 1");
   need(a.dt_max > 0.0 && std::isfinite(a.dt_max), "integrator.dt_max must be a positive number");
+  need(a.fast_factor > 0.0 && std::isfinite(a.fast_factor), "integrator.fast_factor must be a positive number");
+  need(a.substep > 0.0 && a.substep <= 1.0, "integrator.substep must be in (0, 1]");
 }
 
 double AdaptiveHeun::shrink_bound(const Froth& f, const Rates& r) const {
@@ -215,17 +217,22 @@ void AdaptiveHeun::step_back(Froth& f, const Rates&, double) {
   f.gas = gas0_;
 }
 
-std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a) {
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a,
+                                            const ModelParams& m, double dt) {
   if (name == "euler") return std::make_unique<ForwardEuler>();
   if (name == "heun") return std::make_unique<Heun>();
   if (name == "adaptive") {
     check_adaptive_params(a);
     return std::make_unique<AdaptiveHeun>(a);
   }
+  if (name == "multirate") {
+    check_adaptive_params(a);
+    return std::make_unique<MultirateEuler>(a, m, dt);
+  }
   throw InputError("integrator.method: unknown integrator '" + name + "' (available: " +
                    integrator_names() + ")");
 }
 
-const char* integrator_names() { return "euler, heun, adaptive"; }
+const char* integrator_names() { return "euler, heun, adaptive, multirate"; }
 
 }  // namespace froth

@@ -31,7 +31,8 @@ struct StepResult {
   double dt = 0.0;
 };
 
-// The settings of the adaptive method (scene keys integrator.rtol and so on).
+// The settings of the methods that choose their own steps: adaptive (scene keys
+// integrator.rtol and so on) and multirate (integrator.fast_factor, integrator.substep).
 struct AdaptiveParams {
   double rtol = 1e-3;         // relative, on curvatures and gas
   double atol = 1e-3;         // absolute on positions (length units)
@@ -40,6 +41,8 @@ struct AdaptiveParams {
   double max_shrink = 0.25;   // no film shortens, no bubble loses gas, by more than this fraction in a step
   double dt_max = 10.0;       // largest step
   double dt_min = 1e-10;      // a step that must be smaller than this fails
+  double fast_factor = 3.0;   // multirate: films shorter than this times gamma sigma dt are fast
+  double substep = 0.5;       // multirate: substeps of at most this times l_min / (gamma sigma)
 };
 // Throws InputError naming the key of the first unusable setting.
 void check_adaptive_params(const AdaptiveParams& a);
@@ -123,9 +126,66 @@ class AdaptiveHeun final : public Integrator {
   ForwardEuler predictor_, corrector_;
 };
 
+// Multirate forward Euler: the stiffness of the vertex model is local (a film of length l
+// relaxes at a rate of order 2 gamma sigma / l, MODEL.md §7), so only the vertices that need
+// it take small steps. Each step of size dt (the slow step):
+//  - the films shorter than fast_factor gamma sigma dt now, or by the end of the step at
+//    their present rate, are fast, and so are their ends (the fast vertices);
+//  - the slow vertices, every curvature and the gas take one Euler step of dt from the rates
+//    at the start (gas through each film damped by 1 / (1 + dt D (S_l / A_l + S_r / A_r)),
+//    S the bubble perimeters: a linearly implicit step with the diagonal of the gas
+//    Jacobian, which keeps tiny bubbles' gas from overshooting; each film still moves as
+//    much gas out of one bubble as into the other, so total gas is conserved as in Euler);
+//  - the fast vertices take Euler substeps of at most substep l_min / (gamma sigma), l_min
+//    the shortest fast film then (not below the fresh-film floor rc / 4), with their
+//    velocities from their three films, whose other ends and curvatures move on linearly
+//    from the start of the step;
+//  - the bubbles small enough to reach the T2 area within the step are watched.
+// The step stops at the end of the substep where a fast film falls below rc (or below the
+// fresh floor) or a watched bubble below 10 rc^2, with the slow part advanced to that time:
+// no trigger of MODEL.md §4 is stepped over. A substep that meets a film beyond a
+// semicircle or a non-finite value takes the step again at a quarter. First order; with
+// no fast film it is forward Euler.
+class MultirateEuler final : public Integrator {
+ public:
+  // dt: the slow step (scene key integrator.dt), which every step tries again.
+  MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt);
+  ~MultirateEuler() override;
+  StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
+  void step_back(Froth& f, const Rates& start, double dt) override;
+  std::string name() const override { return "multirate"; }
+  int order() const override { return 1; }
+  bool adaptive() const override { return true; }
+  // What the last accepted advance did (tests, reports).
+  struct Stats {
+    int64_t fast_vertices = 0, substeps = 0, watched = 0, stiff_bubbles = 0, solver_iterations = 0;
+    bool stopped_early = false;
+  };
+  const Stats& stats() const { return stats_; }
+
+ private:
+  // One try of the step at size h: false if a substep failed (the froth is then restored).
+  bool attempt(Froth& f, const Rates& r, const RateEvaluator& eval, double h, double& taken);
+  void restore(Froth& f) const;
+  // The curvature increments per unit step dk_ for a step h (the stiff ones solved together).
+  void curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h);
+  struct StiffSolve;  // the solver of the stiff curvatures (multirate.cpp)
+  std::unique_ptr<StiffSolve> solve_;
+  AdaptiveParams a_;
+  ModelParams m_;
+  double dt_;
+  Stats stats_;
+  std::vector<double> x0_, y0_, kappa0_, gas0_, perimeter_, sprime_, bubble_s_, dk_, chord0_;
+  std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
+  std::vector<uint8_t> film_mark_, bubble_mark_, vertex_mark_;
+  std::vector<double> fvx_, fvy_, fast_d_, watch_area_;
+};
+
 // The integrator called `name`; throws InputError for an unknown name.
-std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a = {});
-// The names make_integrator knows, for messages and help ("euler, heun, adaptive").
+// (multirate needs the model's parameters: its fast films and substeps are set by gamma sigma.)
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a = {},
+                                            const ModelParams& m = {}, double dt = 0.01);
+// The names make_integrator knows, for messages and help ("euler, heun, adaptive, multirate").
 const char* integrator_names();
 
 }  // namespace froth

@@ -95,7 +95,7 @@ class Driver {
   Driver(Froth& froth, const ModelParams& m, const RunParams& params, RunState& state,
          RunObserver& observer)
       : f(froth), model(m), p(params), s(state), obs(observer),
-        integrator(make_integrator(params.integrator, params.adaptive)), eval(m), topo(m), th(m), t0(Clock::now()),
+        integrator(make_integrator(params.integrator, params.adaptive, m, params.dt)), eval(m), topo(m), th(m), t0(Clock::now()),
         wall_base(state.wall_s), last_checkpoint_time(t0), last_progress(t0),
         progress_step(state.step) {
     rates.resize(f);

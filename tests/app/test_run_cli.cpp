@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "geometry/io/snapshot.hpp"
+#include "geometry/validate.hpp"
 #include "support.hpp"
 
 extern char** environ;
@@ -658,6 +659,57 @@ TEST(Integrators, AdaptiveMatchesEulerAtSmallStepsThroughProcesses) {
     EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find('='))), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
   }
+}
+
+// Multirate at five times the paper's step against forward Euler at a tenth of it, on the run
+// of HeunMatchesEulerAtSmallStepsThroughProcesses: the same processes on the same bubbles,
+// each within 0.5 of Euler's time (measured: within 0.39, the T2 at t~ = 101; forward Euler
+// at the same step is within 0.05: the stiff parts' linearly implicit steps and the slow
+// vertices' interpolation near a collapsing bubble cost accuracy that a step of 0.05 does
+// not need), in a twentieth of the steps or fewer. Then the stability edge: forward Euler at
+// 0.1 breaks down on this froth (a needle bubble's walls: curvature beyond a semicircle) and
+// stops with failure.h5 and no final.h5; multirate runs it to the end at 0.5.
+TEST(Integrators, MultirateMatchesEulerAtSmallStepsThroughProcesses) {
+  ScratchDir dir("multirate_events");
+  std::ofstream(dir.file("h.ini")) << kEventScene;
+  ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("mr") + " --set integrator.method=multirate --set integrator.dt=0.05", dir).status, 0);
+  ASSERT_EQ(run(dir.file("h.ini") + " -o " + dir.file("euler") + " --set integrator.dt=0.001", dir).status, 0);
+  const double worst = expect_same_events(slurp(dir.file("mr/events.csv")), slurp(dir.file("euler/events.csv")), 0.5);
+  std::printf("largest event time difference %.3g\n", worst);
+  const std::string summary = slurp(dir.file("mr/summary.json"));
+  EXPECT_NE(summary.find("\"status\": \"finished\""), std::string::npos);
+  EXPECT_NE(summary.find("\"t_tilde\": 120,"), std::string::npos) << "the last step lands on the end time";
+  const auto steps = [](const std::string& s) { return std::stoll(s.substr(s.find("\"step\": ") + 8)); };
+  EXPECT_LT(steps(summary), steps(slurp(dir.file("euler/summary.json"))) / 20);
+  // The edge.
+  const Result euler = run(dir.file("h.ini") + " -o " + dir.file("e01") + " --set integrator.dt=0.1", dir);
+  EXPECT_EQ(euler.status, 1);
+  EXPECT_NE(euler.err.find("numerical failure"), std::string::npos) << euler.err;
+  EXPECT_TRUE(fs::exists(dir.file("e01/failure.h5")));
+  EXPECT_FALSE(fs::exists(dir.file("e01/final.h5")));
+  const Result mr = run(dir.file("h.ini") + " -o " + dir.file("mr05") + " --set integrator.method=multirate --set integrator.dt=0.5", dir);
+  EXPECT_EQ(mr.status, 0) << mr.err;
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("mr05/final.h5"))).valid());
+  // Bad settings name their key and change nothing.
+  for (const char* bad : {"integrator.fast_factor=0", "integrator.substep=2", "integrator.substep=-1",
+                          "integrator.fast_factor=inf"}) {
+    const Result r = run(dir.file("h.ini") + " -o " + dir.file("bad") + " --set integrator.method=multirate --set " + bad, dir);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find('='))), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
+  }
+}
+
+TEST(RunCli, AMultirateRunResumesBitIdentically) {
+  // Its time is in the checkpoint (run.t) and its step is the scene's: a run killed after a
+  // checkpoint and resumed gives the same series, events and final froth.
+  ScratchDir dir("multirate_resume");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 3\n[model]\nD = 1\n"
+                                      "[integrator]\nthreads = 1\nmethod = multirate\n"
+                                      "[stop]\nt_tilde = 0\nbubbles = 60\n"
+                                      "[output]\ncheckpoint_steps = 5000\ncheckpoint_seconds = 0\n";
+  const std::string log = kill_resume_and_compare(dir);
+  EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 40);
 }
 
 TEST(RunCli, AnAdaptiveRunResumesBitIdentically) {

@@ -12,7 +12,8 @@ namespace froth::test {
 
 // Takes n steps of size dt with integrator `method`; calls each(step, evaluator) after every
 // evaluation (before the step is applied) if given. Fails the test if a trigger or a failure
-// shows up, or a stage of a step is refused.
+// shows up, a stage of a step is refused, or a step ends before dt (a method that stops at an
+// event).
 inline void integrate_steps(Froth& f, const ModelParams& p, Integrator& method, double dt, int64_t n,
                             const std::function<void(int64_t, const RateEvaluator&, const Rates&)>& each = {}) {
   RateEvaluator eval(p);
@@ -28,8 +29,9 @@ inline void integrate_steps(Froth& f, const ModelParams& p, Integrator& method, 
                                std::to_string(eval.flags().bad_area) + ", not finite " +
                                std::to_string(eval.flags().not_finite));
     if (each) each(k, eval, r);
-    if (!method.advance(f, r, eval, dt).accepted)
-      throw std::runtime_error("a stage of step " + std::to_string(k) + " failed");
+    const StepResult taken = method.advance(f, r, eval, dt);
+    if (!taken.accepted) throw std::runtime_error("a stage of step " + std::to_string(k) + " failed");
+    if (taken.dt != dt) throw std::runtime_error("step " + std::to_string(k) + " was cut short");
     f.time = static_cast<double>(first + k + 1) * dt;
   }
 }
