@@ -178,7 +178,7 @@ class MultirateEuler final : public Integrator {
   std::vector<double> x0_, y0_, kappa0_, gas0_, perimeter_, sprime_, bubble_s_, dk_, chord0_;
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
   std::vector<uint8_t> film_mark_, bubble_mark_, vertex_mark_;
-  std::vector<double> fvx_, fvy_, fast_d_, watch_area_;
+  std::vector<double> fvx_, fvy_, fast_d_, watch_area_, watch_low_;
 };
 
 // The integrator called `name`; throws InputError for an unknown name.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/processes/contact.hpp"
@@ -77,28 +78,27 @@ void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateE
       k = f.he_next[k];
     } while (k != start);
   };
-  for (int32_t i = 0; i < n; ++i) {
-    const int32_t b = S.bubbles[i];
-    S.diag[i] = c * area[b] / P[b] + hG * bubble_s_[b];
-    boundary(b, [&](int32_t k) {
-      const int32_t e = Froth::film_of(k);
-      S.rhs[i] += ((k & 1) ? -1.0 : 1.0) * sprime_[e] * r.dkappa[e];
-    });
-  }
   // The Laplacian part as compact rows: per stiff bubble its films' weights h Gamma s_f and
   // the row of the bubble across (-1 when that one is not stiff).
   S.row.resize(n + 1);
   S.col.clear();
   S.weight.clear();
+  // On the same walk, the right-hand side (U^T S f)_b and the Jacobi preconditioner.
   for (int32_t i = 0; i < n; ++i) {
+    const int32_t b = S.bubbles[i];
     S.row[i] = static_cast<int32_t>(S.col.size());
-    boundary(S.bubbles[i], [&](int32_t k) {
+    S.self[i] = c * area[b] / P[b];
+    S.diag[i] = S.self[i] + hG * bubble_s_[b];
+    double rhs = 0.0;
+    boundary(b, [&](int32_t k) {
+      const int32_t e = Froth::film_of(k);
       S.col.push_back(S.index[f.he_bubble[k ^ 1]]);
-      S.weight.push_back(hG * sprime_[Froth::film_of(k)]);
+      S.weight.push_back(hG * sprime_[e]);
+      rhs += ((k & 1) ? -1.0 : 1.0) * sprime_[e] * r.dkappa[e];
     });
+    S.rhs[i] = rhs;
   }
   S.row[n] = static_cast<int32_t>(S.col.size());
-  for (int32_t i = 0; i < n; ++i) S.self[i] = c * area[S.bubbles[i]] / P[S.bubbles[i]];
   auto apply = [&](const std::vector<double>& x, std::vector<double>& out) {
     for (int32_t i = 0; i < n; ++i) {
       double sum = S.self[i] * x[i];
@@ -109,7 +109,7 @@ void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateE
       out[i] = sum;
     }
   };
-  // Preconditioned conjugate gradients from q = 0, to a relative residual of 1e-8 (the step
+  // Preconditioned conjugate gradients from q = 0, to a relative residual of 1e-4 (the step
   // is first order: the solve needs to be far more accurate than the step, not exact).
   S.q.assign(n, 0.0);
   S.res = S.rhs;
@@ -135,7 +135,7 @@ void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateE
         rr += S.res[i] * S.res[i];
       }
       ++S.iterations;
-      if (rr <= 1e-16 * rr0) break;
+      if (rr <= 1e-8 * rr0) break;
       double rz_new = 0.0;
       for (int32_t i = 0; i < n; ++i) {
         S.z[i] = S.res[i] / S.diag[i];
@@ -148,12 +148,12 @@ void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateE
   }
   stats_.solver_iterations = S.iterations;
   // The films of stiff bubbles: y_e = (f_e - h Gamma (q_l - q_r)) / c.
-  for (int32_t i = 0; i < n; ++i)
-    boundary(S.bubbles[i], [&](int32_t k) {
-      const int32_t e = Froth::film_of(k);
-      const int32_t jl = S.index[f.he_bubble[2 * e]], jr = S.index[f.he_bubble[2 * e + 1]];
-      dk_[e] = (r.dkappa[e] - hG * ((jl >= 0 ? S.q[jl] : 0.0) - (jr >= 0 ? S.q[jr] : 0.0))) / c;
-    });
+  const double inv_c = 1.0 / c;
+  for (int32_t e = 0; e < E; ++e) {
+    const int32_t jl = S.index[f.he_bubble[2 * e]], jr = S.index[f.he_bubble[2 * e + 1]];
+    if (jl < 0 && jr < 0) continue;
+    dk_[e] = (r.dkappa[e] - hG * ((jl >= 0 ? S.q[jl] : 0.0) - (jr >= 0 ? S.q[jr] : 0.0))) * inv_c;
+  }
   for (int32_t b : S.bubbles) S.index[b] = -1;
 }
 
@@ -215,6 +215,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   const double fast_length = a_.fast_factor * gs * h;
   if (curv) sprime_.resize(E);
   chord0_.resize(E);
+  perimeter_.assign(F, 0.0);
   const double hLx = 0.5 * box.Lx, hLy = 0.5 * box.Ly;
   for (int32_t e = 0; e < E; ++e) {
     const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
@@ -225,6 +226,8 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
     else if (c.y < -hLy) c.y += box.Ly;
     const double d = std::sqrt(dot(c, c));
     chord0_[e] = d;
+    perimeter_[f.he_bubble[2 * e]] += d;
+    perimeter_[f.he_bubble[2 * e + 1]] += d;
     if (curv) {
       // S = (d^2 / 4) x area(x), x = kappa d / 2: dS/dkappa = (d^3 / 4) (1 / cos(alpha) - area(x)),
       // = (d^3 / 4) (1/3 + 3 x^2 / 10 + O(x^4)): the series below |x| = 0.3 (within 1%, which
@@ -247,23 +250,20 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         fast_.push_back(v);
       }
   }
-  // Perimeters (for the gas damping) and the watched bubbles: small enough that their area
-  // could reach the T2 trigger within the step (every boundary point moves at most
-  // 3 gamma sigma).
+  // The watched bubbles: small enough that their area could reach the T2 trigger within the
+  // step (every boundary point moves at most 3 gamma sigma; perimeter_ is pi / 2 times the
+  // chords', at least the arcs' for arcs up to a semicircle).
   const std::vector<double>& area = eval.area();
-  perimeter_.assign(F, 0.0);
-  for (int32_t e = 0; e < E; ++e) {
-    const double s = eval.arc_length(e);
-    perimeter_[f.he_bubble[2 * e]] += s;
-    perimeter_[f.he_bubble[2 * e + 1]] += s;
-  }
+  for (int32_t b = 0; b < F; ++b) perimeter_[b] *= 0.5 * std::numbers::pi;
   if (curv) curvature_steps(f, r, eval, h);
   watch_area_.clear();
+  watch_low_.clear();
   for (int32_t b = 0; b < F; ++b)
     if (area[b] < t2_area + 3.0 * gs * h * perimeter_[b] && area[b] >= t2_area) {
       bubble_mark_[b] = 1;
       watched_.push_back(b);
       watch_area_.push_back(area[b]);
+      watch_low_.push_back(area[b]);
       const int32_t start = f.bubble_he[b];
       int32_t k = start;
       do {
@@ -329,7 +329,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       // A watched bubble's area changes at most at 3 gamma sigma times its perimeter: it may
       // lose a substep's fraction of its way to the T2 area (at least of half that area).
       for (size_t i = 0; i < watched_.size(); ++i)
-        delta = std::min(delta, a_.substep * std::max(watch_area_[i] - t2_area, 0.5 * t2_area) /
+        delta = std::min(delta, a_.substep * std::max(watch_low_[i] - t2_area, 0.5 * t2_area) /
                                     (3.0 * gs * perimeter_[watched_[i]]));
       const bool last = delta >= h - tau;
       for (size_t i = 0; i < fast_.size(); ++i) {
@@ -356,11 +356,16 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         if ((d < rc && fast_d_[i] >= rc) || (d < floor && fast_d_[i] >= floor)) stop = true;
         fast_d_[i] = d;
       }
+      // A watched bubble's area is measured once its lower bound (the last measured area less
+      // 3 gamma sigma S a substep) has lost half its way to the T2 area: until then it cannot
+      // have crossed.
       for (size_t i = 0; i < watched_.size(); ++i) {
+        watch_low_[i] -= 3.0 * gs * perimeter_[watched_[i]] * delta;
+        if (watch_low_[i] - t2_area > 0.5 * (watch_area_[i] - t2_area)) continue;
         const double A = bubble_area(f, watched_[i]);
         if (!(A > 0.0)) ok = false;
         if (A < t2_area && watch_area_[i] >= t2_area) stop = true;
-        watch_area_[i] = A;
+        watch_area_[i] = watch_low_[i] = A;
       }
       if (!ok || stop) break;
     }
@@ -400,13 +405,22 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   }
   if (ok) {
     if (r.gas_flows) {
+      // The Euler step, then for the films between bubbles whose gas is stiff at this step
+      // (tau D (S_l / A_l + S_r / A_r) > 1, S the perimeter, here its bound) the flux is cut
+      // by that factor: the linearly implicit step with the diagonal of the gas Jacobian,
+      // which keeps a tiny bubble's gas from overshooting. Each film still moves as much gas
+      // out of one bubble as into the other.
       const std::vector<double>& P = eval.pressure();
       const double D = m_.D;
+      for (int32_t b = 0; b < F; ++b) {
+        f.gas[b] = gas0_[b] + tau * r.dgas[b];
+        perimeter_[b] = area[b] > 0.0 ? tau * D * perimeter_[b] / area[b] : 0.0;  // now the stiffness
+      }
       for (int32_t e = 0; e < E; ++e) {
         const int32_t left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
-        auto stiff = [&](int32_t b) { return area[b] > 0.0 ? perimeter_[b] / area[b] : 0.0; };
-        const double q = tau * D * eval.arc_length(e) * (P[right] - P[left]) /
-                         std::max(1.0, tau * D * (stiff(left) + stiff(right)));
+        const double stiff = perimeter_[left] + perimeter_[right];
+        if (!(stiff > 1.0)) continue;
+        const double q = tau * D * eval.arc_length(e) * (P[right] - P[left]) * (1.0 / stiff - 1.0);
         f.gas[left] += q;
         f.gas[right] -= q;
       }
