@@ -29,8 +29,10 @@ const std::vector<SceneKey>& scene_keys() {
       {"model.D", "0.2", "gas diffusion constant"},
       {"model.rc", "0.01", "microscopic length: T1 below rc, T2 below 10 rc^2"},
       {"model.curvature", "dynamic",
-       "films: dynamic (curvature relaxes toward the Laplace value at rate Gamma sigma) or "
-       "straight (kappa = 0, no curvature computed)"},
+       "films: dynamic (curvature relaxes toward the Laplace value at rate Gamma sigma), "
+       "straight (kappa = 0, no curvature computed) or equilibrated (Gamma -> infinity: curvatures "
+       "at the Laplace values of the pressures they make, solved with them each step; euler and "
+       "multirate only)"},
       {"model.fresh_time", "0.1",
        "films made by a topological process are exempt from the T1 trigger this long (model "
        "time) unless shorter than rc/4"},
@@ -234,6 +236,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       to_int_in("output.validate_processes", get("output.validate_processes"), 0, 1) != 0;
   check_model_params(s.model);
   check_run_params(s.run);
+  make_integrator(s.run.integrator, s.run.adaptive, s.model, s.run.dt);  // the method fits the level
   if (s.input.empty()) {
     if (s.generate.bubbles < 1) throw InputError("froth.bubbles must be at least 1");
     if (!(s.generate.mean_area > 0.0)) throw InputError("froth.mean-area must be positive");

@@ -10,6 +10,12 @@ namespace froth {
 enum class CurvatureLevel {
   Dynamic,   // the full model: dkappa/dt = Gamma ((P_left - P_right) - sigma kappa)
   Straight,  // kappa = 0: straight films, no curvature computed
+  // Gamma -> infinity: kappa = (P_left - P_right) / sigma, no curvature equation. The
+  // curvatures and the pressures they make are solved together: every step moves them by a
+  // Newton step to their Laplace values (integrate/laplace.hpp), so at each evaluation they
+  // are the Laplace values of the state one step before, to the Newton step's quadratic
+  // error (euler and multirate only).
+  Equilibrated,
 };
 
 struct ModelParams {
@@ -24,13 +30,14 @@ struct ModelParams {
   CurvatureLevel curvature = CurvatureLevel::Dynamic;
 };
 
-// "dynamic", "straight"; parse_curvature_level throws InputError naming
+// "dynamic", "straight", "equilibrated"; parse_curvature_level throws InputError naming
 // model.curvature for anything else.
 const char* curvature_level_name(CurvatureLevel c);
 CurvatureLevel parse_curvature_level(const std::string& text);
 
 // Throws InputError naming the first parameter that is not physical (non-positive sigma or
-// rc; negative gamma, Gamma or D; anything non-finite). gamma = 0 holds the vertices fixed,
+// rc; negative gamma, Gamma or D; anything non-finite; the equilibrated level with Gamma = 0,
+// which freezes the curvatures it would equilibrate). gamma = 0 holds the vertices fixed,
 // Gamma = 0 freezes the curvatures, D = 0 switches gas diffusion off.
 void check_model_params(const ModelParams& p);
 

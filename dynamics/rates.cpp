@@ -204,7 +204,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
     build_boundaries(f);
   const CurvatureLevel level = p_.curvature;
   const bool gas_flows = p_.D != 0.0;
-  const KappaRule rule = level == CurvatureLevel::Dynamic ? KappaRule::Rate : KappaRule::Fixed;
+  const KappaRule rule = kappa_rule(level);
   const bool fresh = r.dkappa.size() != static_cast<size_t>(E) ||
                      r.dgas.size() != static_cast<size_t>(F) || r.kappa_rule != rule ||
                      r.gas_flows != gas_flows;
@@ -214,7 +214,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   // The rates of switched-off physics are zero: set when this Rates is first used for them,
   // then kept (resizing keeps zeros and adds zeros), not rewritten every step.
   if (fresh) {
-    if (rule != KappaRule::Rate) std::fill(r.dkappa.begin(), r.dkappa.end(), 0.0);
+    if (rule == KappaRule::Fixed) std::fill(r.dkappa.begin(), r.dkappa.end(), 0.0);
     if (!gas_flows) std::fill(r.dgas.begin(), r.dgas.end(), 0.0);
   }
   const double sigma = p_.sigma, Gamma = p_.Gamma, D = p_.D;
@@ -257,6 +257,12 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
       for (int32_t e = 0; e < E; ++e) {
         const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
         r.dkappa[e] = Gamma * (jump - sigma * kappa[e]);
+      }
+    } else if (level == CurvatureLevel::Equilibrated) {  // the Laplace residual
+#pragma omp for schedule(static) nowait
+      for (int32_t e = 0; e < E; ++e) {
+        const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
+        r.dkappa[e] = jump - sigma * kappa[e];
       }
     }
 
@@ -448,11 +454,12 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
         r.dgas[b] = gas_rate(walk_.data(), across_.data(), pressure_.data(), offset_[b],
                              offset_[b] + len_[b], pressure_[b], p_.D);
   }
-  if (r.kappa_rule == KappaRule::Rate) {
+  if (r.kappa_rule != KappaRule::Fixed) {
     const int32_t* left_right = f.he_bubble.data();
+    const double G = r.kappa_rule == KappaRule::Rate ? p_.Gamma : 1.0;  // (1: the Laplace residual)
     for (int32_t e : films_todo_) {
       const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
-      r.dkappa[e] = p_.Gamma * (jump - p_.sigma * f.kappa[e]);
+      r.dkappa[e] = G * (jump - p_.sigma * f.kappa[e]);
     }
   }
   for (int32_t blk : vblocks) vertex_block(f, r, blk);

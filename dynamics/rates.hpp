@@ -26,14 +26,23 @@ namespace froth {
 
 // How a step changes curvatures (ModelParams::curvature).
 enum class KappaRule : uint8_t {
-  Rate,   // kappa += dt dkappa (dynamic)
-  Fixed,  // kappa stays (straight: zero)
+  Rate,     // kappa += dt dkappa (dynamic)
+  Fixed,    // kappa stays (straight: zero)
+  Laplace,  // equilibrated: dkappa holds the Laplace residual (P_l - P_r) - sigma kappa, and
+            // the integrator moves kappa by a Newton step to where it vanishes (laplace.hpp)
 };
+
+// The rule of a curvature level.
+inline KappaRule kappa_rule(CurvatureLevel level) {
+  return level == CurvatureLevel::Dynamic ? KappaRule::Rate
+         : level == CurvatureLevel::Equilibrated ? KappaRule::Laplace
+                                                 : KappaRule::Fixed;
+}
 
 // Derivatives of the integrated state, indexed like the froth's arrays.
 struct Rates {
   std::vector<double> vx, vy;  // per vertex
-  std::vector<double> dkappa;  // per film (zero unless kappa_rule is Rate)
+  std::vector<double> dkappa;  // per film (zero when kappa_rule is Fixed)
   std::vector<double> dgas;    // per bubble (zero when gas does not flow)
   KappaRule kappa_rule = KappaRule::Rate;
   bool gas_flows = true;  // false: D = 0, gas stays where it is

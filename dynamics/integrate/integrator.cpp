@@ -29,8 +29,13 @@ void mean_rates(const Froth& f, const Rates& a, const Rates& b, Rates& mean) {
 
 }  // namespace
 
-StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, double dt) {
+StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, double dt) {
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+  if (r.kappa_rule == KappaRule::Laplace) {  // the Newton step, at the state of the step's start
+    const double sigma = eval.params().sigma;
+    laplace_.slopes(f);
+    laplace_.solve(f, eval, r.dkappa, sigma, 1.0, 0.0, sigma, newton_);
+  }
   const Box box = f.box;
   auto move = [&](int32_t v) {
     double x = f.x[v] + dt * r.vx[v], y = f.y[v] + dt * r.vy[v];
@@ -81,6 +86,9 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator&, doubl
     if (r.kappa_rule == KappaRule::Rate) {
 #pragma omp for schedule(static) nowait
       for (int32_t e = 0; e < E; ++e) f.kappa[e] += dt * r.dkappa[e];
+    } else if (r.kappa_rule == KappaRule::Laplace) {
+#pragma omp for schedule(static) nowait
+      for (int32_t e = 0; e < E; ++e) f.kappa[e] += newton_[e];
     }
     if (r.gas_flows) {
 #pragma omp for schedule(static) nowait
@@ -100,6 +108,8 @@ void ForwardEuler::step_back(Froth& f, const Rates& r, double dt) {
   }
   if (r.kappa_rule == KappaRule::Rate)
     for (int32_t e = 0; e < E; ++e) f.kappa[e] -= dt * r.dkappa[e];
+  else if (r.kappa_rule == KappaRule::Laplace)
+    for (int32_t e = 0; e < E; ++e) f.kappa[e] -= newton_[e];
   if (r.gas_flows)
     for (int32_t b = 0; b < F; ++b) f.gas[b] -= dt * r.dgas[b];
 }
@@ -219,6 +229,9 @@ void AdaptiveHeun::step_back(Froth& f, const Rates&, double) {
 
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a,
                                             const ModelParams& m, double dt) {
+  if (m.curvature == CurvatureLevel::Equilibrated && (name == "heun" || name == "adaptive"))
+    throw InputError("model.curvature = equilibrated works with integrator.method = euler or multirate, not " +
+                     name + " (its stages would each need the curvatures solved)");
   if (name == "euler") return std::make_unique<ForwardEuler>();
   if (name == "heun") return std::make_unique<Heun>();
   if (name == "adaptive") {

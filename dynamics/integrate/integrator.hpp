@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/integrate/laplace.hpp"
 #include "dynamics/rates.hpp"
 
 namespace froth {
@@ -71,6 +72,8 @@ class Integrator {
 };
 
 // Forward Euler (the reference integrator of MODEL.md §3): all state from one evaluation.
+// At the equilibrated level the curvatures take the Newton step to their Laplace values at
+// the start of the step instead (laplace.hpp).
 class ForwardEuler final : public Integrator {
  public:
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
@@ -79,6 +82,10 @@ class ForwardEuler final : public Integrator {
   void step_back(Froth& f, const Rates& start, double dt) override;
   std::string name() const override { return "euler"; }
   int order() const override { return 1; }
+
+ private:
+  LaplaceSolve laplace_;
+  std::vector<double> newton_;  // the equilibrated level's last curvature change
 };
 
 // Heun's method (the explicit trapezoidal rule), second order at a fixed step: an Euler
@@ -150,7 +157,6 @@ class MultirateEuler final : public Integrator {
  public:
   // dt: the slow step (scene key integrator.dt), which every step tries again.
   MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt);
-  ~MultirateEuler() override;
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
   void step_back(Froth& f, const Rates& start, double dt) override;
   std::string name() const override { return "multirate"; }
@@ -169,13 +175,12 @@ class MultirateEuler final : public Integrator {
   void restore(Froth& f) const;
   // The curvature increments per unit step dk_ for a step h (the stiff ones solved together).
   void curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h);
-  struct StiffSolve;  // the solver of the stiff curvatures (multirate.cpp)
-  std::unique_ptr<StiffSolve> solve_;
+  LaplaceSolve laplace_;
   AdaptiveParams a_;
   ModelParams m_;
   double dt_;
   Stats stats_;
-  std::vector<double> x0_, y0_, kappa0_, gas0_, perimeter_, sprime_, bubble_s_, dk_, chord0_;
+  std::vector<double> x0_, y0_, kappa0_, gas0_, perimeter_, dk_, chord0_;
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
   std::vector<uint8_t> film_mark_, bubble_mark_, vertex_mark_;
   std::vector<double> fvx_, fvy_, fast_d_, watch_area_, watch_low_;

@@ -6,155 +6,34 @@
 #include <numbers>
 
 #include "dynamics/integrate/integrator.hpp"
+#include "dynamics/integrate/laplace.hpp"
 #include "dynamics/processes/contact.hpp"
 #include "geometry/arc.hpp"
 
 namespace froth {
 
-struct MultirateEuler::StiffSolve {
-  std::vector<int32_t> index;    // per bubble: its row among the stiff bubbles, or -1
-  std::vector<int32_t> bubbles;  // the stiff bubbles
-  std::vector<double> rhs, q, res, z, p, Ap, diag, self, weight;
-  std::vector<int32_t> row, col;
-  int64_t iterations = 0;
-};
-
 MultirateEuler::MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt)
-    : solve_(std::make_unique<StiffSolve>()), a_(a), m_(m), dt_(dt) {}
-MultirateEuler::~MultirateEuler() = default;
+    : a_(a), m_(m), dt_(dt) {}
 
-// The curvature equation dkappa_e/dt = Gamma ((P_l - P_r) - sigma kappa_e) is stiff where the
-// curvatures move their own Laplace values: a film's segment area S_e changes the areas, so
-// the pressures P = N / A, of both its bubbles l and r. In matrix form the Jacobian is
-//   J = -Gamma (sigma I + U Da U^T S),
-// U the film-bubble incidence (U_eb = +1 if b is on the left of e, -1 on its right),
-// Da = diag(a_b = P_b / A_b), S = diag(s_e = dS_e/dkappa_e). A bubble's "breathing" (all its
-// films bulging out together) relaxes at a rate up to Gamma (sigma + 2 a_b sum_{f of b} s_f):
-// about 4 at the reference setting's mean area (a_b sum s ~ 4; it grows like sqrt(A) as the
-// froth coarsens) and 100 and more on a needle bubble's long walls, so forward Euler on the
-// curvatures limits the step long before the vertices do once their stiffness is handled.
-// The bubbles with h Gamma a_b sum_b s > 1/2 are stiff; the films of stiff bubbles take a
-// linearly implicit (Rosenbrock-Euler) step (c I + h Gamma U Da U^T S) y = f (c = 1 + h Gamma
-// sigma, f the rates at the start), the other films the Euler step y = f (both are their
-// dkappa/dt over the step). With q = Da U^T S y (the pressure responses) the system reduces,
-// exactly (Woodbury), to one over the stiff bubbles:
-//   (c / a_b) q_b + h Gamma sum_{films f of b} s_f (q_b - q_other(f)) = (U^T S f)_b
-// (a graph Laplacian with weights s_f plus a positive diagonal: symmetric positive definite,
-// solved by conjugate gradients with a Jacobi preconditioner, matrix-free over the bubble
-// boundaries), and then y_e = (f_e - h Gamma (q_l - q_r)) / c; a non-stiff bubble's response
-// is taken at the start of the step (q = 0).
+// The curvatures (laplace.hpp). Dynamic: the bubbles with h Gamma a_b sum_b s > 3/4 are
+// stiff (forward Euler on their breathing mode, at rate up to Gamma (sigma + 2 a_b sum s),
+// would be near or past its limit of 2), and the films of stiff bubbles take a linearly
+// implicit (Rosenbrock-Euler) step together; the others the Euler step. Splitting the
+// implicit set by film instead of by bubble, or treating every film implicitly, measured
+// 3-17x larger errors than Euler at the same step on an event-free interval, so the implicit
+// set is kept to where Euler would fail. Equilibrated: the Newton step to the Laplace values,
+// spread over the step.
 void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h) {
-  const int32_t E = f.num_films(), F = f.num_bubbles();
-  const std::vector<double>& area = eval.area();
-  const std::vector<double>& P = eval.pressure();
-  // bubble_s_[b] = sum_{films f of b} s_f.
-  bubble_s_.assign(F, 0.0);
-  for (int32_t e = 0; e < E; ++e) {
-    bubble_s_[f.he_bubble[2 * e]] += sprime_[e];
-    bubble_s_[f.he_bubble[2 * e + 1]] += sprime_[e];
+  laplace_.slopes(f);
+  if (r.kappa_rule == KappaRule::Laplace) {
+    stats_.stiff_bubbles = laplace_.solve(f, eval, r.dkappa, m_.sigma, 1.0, 0.0, m_.sigma, dk_);
+    for (double& k : dk_) k /= h;
+  } else {
+    const double hG = h * m_.Gamma;
+    // (Below the threshold the films take the Euler step: y = f.)
+    stats_.stiff_bubbles = laplace_.solve(f, eval, r.dkappa, 1.0 + hG * m_.sigma, hG, 0.75, 1.0, dk_);
   }
-  dk_.assign(r.dkappa.begin(), r.dkappa.end());
-  const double hG = h * m_.Gamma, c = 1.0 + hG * m_.sigma;
-  StiffSolve& S = *solve_;
-  if (S.index.size() != static_cast<size_t>(F)) S.index.assign(F, -1);
-  S.bubbles.clear();
-  for (int32_t b = 0; b < F; ++b)
-    if (area[b] > 0.0 && P[b] > 0.0 && hG * P[b] / area[b] * bubble_s_[b] > 0.75) {
-      S.index[b] = static_cast<int32_t>(S.bubbles.size());
-      S.bubbles.push_back(b);
-    }
-  const int32_t n = static_cast<int32_t>(S.bubbles.size());
-  stats_.stiff_bubbles = n;
-  S.iterations = 0;
-  if (n == 0) return;
-  S.rhs.assign(n, 0.0);
-  S.diag.resize(n);
-  S.self.resize(n);
-  auto boundary = [&](int32_t b, auto&& each) {
-    const int32_t start = f.bubble_he[b];
-    int32_t k = start;
-    do {
-      each(k);
-      k = f.he_next[k];
-    } while (k != start);
-  };
-  // The Laplacian part as compact rows: per stiff bubble its films' weights h Gamma s_f and
-  // the row of the bubble across (-1 when that one is not stiff).
-  S.row.resize(n + 1);
-  S.col.clear();
-  S.weight.clear();
-  // On the same walk, the right-hand side (U^T S f)_b and the Jacobi preconditioner.
-  for (int32_t i = 0; i < n; ++i) {
-    const int32_t b = S.bubbles[i];
-    S.row[i] = static_cast<int32_t>(S.col.size());
-    S.self[i] = c * area[b] / P[b];
-    S.diag[i] = S.self[i] + hG * bubble_s_[b];
-    double rhs = 0.0;
-    boundary(b, [&](int32_t k) {
-      const int32_t e = Froth::film_of(k);
-      S.col.push_back(S.index[f.he_bubble[k ^ 1]]);
-      S.weight.push_back(hG * sprime_[e]);
-      rhs += ((k & 1) ? -1.0 : 1.0) * sprime_[e] * r.dkappa[e];
-    });
-    S.rhs[i] = rhs;
-  }
-  S.row[n] = static_cast<int32_t>(S.col.size());
-  auto apply = [&](const std::vector<double>& x, std::vector<double>& out) {
-    for (int32_t i = 0; i < n; ++i) {
-      double sum = S.self[i] * x[i];
-      for (int32_t k = S.row[i]; k < S.row[i + 1]; ++k) {
-        const int32_t j = S.col[k];
-        sum += S.weight[k] * (x[i] - (j >= 0 ? x[j] : 0.0));
-      }
-      out[i] = sum;
-    }
-  };
-  // Preconditioned conjugate gradients from q = 0, to a relative residual of 1e-4 (the step
-  // is first order: the solve needs to be far more accurate than the step, not exact).
-  S.q.assign(n, 0.0);
-  S.res = S.rhs;
-  S.z.resize(n);
-  S.Ap.resize(n);
-  double rr0 = 0.0;
-  for (int32_t i = 0; i < n; ++i) rr0 += S.rhs[i] * S.rhs[i];
-  if (rr0 > 0.0) {
-    for (int32_t i = 0; i < n; ++i) S.z[i] = S.res[i] / S.diag[i];
-    S.p = S.z;
-    double rz = 0.0;
-    for (int32_t i = 0; i < n; ++i) rz += S.res[i] * S.z[i];
-    for (int it = 0; it < 10 * n + 100; ++it) {
-      apply(S.p, S.Ap);
-      double pAp = 0.0;
-      for (int32_t i = 0; i < n; ++i) pAp += S.p[i] * S.Ap[i];
-      if (!(pAp > 0.0)) break;
-      const double alpha = rz / pAp;
-      double rr = 0.0;
-      for (int32_t i = 0; i < n; ++i) {
-        S.q[i] += alpha * S.p[i];
-        S.res[i] -= alpha * S.Ap[i];
-        rr += S.res[i] * S.res[i];
-      }
-      ++S.iterations;
-      if (rr <= 1e-8 * rr0) break;
-      double rz_new = 0.0;
-      for (int32_t i = 0; i < n; ++i) {
-        S.z[i] = S.res[i] / S.diag[i];
-        rz_new += S.res[i] * S.z[i];
-      }
-      const double beta = rz_new / rz;
-      rz = rz_new;
-      for (int32_t i = 0; i < n; ++i) S.p[i] = S.z[i] + beta * S.p[i];
-    }
-  }
-  stats_.solver_iterations = S.iterations;
-  // The films of stiff bubbles: y_e = (f_e - h Gamma (q_l - q_r)) / c.
-  const double inv_c = 1.0 / c;
-  for (int32_t e = 0; e < E; ++e) {
-    const int32_t jl = S.index[f.he_bubble[2 * e]], jr = S.index[f.he_bubble[2 * e + 1]];
-    if (jl < 0 && jr < 0) continue;
-    dk_[e] = (r.dkappa[e] - hG * ((jl >= 0 ? S.q[jl] : 0.0) - (jr >= 0 ? S.q[jr] : 0.0))) * inv_c;
-  }
-  for (int32_t b : S.bubbles) S.index[b] = -1;
+  stats_.solver_iterations = laplace_.iterations();
 }
 
 void MultirateEuler::restore(Froth& f) const {
@@ -184,7 +63,7 @@ StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval
 bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval, double h, double& taken) {
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
   const double gs = m_.gamma * m_.sigma, rc = m_.rc, floor = 0.25 * m_.rc, t2_area = 10.0 * rc * rc;
-  const bool curv = r.kappa_rule == KappaRule::Rate;
+  const bool curv = r.kappa_rule == KappaRule::Rate || r.kappa_rule == KappaRule::Laplace;
   const Box box = f.box;
   stats_ = {};
   if (film_mark_.size() != static_cast<size_t>(E)) film_mark_.assign(E, 0);
@@ -210,10 +89,8 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       near_films_.push_back(e);
     }
   };
-  // The fast films: short now, or by the end of the step at their present rate. On the way,
-  // each film's dS/dkappa (for the curvature damping).
+  // The fast films: short now, or by the end of the step at their present rate.
   const double fast_length = a_.fast_factor * gs * h;
-  if (curv) sprime_.resize(E);
   chord0_.resize(E);
   perimeter_.assign(F, 0.0);
   const double hLx = 0.5 * box.Lx, hLy = 0.5 * box.Ly;
@@ -228,15 +105,6 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
     chord0_[e] = d;
     perimeter_[f.he_bubble[2 * e]] += d;
     perimeter_[f.he_bubble[2 * e + 1]] += d;
-    if (curv) {
-      // S = (d^2 / 4) x area(x), x = kappa d / 2: dS/dkappa = (d^3 / 4) (1 / cos(alpha) - area(x)),
-      // = (d^3 / 4) (1/3 + 3 x^2 / 10 + O(x^4)): the series below |x| = 0.3 (within 1%, which
-      // is plenty for a Jacobian), the closed form above.
-      const double x = std::clamp(0.5 * kappa0_[e] * d, -1.0, 1.0), u = x * x;
-      const double shape = u < 0.09 ? 1.0 / 3.0 + 0.3 * u
-                                    : 1.0 / std::max(1e-6, std::sqrt(1.0 - u)) - arc_ratios(x).area;
-      sprime_[e] = 0.25 * d * d * d * shape;
-    }
     if (d >= fast_length) {
       const double rate_d = c.x * (r.vx[b] - r.vx[a]) + c.y * (r.vy[b] - r.vy[a]);  // = d * dd/dt
       if (!(d * d + h * rate_d < fast_length * d)) continue;

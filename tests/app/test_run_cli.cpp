@@ -690,6 +690,19 @@ TEST(Integrators, MultirateMatchesEulerAtSmallStepsThroughProcesses) {
   const Result mr = run(dir.file("h.ini") + " -o " + dir.file("mr05") + " --set integrator.method=multirate --set integrator.dt=0.5", dir);
   EXPECT_EQ(mr.status, 0) << mr.err;
   EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("mr05/final.h5"))).valid());
+  // The equilibrated level runs with multirate at 0.5 too; it contradicts Gamma = 0 and the
+  // methods with stages.
+  const Result eq = run(dir.file("h.ini") + " -o " + dir.file("eq") +
+                            " --set integrator.method=multirate --set integrator.dt=0.5 --set model.curvature=equilibrated",
+                        dir);
+  EXPECT_EQ(eq.status, 0) << eq.err;
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("eq/final.h5"))).valid());
+  for (const char* bad : {"model.Gamma=0", "integrator.method=heun", "integrator.method=adaptive"}) {
+    const Result r = run(dir.file("h.ini") + " -o " + dir.file("bad") + " --set model.curvature=equilibrated --set " + bad, dir);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("model.curvature"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
+  }
   // Bad settings name their key and change nothing.
   for (const char* bad : {"integrator.fast_factor=0", "integrator.substep=2", "integrator.substep=-1",
                           "integrator.fast_factor=inf"}) {

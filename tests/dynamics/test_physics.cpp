@@ -305,6 +305,63 @@ TEST(ModelLevels, StraightIsTheFullModelWithFrozenStraightFilms) {
   for (double k : b.kappa) EXPECT_EQ(k, 0.0);
 }
 
+TEST(ModelLevels, EquilibratedIsTheLimitOfTheFullModelAsGammaGrows) {
+  // The curvatures of the full model lag their Laplace values by a time of order
+  // 1 / (Gamma sigma): its trajectory differs from the equilibrated level's by an amount
+  // proportional to 1 / Gamma. The equilibrated level itself is one Newton step a step
+  // behind the moving state, an error proportional to dt. From a relaxed random froth with
+  // straight films, forward Euler to t = 4:
+  //  - the equilibrated level's Laplace residual |P_l - P_r - sigma kappa| after its first
+  //    step halves with dt (2 +- 0.3 from dt = 0.001 to 0.0005) and stays below 1% of the
+  //    largest pressure jump;
+  //  - at dt = 0.0005 the dynamic level at Gamma = 2.5 ... 20 (h Gamma (sigma + 2 a sum s)
+  //    <= 0.05: stable and accurate) differs from it by a largest vertex position difference
+  //    that halves with each doubling of Gamma, 2 +- 0.3, while the equilibrated level's own
+  //    change from dt to dt / 2 is below a fifth of the smallest difference.
+  const Froth start = test::random_froth(50, 9, 6);
+  ModelParams eq;
+  eq.curvature = CurvatureLevel::Equilibrated;
+  auto equilibrated = [&](double dt, double& residual, double& jump) {
+    Froth e = start;
+    residual = jump = 0.0;
+    test::euler_steps(e, eq, dt, std::llround(4.0 / dt), [&](int64_t k, const RateEvaluator& ev, const Rates& r) {
+      EXPECT_EQ(r.kappa_rule, KappaRule::Laplace);
+      for (int32_t f = 0; f < e.num_films(); ++f) {
+        jump = std::max(jump, std::fabs(ev.pressure()[e.he_bubble[2 * f]] - ev.pressure()[e.he_bubble[2 * f + 1]]));
+        if (k > 0) residual = std::max(residual, std::fabs(r.dkappa[f]));
+      }
+    });
+    return e;
+  };
+  double r1, j1, r2, j2, r3, j3;
+  const Froth coarse = equilibrated(0.001, r1, j1);
+  const Froth e = equilibrated(0.0005, r2, j2);
+  const Froth fine = equilibrated(0.00025, r3, j3);
+  std::printf("equilibrated: Laplace residual %.3g, %.3g, %.3g at dt = 0.001, 0.0005, 0.00025 (largest jump %.3g)\n",
+              r1, r2, r3, j2);
+  EXPECT_NEAR(r1 / r2, 2.0, 0.3);
+  EXPECT_NEAR(r2 / r3, 2.0, 0.3);
+  EXPECT_LT(r1, 0.01 * j1);
+  auto distance = [](const Froth& a, const Froth& b) {
+    double worst = 0.0;
+    for (int32_t v = 0; v < a.num_vertices(); ++v) worst = std::max(worst, norm(a.box.min_image(a.pos(v) - b.pos(v))));
+    return worst;
+  };
+  std::vector<double> diff;
+  for (double G : {2.5, 5.0, 10.0, 20.0}) {
+    ModelParams dyn;
+    dyn.Gamma = G;
+    Froth d = start;
+    test::euler_steps(d, dyn, 0.0005, 8000);
+    diff.push_back(distance(d, e));
+    std::printf("Gamma %g: largest position difference from equilibrated %.4g\n", G, diff.back());
+  }
+  for (size_t k = 0; k + 1 < diff.size(); ++k) EXPECT_NEAR(diff[k] / diff[k + 1], 2.0, 0.3) << k;
+  const double own = distance(fine, e);
+  std::printf("equilibrated at dt and dt / 2: %.3g\n", own);
+  EXPECT_LT(own, diff.back() / 5.0);
+}
+
 TEST(ModelLevels, WithoutDiffusionGasStaysPutAndItsRatesAreZero) {
   Froth f = test::random_froth(80, 8, 6);
   const std::vector<double> gas0 = f.gas;

@@ -1,0 +1,146 @@
+// The linear systems of the curvatures and the pressures they make (laplace.hpp).
+#include "dynamics/integrate/laplace.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/arc.hpp"
+
+namespace froth {
+
+void LaplaceSolve::slopes(const Froth& f) {
+  const int32_t E = f.num_films(), F = f.num_bubbles();
+  const Box box = f.box;
+  const double hLx = 0.5 * box.Lx, hLy = 0.5 * box.Ly;
+  slope_.resize(E);
+  bubble_slope_.assign(F, 0.0);
+  for (int32_t e = 0; e < E; ++e) {
+    const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
+    double cx = f.x[b] - f.x[a], cy = f.y[b] - f.y[a];  // the minimum image, as in the film pass
+    if (cx > hLx) cx -= box.Lx;
+    else if (cx < -hLx) cx += box.Lx;
+    if (cy > hLy) cy -= box.Ly;
+    else if (cy < -hLy) cy += box.Ly;
+    const double d = std::sqrt(cx * cx + cy * cy);
+    // S = (d^2 / 4) x area(x), x = kappa d / 2: dS/dkappa = (d^3 / 4) (1 / cos(alpha) - area(x))
+    // = (d^3 / 4) (1/3 + 3 x^2 / 10 + O(x^4)): the series below |x| = 0.3 (within 1%, plenty
+    // for a Jacobian), the closed form above.
+    const double x = std::clamp(0.5 * f.kappa[e] * d, -1.0, 1.0), u = x * x;
+    const double shape = u < 0.09 ? 1.0 / 3.0 + 0.3 * u
+                                  : 1.0 / std::max(1e-6, std::sqrt(1.0 - u)) - arc_ratios(x).area;
+    const double s = 0.25 * d * d * d * shape;
+    slope_[e] = s;
+    bubble_slope_[f.he_bubble[2 * e]] += s;
+    bubble_slope_[f.he_bubble[2 * e + 1]] += s;
+  }
+}
+
+int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c,
+                            double g, double threshold, double c_outside, std::vector<double>& y) {
+  const int32_t E = f.num_films(), F = f.num_bubbles();
+  const std::vector<double>& area = eval.area();
+  const std::vector<double>& P = eval.pressure();
+  y.assign(rhs.begin(), rhs.end());
+  if (c_outside != 1.0)
+    for (double& v : y) v /= c_outside;
+  if (index_.size() != static_cast<size_t>(F)) index_.assign(F, -1);
+  bubbles_.clear();
+  for (int32_t b = 0; b < F; ++b)
+    if (area[b] > 0.0 && P[b] > 0.0 && g * P[b] / area[b] * bubble_slope_[b] > threshold) {
+      index_[b] = static_cast<int32_t>(bubbles_.size());
+      bubbles_.push_back(b);
+    }
+  const int32_t n = static_cast<int32_t>(bubbles_.size());
+  iterations_ = 0;
+  if (n == 0) return 0;
+  auto boundary = [&](int32_t b, auto&& each) {
+    const int32_t start = f.bubble_he[b];
+    int32_t k = start;
+    do {
+      each(k);
+      k = f.he_next[k];
+    } while (k != start);
+  };
+  // The Laplacian part as compact rows (per bubble its films' weights g s_f and the row of the
+  // bubble across, -1 when that one is not in the system), and on the same walk the
+  // right-hand side (U^T S f)_b and the Jacobi preconditioner.
+  rhs_.resize(n);
+  diag_.resize(n);
+  self_.resize(n);
+  row_.resize(n + 1);
+  col_.clear();
+  weight_.clear();
+  for (int32_t i = 0; i < n; ++i) {
+    const int32_t b = bubbles_[i];
+    row_[i] = static_cast<int32_t>(col_.size());
+    self_[i] = c * area[b] / P[b];
+    diag_[i] = self_[i] + g * bubble_slope_[b];
+    double sum = 0.0;
+    boundary(b, [&](int32_t k) {
+      const int32_t e = Froth::film_of(k);
+      col_.push_back(index_[f.he_bubble[k ^ 1]]);
+      weight_.push_back(g * slope_[e]);
+      sum += ((k & 1) ? -1.0 : 1.0) * slope_[e] * rhs[e];
+    });
+    rhs_[i] = sum;
+  }
+  row_[n] = static_cast<int32_t>(col_.size());
+  auto apply = [&](const std::vector<double>& x, std::vector<double>& out) {
+    for (int32_t i = 0; i < n; ++i) {
+      double sum = self_[i] * x[i];
+      for (int32_t k = row_[i]; k < row_[i + 1]; ++k) {
+        const int32_t j = col_[k];
+        sum += weight_[k] * (x[i] - (j >= 0 ? x[j] : 0.0));
+      }
+      out[i] = sum;
+    }
+  };
+  // Preconditioned conjugate gradients from q = 0.
+  q_.assign(n, 0.0);
+  res_ = rhs_;
+  z_.resize(n);
+  Ap_.resize(n);
+  double rr0 = 0.0;
+  for (int32_t i = 0; i < n; ++i) rr0 += rhs_[i] * rhs_[i];
+  if (rr0 > 0.0) {
+    for (int32_t i = 0; i < n; ++i) z_[i] = res_[i] / diag_[i];
+    p_ = z_;
+    double rz = 0.0;
+    for (int32_t i = 0; i < n; ++i) rz += res_[i] * z_[i];
+    const double goal = tolerance_ * tolerance_ * rr0;
+    for (int it = 0; it < 10 * n + 100; ++it) {
+      apply(p_, Ap_);
+      double pAp = 0.0;
+      for (int32_t i = 0; i < n; ++i) pAp += p_[i] * Ap_[i];
+      if (!(pAp > 0.0)) break;
+      const double alpha = rz / pAp;
+      double rr = 0.0;
+      for (int32_t i = 0; i < n; ++i) {
+        q_[i] += alpha * p_[i];
+        res_[i] -= alpha * Ap_[i];
+        rr += res_[i] * res_[i];
+      }
+      ++iterations_;
+      if (rr <= goal) break;
+      double rz_new = 0.0;
+      for (int32_t i = 0; i < n; ++i) {
+        z_[i] = res_[i] / diag_[i];
+        rz_new += res_[i] * z_[i];
+      }
+      const double beta = rz_new / rz;
+      rz = rz_new;
+      for (int32_t i = 0; i < n; ++i) p_[i] = z_[i] + beta * p_[i];
+    }
+  }
+  // The films of the bubbles in the system: y_e = (f_e - g (q_l - q_r)) / c.
+  const double inv_c = 1.0 / c;
+  for (int32_t e = 0; e < E; ++e) {
+    const int32_t jl = index_[f.he_bubble[2 * e]], jr = index_[f.he_bubble[2 * e + 1]];
+    if (jl < 0 && jr < 0) continue;
+    y[e] = (rhs[e] - g * ((jl >= 0 ? q_[jl] : 0.0) - (jr >= 0 ? q_[jr] : 0.0))) * inv_c;
+  }
+  for (int32_t b : bubbles_) index_[b] = -1;
+  return n;
+}
+
+}  // namespace froth
