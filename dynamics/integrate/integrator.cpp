@@ -96,7 +96,8 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
     }
   });
   if (m) m->over += over;
-  return {true, 0.0, dt, dt};
+  // Every vertex moved by dt |v| <= dt max |v| (with a margin for the rounding of both).
+  return {true, 0.0, dt, dt, dt * eval.max_speed() * (1.0 + 1e-12) + rounding};
 }
 
 void ForwardEuler::step_back(Froth& f, const Rates& r, double dt) {

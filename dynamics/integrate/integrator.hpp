@@ -5,6 +5,7 @@
 // froth at the end of the step.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct StepResult {
   double dt_next = 0.0;
   // The step it took (an adaptive method may take less than it was offered).
   double dt = 0.0;
+  // An upper bound of how far any vertex moved in the step (infinite: not known; then the
+  // driver bounds it by 3 gamma sigma dt, three unit tensions).
+  double reach = std::numeric_limits<double>::infinity();
 };
 
 // The settings of the methods that choose their own steps: adaptive (scene keys
@@ -183,7 +187,8 @@ class MultirateEuler final : public Integrator {
   std::vector<double> x0_, y0_, kappa0_, gas0_, perimeter_, dk_, chord0_;
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
   std::vector<uint8_t> film_mark_, bubble_mark_, vertex_mark_;
-  std::vector<double> fvx_, fvy_, fast_d_, watch_area_, watch_low_;
+  std::vector<double> fvx_, fvy_, fast_d_, watch_area_, watch_low_, fast_path_;
+  double fast_reach_ = 0.0;
 };
 
 // The integrator called `name`; throws InputError for an unknown name.

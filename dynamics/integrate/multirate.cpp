@@ -53,7 +53,12 @@ StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval
   double h = dt;
   for (int tries = 0; tries < 30 && h >= a_.dt_min; ++tries) {
     double taken = 0.0;
-    if (attempt(f, r, eval, h, taken)) return {true, 0.0, dt_, taken};
+    if (attempt(f, r, eval, h, taken)) {
+      // The slow vertices moved by at most taken max |v|, each fast one by its path.
+      const double reach = std::max(taken * eval.max_speed(), fast_reach_) * (1.0 + 1e-12) +
+                           2e-15 * std::max(f.box.Lx, f.box.Ly);
+      return {true, 0.0, dt_, taken, reach};
+    }
     restore(f);
     h *= 0.25;
   }
@@ -160,6 +165,8 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   const double rounding = 1e-15 * std::max(box.Lx, box.Ly);
   bool ok = true, stop = false;
   double tau = 0.0;
+  fast_path_.assign(fast_.size(), 0.0);
+  fast_reach_ = 0.0;
   fvx_.resize(fast_.size());
   fvy_.resize(fast_.size());
   if (fast_.empty() && watched_.empty()) tau = h;  // forward Euler
@@ -206,6 +213,8 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         f.x[v] = w.x;
         f.y[v] = w.y;
         if (m) m->path[v] += delta * (1.0 + 1e-14) * (std::fabs(fvx_[i]) + std::fabs(fvy_[i])) + rounding;
+        fast_path_[i] += delta * std::sqrt(fvx_[i] * fvx_[i] + fvy_[i] * fvy_[i]);
+        fast_reach_ = std::max(fast_reach_, fast_path_[i]);
       }
       tau = last ? h : tau + delta;
       ++stats_.substeps;

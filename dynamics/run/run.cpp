@@ -162,6 +162,7 @@ class Driver {
   bool audit_failed = false;
   std::vector<double> back_x, back_y;  // step_back(): the positions it leaves
   double last_dt = 0.0, t_before = 0.0;  // the last step: its size, the time before it
+  double last_reach = 0.0;                 // and how far its vertices went at most
   Rates rates, prev;  // prev: the rates the last step advanced with (to step back on a contact)
   ContactScreen screen;
   TopologyEngine topo;
@@ -314,7 +315,7 @@ class Driver {
   //  - anything else (a bubble pinched between two films far apart on its boundary) would
   //    need a pinch-off, which froth does not model: the run stops at this step.
   void step_back() {
-    topo.moved(step_reach(last_dt));
+    topo.moved(last_reach);  // back where the step started: as far again
     back_x = f.x;  // kept buffers: no allocation once sized
     back_y = f.y;
     integrator->step_back(f, prev, last_dt);
@@ -656,9 +657,12 @@ class Driver {
       target = landing(h);
       if (std::isfinite(target)) h = target - s.t;
     }
-    topo.moved(step_reach(h));  // (a rejected step moves the vertices and back)
     const StepResult r = integrator->advance(f, rates, eval, h);
     last_dt = r.dt;
+    // How far the vertices went, for the kept index of the local checks: the method's bound
+    // if it has one (forward Euler: dt times the largest speed), else three unit tensions.
+    last_reach = std::min(step_reach(h), r.reach);
+    topo.moved(last_reach);
     if (!r.accepted) {  // back to where the step started; numerics() stops the run there
       integrator->step_back(f, rates, r.dt);
       stage_failed = true;
