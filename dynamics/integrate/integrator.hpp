@@ -187,7 +187,11 @@ class MultirateEuler final : public Integrator {
   std::vector<double> x0_, y0_, kappa0_, gas0_, perimeter_, dk_, chord0_;
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
   std::vector<uint8_t> film_mark_, bubble_mark_, vertex_mark_;
-  std::vector<double> fvx_, fvy_, fast_d_, watch_area_, watch_low_, fast_path_;
+  std::vector<double> fvx_, fvy_, fast_d_, watch_area_, fast_path_;
+  // The watched bubbles' films (wfilm_of_: per film its index, or -1) and their state in the
+  // substeps; watch_of_: per bubble its index among the watched, or -1.
+  std::vector<int32_t> wfilm_of_, wfilms_, watch_of_;
+  std::vector<double> wq_, wflux0_, ws_, watch_gas_, watch_perim_, watch_P_;
   double fast_reach_ = 0.0;
 };
 

@@ -43,6 +43,7 @@ class LaplaceSolve {
   int32_t solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c, double g,
                 double threshold, double c_outside, std::vector<double>& y);
   const std::vector<double>& slope() const { return slope_; }
+  const std::vector<double>& bubble_slope() const { return bubble_slope_; }  // sum over its films
   int64_t iterations() const { return iterations_; }
   // Conjugate gradients stop at this residual relative to the first.
   void set_tolerance(double t) { tolerance_ = t; }

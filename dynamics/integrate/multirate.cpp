@@ -130,13 +130,11 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   for (int32_t b = 0; b < F; ++b) perimeter_[b] *= 0.5 * std::numbers::pi;
   if (curv) curvature_steps(f, r, eval, h);
   watch_area_.clear();
-  watch_low_.clear();
   for (int32_t b = 0; b < F; ++b)
     if (area[b] < t2_area + 3.0 * gs * h * perimeter_[b] && area[b] >= t2_area) {
       bubble_mark_[b] = 1;
       watched_.push_back(b);
       watch_area_.push_back(area[b]);
-      watch_low_.push_back(area[b]);
       const int32_t start = f.bubble_he[b];
       int32_t k = start;
       do {
@@ -153,6 +151,41 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
     }
   stats_.fast_vertices = static_cast<int64_t>(fast_.size());
   stats_.watched = static_cast<int64_t>(watched_.size());
+  // The films of watched bubbles: their gas fluxes and curvatures follow the bubble's area in
+  // the substeps (a collapsing bubble's pressure N / A rises within one slow step; frozen at
+  // the step's start, its films stayed too straight and its gas too slow to leave, and 30%
+  // more bubbles vanished as triangles than in forward Euler at the paper's step).
+  const bool gas = r.gas_flows;
+  const std::vector<double>& P0 = eval.pressure();
+  if (wfilm_of_.size() != static_cast<size_t>(E)) wfilm_of_.assign(E, -1);
+  if (watch_of_.size() != static_cast<size_t>(F)) watch_of_.assign(F, -1);
+  wfilms_.clear();
+  wq_.clear();
+  wflux0_.clear();
+  ws_.clear();
+  watch_gas_.resize(watched_.size());
+  watch_perim_.resize(watched_.size());
+  watch_P_.resize(watched_.size());
+  for (size_t i = 0; i < watched_.size(); ++i) {
+    watch_of_[watched_[i]] = static_cast<int32_t>(i);
+    watch_gas_[i] = f.gas[watched_[i]];
+  }
+  for (int32_t b : watched_) {
+    const int32_t start = f.bubble_he[b];
+    int32_t k = start;
+    do {
+      const int32_t e = Froth::film_of(k);
+      if (wfilm_of_[e] < 0) {
+        wfilm_of_[e] = static_cast<int32_t>(wfilms_.size());
+        wfilms_.push_back(e);
+        wq_.push_back(0.0);
+        ws_.push_back(eval.arc_length(e));
+        wflux0_.push_back(gas ? m_.D * eval.arc_length(e) * (P0[f.he_bubble[2 * e + 1]] - P0[f.he_bubble[2 * e]]) : 0.0);
+      }
+      k = f.he_next[k];
+    } while (k != start);
+  }
+  const bool watch_curv = r.kappa_rule == KappaRule::Rate;
 
   auto wrapped = [&](double x, double y) {
     if (x < 0.0 || x >= box.Lx || y < 0.0 || y >= box.Ly) return box.wrap({x, y});
@@ -199,13 +232,70 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         fvy_[i] = gs * sy;
       }
       if (!ok) break;
+      // The watched bubbles now: areas, perimeters, arc lengths of their films, pressures. One
+      // that has crossed the T2 area in the last substep ends the step here.
+      for (size_t i = 0; i < watched_.size(); ++i) {
+        const int32_t start = f.bubble_he[watched_[i]];
+        int32_t k = start;
+        Vec2 p{0.0, 0.0};
+        double twice_poly = 0.0, segments = 0.0, perim = 0.0;
+        do {
+          const Vec2 c = f.chord(k);
+          const Vec2 q = p + c;
+          twice_poly += cross(p, q);
+          const double d = std::sqrt(dot(c, c)), x = 0.5 * f.kappa_of(k) * d;
+          if (!(std::fabs(x) <= 1.0)) ok = false;
+          const ArcRatios ratio = arc_ratios(std::clamp(x, -1.0, 1.0));
+          segments += 0.25 * d * d * x * ratio.area;  // signed so that it adds to this bubble
+          const double sk = d * ratio.length;
+          ws_[wfilm_of_[Froth::film_of(k)]] = sk;
+          perim += sk;
+          p = q;
+          k = f.he_next[k];
+        } while (k != start);
+        const double A = 0.5 * twice_poly + segments;
+        if (!(A > 0.0)) ok = false;
+        if (A < t2_area && watch_area_[i] >= t2_area) stop = true;
+        watch_area_[i] = A;
+        watch_perim_[i] = perim;
+        watch_P_[i] = watch_gas_[i] / A;
+      }
+      if (!ok || stop) break;
       double delta = h - tau;
       if (!fast_.empty()) delta = std::min(delta, a_.substep * std::max(lmin, floor) / gs);
-      // A watched bubble's area changes at most at 3 gamma sigma times its perimeter: it may
-      // lose a substep's fraction of its way to the T2 area (at least of half that area).
+      // A watched bubble's vertices change its area at most at 3 gamma sigma times its
+      // perimeter: it may lose a substep's fraction of its way to the T2 area (at least of half
+      // that area).
       for (size_t i = 0; i < watched_.size(); ++i)
-        delta = std::min(delta, a_.substep * std::max(watch_low_[i] - t2_area, 0.5 * t2_area) /
-                                    (3.0 * gs * perimeter_[watched_[i]]));
+        delta = std::min(delta, a_.substep * std::max(watch_area_[i] - t2_area, 0.5 * t2_area) /
+                                    (3.0 * gs * watch_perim_[i]));
+      // Their films' gas fluxes and curvature rates at the pressures now (the other side's at
+      // the step's start unless it is watched too), an Euler substep (each film's flux cut as
+      // in the slow step where the gas is stiff at this substep).
+      for (size_t j = 0; j < wfilms_.size(); ++j) {
+        const int32_t e = wfilms_[j], left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
+        const int32_t wl = watch_of_[left], wr = watch_of_[right];
+        const double Pl = wl >= 0 ? watch_P_[wl] : P0[left], Pr = wr >= 0 ? watch_P_[wr] : P0[right];
+        if (gas) {
+          auto stiffness = [&](int32_t b, int32_t w) {
+            return w >= 0 ? watch_perim_[w] / watch_area_[w] : (area[b] > 0.0 ? perimeter_[b] / area[b] : 0.0);
+          };
+          const double x = delta * m_.D * (stiffness(left, wl) + stiffness(right, wr));
+          const double q = delta * m_.D * ws_[j] * (Pr - Pl) / std::max(1.0, x);
+          wq_[j] += q;
+          if (wl >= 0) watch_gas_[wl] += q;
+          if (wr >= 0) watch_gas_[wr] -= q;
+        }
+        if (watch_curv) {
+          // Euler where it is stable; where the film's Gershgorin bound g (laplace.hpp) says it
+          // is not (the long walls of a small needle bubble), the diagonal linearly implicit step.
+          const std::vector<double>& bs = laplace_.bubble_slope();
+          const double g = (wl >= 0 ? watch_P_[wl] / watch_area_[wl] : (area[left] > 0.0 ? P0[left] / area[left] : 0.0)) * bs[left] +
+                           (wr >= 0 ? watch_P_[wr] / watch_area_[wr] : (area[right] > 0.0 ? P0[right] / area[right] : 0.0)) * bs[right];
+          const double dG = delta * m_.Gamma;
+          f.kappa[e] += dG * (Pl - Pr - m_.sigma * f.kappa[e]) / std::max(1.0, dG * (m_.sigma + g));
+        }
+      }
       const bool last = delta >= h - tau;
       for (size_t i = 0; i < fast_.size(); ++i) {
         const int32_t v = fast_[i];
@@ -224,7 +314,9 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         f.y[v] = w.y;
       }
       if (curv)
-        for (int32_t e : near_films_) f.kappa[e] = kappa0_[e] + tau * dk_[e];
+        for (const std::vector<int32_t>* films : {&near_films_, &fast_films_})
+          for (int32_t e : *films)
+            if (!watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0_[e] + tau * dk_[e];
       // Triggers crossed in this substep end the step here.
       for (size_t i = 0; i < fast_films_.size(); ++i) {
         const Vec2 c = f.chord(2 * fast_films_[i]);
@@ -232,17 +324,6 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         if (!std::isfinite(d)) ok = false;
         if ((d < rc && fast_d_[i] >= rc) || (d < floor && fast_d_[i] >= floor)) stop = true;
         fast_d_[i] = d;
-      }
-      // A watched bubble's area is measured once its lower bound (the last measured area less
-      // 3 gamma sigma S a substep) has lost half its way to the T2 area: until then it cannot
-      // have crossed.
-      for (size_t i = 0; i < watched_.size(); ++i) {
-        watch_low_[i] -= 3.0 * gs * perimeter_[watched_[i]] * delta;
-        if (watch_low_[i] - t2_area > 0.5 * (watch_area_[i] - t2_area)) continue;
-        const double A = bubble_area(f, watched_[i]);
-        if (!(A > 0.0)) ok = false;
-        if (A < t2_area && watch_area_[i] >= t2_area) stop = true;
-        watch_area_[i] = watch_low_[i] = A;
       }
       if (!ok || stop) break;
     }
@@ -271,7 +352,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       // 2 * 3 gamma sigma tau, and only a film that could be is measured.
       const double grow = 6.0 * gs * tau;
       for (int32_t e = 0; e < E; ++e) {
-        const double k = kappa0_[e] + tau * dk_[e];
+        const double k = watch_curv && wfilm_of_[e] >= 0 ? f.kappa[e] : kappa0_[e] + tau * dk_[e];
         f.kappa[e] = k;
         if (std::fabs(k) * (chord0_[e] + grow) > 2.0) {
           const Vec2 c = f.chord(2 * e);
@@ -296,10 +377,17 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       for (int32_t e = 0; e < E; ++e) {
         const int32_t left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
         const double stiff = perimeter_[left] + perimeter_[right];
-        if (!(stiff > 1.0)) continue;
+        if (!(stiff > 1.0) || wfilm_of_[e] >= 0) continue;
         const double q = tau * D * eval.arc_length(e) * (P[right] - P[left]) * (1.0 / stiff - 1.0);
         f.gas[left] += q;
         f.gas[right] -= q;
+      }
+      // The watched films: what the substeps moved instead of the slow step's share.
+      for (size_t j = 0; j < wfilms_.size(); ++j) {
+        const int32_t e = wfilms_[j];
+        const double dq = wq_[j] - tau * wflux0_[j];
+        f.gas[f.he_bubble[2 * e]] += dq;
+        f.gas[f.he_bubble[2 * e + 1]] -= dq;
       }
     }
   }
@@ -307,7 +395,11 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   for (int32_t v : near_) vertex_mark_[v] = 0;
   for (int32_t e : fast_films_) film_mark_[e] = 0;
   for (int32_t e : near_films_) film_mark_[e] = 0;
-  for (int32_t b : watched_) bubble_mark_[b] = 0;
+  for (int32_t b : watched_) {
+    bubble_mark_[b] = 0;
+    watch_of_[b] = -1;
+  }
+  for (int32_t e : wfilms_) wfilm_of_[e] = -1;
   return ok;
 }
 
