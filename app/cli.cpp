@@ -1,5 +1,6 @@
 #include "app/cli.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -27,6 +28,17 @@ bool parse(const std::vector<std::string>& args, const po::options_description& 
 void refuse_overwrite(const std::string& path, bool force) {
   if (!force && std::filesystem::exists(path))
     throw InputError(path + " exists; use --force to overwrite it");
+}
+
+std::filesystem::path script_path(const std::string& name) {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("FROTH_SCRIPTS")) return fs::path(env) / name;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
+    if (fs::exists(p / "scripts" / name)) return p / "scripts" / name;
+  return {};
 }
 
 }  // namespace froth::cli

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -28,11 +29,16 @@ void refuse_overwrite(const std::string& path, bool force);
 // becomes a message on stderr (dispatch.cpp).
 int dispatch(const std::vector<std::string>& argv);
 
+// A script of froth's scripts folder: $FROTH_SCRIPTS/name, else the first scripts/name found
+// going up from the program's folder (the source tree of a build); empty if none.
+std::filesystem::path script_path(const std::string& name);
+
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);
 int cmd_run(const std::vector<std::string>& args);
 int cmd_ensemble(const std::vector<std::string>& args);
 int cmd_analyze(const std::vector<std::string>& args);
+int cmd_bench(const std::vector<std::string>& args);
 
 }  // namespace froth::cli

@@ -181,16 +181,6 @@ std::string csv_pair(const Estimate& e) { return num(e.value) + "," + num(e.erro
 
 // scripts/figures.py of this froth: $FROTH_SCRIPTS, else beside the source tree the binary was
 // built in (build/<preset>/app/froth), else none.
-fs::path figures_script() {
-  if (const char* env = std::getenv("FROTH_SCRIPTS")) return fs::path(env) / "figures.py";
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
-    if (fs::exists(p / "scripts" / "figures.py")) return p / "scripts" / "figures.py";
-  return {};
-}
-
 }  // namespace
 
 int cmd_analyze(const std::vector<std::string>& args) {
@@ -321,7 +311,7 @@ int cmd_analyze(const std::vector<std::string>& args) {
   std::fflush(stdout);
   if (vm.count("no-figures")) return kOk;
   // Figures by scripts/figures.py (matplotlib); without it the tables stand alone.
-  const fs::path script = figures_script();
+  const fs::path script = script_path("figures.py");
   if (script.empty() || !fs::exists("/usr/bin/python3")) {
     std::printf("figures: not made (no scripts/figures.py or no /usr/bin/python3; set FROTH_SCRIPTS "
                 "to froth's scripts folder and apt-get install python3-matplotlib)\n");

@@ -25,6 +25,7 @@ const char* const kUsage =
     "  run        run the force-based vertex model on a scene into a run directory\n"
     "  ensemble   run many samples of a scene (seeds derived from its seed), J at a time\n"
     "  analyze    scaling values with errors and binned time series of runs or ensembles\n"
+    "  bench      precision: error against CPU time of every method and model level\n"
     "\n"
     "exit status: 0 success (valid froth), 1 invalid froth or failed run, 2 unusable input\n"
     "(nothing was changed), 3 interrupted, or the machine failed (full disk, file size limit,\n"
@@ -48,6 +49,7 @@ int dispatch(const std::vector<std::string>& argv) {
     if (cmd == "run") return cmd_run(args);
     if (cmd == "ensemble") return cmd_ensemble(args);
     if (cmd == "analyze") return cmd_analyze(args);
+    if (cmd == "bench") return cmd_bench(args);
     std::cerr << "froth: unknown command '" << cmd << "'\n\n" << kUsage << '\n';
     return kBadInput;
   } catch (const InputError& e) {

@@ -646,7 +646,9 @@ class Driver {
     const double scale = run_clock(model, 1.0);
     double t = clock / scale;
     while (run_clock(model, t) < clock) t = std::nextafter(t, std::numeric_limits<double>::infinity());
-    return t > s.t && t - s.t <= dt ? t : std::numeric_limits<double>::infinity();
+    // (Within a hair of dt it lands too: a step of dt would stop short of t by round-off, and
+    // the next step would be of 1e-13 or so, shorter than any method takes.)
+    return t > s.t && t - s.t <= dt * (1.0 + 1e-9) ? t : std::numeric_limits<double>::infinity();
   }
 
   void advance() {

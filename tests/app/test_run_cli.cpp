@@ -713,6 +713,21 @@ TEST(Integrators, MultirateMatchesEulerAtSmallStepsThroughProcesses) {
   }
 }
 
+TEST(RunCli, AStepThatEndsARoundOffShortOfTheEndLandsOnIt) {
+  // 100 steps of 0.1 add up to 9.99999999999998, not 10: the step before the end must land
+  // on it (within a hair of dt), not leave a last step of 2e-14 that no method can take (it
+  // was refused as a numerical failure).
+  ScratchDir dir("land");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 2\nlloyd = 5\n"
+                                      "[integrator]\nthreads = 1\nmethod = multirate\ndt = 0.1\n"
+                                      "[stop]\nt_tilde = 2\n[output]\nseries_per_decade = 1\nseries_first = 2\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  const std::string summary = slurp(dir.file("out/summary.json"));
+  EXPECT_NE(summary.find("\"step\": 100,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"t_tilde\": 2,"), std::string::npos) << summary;
+}
+
 TEST(RunCli, AMultirateRunResumesBitIdentically) {
   // Its time is in the checkpoint (run.t) and its step is the scene's: a run killed after a
   // checkpoint and resumed gives the same series, events and final froth.

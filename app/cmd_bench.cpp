@@ -1,0 +1,195 @@
+// froth bench precision: the work-precision chart of issue "speed against accuracy" (README,
+// "Integrators"). Every method over a range of steps (or tolerances), and every model level,
+// from the same initial froth over an interval of the scene, each run's CPU time against its
+// error at the end of the interval, measured against a converged reference (Heun at a small
+// step): the largest vertex position error and the largest relative bubble area error. The
+// interval must hold no topological process (the comparison is of one trajectory); a run
+// that has one, or fails, is kept in the table and marked. Writes DIR/precision.csv and, with
+// scripts/plot_precision.py (Debian's matplotlib), DIR/precision.png.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "app/cli.hpp"
+#include "app/scene.hpp"
+#include "dynamics/run/run.hpp"
+#include "geometry/errors.hpp"
+#include "geometry/generate.hpp"
+#include "geometry/io/snapshot.hpp"
+
+namespace froth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A run with no outputs.
+class Quiet final : public RunObserver {
+ public:
+  void row(const SeriesRow&) override {}
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void event(const TopoEvent&, const SeriesRow&) override { ++events; }
+  void failure(const Froth&, const std::string& m) override { message = m; }
+  int64_t events = 0;
+  std::string message;
+};
+
+struct Case {
+  std::string method, level;
+  double setting;  // dt, or the tolerance of adaptive
+};
+
+struct Outcome {
+  Froth f;
+  double cpu_s = 0.0;
+  int64_t steps = 0, events = 0;
+  bool failed = false;
+};
+
+Outcome run_case(const Froth& start, const Scene& scene, const Case& c, double t_tilde) {
+  Outcome o;
+  o.f = start;
+  ModelParams model = scene.model;
+  model.curvature = parse_curvature_level(c.level);
+  RunParams p = scene.run;
+  p.integrator = c.method;
+  p.threads = 1;
+  p.t_tilde_end = t_tilde;
+  p.stop_bubbles = 0;
+  p.max_steps = 0;
+  p.wall_seconds = 0.0;
+  p.series_per_decade = 1;
+  p.series_first = t_tilde;
+  p.series_interval = 0.0;
+  p.snapshot_times.clear();
+  p.checkpoint_steps = 0;
+  p.checkpoint_seconds = 0.0;
+  p.validate_steps = 0;
+  if (c.method == "adaptive") {
+    p.dt = 0.01;
+    p.adaptive.rtol = p.adaptive.atol = p.adaptive.atol_gas = c.setting;
+    p.adaptive.atol_kappa = 1e-2 * c.setting;
+  } else {
+    p.dt = c.setting;
+  }
+  RunState state;
+  Quiet quiet;
+  const std::clock_t c0 = std::clock();
+  const RunResult r = run(o.f, model, p, state, quiet);
+  o.cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  o.steps = r.step;
+  o.events = quiet.events;
+  o.failed = r.end == RunEnd::Failed;
+  return o;
+}
+
+}  // namespace
+
+int cmd_bench(const std::vector<std::string>& args) {
+  std::string what, scene_path, out;
+  std::vector<std::string> sets;
+  double t_tilde = 20.0;
+  bool force = false;
+  po::options_description o("bench options");
+  o.add_options()
+      ("what", po::value<std::string>(&what), "precision")
+      ("scene", po::value<std::string>(&scene_path), "scene file (its froth, model and settings)")
+      ("output,o", po::value<std::string>(&out), "output directory")
+      ("t-tilde", po::value<double>(&t_tilde), "end of the interval, in t~ (default 20); it must hold no topological process")
+      ("set", po::value<std::vector<std::string>>(&sets), "override a scene key: section.key=value")
+      ("force", po::bool_switch(&force), "replace an existing output directory");
+  po::positional_options_description pos;
+  pos.add("what", 1).add("scene", 1);
+  po::variables_map vm;
+  if (!parse(args, o, pos, vm,
+             "usage: froth bench precision SCENE -o DIR [--t-tilde T] [--set key=value ...]\n"
+             "Runs euler, heun, adaptive and multirate over a range of steps (tolerances), and the\n"
+             "straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
+             "writes DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125)\n"
+             "and DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib)."))
+    return kOk;
+  if (what != "precision") throw InputError("bench: the one benchmark is 'precision' (got '" + what + "')");
+  if (scene_path.empty()) throw InputError("bench precision: a scene file is required");
+  if (out.empty()) throw InputError("bench precision: -o DIR is required");
+  if (!(t_tilde > 0.0) || !std::isfinite(t_tilde)) throw InputError("--t-tilde must be a positive number");
+  const Scene scene = load_scene(scene_path, sets);
+  refuse_overwrite(out, force);
+  const Froth start = scene.input.empty() ? generate_froth(scene.generate) : read_snapshot(scene.input);
+
+  // The reference: Heun (second order) at a small step.
+  const Case ref_case{"heun", "dynamic", 0.00125};
+  std::printf("reference: heun at dt = %g to t~ = %g ...\n", ref_case.setting, t_tilde);
+  std::fflush(stdout);
+  const Outcome ref = run_case(start, scene, ref_case, t_tilde);
+  if (ref.failed) throw InputError("bench precision: the reference run failed; choose a shorter --t-tilde");
+  if (ref.events > 0)
+    throw InputError("bench precision: the interval to t~ = " + std::to_string(t_tilde) + " holds " +
+                     std::to_string(ref.events) + " topological processes; choose a shorter --t-tilde");
+
+  std::vector<Case> cases;
+  for (double dt : {0.04, 0.02, 0.01, 0.005}) cases.push_back({"euler", "dynamic", dt});
+  for (double dt : {0.04, 0.02, 0.01, 0.005}) cases.push_back({"heun", "dynamic", dt});
+  for (double tol : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) cases.push_back({"adaptive", "dynamic", tol});
+  for (double dt : {1.0, 0.5, 0.2, 0.1, 0.05, 0.02}) cases.push_back({"multirate", "dynamic", dt});
+  for (double dt : {0.5, 0.2, 0.1, 0.05}) cases.push_back({"multirate", "equilibrated", dt});
+  for (double dt : {0.04, 0.02, 0.01}) cases.push_back({"euler", "straight", dt});
+
+  fs::create_directories(out);
+  const fs::path csv = fs::path(out) / "precision.csv";
+  std::ofstream table(csv.string() + ".tmp");
+  table << "method,level,setting,cpu_s,steps,position_error,area_error,events,status\n";
+  table << "heun,dynamic," << ref_case.setting << ',' << ref.cpu_s << ',' << ref.steps << ",0,0,0,reference\n";
+  std::printf("%-10s %-13s %9s %9s %9s %12s %12s  %s\n", "method", "level", "setting", "cpu_s", "steps",
+              "position", "area", "status");
+  for (const Case& c : cases) {
+    const Outcome r = run_case(start, scene, c, t_tilde);
+    double pos_err = NAN, area_err = NAN;
+    std::string status = "ok";
+    if (r.failed) status = "failed";
+    else if (r.events > 0) status = "processes";
+    else if (r.f.num_vertices() != ref.f.num_vertices()) status = "topology";
+    else {
+      pos_err = area_err = 0.0;
+      for (int32_t v = 0; v < r.f.num_vertices(); ++v)
+        pos_err = std::max(pos_err, norm(r.f.box.min_image(r.f.pos(v) - ref.f.pos(v))));
+      for (int32_t b = 0; b < r.f.num_bubbles(); ++b) {
+        const double a = bubble_area(ref.f, b);
+        area_err = std::max(area_err, std::fabs(bubble_area(r.f, b) - a) / a);
+      }
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "%s,%s,%g,%.6g,%lld,%.6g,%.6g,%lld,%s\n", c.method.c_str(), c.level.c_str(),
+                  c.setting, r.cpu_s, static_cast<long long>(r.steps), pos_err, area_err,
+                  static_cast<long long>(r.events), status.c_str());
+    table << line;
+    std::printf("%-10s %-13s %9g %9.3f %9lld %12.4g %12.4g  %s\n", c.method.c_str(), c.level.c_str(), c.setting,
+                r.cpu_s, static_cast<long long>(r.steps), pos_err, area_err, status.c_str());
+    std::fflush(stdout);
+  }
+  table.close();
+  fs::rename(csv.string() + ".tmp", csv);
+  std::printf("table: %s\n", csv.c_str());
+  const fs::path script = script_path("plot_precision.py");
+  if (script.empty() || !fs::exists("/usr/bin/python3")) {
+    std::printf("chart: not made (no scripts/plot_precision.py or no /usr/bin/python3)\n");
+    return kOk;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csv.string() + "' '" +
+                          (fs::path(out) / "precision.png").string() + "'";
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == 3) std::printf("chart: not made: it needs matplotlib (apt-get install python3-matplotlib)\n");
+  else if (code != 0) std::printf("chart: %s failed (status %d)\n", script.c_str(), code);
+  else std::printf("chart: %s\n", (fs::path(out) / "precision.png").c_str());
+  return kOk;
+}
+
+}  // namespace froth::cli
