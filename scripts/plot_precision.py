@@ -56,7 +56,7 @@ def main():
         ax.set_ylabel(label)
         ax.grid(True, which="both", alpha=0.3)
         if ref:
-            ax.set_title(f"reference: heun, dt = {ref[0]['setting']} ({float(ref[0]['cpu_s']):.1f} s); x: failed",
+            ax.set_title(f"reference: heun, dt = {ref[0]['setting']} ({float(ref[0]['cpu_s']):.1f} s); x: failed or met a process",
                          fontsize=9)
     axes[1].legend(fontsize=8, loc="best")
     fig.tight_layout()
