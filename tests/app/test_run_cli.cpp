@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iterator>
 #include <set>
 #include <sstream>
@@ -750,4 +751,58 @@ TEST(RunCli, AnAdaptiveRunResumesBitIdentically) {
                                       "[output]\ncheckpoint_steps = 1000\ncheckpoint_seconds = 0\n";
   const std::string log = kill_resume_and_compare(dir);
   EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 40);
+}
+
+namespace {
+
+Result bench(const std::string& args, const ScratchDir& dir) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string(FROTH_EXE) + " bench " + args + " > " + out + " 2> " + err;
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+}  // namespace
+
+TEST(BenchCli, PrecisionTablesEveryMethodAndRefusesAnIntervalWithProcesses) {
+  // A relaxed 40-bubble froth to t~ = 0.4 (t = 2, no process): a row for the reference and
+  // each of the 26 cases; forward Euler's position errors halve with dt (first order: ratios
+  // 2 +- 0.2), Heun's quarter (4 +- 0.8), and a run's errors are finite where it is "ok".
+  ScratchDir dir("bench_precision");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 40\nseed = 3\nlloyd = 8\n";
+  const Result r = bench("precision " + dir.file("s.ini") + " -o " + dir.file("out") + " --t-tilde 0.4", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream csv(slurp(dir.file("out/precision.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "method,level,setting,cpu_s,steps,position_error,area_error,events,status");
+  std::map<std::string, std::vector<double>> pos;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::vector<std::string> c;
+    std::istringstream l(line);
+    for (std::string cell; std::getline(l, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 9u) << line;
+    if (c[8] == "ok") {
+      EXPECT_TRUE(std::isfinite(std::stod(c[5])) && std::isfinite(std::stod(c[6]))) << line;
+      if (c[1] == "dynamic") pos[c[0]].push_back(std::stod(c[5]));
+    }
+  }
+  EXPECT_EQ(rows, 27);
+  ASSERT_EQ(pos["euler"].size(), 4u);
+  ASSERT_EQ(pos["heun"].size(), 4u);
+  for (size_t k = 0; k + 1 < 4; ++k) {
+    EXPECT_NEAR(pos["euler"][k] / pos["euler"][k + 1], 2.0, 0.2) << k;
+    EXPECT_NEAR(pos["heun"][k] / pos["heun"][k + 1], 4.0, 0.8) << k;
+  }
+  // The froth of kEventScene has its first T2 at t~ = 25.2: an interval to 30 is refused,
+  // nothing written.
+  std::ofstream(dir.file("raw.ini")) << kEventScene;
+  const Result bad = bench("precision " + dir.file("raw.ini") + " -o " + dir.file("raw") + " --t-tilde 30", dir);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("topological processes"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir.file("raw/precision.csv")));
+  EXPECT_EQ(bench("stability " + dir.file("s.ini") + " -o " + dir.file("x"), dir).status, 2);
+  EXPECT_EQ(bench("precision " + dir.file("s.ini") + " -o " + dir.file("y") + " --t-tilde -1", dir).status, 2);
 }
