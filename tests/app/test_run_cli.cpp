@@ -38,12 +38,15 @@ struct Result {
   std::string out, err;
 };
 
-Result run(const std::string& args, const ScratchDir& dir) {
+// `froth SUB ARGS` with its exit status and output.
+Result command(const char* sub, const std::string& args, const ScratchDir& dir) {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string(FROTH_EXE) + " run " + args + " > " + out + " 2> " + err;
+  const std::string cmd = std::string(FROTH_EXE) + " " + sub + " " + args + " > " + out + " 2> " + err;
   const int raw = std::system(cmd.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
 }
+
+Result run(const std::string& args, const ScratchDir& dir) { return command("run", args, dir); }
 
 // Starts froth in the background; returns its pid.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
@@ -426,12 +429,7 @@ const char* kEnsembleScene =
     "[froth]\nbubbles = 80\nseed = 5\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
     "[stop]\nt_tilde = 0\nbubbles = 40\n[output]\ncheckpoint_steps = 1000\ncheckpoint_seconds = 0\n";
 
-Result ensemble(const std::string& args, const ScratchDir& dir) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string(FROTH_EXE) + " ensemble " + args + " > " + out + " 2> " + err;
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
+Result ensemble(const std::string& args, const ScratchDir& dir) { return command("ensemble", args, dir); }
 
 }  // namespace
 
@@ -755,12 +753,7 @@ TEST(RunCli, AnAdaptiveRunResumesBitIdentically) {
 
 namespace {
 
-Result bench(const std::string& args, const ScratchDir& dir) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string(FROTH_EXE) + " bench " + args + " > " + out + " 2> " + err;
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
+Result bench(const std::string& args, const ScratchDir& dir) { return command("bench", args, dir); }
 
 }  // namespace
 
