@@ -8,20 +8,25 @@
 
 namespace froth {
 
-void LaplaceSolve::slopes(const Froth& f) {
+void LaplaceSolve::slopes(const Froth& f, const std::vector<double>* chords) {
   const int32_t E = f.num_films(), F = f.num_bubbles();
   const Box box = f.box;
   const double hLx = 0.5 * box.Lx, hLy = 0.5 * box.Ly;
   slope_.resize(E);
   bubble_slope_.assign(F, 0.0);
   for (int32_t e = 0; e < E; ++e) {
-    const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
-    double cx = f.x[b] - f.x[a], cy = f.y[b] - f.y[a];  // the minimum image, as in the film pass
-    if (cx > hLx) cx -= box.Lx;
-    else if (cx < -hLx) cx += box.Lx;
-    if (cy > hLy) cy -= box.Ly;
-    else if (cy < -hLy) cy += box.Ly;
-    const double d = std::sqrt(cx * cx + cy * cy);
+    double d;
+    if (chords) {
+      d = (*chords)[e];
+    } else {
+      const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
+      double cx = f.x[b] - f.x[a], cy = f.y[b] - f.y[a];  // the minimum image, as in the film pass
+      if (cx > hLx) cx -= box.Lx;
+      else if (cx < -hLx) cx += box.Lx;
+      if (cy > hLy) cy -= box.Ly;
+      else if (cy < -hLy) cy += box.Ly;
+      d = std::sqrt(cx * cx + cy * cy);
+    }
     // S = (d^2 / 4) x area(x), x = kappa d / 2: dS/dkappa = (d^3 / 4) (1 / cos(alpha) - area(x))
     // = (d^3 / 4) (1/3 + 3 x^2 / 10 + O(x^4)): the series below |x| = 0.3 (within 1%, plenty
     // for a Jacobian), the closed form above.
@@ -61,72 +66,68 @@ int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std
       k = f.he_next[k];
     } while (k != start);
   };
-  // The Laplacian part as compact rows (per bubble its films' weights g s_f and the row of the
-  // bubble across, -1 when that one is not in the system), and on the same walk the
-  // right-hand side (U^T S f)_b and the Jacobi preconditioner.
+  // The system as compact rows: A x = diag x - sum_{films f of b} g s_f x_other(f) (diag =
+  // c / a_b + g sum_f s_f; only the other bubbles in the system have a column), and on the
+  // same walk the right-hand side (U^T S f)_b and the Jacobi preconditioner.
   rhs_.resize(n);
   diag_.resize(n);
-  self_.resize(n);
+  inv_diag_.resize(n);
   row_.resize(n + 1);
   col_.clear();
   weight_.clear();
   for (int32_t i = 0; i < n; ++i) {
     const int32_t b = bubbles_[i];
     row_[i] = static_cast<int32_t>(col_.size());
-    self_[i] = c * area[b] / P[b];
-    diag_[i] = self_[i] + g * bubble_slope_[b];
+    diag_[i] = c * area[b] / P[b] + g * bubble_slope_[b];
+    inv_diag_[i] = 1.0 / diag_[i];
     double sum = 0.0;
     boundary(b, [&](int32_t k) {
       const int32_t e = Froth::film_of(k);
-      col_.push_back(index_[f.he_bubble[k ^ 1]]);
-      weight_.push_back(g * slope_[e]);
+      const int32_t j = index_[f.he_bubble[k ^ 1]];
+      if (j >= 0) {
+        col_.push_back(j);
+        weight_.push_back(g * slope_[e]);
+      }
       sum += ((k & 1) ? -1.0 : 1.0) * slope_[e] * rhs[e];
     });
     rhs_[i] = sum;
   }
   row_[n] = static_cast<int32_t>(col_.size());
-  auto apply = [&](const std::vector<double>& x, std::vector<double>& out) {
-    for (int32_t i = 0; i < n; ++i) {
-      double sum = self_[i] * x[i];
-      for (int32_t k = row_[i]; k < row_[i + 1]; ++k) {
-        const int32_t j = col_[k];
-        sum += weight_[k] * (x[i] - (j >= 0 ? x[j] : 0.0));
-      }
-      out[i] = sum;
-    }
-  };
   // Preconditioned conjugate gradients from q = 0.
   q_.assign(n, 0.0);
   res_ = rhs_;
   z_.resize(n);
   Ap_.resize(n);
-  double rr0 = 0.0;
-  for (int32_t i = 0; i < n; ++i) rr0 += rhs_[i] * rhs_[i];
+  double rr0 = 0.0, rz = 0.0;
+  for (int32_t i = 0; i < n; ++i) {
+    rr0 += rhs_[i] * rhs_[i];
+    z_[i] = res_[i] * inv_diag_[i];
+    rz += res_[i] * z_[i];
+  }
   if (rr0 > 0.0) {
-    for (int32_t i = 0; i < n; ++i) z_[i] = res_[i] / diag_[i];
     p_ = z_;
-    double rz = 0.0;
-    for (int32_t i = 0; i < n; ++i) rz += res_[i] * z_[i];
     const double goal = tolerance_ * tolerance_ * rr0;
     for (int it = 0; it < 10 * n + 100; ++it) {
-      apply(p_, Ap_);
       double pAp = 0.0;
-      for (int32_t i = 0; i < n; ++i) pAp += p_[i] * Ap_[i];
+      for (int32_t i = 0; i < n; ++i) {
+        double sum = diag_[i] * p_[i];
+        for (int32_t k = row_[i]; k < row_[i + 1]; ++k) sum -= weight_[k] * p_[col_[k]];
+        Ap_[i] = sum;
+        pAp += p_[i] * sum;
+      }
       if (!(pAp > 0.0)) break;
       const double alpha = rz / pAp;
-      double rr = 0.0;
+      double rr = 0.0, rz_new = 0.0;
       for (int32_t i = 0; i < n; ++i) {
         q_[i] += alpha * p_[i];
-        res_[i] -= alpha * Ap_[i];
-        rr += res_[i] * res_[i];
+        const double ri = res_[i] - alpha * Ap_[i];
+        res_[i] = ri;
+        rr += ri * ri;
+        z_[i] = ri * inv_diag_[i];
+        rz_new += ri * z_[i];
       }
       ++iterations_;
       if (rr <= goal) break;
-      double rz_new = 0.0;
-      for (int32_t i = 0; i < n; ++i) {
-        z_[i] = res_[i] / diag_[i];
-        rz_new += res_[i] * z_[i];
-      }
       const double beta = rz_new / rz;
       rz = rz_new;
       for (int32_t i = 0; i < n; ++i) p_[i] = z_[i] + beta * p_[i];

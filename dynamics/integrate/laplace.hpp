@@ -36,8 +36,9 @@ namespace froth {
 
 class LaplaceSolve {
  public:
-  // s_e = dS_e/dkappa_e for every film and their sums per bubble, at f's chords and curvatures.
-  void slopes(const Froth& f);
+  // s_e = dS_e/dkappa_e for every film and their sums per bubble, at f's chords (or the chord
+  // lengths given, per film) and curvatures.
+  void slopes(const Froth& f, const std::vector<double>* chords = nullptr);
   // Solves as above with the slopes of the last slopes(f) and the areas and pressures of the
   // evaluation `eval` of f; returns the number of bubbles in the system.
   int32_t solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c, double g,
@@ -51,7 +52,7 @@ class LaplaceSolve {
  private:
   std::vector<double> slope_, bubble_slope_;
   std::vector<int32_t> index_, bubbles_, row_, col_;
-  std::vector<double> rhs_, q_, res_, z_, p_, Ap_, diag_, self_, weight_;
+  std::vector<double> rhs_, q_, res_, z_, p_, Ap_, diag_, inv_diag_, weight_;
   int64_t iterations_ = 0;
   double tolerance_ = 1e-4;
 };

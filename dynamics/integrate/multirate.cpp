@@ -24,7 +24,7 @@ MultirateEuler::MultirateEuler(const AdaptiveParams& a, const ModelParams& m, do
 // set is kept to where Euler would fail. Equilibrated: the Newton step to the Laplace values,
 // spread over the step.
 void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h) {
-  laplace_.slopes(f);
+  laplace_.slopes(f, &chord0_);
   if (r.kappa_rule == KappaRule::Laplace) {
     stats_.stiff_bubbles = laplace_.solve(f, eval, r.dkappa, m_.sigma, 1.0, 0.0, m_.sigma, dk_);
     for (double& k : dk_) k /= h;
