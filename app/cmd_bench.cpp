@@ -51,10 +51,11 @@ struct Outcome {
   Froth f;
   double cpu_s = 0.0;
   int64_t steps = 0, events = 0;
-  bool failed = false;
+  bool failed = false, finished = false;
 };
 
-Outcome run_case(const Froth& start, const Scene& scene, const Case& c, double t_tilde) {
+// (wall_seconds > 0: a budget, past which the run counts as not finished.)
+Outcome run_case(const Froth& start, const Scene& scene, const Case& c, double t_tilde, double wall_seconds = 0.0) {
   Outcome o;
   o.f = start;
   ModelParams model = scene.model;
@@ -65,7 +66,7 @@ Outcome run_case(const Froth& start, const Scene& scene, const Case& c, double t
   p.t_tilde_end = t_tilde;
   p.stop_bubbles = 0;
   p.max_steps = 0;
-  p.wall_seconds = 0.0;
+  p.wall_seconds = wall_seconds;
   p.series_per_decade = 1;
   p.series_first = t_tilde;
   p.series_interval = 0.0;
@@ -88,7 +89,96 @@ Outcome run_case(const Froth& start, const Scene& scene, const Case& c, double t
   o.steps = r.step;
   o.events = quiet.events;
   o.failed = r.end == RunEnd::Failed;
+  o.finished = r.end == RunEnd::Finished;
   return o;
+}
+
+// Runs `method` at `setting` on each froth to t~ = t_tilde; false at the first that fails or
+// does not finish within a minute.
+bool survives(const std::vector<Froth>& froths, const Scene& scene, const std::string& method, double setting,
+              double t_tilde, int64_t& steps) {
+  steps = 0;
+  for (const Froth& f : froths) {
+    const Outcome o = run_case(f, scene, {method, curvature_level_name(scene.model.curvature), setting}, t_tilde, 60.0);
+    steps += o.steps;
+    if (!o.finished) return false;
+  }
+  return true;
+}
+
+// The stability map: per method and rc the largest step (adaptive: loosest tolerance) on a
+// grid of factors of 2 below which every step of the grid ran the hard froths through.
+int stability(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
+              bool force) {
+  if (out.empty()) throw InputError("bench stability: -o DIR is required");
+  // Fresh random froths (no Lloyd relaxation) of mean area 10: films far from 120 degrees, a
+  // mean film length of about 2 so that rc is 0.25-2% of it and many films are within a few
+  // rc, T1s at once, and at D = 1 small bubbles collapsing within the interval.
+  std::vector<std::string> all = {"froth.bubbles=200", "froth.lloyd=0", "froth.mean-area=10", "model.D=1"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  Scene scene = scene_path.empty() ? Scene{} : load_scene(scene_path, all);
+  if (scene_path.empty()) {
+    scene.generate.bubbles = 200;
+    scene.generate.lloyd = 0;
+    scene.generate.mean_area = 10.0;
+    scene.model.D = 1.0;
+  }
+  refuse_overwrite(out, force);
+  const double t_tilde = 20.0;
+  std::vector<Froth> froths;
+  for (uint64_t seed : {1, 2}) {
+    GenerateParams g = scene.generate;
+    g.seed = seed;
+    froths.push_back(generate_froth(g));
+  }
+  fs::create_directories(out);
+  const fs::path csv = fs::path(out) / "stability.csv";
+  std::ofstream table(csv.string() + ".tmp");
+  table << "method,rc,edge,first_failure,steps_at_edge\n";
+  std::printf("%-10s %7s %12s %14s\n", "method", "rc", "edge", "first failure");
+  for (const char* method : {"euler", "heun", "multirate", "adaptive"}) {
+    const bool adaptive = std::string(method) == "adaptive";
+    for (double rc : {0.04, 0.02, 0.01, 0.005}) {
+      Scene sc = scene;
+      sc.model.rc = rc;
+      double edge = NAN, fail = NAN;
+      int64_t edge_steps = 0;
+      // Fixed steps from 0.0025 up by factors of 2 (multirate from 0.04: it is meant for large
+      // steps), tolerances from 1e-3 up by factors of 4, to the first that fails.
+      const bool mr = std::string(method) == "multirate";
+      for (int k = 0; k <= (adaptive ? 10 : mr ? 6 : 12); ++k) {
+        const double setting = adaptive ? 1e-3 * std::pow(4.0, k) : (mr ? 0.04 : 0.0025) * std::pow(2.0, k);
+        int64_t steps = 0;
+        if (!survives(froths, sc, method, setting, t_tilde, steps)) {
+          fail = setting;
+          break;
+        }
+        edge = setting;
+        edge_steps = steps;
+      }
+      char line[160];
+      std::snprintf(line, sizeof line, "%s,%g,%g,%g,%lld\n", method, rc, edge, fail,
+                    static_cast<long long>(edge_steps));
+      table << line;
+      std::printf("%-10s %7g %12g %14g\n", method, rc, edge, fail);
+      std::fflush(stdout);
+    }
+  }
+  table.close();
+  fs::rename(csv.string() + ".tmp", csv);
+  std::printf("table: %s\n", csv.c_str());
+  const fs::path script = script_path("plot_stability.py");
+  if (script.empty() || !fs::exists("/usr/bin/python3")) {
+    std::printf("chart: not made (no scripts/plot_stability.py or no /usr/bin/python3)\n");
+    return kOk;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csv.string() + "' '" +
+                          (fs::path(out) / "stability.png").string() + "'";
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code != 0) std::printf("chart: %s failed (status %d)\n", script.c_str(), code);
+  else std::printf("chart: %s\n", (fs::path(out) / "stability.png").c_str());
+  return kOk;
 }
 
 }  // namespace
@@ -111,12 +201,19 @@ int cmd_bench(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse(args, o, pos, vm,
              "usage: froth bench precision SCENE -o DIR [--t-tilde T] [--set key=value ...]\n"
+             "       froth bench stability [SCENE] -o DIR [--set key=value ...]\n"
              "Runs euler, heun, adaptive and multirate over a range of steps (tolerances), and the\n"
              "straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
              "writes DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125)\n"
-             "and DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib)."))
+             "and DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib).\n"
+             "stability: for rc = 0.04, 0.02, 0.01, 0.005, the largest step (adaptive: the loosest\n"
+             "tolerance) of each method that runs two fresh random froths (SCENE's, default 200\n"
+             "bubbles of mean area 10 at D = 1) to t~ = 20 without failure; DIR/stability.csv and\n"
+             "DIR/stability.png."))
     return kOk;
-  if (what != "precision") throw InputError("bench: the one benchmark is 'precision' (got '" + what + "')");
+  if (what == "stability") return stability(scene_path, out, sets, force);
+  if (what != "precision")
+    throw InputError("bench: the benchmarks are 'precision' and 'stability' (got '" + what + "')");
   if (scene_path.empty()) throw InputError("bench precision: a scene file is required");
   if (out.empty()) throw InputError("bench precision: -o DIR is required");
   if (!(t_tilde > 0.0) || !std::isfinite(t_tilde)) throw InputError("--t-tilde must be a positive number");

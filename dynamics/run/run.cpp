@@ -123,7 +123,11 @@ class Driver {
       lap(1);
       if (c == Screened::Stop) break;
       if (c == Screened::Again) continue;  // evaluate again on the new topology, step again
-      contact_guard = 0;
+      // A step that the screen let through is accepted: only then does the count of contacts
+      // without an accepted step start again. (Reset after every clean screen, it let a step
+      // that met the same contact every time it was taken again, its films flattened by the
+      // contact and bulged again by the step, loop forever: a tiny high-pressure bubble.)
+      if (stepped) contact_guard = 0;
       const bool processed_ok = processes() && settle();
       lap(2);
       if (!processed_ok) break;
@@ -367,9 +371,14 @@ class Driver {
       fail("contact: " + c.describe() + "; froth has no process for this contact (a pinch-off)");
       return false;
     }
-    if (!stepped || ++contact_guard > 1000) {
-      fail("contact: " + c.describe() + (stepped ? "; more than 1000 contacts without a step"
-                                                 : "; there is no step to take back"));
+    if (!stepped) {
+      fail("contact: " + c.describe() + "; there is no step to take back");
+      return false;
+    }
+    if (++contact_guard > 1000) {  // the froth it stops on: the one before the step, valid
+      step_back();
+      fail("contact: " + c.describe() + "; more than 1000 contacts without a step (the films are "
+           "flattened and the step bulges them back; the froth before the step is kept)");
       return false;
     }
     step_back();

@@ -727,6 +727,25 @@ TEST(RunCli, AStepThatEndsARoundOffShortOfTheEndLandsOnIt) {
   EXPECT_NE(summary.find("\"t_tilde\": 2,"), std::string::npos) << summary;
 }
 
+TEST(RunCli, AContactThatComesBackEveryTimeItsStepIsTakenAgainStopsTheRun) {
+  // 200 fresh random bubbles of mean area 10 at D = 1, rc = 0.005, dt = 0.01: at step 1933 a
+  // bubble of area 0.002 (its pressure far above its neighbours') has two walls that touch
+  // after the step; flattened and stepped again, they bulge back and touch again. The run
+  // looped there for ever (the count of contacts without a step started again after every
+  // clean screen of the state taken back); it must stop there, with the valid froth before
+  // the step as failure.h5.
+  ScratchDir dir("contact_loop");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 200\nmean-area = 10\nseed = 2\n[model]\nD = 1\nrc = 0.005\n"
+                                      "[integrator]\nthreads = 1\ndt = 0.01\n[stop]\nt_tilde = 20\nbubbles = 0\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("more than 1000 contacts without a step"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stopped at step 1932 "), std::string::npos) << r.err;  // the step before
+  EXPECT_TRUE(fs::exists(dir.file("out/failure.h5")));
+  EXPECT_FALSE(fs::exists(dir.file("out/final.h5")));
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/failure.h5"))).valid());
+}
+
 TEST(RunCli, AMultirateRunResumesBitIdentically) {
   // Its time is in the checkpoint (run.t) and its step is the scene's: a run killed after a
   // checkpoint and resumed gives the same series, events and final froth.
@@ -796,6 +815,35 @@ TEST(BenchCli, PrecisionTablesEveryMethodAndRefusesAnIntervalWithProcesses) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("topological processes"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir.file("raw/precision.csv")));
-  EXPECT_EQ(bench("stability " + dir.file("s.ini") + " -o " + dir.file("x"), dir).status, 2);
+  EXPECT_EQ(bench("stable " + dir.file("s.ini") + " -o " + dir.file("x"), dir).status, 2);
   EXPECT_EQ(bench("precision " + dir.file("s.ini") + " -o " + dir.file("y") + " --t-tilde -1", dir).status, 2);
+}
+
+TEST(BenchCli, TheStabilityMapFollowsRcForEulerAndNotForMultirate) {
+  // Two fresh random froths of 40 bubbles (mean area 10, D = 1) to t~ = 20: forward Euler's
+  // largest step is stability-bound by the shortest films, which a froth keeps near rc, so it
+  // halves with rc (measured 0.02, 0.01, 0.005 at rc = 0.02, 0.01, 0.005; the grid is in
+  // factors of 2, so the edge must be rc within a factor 2 at each); multirate runs them at
+  // steps at least 16 times Euler's at every rc.
+  ScratchDir dir("bench_stability");
+  const Result r = bench("stability -o " + dir.file("out") + " --set froth.bubbles=40", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream csv(slurp(dir.file("out/stability.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "method,rc,edge,first_failure,steps_at_edge");
+  std::map<std::string, std::map<double, double>> edge;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> c;
+    std::istringstream l(line);
+    for (std::string cell; std::getline(l, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 5u) << line;
+    edge[c[0]][std::stod(c[1])] = std::stod(c[2]);
+  }
+  ASSERT_EQ(edge["euler"].size(), 4u);
+  for (double rc : {0.02, 0.01, 0.005}) {
+    EXPECT_GE(edge["euler"][rc], 0.5 * rc) << rc;
+    EXPECT_LE(edge["euler"][rc], 2.0 * rc) << rc;
+    EXPECT_GE(edge["multirate"][rc], 16.0 * edge["euler"][rc]) << rc;
+  }
 }
