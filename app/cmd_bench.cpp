@@ -93,6 +93,25 @@ Outcome run_case(const Froth& start, const Scene& scene, const Case& c, double t
   return o;
 }
 
+// Closes the table (written to csv.tmp), renames it into place, and draws its chart with
+// scripts/NAME (Debian's matplotlib); a missing script or matplotlib leaves the table alone.
+void finish(std::ofstream& table, const fs::path& csv, const char* name, const fs::path& png) {
+  table.close();
+  fs::rename(csv.string() + ".tmp", csv);
+  std::printf("table: %s\n", csv.c_str());
+  const fs::path script = script_path(name);
+  if (script.empty() || !fs::exists("/usr/bin/python3")) {
+    std::printf("chart: not made (no scripts/%s or no /usr/bin/python3)\n", name);
+    return;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csv.string() + "' '" + png.string() + "'";
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == 3) std::printf("chart: not made: it needs matplotlib (apt-get install python3-matplotlib)\n");
+  else if (code != 0) std::printf("chart: %s failed (status %d)\n", script.c_str(), code);
+  else std::printf("chart: %s\n", png.c_str());
+}
+
 // Runs `method` at `setting` on each froth to t~ = t_tilde; false at the first that fails or
 // does not finish within a minute.
 bool survives(const std::vector<Froth>& froths, const Scene& scene, const std::string& method, double setting,
@@ -164,20 +183,7 @@ int stability(const std::string& scene_path, const std::string& out, const std::
       std::fflush(stdout);
     }
   }
-  table.close();
-  fs::rename(csv.string() + ".tmp", csv);
-  std::printf("table: %s\n", csv.c_str());
-  const fs::path script = script_path("plot_stability.py");
-  if (script.empty() || !fs::exists("/usr/bin/python3")) {
-    std::printf("chart: not made (no scripts/plot_stability.py or no /usr/bin/python3)\n");
-    return kOk;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csv.string() + "' '" +
-                          (fs::path(out) / "stability.png").string() + "'";
-  const int status = std::system(cmd.c_str());
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (code != 0) std::printf("chart: %s failed (status %d)\n", script.c_str(), code);
-  else std::printf("chart: %s\n", (fs::path(out) / "stability.png").c_str());
+  finish(table, csv, "plot_stability.py", fs::path(out) / "stability.png");
   return kOk;
 }
 
@@ -271,21 +277,7 @@ int cmd_bench(const std::vector<std::string>& args) {
                 r.cpu_s, static_cast<long long>(r.steps), pos_err, area_err, status.c_str());
     std::fflush(stdout);
   }
-  table.close();
-  fs::rename(csv.string() + ".tmp", csv);
-  std::printf("table: %s\n", csv.c_str());
-  const fs::path script = script_path("plot_precision.py");
-  if (script.empty() || !fs::exists("/usr/bin/python3")) {
-    std::printf("chart: not made (no scripts/plot_precision.py or no /usr/bin/python3)\n");
-    return kOk;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csv.string() + "' '" +
-                          (fs::path(out) / "precision.png").string() + "'";
-  const int status = std::system(cmd.c_str());
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (code == 3) std::printf("chart: not made: it needs matplotlib (apt-get install python3-matplotlib)\n");
-  else if (code != 0) std::printf("chart: %s failed (status %d)\n", script.c_str(), code);
-  else std::printf("chart: %s\n", (fs::path(out) / "precision.png").c_str());
+  finish(table, csv, "plot_precision.py", fs::path(out) / "precision.png");
   return kOk;
 }
 
