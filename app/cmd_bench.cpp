@@ -130,18 +130,14 @@ bool survives(const std::vector<Froth>& froths, const Scene& scene, const std::s
 int stability(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
               bool force) {
   if (out.empty()) throw InputError("bench stability: -o DIR is required");
-  // Fresh random froths (no Lloyd relaxation) of mean area 10: films far from 120 degrees, a
-  // mean film length of about 2 so that rc is 0.25-2% of it and many films are within a few
-  // rc, T1s at once, and at D = 1 small bubbles collapsing within the interval.
-  std::vector<std::string> all = {"froth.bubbles=200", "froth.lloyd=0", "froth.mean-area=10", "model.D=1"};
-  all.insert(all.end(), sets.begin(), sets.end());
-  Scene scene = scene_path.empty() ? Scene{} : load_scene(scene_path, all);
-  if (scene_path.empty()) {
-    scene.generate.bubbles = 200;
-    scene.generate.lloyd = 0;
-    scene.generate.mean_area = 10.0;
-    scene.model.D = 1.0;
-  }
+  // Without a scene, fresh random froths (no Lloyd relaxation) of mean area 10: films far
+  // from 120 degrees, a mean film length of about 2 so that rc is 0.25-2% of it and many films
+  // are within a few rc, T1s at once, and at D = 1 small bubbles collapsing within the
+  // interval. (The user's --set come first: the first value given for a key wins.)
+  std::vector<std::string> all = sets;
+  if (scene_path.empty())
+    for (const char* d : {"froth.bubbles=200", "froth.lloyd=0", "froth.mean-area=10", "model.D=1"}) all.push_back(d);
+  const Scene scene = load_scene(scene_path, all);
   refuse_overwrite(out, force);
   const double t_tilde = 20.0;
   std::vector<Froth> froths;

@@ -152,17 +152,19 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       std::istringstream line(text);
       po::store(po::parse_config_file(line, desc), vm);
     }
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-      throw InputError(path + ": is a directory, not a scene file");
-    std::ifstream file(path, std::ios::binary);
-    if (!file) throw InputError(path + ": cannot read the scene file");
-    std::ostringstream text;
-    text << file.rdbuf();
-    if (file.bad()) throw InputError(path + ": cannot read the scene file");
-    check_ini_text(text.str(), path);
-    std::istringstream in(text.str());
-    po::store(po::parse_config_file(in, desc), vm);
+    if (!path.empty()) {
+      std::error_code ec;
+      if (std::filesystem::is_directory(path, ec))
+        throw InputError(path + ": is a directory, not a scene file");
+      std::ifstream file(path, std::ios::binary);
+      if (!file) throw InputError(path + ": cannot read the scene file");
+      std::ostringstream text;
+      text << file.rdbuf();
+      if (file.bad()) throw InputError(path + ": cannot read the scene file");
+      check_ini_text(text.str(), path);
+      std::istringstream in(text.str());
+      po::store(po::parse_config_file(in, desc), vm);
+    }
     po::notify(vm);
   } catch (const po::error& e) {
     throw InputError(path + ": " + e.what());

@@ -29,7 +29,8 @@ struct Scene {
   std::vector<std::pair<std::string, std::string>> values;  // every key, in scene_keys() order
 };
 
-// Reads a scene file, then applies `section.key=value` overrides. Relative input paths are
+// Reads a scene file (an empty path: none, every key at its default), then applies
+// `section.key=value` overrides. Relative input paths are
 // taken from the scene file's folder. Throws InputError for an unreadable file, an unknown
 // key, a malformed value or an unphysical parameter.
 // check_input = false skips the check that froth.input exists (a resumed run does not need it).

@@ -138,25 +138,30 @@ class AdaptiveHeun final : public Integrator {
 };
 
 // Multirate forward Euler: the stiffness of the vertex model is local (a film of length l
-// relaxes at a rate of order 2 gamma sigma / l, MODEL.md §7), so only the vertices that need
-// it take small steps. Each step of size dt (the slow step):
+// relaxes at a rate of order 2 gamma sigma / l, MODEL.md §7), so only what needs it takes
+// small or implicit steps. Each step of size dt (the slow step):
 //  - the films shorter than fast_factor gamma sigma dt now, or by the end of the step at
-//    their present rate, are fast, and so are their ends (the fast vertices);
-//  - the slow vertices, every curvature and the gas take one Euler step of dt from the rates
-//    at the start (gas through each film damped by 1 / (1 + dt D (S_l / A_l + S_r / A_r)),
-//    S the bubble perimeters: a linearly implicit step with the diagonal of the gas
-//    Jacobian, which keeps tiny bubbles' gas from overshooting; each film still moves as
-//    much gas out of one bubble as into the other, so total gas is conserved as in Euler);
-//  - the fast vertices take Euler substeps of at most substep l_min / (gamma sigma), l_min
-//    the shortest fast film then (not below the fresh-film floor rc / 4), with their
-//    velocities from their three films, whose other ends and curvatures move on linearly
-//    from the start of the step;
-//  - the bubbles small enough to reach the T2 area within the step are watched.
+//    their present rate, are fast, and so are their ends (the fast vertices); they take Euler
+//    substeps of at most substep l_min / (gamma sigma), l_min the shortest of their films
+//    then (not below the fresh-film floor rc / 4), with velocities from their three films,
+//    whose other ends and curvatures move on linearly from the start of the step;
+//  - the slow vertices take one Euler step from the rates at the start;
+//  - the curvatures: the films of bubbles whose breathing mode Euler could not follow take a
+//    linearly implicit step together, the others Euler's (laplace.hpp); at the equilibrated
+//    level all take the Newton step to their Laplace values;
+//  - the gas: Euler's step, with the flux across films between bubbles where the gas is stiff
+//    at this step (dt D (S_l / A_l + S_r / A_r) > 1, S the perimeters) divided by that number
+//    (the diagonal linearly implicit step); each film still moves as much gas out of one
+//    bubble as into the other, so total gas is conserved as in Euler;
+//  - the bubbles small enough to reach the T2 area within the step are watched: their area,
+//    perimeter and pressure are measured every substep, and their films' gas fluxes and
+//    curvatures follow in the substeps.
 // The step stops at the end of the substep where a fast film falls below rc (or below the
 // fresh floor) or a watched bubble below 10 rc^2, with the slow part advanced to that time:
-// no trigger of MODEL.md §4 is stepped over. A substep that meets a film beyond a
-// semicircle or a non-finite value takes the step again at a quarter. First order; with
-// no fast film it is forward Euler.
+// no trigger of MODEL.md §4 is stepped over. A substep that meets a film beyond a semicircle
+// or a non-finite value, or a step that would end with a film beyond a semicircle, is taken
+// again at a quarter. First order; with no fast film and no stiff or watched bubble it is
+// forward Euler.
 class MultirateEuler final : public Integrator {
  public:
   // dt: the slow step (scene key integrator.dt), which every step tries again.
@@ -186,7 +191,7 @@ class MultirateEuler final : public Integrator {
   Stats stats_;
   std::vector<double> x0_, y0_, kappa0_, gas0_, perimeter_, dk_, chord0_;
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
-  std::vector<uint8_t> film_mark_, bubble_mark_, vertex_mark_;
+  std::vector<uint8_t> film_mark_, vertex_mark_;
   std::vector<double> fvx_, fvy_, fast_d_, watch_area_, fast_path_;
   // The watched bubbles' films (wfilm_of_: per film its index, or -1) and their state in the
   // substeps; watch_of_: per bubble its index among the watched, or -1.

@@ -10,8 +10,6 @@ namespace froth {
 
 void LaplaceSolve::slopes(const Froth& f, const std::vector<double>* chords) {
   const int32_t E = f.num_films(), F = f.num_bubbles();
-  const Box box = f.box;
-  const double hLx = 0.5 * box.Lx, hLy = 0.5 * box.Ly;
   slope_.resize(E);
   bubble_slope_.assign(F, 0.0);
   for (int32_t e = 0; e < E; ++e) {
@@ -20,12 +18,8 @@ void LaplaceSolve::slopes(const Froth& f, const std::vector<double>* chords) {
       d = (*chords)[e];
     } else {
       const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
-      double cx = f.x[b] - f.x[a], cy = f.y[b] - f.y[a];  // the minimum image, as in the film pass
-      if (cx > hLx) cx -= box.Lx;
-      else if (cx < -hLx) cx += box.Lx;
-      if (cy > hLy) cy -= box.Ly;
-      else if (cy < -hLy) cy += box.Ly;
-      d = std::sqrt(cx * cx + cy * cy);
+      const Vec2 c = f.box.min_image_in_box({f.x[b] - f.x[a], f.y[b] - f.y[a]});
+      d = std::sqrt(dot(c, c));
     }
     // S = (d^2 / 4) x area(x), x = kappa d / 2: dS/dkappa = (d^3 / 4) (1 / cos(alpha) - area(x))
     // = (d^3 / 4) (1/3 + 3 x^2 / 10 + O(x^4)): the series below |x| = 0.3 (within 1%, plenty

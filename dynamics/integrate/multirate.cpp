@@ -72,7 +72,6 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   const Box box = f.box;
   stats_ = {};
   if (film_mark_.size() != static_cast<size_t>(E)) film_mark_.assign(E, 0);
-  if (bubble_mark_.size() != static_cast<size_t>(F)) bubble_mark_.assign(F, 0);
   if (vertex_mark_.size() != static_cast<size_t>(V)) vertex_mark_.assign(V, 0);
   fast_.clear();
   near_.clear();
@@ -81,7 +80,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   watched_.clear();
   fast_d_.clear();
   // Marks: vertex 1 fast, 2 near (a slow vertex whose position the substeps need); film 1 fast,
-  // 2 near (its curvature moves on with the substeps); bubble 1 watched.
+  // 2 near (its curvature moves on with the substeps).
   auto near_vertex = [&](int32_t v) {
     if (!vertex_mark_[v]) {
       vertex_mark_[v] = 2;
@@ -98,14 +97,9 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   const double fast_length = a_.fast_factor * gs * h;
   chord0_.resize(E);
   perimeter_.assign(F, 0.0);
-  const double hLx = 0.5 * box.Lx, hLy = 0.5 * box.Ly;
   for (int32_t e = 0; e < E; ++e) {
     const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
-    Vec2 c{f.x[b] - f.x[a], f.y[b] - f.y[a]};  // the minimum image, as in the film pass
-    if (c.x > hLx) c.x -= box.Lx;
-    else if (c.x < -hLx) c.x += box.Lx;
-    if (c.y > hLy) c.y -= box.Ly;
-    else if (c.y < -hLy) c.y += box.Ly;
+    const Vec2 c = box.min_image_in_box({f.x[b] - f.x[a], f.y[b] - f.y[a]});
     const double d = std::sqrt(dot(c, c));
     chord0_[e] = d;
     perimeter_[f.he_bubble[2 * e]] += d;
@@ -132,7 +126,6 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   watch_area_.clear();
   for (int32_t b = 0; b < F; ++b)
     if (area[b] < t2_area + 3.0 * gs * h * perimeter_[b] && area[b] >= t2_area) {
-      bubble_mark_[b] = 1;
       watched_.push_back(b);
       watch_area_.push_back(area[b]);
       const int32_t start = f.bubble_he[b];
@@ -187,6 +180,8 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   }
   const bool watch_curv = r.kappa_rule == KappaRule::Rate;
 
+  // Chords in the substeps: every position is in the box.
+  auto chord = [&](int32_t k) { return box.min_image_in_box(f.pos(f.head(k)) - f.pos(f.he_origin[k])); };
   auto wrapped = [&](double x, double y) {
     if (x < 0.0 || x >= box.Lx || y < 0.0 || y >= box.Ly) return box.wrap({x, y});
     return Vec2{x, y};
@@ -216,7 +211,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         double sx = 0.0, sy = 0.0;
         for (int j = 0; j < 3; ++j) {
           const int32_t k = f.vertex_he[3 * v + j];
-          const Vec2 c = f.chord(k);
+          const Vec2 c = chord(k);
           const double d = std::sqrt(dot(c, c));
           const double x = 0.5 * f.kappa_of(k) * d;
           if (!(d > 0.0) || !(std::fabs(x) <= 1.0)) {
@@ -240,7 +235,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         Vec2 p{0.0, 0.0};
         double twice_poly = 0.0, segments = 0.0, perim = 0.0;
         do {
-          const Vec2 c = f.chord(k);
+          const Vec2 c = chord(k);
           const Vec2 q = p + c;
           twice_poly += cross(p, q);
           const double d = std::sqrt(dot(c, c)), x = 0.5 * f.kappa_of(k) * d;
@@ -319,7 +314,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
             if (!watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0_[e] + tau * dk_[e];
       // Triggers crossed in this substep end the step here.
       for (size_t i = 0; i < fast_films_.size(); ++i) {
-        const Vec2 c = f.chord(2 * fast_films_[i]);
+        const Vec2 c = chord(2 * fast_films_[i]);
         const double d = std::sqrt(dot(c, c));
         if (!std::isfinite(d)) ok = false;
         if ((d < rc && fast_d_[i] >= rc) || (d < floor && fast_d_[i] >= floor)) stop = true;
@@ -355,7 +350,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         const double k = watch_curv && wfilm_of_[e] >= 0 ? f.kappa[e] : kappa0_[e] + tau * dk_[e];
         f.kappa[e] = k;
         if (std::fabs(k) * (chord0_[e] + grow) > 2.0) {
-          const Vec2 c = f.chord(2 * e);
+          const Vec2 c = chord(2 * e);
           if (!(std::fabs(k) * std::sqrt(dot(c, c)) <= 2.0)) ok = false;
         }
       }
@@ -368,7 +363,6 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       // by that factor: the linearly implicit step with the diagonal of the gas Jacobian,
       // which keeps a tiny bubble's gas from overshooting. Each film still moves as much gas
       // out of one bubble as into the other.
-      const std::vector<double>& P = eval.pressure();
       const double D = m_.D;
       for (int32_t b = 0; b < F; ++b) {
         f.gas[b] = gas0_[b] + tau * r.dgas[b];
@@ -378,7 +372,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         const int32_t left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
         const double stiff = perimeter_[left] + perimeter_[right];
         if (!(stiff > 1.0) || wfilm_of_[e] >= 0) continue;
-        const double q = tau * D * eval.arc_length(e) * (P[right] - P[left]) * (1.0 / stiff - 1.0);
+        const double q = tau * D * eval.arc_length(e) * (P0[right] - P0[left]) * (1.0 / stiff - 1.0);
         f.gas[left] += q;
         f.gas[right] -= q;
       }
@@ -395,10 +389,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   for (int32_t v : near_) vertex_mark_[v] = 0;
   for (int32_t e : fast_films_) film_mark_[e] = 0;
   for (int32_t e : near_films_) film_mark_[e] = 0;
-  for (int32_t b : watched_) {
-    bubble_mark_[b] = 0;
-    watch_of_[b] = -1;
-  }
+  for (int32_t b : watched_) watch_of_[b] = -1;
   for (int32_t e : wfilms_) wfilm_of_[e] = -1;
   return ok;
 }

@@ -564,8 +564,8 @@ TEST(Ensemble, TheSlurmScriptRunsTheUnfinishedSamplesOneTaskEach) {
 
 namespace {
 
-// The rows of an events.csv, split into cells (header dropped).
-std::vector<std::vector<std::string>> event_rows(const std::string& csv) {
+// The rows of a CSV table (events.csv, the bench tables), split into cells, header dropped.
+std::vector<std::vector<std::string>> csv_rows(const std::string& csv) {
   std::vector<std::vector<std::string>> out;
   std::istringstream in(csv);
   std::string line;
@@ -583,7 +583,7 @@ std::vector<std::vector<std::string>> event_rows(const std::string& csv) {
 // Expects two event logs to hold the same processes on the same bubbles, each within `dt`
 // in time; returns the largest time difference.
 double expect_same_events(const std::string& a_csv, const std::string& b_csv, double dt) {
-  const auto a = event_rows(a_csv), b = event_rows(b_csv);
+  const auto a = csv_rows(a_csv), b = csv_rows(b_csv);
   EXPECT_GE(a.size(), 5u);
   EXPECT_EQ(a.size(), b.size());
   double worst = 0.0;
@@ -784,24 +784,18 @@ TEST(BenchCli, PrecisionTablesEveryMethodAndRefusesAnIntervalWithProcesses) {
   std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 40\nseed = 3\nlloyd = 8\n";
   const Result r = bench("precision " + dir.file("s.ini") + " -o " + dir.file("out") + " --t-tilde 0.4", dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  std::istringstream csv(slurp(dir.file("out/precision.csv")));
-  std::string line;
-  std::getline(csv, line);
-  EXPECT_EQ(line, "method,level,setting,cpu_s,steps,position_error,area_error,events,status");
+  const std::string table = slurp(dir.file("out/precision.csv"));
+  EXPECT_EQ(table.substr(0, table.find('\n')), "method,level,setting,cpu_s,steps,position_error,area_error,events,status");
   std::map<std::string, std::vector<double>> pos;
-  int rows = 0;
-  while (std::getline(csv, line)) {
-    ++rows;
-    std::vector<std::string> c;
-    std::istringstream l(line);
-    for (std::string cell; std::getline(l, cell, ',');) c.push_back(cell);
-    ASSERT_EQ(c.size(), 9u) << line;
+  const auto rows = csv_rows(table);
+  for (const auto& c : rows) {
+    ASSERT_EQ(c.size(), 9u);
     if (c[8] == "ok") {
-      EXPECT_TRUE(std::isfinite(std::stod(c[5])) && std::isfinite(std::stod(c[6]))) << line;
+      EXPECT_TRUE(std::isfinite(std::stod(c[5])) && std::isfinite(std::stod(c[6]))) << c[0] << " " << c[2];
       if (c[1] == "dynamic") pos[c[0]].push_back(std::stod(c[5]));
     }
   }
-  EXPECT_EQ(rows, 27);
+  EXPECT_EQ(rows.size(), 27u);
   ASSERT_EQ(pos["euler"].size(), 4u);
   ASSERT_EQ(pos["heun"].size(), 4u);
   for (size_t k = 0; k + 1 < 4; ++k) {
@@ -828,16 +822,11 @@ TEST(BenchCli, TheStabilityMapFollowsRcForEulerAndNotForMultirate) {
   ScratchDir dir("bench_stability");
   const Result r = bench("stability -o " + dir.file("out") + " --set froth.bubbles=40", dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  std::istringstream csv(slurp(dir.file("out/stability.csv")));
-  std::string line;
-  std::getline(csv, line);
-  EXPECT_EQ(line, "method,rc,edge,first_failure,steps_at_edge");
+  const std::string table = slurp(dir.file("out/stability.csv"));
+  EXPECT_EQ(table.substr(0, table.find('\n')), "method,rc,edge,first_failure,steps_at_edge");
   std::map<std::string, std::map<double, double>> edge;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> c;
-    std::istringstream l(line);
-    for (std::string cell; std::getline(l, cell, ',');) c.push_back(cell);
-    ASSERT_EQ(c.size(), 5u) << line;
+  for (const auto& c : csv_rows(table)) {
+    ASSERT_EQ(c.size(), 5u);
     edge[c[0]][std::stod(c[1])] = std::stod(c[2]);
   }
   ASSERT_EQ(edge["euler"].size(), 4u);
