@@ -6,6 +6,10 @@
 // interval must hold no topological process (the comparison is of one trajectory); a run
 // that has one, or fails, is kept in the table and marked. Writes DIR/precision.csv and, with
 // scripts/plot_precision.py (Debian's matplotlib), DIR/precision.png.
+//
+// froth bench stability: each method's largest step against rc on fresh random froths.
+// froth bench ensemble: the error of ensemble observables over a long interval with many
+// processes, against Euler at the paper's step and its noise floor (below).
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -19,6 +23,7 @@
 #include <vector>
 
 #include "app/cli.hpp"
+#include "app/run_files.hpp"
 #include "app/scene.hpp"
 #include "dynamics/run/run.hpp"
 #include "geometry/errors.hpp"
@@ -183,6 +188,194 @@ int stability(const std::string& scene_path, const std::string& out, const std::
   return kOk;
 }
 
+// --- froth bench ensemble: the error of ensemble observables (issue "speed against
+// accuracy", 4(b)). Over a long interval with many processes trajectories diverge, so what a
+// method must get right is the ensemble: K samples of the scene (froth ensemble, the same K
+// seeds for every case) run by the reference (Euler at the paper's step) and by each case; the
+// error of a case is the mean over samples of its difference from the reference on the same
+// seed, and the noise floor is the standard error of the reference ensemble's mean, the
+// statistical uncertainty the reference itself has. A case "matches" where every observable's
+// error is within the floor and every sample finished.
+
+struct EnsembleCase {
+  std::string method, level, setting;  // setting as given: a step, or adaptive's tolerance
+  double value = 0.0;
+  std::string dir() const {
+    return method + "_" + setting + (level == "dynamic" ? std::string() : "_" + level);
+  }
+  std::string label() const { return method + " " + setting + (level == "dynamic" ? std::string() : " " + level); }
+  // The scene keys of the case (they come before the user's --set: the first value wins).
+  std::vector<std::string> sets() const {
+    std::vector<std::string> v = {"integrator.method=" + method, "model.curvature=" + level, "integrator.threads=1"};
+    if (method == "adaptive") {
+      for (const char* k : {"rtol", "atol", "atol_gas"}) v.push_back(std::string("integrator.") + k + "=" + setting);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "integrator.atol_kappa=%.17g", 1e-2 * value);
+      v.push_back(buf);
+    } else {
+      v.push_back("integrator.dt=" + setting);
+    }
+    return v;
+  }
+};
+
+// METHOD:STEP[:LEVEL] (adaptive: METHOD:TOLERANCE[:LEVEL]).
+EnsembleCase parse_case(const std::string& spec, const char* option) {
+  std::vector<std::string> f;
+  size_t a = 0;
+  for (;;) {
+    const size_t b = spec.find(':', a);
+    f.push_back(spec.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  const std::string what = std::string(option) + " '" + spec + "'";
+  if (f.size() < 2 || f.size() > 3)
+    throw InputError(what + ": expected METHOD:STEP or METHOD:STEP:LEVEL (e.g. multirate:0.2)");
+  EnsembleCase c{f[0], f.size() == 3 ? f[2] : "dynamic", f[1]};
+  if (c.method != "euler" && c.method != "heun" && c.method != "adaptive" && c.method != "multirate")
+    throw InputError(what + ": unknown method '" + c.method + "' (euler, heun, adaptive, multirate)");
+  char* end = nullptr;
+  c.value = std::strtod(c.setting.c_str(), &end);
+  if (c.setting.empty() || *end != '\0' || !std::isfinite(c.value) || !(c.value > 0.0))
+    throw InputError(what + ": the step (adaptive: the tolerance) must be a positive number");
+  parse_curvature_level(c.level);  // throws naming model.curvature
+  return c;
+}
+
+// What is compared at the end of each sample: the four observables of the issue, then the
+// share of T2s that were three-sided bubbles and the number of T1s (the paper measures both).
+constexpr int kObservables = 6;
+constexpr const char* kObservableNames[kObservables] = {"bubbles", "mean_area", "energy_ratio",
+                                                        "mu2", "t2_triangle_share", "t1_total"};
+
+double sample_observable(const fs::path& sd, int i) {
+  if (i != 4) return summary_number(sd, kObservableNames[i]);
+  double t2 = 0.0;
+  for (const char* k : {"t2_3", "t2_4", "t2_5", "t2_other"}) t2 += summary_number(sd, k);
+  return t2 > 0.0 ? summary_number(sd, "t2_3") / t2 : NAN;
+}
+
+struct MeanSe {
+  double mean = NAN, se = NAN;
+  int n = 0;
+};
+MeanSe mean_se(const std::vector<double>& x) {
+  MeanSe m;
+  double s = 0.0;
+  for (double v : x)
+    if (std::isfinite(v)) s += v, ++m.n;
+  if (m.n == 0) return m;
+  m.mean = s / m.n;
+  if (m.n < 2) return m;
+  double q = 0.0;
+  for (double v : x)
+    if (std::isfinite(v)) q += (v - m.mean) * (v - m.mean);
+  m.se = std::sqrt(q / (m.n - 1) / m.n);
+  return m;
+}
+
+int ensemble_bench(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
+                   int64_t samples, int jobs, const std::string& reference, std::vector<std::string> specs,
+                   bool force) {
+  if (scene_path.empty()) throw InputError("bench ensemble: a scene file is required");
+  if (out.empty()) throw InputError("bench ensemble: -o DIR is required");
+  if (samples < 2 || samples > 10000) throw InputError("--samples must be between 2 and 10000 (a noise floor needs two)");
+  if (jobs < 1 || jobs > 1024) throw InputError("--jobs must be between 1 and 1024");
+  if (specs.empty()) specs = {"multirate:0.1", "multirate:0.2", "multirate:0.4", "multirate:0.2:equilibrated"};
+  std::vector<EnsembleCase> cases = {parse_case(reference, "--reference")};
+  for (const std::string& sp : specs) cases.push_back(parse_case(sp, "--case"));
+  // Every case's scene is read before any sample runs: a bad case fails now, not in an hour.
+  for (const EnsembleCase& c : cases) {
+    std::vector<std::string> all = c.sets();
+    all.insert(all.end(), sets.begin(), sets.end());
+    const Scene sc = load_scene(scene_path, all);
+    if (!sc.input.empty())
+      throw InputError("bench ensemble: froth.input is set; an ensemble generates its samples (leave it empty)");
+  }
+  const fs::path dir(out);
+  const fs::path marker = dir / "bench_ensemble.txt";
+  if (force && fs::exists(dir)) fs::remove_all(dir);
+  if (fs::exists(dir) && (!fs::is_directory(dir) || (!fs::is_empty(dir) && !fs::exists(marker))))
+    throw InputError(out + " exists and is not a froth bench ensemble directory; use another -o, or --force");
+  fs::create_directories(dir);
+  {
+    std::ofstream m(marker);
+    m << "froth bench ensemble: one froth ensemble directory per case, the table and the chart.\n"
+      << "The same command again continues an interrupted bench.\n";
+  }
+  int failed_cases = 0;
+  for (const EnsembleCase& c : cases) {
+    std::vector<std::string> a = {scene_path, "--samples", std::to_string(samples), "--jobs", std::to_string(jobs),
+                                  "-o", (dir / c.dir()).string()};
+    std::vector<std::string> all = c.sets();
+    all.insert(all.end(), sets.begin(), sets.end());
+    for (const std::string& s : all) a.insert(a.end(), {"--set", s});
+    std::printf("%s: %lld samples in %s\n", c.label().c_str(), static_cast<long long>(samples),
+                (dir / c.dir()).c_str());
+    std::fflush(stdout);
+    const int code = cmd_ensemble(a);
+    if (code == kResumable) {
+      std::printf("interrupted: the same command again continues\n");
+      return kResumable;
+    }
+    if (code != kOk) ++failed_cases;
+  }
+
+  // The table: per case and observable the ensemble mean and its standard error, the paired
+  // error against the reference and the reference's noise floor.
+  const fs::path csv = dir / "ensemble.csv";
+  std::ofstream table(csv.string() + ".tmp");
+  table << "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio\n";
+  std::vector<std::vector<double>> ref(kObservables);
+  std::vector<bool> ref_ok(static_cast<size_t>(samples), false);
+  std::printf("\n%-28s %8s %9s %7s", "case", "finished", "cpu_s", "speedup");
+  for (const char* n : kObservableNames) std::printf(" %9.9s", n);
+  std::printf("  (error / noise floor)\n");
+  double ref_cpu = NAN;
+  for (size_t ci = 0; ci < cases.size(); ++ci) {
+    const EnsembleCase& c = cases[ci];
+    std::vector<std::vector<double>> x(kObservables, std::vector<double>(static_cast<size_t>(samples), NAN));
+    std::vector<double> cpu;
+    int finished = 0;
+    for (int64_t k = 0; k < samples; ++k) {
+      const fs::path sd = dir / c.dir() / sample_name(k);
+      if (run_status(sd) != "finished") continue;
+      ++finished;
+      if (ci == 0) ref_ok[static_cast<size_t>(k)] = true;
+      cpu.push_back(summary_number(sd, "cpu_s"));
+      for (int i = 0; i < kObservables; ++i) x[i][static_cast<size_t>(k)] = sample_observable(sd, i);
+    }
+    if (ci == 0) ref = x;
+    const MeanSe cs = mean_se(cpu);
+    if (ci == 0) ref_cpu = cs.mean;
+    std::printf("%-28s %5d/%-2lld %9.1f %7.2f", c.label().c_str(), finished, static_cast<long long>(samples), cs.mean,
+                ref_cpu / cs.mean);
+    bool match = finished == samples;
+    for (int i = 0; i < kObservables; ++i) {
+      const MeanSe m = mean_se(x[i]);
+      std::vector<double> d;
+      for (int64_t k = 0; k < samples; ++k)
+        if (ref_ok[static_cast<size_t>(k)]) d.push_back(x[i][static_cast<size_t>(k)] - ref[i][static_cast<size_t>(k)]);
+      const MeanSe e = mean_se(d);
+      const double floor = mean_se(ref[i]).se;
+      const double ratio = std::fabs(e.mean) / floor;
+      if (!(ratio <= 1.0)) match = false;
+      char line[512];
+      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                    c.label().c_str(), c.method.c_str(), c.level.c_str(), c.setting.c_str(),
+                    static_cast<long long>(samples), finished, cs.mean, cs.se, kObservableNames[i], m.mean, m.se,
+                    e.mean, e.se, floor, ratio);
+      table << line;
+      std::printf(" %9.2f", ratio);
+    }
+    std::printf("  %s\n", ci == 0 ? "reference" : match ? "matches" : finished < samples ? "failed samples" : "outside the floor");
+  }
+  std::printf("(error: the mean over seeds of case - reference; noise floor: the standard error of the reference's mean)\n");
+  finish(table, csv, "plot_ensemble.py", dir / "ensemble.png");
+  return failed_cases ? kInvalid : kOk;
+}
+
 }  // namespace
 
 int cmd_bench(const std::vector<std::string>& args) {
@@ -190,12 +383,20 @@ int cmd_bench(const std::vector<std::string>& args) {
   std::vector<std::string> sets;
   double t_tilde = 20.0;
   bool force = false;
+  int64_t samples = 4;
+  int jobs = 2;
+  std::string reference = "euler:0.01";
+  std::vector<std::string> specs;
   po::options_description o("bench options");
   o.add_options()
-      ("what", po::value<std::string>(&what), "precision")
+      ("what", po::value<std::string>(&what), "precision, stability or ensemble")
       ("scene", po::value<std::string>(&scene_path), "scene file (its froth, model and settings)")
       ("output,o", po::value<std::string>(&out), "output directory")
       ("t-tilde", po::value<double>(&t_tilde), "end of the interval, in t~ (default 20); it must hold no topological process")
+      ("samples", po::value<int64_t>(&samples), "ensemble: samples per case (default 4)")
+      ("jobs,j", po::value<int>(&jobs), "ensemble: samples run at a time, one thread each (default 2)")
+      ("reference", po::value<std::string>(&reference), "ensemble: the reference case (default euler:0.01)")
+      ("case", po::value<std::vector<std::string>>(&specs), "ensemble: a case METHOD:STEP[:LEVEL] (repeatable)")
       ("set", po::value<std::vector<std::string>>(&sets), "override a scene key: section.key=value")
       ("force", po::bool_switch(&force), "replace an existing output directory");
   po::positional_options_description pos;
@@ -211,11 +412,22 @@ int cmd_bench(const std::vector<std::string>& args) {
              "stability: for rc = 0.04, 0.02, 0.01, 0.005, the largest step (adaptive: the loosest\n"
              "tolerance) of each method that runs two fresh random froths (SCENE's, default 200\n"
              "bubbles of mean area 10 at D = 1) to t~ = 20 without failure; DIR/stability.csv and\n"
-             "DIR/stability.png."))
+             "DIR/stability.png.\n"
+             "       froth bench ensemble SCENE -o DIR [--samples K] [--jobs J] [--reference M:STEP]\n"
+             "                            [--case METHOD:STEP[:LEVEL] ...] [--set key=value ...]\n"
+             "ensemble: K samples of the scene (froth ensemble, the same seeds for every case, one\n"
+             "thread each, J at a time) run by the reference (default euler:0.01) and by each case\n"
+             "(default multirate:0.1, multirate:0.2, multirate:0.4, multirate:0.2:equilibrated;\n"
+             "adaptive:TOL sets its tolerances). At the end of each sample: N, mean area, E/E_hex,\n"
+             "mu2, the share of T2s that were triangles and the number of T1s. A case's error is\n"
+             "its mean difference from the reference over the seeds, the noise floor the standard\n"
+             "error of the reference ensemble's mean; CPU seconds per sample. DIR/ensemble.csv and\n"
+             "DIR/ensemble.png (scripts/plot_ensemble.py). The same command again continues.\n"))
     return kOk;
   if (what == "stability") return stability(scene_path, out, sets, force);
+  if (what == "ensemble") return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, force);
   if (what != "precision")
-    throw InputError("bench: the benchmarks are 'precision' and 'stability' (got '" + what + "')");
+    throw InputError("bench: the benchmarks are 'precision', 'stability' and 'ensemble' (got '" + what + "')");
   if (scene_path.empty()) throw InputError("bench precision: a scene file is required");
   if (out.empty()) throw InputError("bench precision: -o DIR is required");
   if (!(t_tilde > 0.0) || !std::isfinite(t_tilde)) throw InputError("--t-tilde must be a positive number");

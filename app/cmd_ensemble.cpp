@@ -64,16 +64,9 @@ uint64_t sample_seed(uint64_t base, int64_t k) {
   return z >> 11;
 }
 
-std::string sample_name(int64_t k) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "sample_%03lld", static_cast<long long>(k));
-  return buf;
-}
-
 double run_wall(const fs::path& dir) {
-  const std::string s = read_text(dir / "summary.json");
-  const size_t a = s.find("\"wall_s\": ");
-  return a == std::string::npos ? 0.0 : std::strtod(s.c_str() + a + 10, nullptr);
+  const double w = summary_number(dir, "wall_s");
+  return std::isnan(w) ? 0.0 : w;
 }
 
 struct Child {

@@ -116,6 +116,7 @@ void for_each_state_field(State& s, F&& f) {
 void put_state(std::map<std::string, std::string>& m, const RunState& s, bool finished) {
   for_each_state_field(s, [&](const std::string& key, int64_t v) { m[key] = std::to_string(v); });
   m["run.wall_s"] = num(s.wall_s);
+  m["run.cpu_s"] = num(s.cpu_s);
   m["run.t"] = num(s.t);
   m["run.dt"] = num(s.dt);
   m["run.finished"] = finished ? "1" : "0";
@@ -148,17 +149,19 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
       throw InputError(file + ": damaged checkpoint: run.wall_s = '" + text + "' is not a time");
   }
   // Model time and step size (absent from checkpoints of froth before they were recorded:
-  // then the froth's time and the scene's dt, which is what those runs used).
-  for (auto [key, field] : {std::pair{"run.t", &RunState::t}, std::pair{"run.dt", &RunState::dt}}) {
+  // then the froth's time and the scene's dt, which is what those runs used), and the CPU time
+  // so far (absent before it was recorded: counted from the resume).
+  for (auto [key, field] : {std::pair{"run.t", &RunState::t}, std::pair{"run.dt", &RunState::dt},
+                            std::pair{"run.cpu_s", &RunState::cpu_s}}) {
     const auto it = m.find(key);
     if (it == m.end()) continue;
     const std::string& text = it->second;
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
     const bool ok = !text.empty() && *end == '\0' && std::isfinite(v) &&
-                    (std::string(key) == "run.t" ? v >= 0.0 : v > 0.0);
+                    (std::string(key) == "run.dt" ? v > 0.0 : v >= 0.0);
     if (!ok) throw InputError(file + ": damaged checkpoint: " + key + " = '" + text + "' is not a " +
-                              (std::string(key) == "run.t" ? "time >= 0" : "step size > 0"));
+                              (std::string(key) == "run.dt" ? "step size > 0" : "time >= 0"));
     s.*field = v;
   }
   finished = need("run.finished") == "1";
@@ -309,7 +312,8 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
     << "  \"energy_ratio\": " << num(r.last.energy_ratio) << ",\n  \"mu2\": " << num(r.last.mu2)
     << ",\n  \"gas_total\": " << num(r.last.gas_total) << ",\n"
     << "  \"area_error\": " << num(r.last.area_error) << ",\n"
-    << "  \"wall_s\": " << num(r.last.wall_s) << ",\n";
+    << "  \"wall_s\": " << num(r.last.wall_s) << ",\n"
+    << "  \"cpu_s\": " << num(r.cpu_s) << ",\n";
   for (size_t i = 0; i < kCounters; ++i)
     o << "  \"" << kCounterNames[i] << "\": " << r.last.counts.n[i] << ",\n";
   o << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"after_processes\": "

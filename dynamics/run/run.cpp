@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -60,6 +61,13 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// CPU time of this process, all threads.
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // Clock value of scheduled row k >= 1 (row 0 is step 0).
 double row_time(const RunParams& p, int64_t k) {
   if (p.series_interval > 0.0) return p.series_interval * static_cast<double>(k);
@@ -96,7 +104,7 @@ class Driver {
          RunObserver& observer)
       : f(froth), model(m), p(params), s(state), obs(observer),
         integrator(make_integrator(params.integrator, params.adaptive, m, params.dt)), eval(m), topo(m), th(m), t0(Clock::now()),
-        wall_base(state.wall_s), last_checkpoint_time(t0), last_progress(t0),
+        wall_base(state.wall_s), cpu_base(state.cpu_s - process_cpu_seconds()), last_checkpoint_time(t0), last_progress(t0),
         progress_step(state.step) {
     rates.resize(f);
     topo.keep_index(true);
@@ -146,6 +154,7 @@ class Driver {
     result.contact_exact_tests = screen.stats().exact_tests;
     result.step = s.step;
     s.wall_s = wall_now();
+    s.cpu_s = result.cpu_s = cpu_now();
     result.last = make_row(s.wall_s);
     return result;
   }
@@ -177,11 +186,13 @@ class Driver {
   int64_t contact_guard = 0;  // contacts handled without an accepted step in between
   const Clock::time_point t0;
   const double wall_base;  // wall time of earlier invocations
+  const double cpu_base;   // CPU time of earlier invocations, less this process's before the run
   Clock::time_point last_checkpoint_time, last_progress;
   int64_t progress_step;
   RunResult result;
 
   double wall_now() const { return wall_base + seconds_since(t0); }
+  double cpu_now() const { return cpu_base + process_cpu_seconds(); }
   double ell2_now() const { return th.ell2(f.box.area(), f.num_bubbles()); }
 
   SeriesRow make_row(double wall) const {
@@ -591,6 +602,7 @@ class Driver {
     obs.snapshot(f, -1);
     s.last_checkpoint_step = s.step;
     s.wall_s = wall_now();
+    s.cpu_s = cpu_now();
     obs.checkpoint(f, s);
     result.end = RunEnd::Finished;
     result.reason = reached;
@@ -610,6 +622,7 @@ class Driver {
       if (!check("at a checkpoint")) return true;
       s.last_checkpoint_step = s.step;
       s.wall_s = wall_now();  // what a resumed run starts counting from
+      s.cpu_s = cpu_now();
       obs.checkpoint(f, s);
       last_checkpoint_time = Clock::now();
       if (budget || interrupted) {

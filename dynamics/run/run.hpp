@@ -65,6 +65,7 @@ struct RunState {
   int64_t events = 0;  // rows of the event log
   EventCounts counts;  // by kind (counters.hpp)
   double wall_s = 0.0;        // wall time of all invocations before this one
+  double cpu_s = 0.0;         // CPU time (all threads) of all invocations before this one
   // Model time and the step size the integrator will take next (a fixed-step method: the
   // scene's dt). Checkpointed exactly, so that a method whose step varies resumes bit for bit.
   double t = 0.0;
@@ -94,6 +95,7 @@ struct RunResult {
   bool interrupted_mid_step = false;
   int64_t step = 0;
   SeriesRow last;      // the state at the end
+  double cpu_s = 0.0;  // CPU time of the whole run (all invocations, all threads)
   // The contact screen's work in this invocation (contact.hpp): whole-froth checks, local
   // catch-ups after processes, bubbles
   // checked again, pairs decided with exact predicates.

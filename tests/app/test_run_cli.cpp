@@ -338,7 +338,8 @@ TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
   EXPECT_EQ(std::stod(good.meta.at("run.t")), good.time);
   for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
            {"run.step", "abc"}, {"run.wall_s", "nan"}, {"run.wall_s", "x"}, {"run.events", "-1"},
-           {"run.rows", "-3"}, {"run.step", "12abc"}, {"run.t", "-1"}, {"run.dt", "0"}, {"run.dt", "inf"}}) {
+           {"run.rows", "-3"}, {"run.step", "12abc"}, {"run.t", "-1"}, {"run.dt", "0"}, {"run.dt", "inf"},
+           {"run.cpu_s", "-2"}, {"run.cpu_s", "nan"}}) {
     froth::Froth bad = good;
     bad.meta[key] = value;
     fs::remove(ckpt);
@@ -365,6 +366,18 @@ TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
     EXPECT_NE(r.err.find("damaged checkpoint"), std::string::npos) << r.err;
     EXPECT_EQ(slurp(dir.file("out/timeseries.csv")), series);
     EXPECT_EQ(slurp(ckpt), before);
+  }
+  // The CPU time so far is in the checkpoint, and a resumed run's summary counts on from it.
+  const double cpu_before = std::stod(good.meta.at("run.cpu_s"));
+  EXPECT_GT(cpu_before, 0.0);
+  {
+    fs::remove(ckpt);
+    froth::write_snapshot(good, ckpt);
+    ASSERT_EQ(run("--resume " + dir.file("out") + " --set stop.t_tilde=4", dir).status, 0);
+    const std::string summary = slurp(dir.file("out/summary.json"));
+    const size_t at = summary.find("\"cpu_s\": ");
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_GT(std::strtod(summary.c_str() + at + 9, nullptr), cpu_before);
   }
 }
 
@@ -835,4 +848,96 @@ TEST(BenchCli, TheStabilityMapFollowsRcForEulerAndNotForMultirate) {
     EXPECT_LE(edge["euler"][rc], 2.0 * rc) << rc;
     EXPECT_GE(edge["multirate"][rc], 16.0 * edge["euler"][rc]) << rc;
   }
+}
+
+namespace {
+
+// The number after "key": in a summary.json.
+double summary_value(const std::string& json, const std::string& key) {
+  const size_t a = json.find("\"" + key + "\": ");
+  if (a == std::string::npos) return NAN;
+  return std::strtod(json.c_str() + a + key.size() + 4, nullptr);
+}
+
+}  // namespace
+
+TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) {
+  // Three samples of 60 random bubbles of mean area 50 at D = 1 to t~ = 40 (over ten T2s
+  // each) for the reference euler 0.01 and the cases euler 0.005, multirate 0.1 and euler 0.5
+  // (past Euler's stability edge: every sample fails). The table's means, errors and floors
+  // are recomputed here from the samples' own summary.json to the digits the table prints (six
+  // significant: 5e-6 relative), the cases ran the same seeds, and a second invocation runs
+  // nothing again.
+  ScratchDir dir("bench_ensemble");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 60\nmean-area = 50\nseed = 5\n[model]\nD = 1\n"
+                                      "[stop]\nt_tilde = 40\nbubbles = 0\n[output]\ncheckpoint_seconds = 0\n";
+  const std::string args = "ensemble " + dir.file("s.ini") + " -o " + dir.file("out") +
+                           " --samples 3 --case euler:0.005 --case multirate:0.1 --case euler:0.5";
+  const Result r = bench(args, dir);
+  EXPECT_EQ(r.status, 1) << r.err;  // the failed case
+  const std::string table = slurp(dir.file("out/ensemble.csv"));
+  EXPECT_EQ(table.substr(0, table.find('\n')),
+            "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio");
+  const auto rows = csv_rows(table);
+  ASSERT_EQ(rows.size(), 4u * 6u);
+  EXPECT_EQ(slurp(dir.file("out/euler_0.01/ensemble.json")), slurp(dir.file("out/multirate_0.1/ensemble.json")));
+  // Per case directory and observable, the values of the three samples.
+  auto samples = [&](const std::string& d, const std::string& obs) {
+    std::vector<double> v;
+    for (int k = 0; k < 3; ++k) {
+      const std::string j = slurp(dir.file("out/" + d + "/sample_00" + std::to_string(k) + "/summary.json"));
+      EXPECT_GT(summary_value(j, "cpu_s"), 0.0);
+      if (obs == "t2_triangle_share") {
+        const double t2 = summary_value(j, "t2_3") + summary_value(j, "t2_4") + summary_value(j, "t2_5") +
+                          summary_value(j, "t2_other");
+        EXPECT_GT(t2, 5.0);
+        v.push_back(summary_value(j, "t2_3") / t2);
+      } else {
+        v.push_back(summary_value(j, obs));
+      }
+    }
+    return v;
+  };
+  auto mean = [](const std::vector<double>& x) { return (x[0] + x[1] + x[2]) / 3.0; };
+  auto se = [&](const std::vector<double>& x) {
+    const double m = mean(x);
+    double q = 0.0;
+    for (double v : x) q += (v - m) * (v - m);
+    return std::sqrt(q / 2.0 / 3.0);
+  };
+  auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)) + 5e-6 * std::fabs(b); };
+  for (const auto& c : rows) {
+    ASSERT_EQ(c.size(), 15u);
+    const std::string d = c[1] + "_" + c[3], obs = c[8];
+    SCOPED_TRACE(d + " " + obs);
+    if (c[3] == "0.5") {
+      EXPECT_EQ(c[5], "0");
+      EXPECT_EQ(c[14], "nan");
+      continue;
+    }
+    EXPECT_EQ(c[5], "3");
+    const std::vector<double> x = samples(d, obs), ref = samples("euler_0.01", obs);
+    EXPECT_TRUE(close(std::stod(c[9]), mean(x)));
+    EXPECT_TRUE(close(std::stod(c[10]), se(x)));
+    EXPECT_TRUE(close(std::stod(c[13]), se(ref)));
+    const std::vector<double> diff = {x[0] - ref[0], x[1] - ref[1], x[2] - ref[2]};
+    EXPECT_TRUE(std::fabs(std::stod(c[11]) - mean(diff)) <= 1e-5 * se(ref)) << c[11] << " " << mean(diff);
+    if (d == "euler_0.01") {
+      EXPECT_EQ(c[11], "0");
+    }
+  }
+  // Again: every sample is kept (none runs twice), the same table.
+  const std::string before = slurp(dir.file("out/multirate_0.1/sample_001/summary.json"));
+  EXPECT_EQ(bench(args, dir).status, 1);
+  EXPECT_EQ(slurp(dir.file("out/multirate_0.1/sample_001/summary.json")), before);
+  EXPECT_EQ(slurp(dir.file("out/ensemble.csv")), table);
+  // Bad cases and sizes are refused before anything runs.
+  for (const char* bad : {"--case multirate", "--case rk4:0.1", "--case euler:-1", "--case multirate:0.2:wobbly",
+                          "--case heun:0.01:equilibrated", "--samples 1"}) {
+    const Result b = bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("bad") + " " + bad, dir);
+    EXPECT_EQ(b.status, 2) << bad;
+    EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
+  }
+  std::ofstream(dir.file("other.txt")) << "x";
+  EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("."), dir).status, 2);
 }

@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""The ensemble chart of `froth bench ensemble`: per observable, the error of each case's
+ensemble mean (its mean difference from the reference over the same seeds, with its standard
+error as a bar) against CPU seconds per sample, log-log, one line per method and model level;
+the dashed line is the noise floor, the standard error of the reference ensemble's mean, and
+the dotted line the reference's CPU time. Cases with failed samples are marked x at the top,
+errors of exactly zero sit on the bottom edge.
+
+usage: scripts/plot_ensemble.py ensemble.csv ensemble.png
+Needs Debian's python3-matplotlib for /usr/bin/python3 (exit status 3 without it)."""
+import csv
+import math
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    print("plot_ensemble.py needs matplotlib for /usr/bin/python3: apt-get install python3-matplotlib",
+          file=sys.stderr)
+    sys.exit(3)
+
+LABELS = {"bubbles": "N", "mean_area": "mean area", "energy_ratio": "E / E_hex", "mu2": "mu2",
+          "t2_triangle_share": "share of T2s that are triangles", "t1_total": "number of T1s"}
+
+
+def num(s):
+    try:
+        return float(s)
+    except ValueError:
+        return math.nan
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    rows = list(csv.DictReader(open(sys.argv[1])))
+    if not rows:
+        sys.exit("no rows in " + sys.argv[1])
+    ref_case = rows[0]["case"]
+    observables = list(dict.fromkeys(r["observable"] for r in rows))
+    cols = 3
+    nrows = (len(observables) + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(13, 4.0 * nrows), dpi=80, squeeze=False)
+    styles = {"euler": "o-", "heun": "s-", "adaptive": "^-", "multirate": "D-"}
+    samples = rows[0]["samples"]
+    for k, obs in enumerate(observables):
+        ax = axes[k // cols][k % cols]
+        rs = [r for r in rows if r["observable"] == obs]
+        ref = [r for r in rs if r["case"] == ref_case][0]
+        floor = num(ref["floor"])
+        ref_cpu = num(ref["cpu_s"])
+        cases = [r for r in rs if r["case"] != ref_case]
+        errs = [abs(num(r["error"])) for r in cases if math.isfinite(num(r["error"]))]
+        tops = [e for e in errs + [floor] if math.isfinite(e) and e > 0]
+        top = max(tops) * 3 if tops else 1.0
+        bottom = min(tops) / 10 if tops else 1e-3
+        series = {}
+        for r in cases:
+            series.setdefault((r["method"], r["level"]), []).append(r)
+        for (method, level), group in series.items():
+            group.sort(key=lambda r: num(r["cpu_s"]))
+            ok = [r for r in group if r["finished"] == r["samples"] and math.isfinite(num(r["error"]))]
+            bad = [r for r in group if r not in ok]
+            style = styles.get(method, "o-")
+            if level != "dynamic":
+                style = style[0] + "--"
+            tag = method if level == "dynamic" else f"{method}, {level}"
+            line = None
+            if ok:
+                x = [num(r["cpu_s"]) for r in ok]
+                y = [max(abs(num(r["error"])), bottom) for r in ok]
+                e = [num(r["error_se"]) if math.isfinite(num(r["error_se"])) else 0.0 for r in ok]
+                lo = [min(ei, yi - bottom * 0.999) for ei, yi in zip(e, y)]
+                line = ax.errorbar(x, y, yerr=[lo, e], fmt=style, label=tag, markersize=5, capsize=2)[0]
+                for xi, yi, r in zip(x, y, ok):
+                    ax.annotate(r["setting"], (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7)
+            if bad:
+                color = line.get_color() if line else None
+                ax.plot([num(r["cpu_s"]) if math.isfinite(num(r["cpu_s"])) else ref_cpu for r in bad],
+                        [top] * len(bad), "x", color=color, markersize=9,
+                        label=None if ok else tag + " (failed samples)")
+        if math.isfinite(floor) and floor > 0:
+            ax.axhline(floor, color="k", linestyle="--", linewidth=1, label="noise floor")
+        if math.isfinite(ref_cpu):
+            ax.axvline(ref_cpu, color="k", linestyle=":", linewidth=1, label="reference CPU")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_ylim(bottom, top * 1.5)
+        ax.set_xlabel("CPU seconds per sample (one thread)")
+        ax.set_ylabel("|error| of the ensemble mean")
+        ax.set_title(LABELS.get(obs, obs), fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        if k == 0:
+            ax.legend(fontsize=7, loc="best")
+    for k in range(len(observables), nrows * cols):
+        axes[k // cols][k % cols].axis("off")
+    fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the reference {ref_case} "
+                 "(dashed: its noise floor; on the bottom edge: no difference)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(sys.argv[2])
+
+
+if __name__ == "__main__":
+    main()
