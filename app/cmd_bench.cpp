@@ -194,8 +194,8 @@ int stability(const std::string& scene_path, const std::string& out, const std::
 // seeds for every case) run by the reference (Euler at the paper's step) and by each case; the
 // error of a case is the mean over samples of its difference from the reference on the same
 // seed, and the noise floor is the standard error of the reference ensemble's mean, the
-// statistical uncertainty the reference itself has. A case "matches" where every observable's
-// error is within the floor and every sample finished.
+// statistical uncertainty the reference itself has. The summary names, per case, the
+// observables whose error is past the floor.
 
 struct EnsembleCase {
   std::string method, level, setting;  // setting as given: a step, or adaptive's tolerance
@@ -244,10 +244,12 @@ EnsembleCase parse_case(const std::string& spec, const char* option) {
 }
 
 // What is compared at the end of each sample: the four observables of the issue, then the
-// share of T2s that were three-sided bubbles and the number of T1s (the paper measures both).
-constexpr int kObservables = 6;
-constexpr const char* kObservableNames[kObservables] = {"bubbles", "mean_area", "energy_ratio",
-                                                        "mu2", "t2_triangle_share", "t1_total"};
+// share of T2s that were three-sided bubbles, the macroscopic T1s (all four bubbles above
+// ell^2: the paper's R_T1) and all T1s (with those on bubbles below ell^2, a count that
+// depends on the resolution rc).
+constexpr int kObservables = 7;
+constexpr const char* kObservableNames[kObservables] = {"bubbles", "mean_area", "energy_ratio", "mu2",
+                                                        "t2_triangle_share", "t1_macro", "t1_total"};
 
 double sample_observable(const fs::path& sd, int i) {
   if (i != 4) return summary_number(sd, kObservableNames[i]);
@@ -351,7 +353,7 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
     if (ci == 0) ref_cpu = cs.mean;
     std::printf("%-28s %5d/%-2lld %9.1f %7.2f", c.label().c_str(), finished, static_cast<long long>(samples), cs.mean,
                 ref_cpu / cs.mean);
-    bool match = finished == samples;
+    std::string outside;
     for (int i = 0; i < kObservables; ++i) {
       const MeanSe m = mean_se(x[i]);
       std::vector<double> d;
@@ -360,7 +362,7 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
       const MeanSe e = mean_se(d);
       const double floor = mean_se(ref[i]).se;
       const double ratio = std::fabs(e.mean) / floor;
-      if (!(ratio <= 1.0)) match = false;
+      if (!(ratio <= 1.0) && ci > 0 && finished == samples) outside += std::string(outside.empty() ? "" : ", ") + kObservableNames[i];
       char line[512];
       std::snprintf(line, sizeof line, "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                     c.label().c_str(), c.method.c_str(), c.level.c_str(), c.setting.c_str(),
@@ -369,7 +371,10 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
       table << line;
       std::printf(" %9.2f", ratio);
     }
-    std::printf("  %s\n", ci == 0 ? "reference" : match ? "matches" : finished < samples ? "failed samples" : "outside the floor");
+    std::printf("  %s\n", ci == 0                ? "reference"
+                           : finished < samples ? "failed samples"
+                           : outside.empty()    ? "within the floor"
+                                                : ("outside: " + outside).c_str());
   }
   std::printf("(error: the mean over seeds of case - reference; noise floor: the standard error of the reference's mean)\n");
   finish(table, csv, "plot_ensemble.py", dir / "ensemble.png");
@@ -419,7 +424,7 @@ int cmd_bench(const std::vector<std::string>& args) {
              "thread each, J at a time) run by the reference (default euler:0.01) and by each case\n"
              "(default multirate:0.1, multirate:0.2, multirate:0.4, multirate:0.2:equilibrated;\n"
              "adaptive:TOL sets its tolerances). At the end of each sample: N, mean area, E/E_hex,\n"
-             "mu2, the share of T2s that were triangles and the number of T1s. A case's error is\n"
+             "mu2, the share of T2s that were triangles, the macroscopic and all T1s. A case's error is\n"
              "its mean difference from the reference over the seeds, the noise floor the standard\n"
              "error of the reference ensemble's mean; CPU seconds per sample. DIR/ensemble.csv and\n"
              "DIR/ensemble.png (scripts/plot_ensemble.py). The same command again continues.\n"))

@@ -22,7 +22,8 @@ except ImportError:
     sys.exit(3)
 
 LABELS = {"bubbles": "N", "mean_area": "mean area", "energy_ratio": "E / E_hex", "mu2": "mu2",
-          "t2_triangle_share": "share of T2s that are triangles", "t1_total": "number of T1s"}
+          "t2_triangle_share": "share of T2s that are triangles", "t1_macro": "macroscopic T1s",
+          "t1_total": "all T1s"}
 
 
 def num(s):
@@ -40,9 +41,9 @@ def main():
         sys.exit("no rows in " + sys.argv[1])
     ref_case = rows[0]["case"]
     observables = list(dict.fromkeys(r["observable"] for r in rows))
-    cols = 3
+    cols = 4
     nrows = (len(observables) + cols - 1) // cols
-    fig, axes = plt.subplots(nrows, cols, figsize=(13, 4.0 * nrows), dpi=80, squeeze=False)
+    fig, axes = plt.subplots(nrows, cols, figsize=(16, 4.0 * nrows), dpi=80, squeeze=False)
     styles = {"euler": "o-", "heun": "s-", "adaptive": "^-", "multirate": "D-"}
     samples = rows[0]["samples"]
     for k, obs in enumerate(observables):

@@ -879,7 +879,7 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
   EXPECT_EQ(table.substr(0, table.find('\n')),
             "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio");
   const auto rows = csv_rows(table);
-  ASSERT_EQ(rows.size(), 4u * 6u);
+  ASSERT_EQ(rows.size(), 4u * 7u);
   EXPECT_EQ(slurp(dir.file("out/euler_0.01/ensemble.json")), slurp(dir.file("out/multirate_0.1/ensemble.json")));
   // Per case directory and observable, the values of the three samples.
   auto samples = [&](const std::string& d, const std::string& obs) {

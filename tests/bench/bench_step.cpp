@@ -6,12 +6,14 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstdlib>
 
 #include "dynamics/film_pass.hpp"
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/processes/contact.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"
+#include "geometry/io/snapshot.hpp"
 
 namespace {
 
@@ -43,11 +45,9 @@ froth::Froth prepared(int64_t n) {
 // screen's update after each evaluation (bubbles whose budget ran out checked again). The
 // full check of the froth (after a topological process) is done once before timing and
 // reported apart as full_check_us. Goal: at most 5% above BM_EulerStep.
-void step_benchmark(benchmark::State& state, int parts) {
-  const int64_t n = state.range(0);
-  const int threads = state.range(1) == 0 ? omp_get_num_procs() : static_cast<int>(state.range(1));
+void time_steps(benchmark::State& state, froth::Froth f, int threads, int parts) {
   omp_set_num_threads(threads);
-  froth::Froth f = prepared(n);
+  const int64_t n = f.num_bubbles();
   froth::ModelParams m;
   froth::RateEvaluator eval(m);
   froth::Rates r;
@@ -77,6 +77,12 @@ void step_benchmark(benchmark::State& state, int parts) {
   state.counters["ns_per_bubble_step"] = benchmark::Counter(
       1e-9 * static_cast<double>(state.iterations()) * static_cast<double>(n),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+int threads_of(int64_t arg) { return arg == 0 ? omp_get_num_procs() : static_cast<int>(arg); }
+
+void step_benchmark(benchmark::State& state, int parts) {
+  time_steps(state, prepared(state.range(0)), threads_of(state.range(1)), parts);
 }
 
 // simd = 0: the film pass's scalar reference instead of its vectorised code (film_pass.hpp).
@@ -134,11 +140,27 @@ void BM_ContactOverhead(benchmark::State& state) {
   state.counters["overhead_percent"] = 100.0 * (t_screened / t_plain - 1.0);
 }
 
+// The step as a run has it (contact screen on, parts 7) on the froth of a snapshot named by
+// FROTH_BENCH_SNAPSHOT (a run's final.h5 or checkpoint.h5), against BM_EulerStepWithContacts
+// on a generated froth of the same size: what the run's own froth costs (its numbering after
+// many processes, its films). Skipped without the variable.
+void BM_EulerStepOnSnapshot(benchmark::State& state) {
+  const char* path = std::getenv("FROTH_BENCH_SNAPSHOT");
+  if (!path || !*path) {
+    state.SkipWithError("set FROTH_BENCH_SNAPSHOT to a snapshot");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  time_steps(state, froth::read_snapshot(path), threads_of(state.range(0)), 7);
+}
+
 }  // namespace
 
+BENCHMARK(BM_EulerStepOnSnapshot)->Arg(1)->Arg(0)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ContactOverhead)->Arg(1'000)->Arg(10'000)->Arg(100'000)->ArgName("bubbles")->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_EulerStepWithContacts)
-    ->ArgsProduct({{1'000, 10'000, 100'000}, {1, 0}, {7}})
+    ->ArgsProduct({{1'000, 10'000, 100'000, 1'000'000}, {1, 0}, {7}})
     ->ArgsProduct({{1'000, 100'000}, {1}, {1, 2}})
     ->ArgNames({"bubbles", "threads", "parts"})
     ->UseRealTime()
