@@ -3,7 +3,7 @@
 ensemble mean (its mean difference from the reference over the same seeds, with its standard
 error as a bar) against CPU seconds per sample, log-log, one line per method and model level;
 the dashed line is the noise floor, the standard error of the reference ensemble's mean, and
-the dotted line the reference's CPU time. Cases with failed samples are marked x at the top,
+the star the reference's CPU time at its floor. Cases with failed samples are marked x at the top,
 errors of exactly zero sit on the bottom edge.
 
 usage: scripts/plot_ensemble.py ensemble.csv ensemble.png
@@ -16,6 +16,7 @@ try:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 except ImportError:
     print("plot_ensemble.py needs matplotlib for /usr/bin/python3: apt-get install python3-matplotlib",
           file=sys.stderr)
@@ -61,7 +62,7 @@ def main():
         for r in cases:
             series.setdefault((r["method"], r["level"]), []).append(r)
         for (method, level), group in series.items():
-            group.sort(key=lambda r: num(r["cpu_s"]))
+            group.sort(key=lambda r: num(r["setting"]))
             ok = [r for r in group if r["finished"] == r["samples"] and math.isfinite(num(r["error"]))]
             bad = [r for r in group if r not in ok]
             style = styles.get(method, "o-")
@@ -84,19 +85,27 @@ def main():
                         label=None if ok else tag + " (failed samples)")
         if math.isfinite(floor) and floor > 0:
             ax.axhline(floor, color="k", linestyle="--", linewidth=1, label="noise floor")
-        if math.isfinite(ref_cpu):
-            ax.axvline(ref_cpu, color="k", linestyle=":", linewidth=1, label="reference CPU")
+            if math.isfinite(ref_cpu):
+                ax.plot([ref_cpu], [floor], "k*", markersize=11, label=f"reference ({ref_case}) at its floor")
+        cpus = [num(r["cpu_s"]) for r in rs if math.isfinite(num(r["cpu_s"])) and num(r["cpu_s"]) > 0]
         ax.set_xscale("log")
         ax.set_yscale("log")
+        if cpus:
+            ax.set_xlim(min(cpus) / 1.6, max(cpus) * 1.6)
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.FuncFormatter(
+            lambda v, _: f"{v:g}" if f"{v:g}"[0] in "25" else ""))
         ax.set_ylim(bottom, top * 1.5)
         ax.set_xlabel("CPU seconds per sample (one thread)")
         ax.set_ylabel("|error| of the ensemble mean")
         ax.set_title(LABELS.get(obs, obs), fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-        if k == 0:
-            ax.legend(fontsize=7, loc="best")
+    handles, labels = axes[0][0].get_legend_handles_labels()
     for k in range(len(observables), nrows * cols):
         axes[k // cols][k % cols].axis("off")
+    spare = len(observables) < nrows * cols
+    (axes[-1][-1] if spare else axes[0][0]).legend(handles, labels, fontsize=8 if spare else 7,
+                                                   loc="center" if spare else "best")
     fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the reference {ref_case} "
                  "(dashed: its noise floor; on the bottom edge: no difference)", fontsize=11)
     fig.tight_layout()
