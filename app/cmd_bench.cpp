@@ -297,9 +297,10 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
   }
   const fs::path dir(out);
   const fs::path marker = dir / "bench_ensemble.txt";
-  if (force && fs::exists(dir)) fs::remove_all(dir);
+  // --force replaces a bench directory only: never a folder of something else.
   if (fs::exists(dir) && (!fs::is_directory(dir) || (!fs::is_empty(dir) && !fs::exists(marker))))
-    throw InputError(out + " exists and is not a froth bench ensemble directory; use another -o, or --force");
+    throw InputError(out + " exists and is not a froth bench ensemble directory; use another -o");
+  if (force && fs::exists(marker)) fs::remove_all(dir);
   fs::create_directories(dir);
   {
     std::ofstream m(marker);
@@ -410,24 +411,24 @@ int cmd_bench(const std::vector<std::string>& args) {
   if (!parse(args, o, pos, vm,
              "usage: froth bench precision SCENE -o DIR [--t-tilde T] [--set key=value ...]\n"
              "       froth bench stability [SCENE] -o DIR [--set key=value ...]\n"
-             "Runs euler, heun, adaptive and multirate over a range of steps (tolerances), and the\n"
-             "straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
-             "writes DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125)\n"
-             "and DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib).\n"
+             "       froth bench ensemble SCENE -o DIR [--samples K] [--jobs J] [--reference M:STEP]\n"
+             "                            [--case METHOD:STEP[:LEVEL] ...] [--set key=value ...]\n"
+             "precision: euler, heun, adaptive and multirate over a range of steps (tolerances), and\n"
+             "the straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
+             "DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125) and\n"
+             "DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib).\n"
              "stability: for rc = 0.04, 0.02, 0.01, 0.005, the largest step (adaptive: the loosest\n"
              "tolerance) of each method that runs two fresh random froths (SCENE's, default 200\n"
              "bubbles of mean area 10 at D = 1) to t~ = 20 without failure; DIR/stability.csv and\n"
              "DIR/stability.png.\n"
-             "       froth bench ensemble SCENE -o DIR [--samples K] [--jobs J] [--reference M:STEP]\n"
-             "                            [--case METHOD:STEP[:LEVEL] ...] [--set key=value ...]\n"
              "ensemble: K samples of the scene (froth ensemble, the same seeds for every case, one\n"
              "thread each, J at a time) run by the reference (default euler:0.01) and by each case\n"
              "(default multirate:0.1, multirate:0.2, multirate:0.4, multirate:0.2:equilibrated;\n"
              "adaptive:TOL sets its tolerances). At the end of each sample: N, mean area, E/E_hex,\n"
-             "mu2, the share of T2s that were triangles, the macroscopic and all T1s. A case's error is\n"
-             "its mean difference from the reference over the seeds, the noise floor the standard\n"
+             "mu2, the share of T2s that were triangles, the macroscopic and all T1s. A case's error\n"
+             "is its mean difference from the reference over the seeds, the noise floor the standard\n"
              "error of the reference ensemble's mean; CPU seconds per sample. DIR/ensemble.csv and\n"
-             "DIR/ensemble.png (scripts/plot_ensemble.py). The same command again continues.\n"))
+"DIR/ensemble.png (scripts/plot_ensemble.py). The same command again continues.\n"))
     return kOk;
   if (what == "stability") return stability(scene_path, out, sets, force);
   if (what == "ensemble") return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, force);

@@ -938,6 +938,9 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
     EXPECT_EQ(b.status, 2) << bad;
     EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
   }
+  // A folder that is not a bench directory is refused, with --force too, and left as it was.
   std::ofstream(dir.file("other.txt")) << "x";
   EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("."), dir).status, 2);
+  EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file(".") + " --force", dir).status, 2);
+  EXPECT_EQ(slurp(dir.file("other.txt")), "x");
 }
