@@ -12,15 +12,10 @@ import csv
 import math
 import sys
 
-try:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import matplotlib.ticker
-except ImportError:
-    print("plot_ensemble.py needs matplotlib for /usr/bin/python3: apt-get install python3-matplotlib",
-          file=sys.stderr)
-    sys.exit(3)
+from froth_pyplot import pyplot
+
+plt = pyplot("plot_ensemble.py")
+import matplotlib.ticker
 
 LABELS = {"bubbles": "N", "mean_area": "mean area", "energy_ratio": "E / E_hex", "mu2": "mu2",
           "t2_triangle_share": "share of T2s that are triangles", "t1_macro": "macroscopic T1s",

@@ -9,14 +9,9 @@ import csv
 import math
 import sys
 
-try:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    print("plot_stability.py needs matplotlib for /usr/bin/python3: apt-get install python3-matplotlib",
-          file=sys.stderr)
-    sys.exit(3)
+from froth_pyplot import pyplot
+
+plt = pyplot("plot_stability.py")
 
 
 def main():

@@ -1,0 +1,16 @@
+"""matplotlib's pyplot with the Agg backend, for the chart scripts of `froth bench`. Without
+matplotlib for /usr/bin/python3 it says which package to install and exits with status 3,
+which the froth command that ran the script reports as a chart not made."""
+import sys
+
+
+def pyplot(script):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print(f"{script} needs matplotlib for /usr/bin/python3: apt-get install python3-matplotlib",
+              file=sys.stderr)
+        sys.exit(3)
+    return plt
