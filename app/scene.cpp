@@ -36,7 +36,7 @@ const std::vector<SceneKey>& scene_keys() {
       {"model.fresh_time", "0.1",
        "films made by a topological process are exempt from the T1 trigger this long (model "
        "time) unless shorter than rc/4"},
-      {"integrator.method", "euler", "time integrator: euler (first order, the paper's), heun (second order, two rate evaluations a step), adaptive (Heun with its Euler step as error estimate: steps chosen to meet the tolerances below), multirate (Euler at dt, with substeps only for the vertices of short films)"},
+      {"integrator.method", "euler", "time integrator: euler (first order, the paper's), heun (second order, two rate evaluations a step), adaptive (Heun with its Euler step as error estimate: steps chosen to meet the tolerances below), multirate (Euler at dt, with substeps only for the vertices of short films; at dt = 0.2 about 5x cheaper than euler at 0.01 for the same ensemble N, areas, energy and mu2 at N0 = 1e4, but more of the vanishing bubbles are triangles: README)"},
       {"integrator.dt", "0.01", "time step (adaptive: the first step; multirate: the slow step)"},
       {"integrator.rtol", "1e-3", "adaptive: relative tolerance of each step's error on curvatures and gas"},
       {"integrator.atol", "1e-3", "adaptive: absolute tolerance on vertex positions (length)"},
