@@ -14,6 +14,7 @@
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"
 #include "geometry/io/snapshot.hpp"
+#include "geometry/validate.hpp"
 
 namespace {
 
@@ -146,10 +147,49 @@ void BM_ContactOverhead(benchmark::State& state) {
   state.counters["overhead_percent"] = 100.0 * (t_screened / t_plain - 1.0);
 }
 
+// The froth with its vertices and films numbered again in the order a walk of the bubble
+// boundaries (bubbles in index order) first meets them, as generated froths are numbered;
+// films keep their orientation, bubbles their order. Every per-element rate is the same bits
+// (each is summed in slot or boundary order, which this keeps); only the block totals of the
+// series are summed in another order.
+froth::Froth renumbered(const froth::Froth& f) {
+  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+  std::vector<int32_t> pv(V, -1), pe(E, -1);
+  int32_t nv = 0, ne = 0;
+  for (int32_t b = 0; b < F; ++b) {
+    const int32_t start = f.bubble_he[b];
+    int32_t k = start;
+    do {
+      if (pv[f.he_origin[k]] < 0) pv[f.he_origin[k]] = nv++;
+      if (pe[froth::Froth::film_of(k)] < 0) pe[froth::Froth::film_of(k)] = ne++;
+      k = f.he_next[k];
+    } while (k != start);
+  }
+  auto he = [&](int32_t k) { return 2 * pe[k >> 1] + (k & 1); };
+  froth::Froth g = f;
+  for (int32_t v = 0; v < V; ++v) {
+    g.x[pv[v]] = f.x[v];
+    g.y[pv[v]] = f.y[v];
+    for (int j = 0; j < 3; ++j) g.vertex_he[3 * pv[v] + j] = he(f.vertex_he[3 * v + j]);
+  }
+  for (int32_t k = 0; k < 2 * E; ++k) {
+    g.he_origin[he(k)] = pv[f.he_origin[k]];
+    g.he_next[he(k)] = he(f.he_next[k]);
+    g.he_bubble[he(k)] = f.he_bubble[k];
+  }
+  for (int32_t e = 0; e < E; ++e) {
+    g.kappa[pe[e]] = f.kappa[e];
+    g.film_fresh_until[pe[e]] = f.film_fresh_until[e];
+  }
+  for (int32_t b = 0; b < F; ++b) g.bubble_he[b] = he(f.bubble_he[b]);
+  return g;
+}
+
 // The step as a run has it (contact screen on, parts 7) on the froth of a snapshot named by
 // FROTH_BENCH_SNAPSHOT (a run's final.h5 or checkpoint.h5), against BM_EulerStepWithContacts
 // on a generated froth of the same size: what the run's own froth costs (its numbering after
-// many processes, its films). Skipped without the variable.
+// many processes, its films); renumbered:1 the same froth numbered as a generated one is
+// (renumbered() above), to tell the numbering from the shapes. Skipped without the variable.
 void BM_EulerStepOnSnapshot(benchmark::State& state) {
   const char* path = std::getenv("FROTH_BENCH_SNAPSHOT");
   if (!path || !*path) {
@@ -158,12 +198,82 @@ void BM_EulerStepOnSnapshot(benchmark::State& state) {
     }
     return;
   }
-  time_steps(state, froth::read_snapshot(path), threads_of(state.range(0)), 7);
+  froth::Froth f = froth::read_snapshot(path);
+  if (state.range(1)) {
+    froth::Froth g = renumbered(f);
+    // The same froth: valid (structure only: the exact checks take a minute at 1e6), and
+    // each bubble's area the same bits.
+    froth::ValidateOptions o;
+    o.exact = false;
+    if (!froth::validate(g, o).valid()) state.SkipWithError("renumbered froth is not valid");
+    for (int32_t b = 0; b < f.num_bubbles(); ++b)
+      if (froth::bubble_area(g, b) != froth::bubble_area(f, b)) {
+        state.SkipWithError("renumbered froth has other areas");
+        break;
+      }
+    f = std::move(g);
+  }
+  time_steps(state, std::move(f), threads_of(state.range(0)), 7);
+}
+
+// The snapshot's froth as it is, renumbered, and a generated froth of as many bubbles
+// (prepared() above), stepped in alternating blocks of 5 steps within one iteration (as
+// BM_ContactOverhead does: this VM's speed drifts by tens of percent), contact screen on.
+// Counters: ns per bubble-step of each, and the ratios to the generated froth.
+void BM_SnapshotAgainstGenerated(benchmark::State& state) {
+  const char* path = std::getenv("FROTH_BENCH_SNAPSHOT");
+  if (!path || !*path) {
+    state.SkipWithError("set FROTH_BENCH_SNAPSHOT to a snapshot");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  omp_set_num_threads(threads_of(state.range(0)));
+  constexpr int K = 3;
+  froth::Froth f[K] = {froth::read_snapshot(path), {}, {}};
+  f[1] = renumbered(f[0]);
+  f[2] = prepared(f[0].num_bubbles());
+  froth::ModelParams m;
+  froth::RateEvaluator eval[K] = {froth::RateEvaluator(m), froth::RateEvaluator(m), froth::RateEvaluator(m)};
+  froth::Rates r[K];
+  froth::ForwardEuler euler[K];
+  froth::ContactScreen screen[K];
+  froth::Contact c;
+  for (int i = 0; i < K; ++i) {
+    eval[i].set_envelope(&screen[i].envelope_center(), screen[i].envelope_width());
+    euler[i].set_motion(&screen[i].motion());
+    eval[i].evaluate(f[i], r[i]);
+    screen[i].update(f[i], eval[i], c);
+  }
+  double t[K] = {};
+  int64_t steps = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < K; ++i) {
+      const auto a = std::chrono::steady_clock::now();
+      for (int k = 0; k < 5; ++k) {
+        eval[i].evaluate(f[i], r[i]);
+        screen[i].update(f[i], eval[i], c);
+        euler[i].advance(f[i], r[i], eval[i], 0.01);
+      }
+      t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    }
+    steps += 5;
+  }
+  const char* names[K] = {"snapshot_ns", "renumbered_ns", "generated_ns"};
+  for (int i = 0; i < K; ++i)
+    state.counters[names[i]] = t[i] * 1e9 / (static_cast<double>(steps) * static_cast<double>(f[i].num_bubbles()));
+  state.counters["snapshot_over_generated"] = state.counters["snapshot_ns"] / state.counters["generated_ns"];
+  state.counters["renumbered_over_generated"] = state.counters["renumbered_ns"] / state.counters["generated_ns"];
 }
 
 }  // namespace
 
-BENCHMARK(BM_EulerStepOnSnapshot)->Arg(1)->Arg(0)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SnapshotAgainstGenerated)->Arg(0)->Arg(1)->ArgName("threads")->UseRealTime()->MinTime(20.0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EulerStepOnSnapshot)
+    ->ArgsProduct({{1, 0}, {0, 1}})
+    ->ArgNames({"threads", "renumbered"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ContactOverhead)->Arg(1'000)->Arg(10'000)->Arg(100'000)->ArgName("bubbles")->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_EulerStepWithContacts)
     ->ArgsProduct({{1'000, 10'000, 100'000, 1'000'000}, {1, 0}, {7}})
