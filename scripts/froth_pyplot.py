@@ -14,3 +14,15 @@ def pyplot(script):
               file=sys.stderr)
         sys.exit(3)
     return plt
+
+
+STYLES = {"euler": "o-", "heun": "s-", "adaptive": "^-", "multirate": "D-"}
+
+
+def method_style(method, level):
+    """The line style and legend label of a method at a model level: one marker per method,
+    dashed for a level other than the full (dynamic) model."""
+    style = STYLES.get(method, "o-")
+    if level != "dynamic":
+        style = style[0] + "--"
+    return style, (method if level == "dynamic" else f"{method}, {level}")

@@ -12,7 +12,7 @@ import csv
 import math
 import sys
 
-from froth_pyplot import pyplot
+from froth_pyplot import method_style, pyplot
 
 plt = pyplot("plot_ensemble.py")
 import matplotlib.ticker
@@ -40,7 +40,6 @@ def main():
     cols = 4
     nrows = (len(observables) + cols - 1) // cols
     fig, axes = plt.subplots(nrows, cols, figsize=(16, 4.0 * nrows), dpi=80, squeeze=False)
-    styles = {"euler": "o-", "heun": "s-", "adaptive": "^-", "multirate": "D-"}
     samples = rows[0]["samples"]
     for k, obs in enumerate(observables):
         ax = axes[k // cols][k % cols]
@@ -60,10 +59,7 @@ def main():
             group.sort(key=lambda r: num(r["setting"]))
             ok = [r for r in group if r["finished"] == r["samples"] and math.isfinite(num(r["error"]))]
             bad = [r for r in group if r not in ok]
-            style = styles.get(method, "o-")
-            if level != "dynamic":
-                style = style[0] + "--"
-            tag = method if level == "dynamic" else f"{method}, {level}"
+            style, tag = method_style(method, level)
             line = None
             if ok:
                 x = [num(r["cpu_s"]) for r in ok]

@@ -9,7 +9,7 @@ import csv
 import math
 import sys
 
-from froth_pyplot import pyplot
+from froth_pyplot import method_style, pyplot
 
 plt = pyplot("plot_precision.py")
 
@@ -24,7 +24,6 @@ def main():
     for r in rows:
         series.setdefault((r["method"], r["level"]), []).append(r)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), dpi=90)
-    styles = {"euler": "o-", "heun": "s-", "adaptive": "^-", "multirate": "D-"}
     for k, (name, label) in enumerate([("position_error", "largest vertex position error"),
                                        ("area_error", "largest relative bubble area error")]):
         ax = axes[k]
@@ -33,10 +32,7 @@ def main():
         for (method, level), rs in series.items():
             ok = [r for r in rs if r["status"] == "ok" and float(r[name]) > 0]
             bad = [r for r in rs if r["status"] != "ok"]
-            style = styles.get(method, "o-")
-            if level != "dynamic":
-                style = style[0] + "--"
-            tag = method if level == "dynamic" else f"{method}, {level}"
+            style, tag = method_style(method, level)
             line = None
             if ok:
                 line, = ax.plot([float(r["cpu_s"]) for r in ok], [float(r[name]) for r in ok], style,

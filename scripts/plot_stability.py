@@ -9,7 +9,7 @@ import csv
 import math
 import sys
 
-from froth_pyplot import pyplot
+from froth_pyplot import STYLES, pyplot
 
 plt = pyplot("plot_stability.py")
 
@@ -19,7 +19,6 @@ def main():
         sys.exit(__doc__)
     rows = list(csv.DictReader(open(sys.argv[1])))
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), dpi=90)
-    styles = {"euler": "o-", "heun": "s-", "multirate": "D-", "adaptive": "^-"}
     for method in ["euler", "heun", "multirate", "adaptive"]:
         rs = [r for r in rows if r["method"] == method]
         ax = axes[1] if method == "adaptive" else axes[0]
@@ -27,7 +26,7 @@ def main():
                if r["edge"] not in ("nan", "") and not math.isnan(float(r["edge"]))]
         if not pts:
             continue
-        line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], styles[method], label=method)
+        line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], STYLES[method], label=method)
         ax.set_ylim(top=max(ax.get_ylim()[1], 3 * max(p[1] for p in pts)))
         for rc, edge, fail in pts:
             if fail in ("nan", "") or math.isnan(float(fail)):

@@ -185,19 +185,24 @@ froth::Froth renumbered(const froth::Froth& f) {
   return g;
 }
 
+// FROTH_BENCH_SNAPSHOT, or null after marking the benchmark skipped.
+const char* snapshot_path(benchmark::State& state) {
+  const char* path = std::getenv("FROTH_BENCH_SNAPSHOT");
+  if (path && *path) return path;
+  state.SkipWithError("set FROTH_BENCH_SNAPSHOT to a snapshot");
+  for (auto _ : state) {
+  }
+  return nullptr;
+}
+
 // The step as a run has it (contact screen on, parts 7) on the froth of a snapshot named by
 // FROTH_BENCH_SNAPSHOT (a run's final.h5 or checkpoint.h5), against BM_EulerStepWithContacts
 // on a generated froth of the same size: what the run's own froth costs (its numbering after
 // many processes, its films); renumbered:1 the same froth numbered as a generated one is
 // (renumbered() above), to tell the numbering from the shapes. Skipped without the variable.
 void BM_EulerStepOnSnapshot(benchmark::State& state) {
-  const char* path = std::getenv("FROTH_BENCH_SNAPSHOT");
-  if (!path || !*path) {
-    state.SkipWithError("set FROTH_BENCH_SNAPSHOT to a snapshot");
-    for (auto _ : state) {
-    }
-    return;
-  }
+  const char* path = snapshot_path(state);
+  if (!path) return;
   froth::Froth f = froth::read_snapshot(path);
   if (state.range(1)) {
     froth::Froth g = renumbered(f);
@@ -221,13 +226,8 @@ void BM_EulerStepOnSnapshot(benchmark::State& state) {
 // BM_ContactOverhead does: this VM's speed drifts by tens of percent), contact screen on.
 // Counters: ns per bubble-step of each, and the ratios to the generated froth.
 void BM_SnapshotAgainstGenerated(benchmark::State& state) {
-  const char* path = std::getenv("FROTH_BENCH_SNAPSHOT");
-  if (!path || !*path) {
-    state.SkipWithError("set FROTH_BENCH_SNAPSHOT to a snapshot");
-    for (auto _ : state) {
-    }
-    return;
-  }
+  const char* path = snapshot_path(state);
+  if (!path) return;
   omp_set_num_threads(threads_of(state.range(0)));
   constexpr int K = 3;
   froth::Froth f[K] = {froth::read_snapshot(path), {}, {}};
