@@ -24,6 +24,7 @@
 
 #include "app/cli.hpp"
 #include "app/run_files.hpp"
+#include "analysis/estimators.hpp"
 #include "app/scene.hpp"
 #include "dynamics/run/run.hpp"
 #include "geometry/errors.hpp"
@@ -258,23 +259,13 @@ double sample_observable(const fs::path& sd, int i) {
   return t2 > 0.0 ? summary_number(sd, "t2_3") / t2 : NAN;
 }
 
-struct MeanSe {
-  double mean = NAN, se = NAN;
-  int n = 0;
-};
-MeanSe mean_se(const std::vector<double>& x) {
-  MeanSe m;
-  double s = 0.0;
-  for (double v : x)
-    if (std::isfinite(v)) s += v, ++m.n;
-  if (m.n == 0) return m;
-  m.mean = s / m.n;
-  if (m.n < 2) return m;
-  double q = 0.0;
-  for (double v : x)
-    if (std::isfinite(v)) q += (v - m.mean) * (v - m.mean);
-  m.se = std::sqrt(q / (m.n - 1) / m.n);
-  return m;
+// The ensemble mean and its standard error (analysis/estimators.hpp) of the values that are
+// there: a sample that did not finish, or a share with no T2 in it, is NaN and left out.
+Estimate mean_error_of_finite(const std::vector<double>& x) {
+  std::vector<double> v;
+  for (double d : x)
+    if (std::isfinite(d)) v.push_back(d);
+  return mean_error(v);
 }
 
 int ensemble_bench(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
@@ -331,7 +322,6 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
   std::ofstream table(csv.string() + ".tmp");
   table << "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio\n";
   std::vector<std::vector<double>> ref(kObservables);
-  std::vector<bool> ref_ok(static_cast<size_t>(samples), false);
   std::printf("\n%-28s %8s %9s %7s", "case", "finished", "cpu_s", "speedup");
   for (const char* n : kObservableNames) std::printf(" %9.9s", n);
   std::printf("  (error / noise floor)\n");
@@ -345,30 +335,29 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
       const fs::path sd = dir / c.dir() / sample_name(k);
       if (run_status(sd) != "finished") continue;
       ++finished;
-      if (ci == 0) ref_ok[static_cast<size_t>(k)] = true;
       cpu.push_back(summary_number(sd, "cpu_s"));
       for (int i = 0; i < kObservables; ++i) x[i][static_cast<size_t>(k)] = sample_observable(sd, i);
     }
     if (ci == 0) ref = x;
-    const MeanSe cs = mean_se(cpu);
-    if (ci == 0) ref_cpu = cs.mean;
-    std::printf("%-28s %5d/%-2lld %9.1f %7.2f", c.label().c_str(), finished, static_cast<long long>(samples), cs.mean,
-                ref_cpu / cs.mean);
+    const Estimate cs = mean_error_of_finite(cpu);
+    if (ci == 0) ref_cpu = cs.value;
+    std::printf("%-28s %5d/%-2lld %9.1f %7.2f", c.label().c_str(), finished, static_cast<long long>(samples), cs.value,
+                ref_cpu / cs.value);
     std::string outside;
     for (int i = 0; i < kObservables; ++i) {
-      const MeanSe m = mean_se(x[i]);
-      std::vector<double> d;
-      for (int64_t k = 0; k < samples; ++k)
-        if (ref_ok[static_cast<size_t>(k)]) d.push_back(x[i][static_cast<size_t>(k)] - ref[i][static_cast<size_t>(k)]);
-      const MeanSe e = mean_se(d);
-      const double floor = mean_se(ref[i]).se;
-      const double ratio = std::fabs(e.mean) / floor;
+      const Estimate m = mean_error_of_finite(x[i]);
+      // Paired by seed: a seed that did not finish in either is NaN here and left out.
+      std::vector<double> d(static_cast<size_t>(samples));
+      for (size_t k = 0; k < d.size(); ++k) d[k] = x[i][k] - ref[i][k];
+      const Estimate e = mean_error_of_finite(d);
+      const double floor = mean_error_of_finite(ref[i]).error;
+      const double ratio = std::fabs(e.value) / floor;
       if (!(ratio <= 1.0) && ci > 0 && finished == samples) outside += std::string(outside.empty() ? "" : ", ") + kObservableNames[i];
       char line[512];
       std::snprintf(line, sizeof line, "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                     c.label().c_str(), c.method.c_str(), c.level.c_str(), c.setting.c_str(),
-                    static_cast<long long>(samples), finished, cs.mean, cs.se, kObservableNames[i], m.mean, m.se,
-                    e.mean, e.se, floor, ratio);
+                    static_cast<long long>(samples), finished, cs.value, cs.error, kObservableNames[i], m.value, m.error,
+                    e.value, e.error, floor, ratio);
       table << line;
       std::printf(" %9.2f", ratio);
     }

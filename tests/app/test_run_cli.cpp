@@ -48,6 +48,13 @@ Result command(const char* sub, const std::string& args, const ScratchDir& dir) 
 
 Result run(const std::string& args, const ScratchDir& dir) { return command("run", args, dir); }
 
+// The number after "key": in a summary.json (NaN if there is none).
+double summary_value(const std::string& json, const std::string& key) {
+  const size_t a = json.find("\"" + key + "\": ");
+  if (a == std::string::npos) return NAN;
+  return std::strtod(json.c_str() + a + key.size() + 4, nullptr);
+}
+
 // Starts froth in the background; returns its pid.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> all = {FROTH_EXE};
@@ -374,10 +381,7 @@ TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
     fs::remove(ckpt);
     froth::write_snapshot(good, ckpt);
     ASSERT_EQ(run("--resume " + dir.file("out") + " --set stop.t_tilde=4", dir).status, 0);
-    const std::string summary = slurp(dir.file("out/summary.json"));
-    const size_t at = summary.find("\"cpu_s\": ");
-    ASSERT_NE(at, std::string::npos);
-    EXPECT_GT(std::strtod(summary.c_str() + at + 9, nullptr), cpu_before);
+    EXPECT_GT(summary_value(slurp(dir.file("out/summary.json")), "cpu_s"), cpu_before);
   }
 }
 
@@ -849,17 +853,6 @@ TEST(BenchCli, TheStabilityMapFollowsRcForEulerAndNotForMultirate) {
     EXPECT_GE(edge["multirate"][rc], 16.0 * edge["euler"][rc]) << rc;
   }
 }
-
-namespace {
-
-// The number after "key": in a summary.json.
-double summary_value(const std::string& json, const std::string& key) {
-  const size_t a = json.find("\"" + key + "\": ");
-  if (a == std::string::npos) return NAN;
-  return std::strtod(json.c_str() + a + key.size() + 4, nullptr);
-}
-
-}  // namespace
 
 TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) {
   // Three samples of 60 random bubbles of mean area 50 at D = 1 to t~ = 40 (over ten T2s
