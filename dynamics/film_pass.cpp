@@ -89,8 +89,6 @@ HWY_INLINE void series(D d, V u, V& length, V& area) {
 
 Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   const hn::ScalableTag<double> d;
-  const hn::Rebind<int32_t, decltype(d)> di32;
-  const hn::Rebind<int64_t, decltype(d)> di64;
   const hn::Rebind<float, decltype(d)> df32;
   using V = hn::Vec<decltype(d)>;
   constexpr int32_t kMax = 16;
@@ -106,7 +104,7 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5), quarter = hn::Set(d, 0.25);
   const V rc = hn::Set(d, in.rc), width = hn::Set(d, in.env_width), series_u = hn::Set(d, kArcSeriesU);
   HWY_ALIGN double w0buf[4 * kMax], w1buf[4 * kMax], t0buf[2 * kMax], t1buf[2 * kMax];
-  HWY_ALIGN double bx[kMax], bl[kMax], ba[kMax];
+  HWY_ALIGN double bx[kMax], bl[kMax], ba[kMax], bcx[kMax], bcy[kMax];
   // The arrays in locals: the stores below could alias `in` as far as the compiler knows.
   const double* HWY_RESTRICT X = in.x;
   const double* HWY_RESTRICT Y = in.y;
@@ -121,11 +119,14 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   double total = 0.0;  // arc lengths in film order, as the scalar code adds them
   int32_t e = e0;
   for (; e + N <= e1; e += N) {
-    hn::Vec<decltype(di32)> ia, ib;
-    hn::LoadInterleaved2(di32, origin + 2 * e, ia, ib);
-    const auto a = hn::PromoteTo(di64, ia), b = hn::PromoteTo(di64, ib);
-    V cx = hn::GatherIndex(d, X, b) - hn::GatherIndex(d, X, a);
-    V cy = hn::GatherIndex(d, Y, b) - hn::GatherIndex(d, Y, a);
+    // The chords from scalar loads: the four gathers (AVX-512 here) they replace measured
+    // 4-11% slower for the whole step, on one thread and two, 1e3 to 1e6 bubbles.
+    for (int32_t i = 0; i < N; ++i) {
+      const int32_t a = origin[2 * (e + i)], b = origin[2 * (e + i) + 1];
+      bcx[i] = X[b] - X[a];
+      bcy[i] = Y[b] - Y[a];
+    }
+    V cx = hn::Load(d, bcx), cy = hn::Load(d, bcy);
     cx = hn::IfThenElse(cx > hLx, cx - Lx, hn::IfThenElse(cx < mhLx, cx + Lx, cx));
     cy = hn::IfThenElse(cy > hLy, cy - Ly, hn::IfThenElse(cy < mhLy, cy + Ly, cy));
     const V dd = hn::Sqrt(cx * cx + cy * cy);
