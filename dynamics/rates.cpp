@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "dynamics/film_pass.hpp"
@@ -99,6 +100,7 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
   const int32_t b_end = std::min(f.num_bubbles(), (blk + 1) * kSumBlock);
   double total_area = 0.0, total_gas = 0.0;
   BubbleCounts c;
+  c.unrecorded_min = std::numeric_limits<double>::infinity();
   for (int32_t bub = blk * kSumBlock; bub < b_end; ++bub) {
     const int32_t lo = offset_[bub], n = len_[bub], hi = lo + n;
     double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
@@ -124,6 +126,7 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
     bubble_flag_[bub] = flag;
     c.small += (flag & kSmall) != 0;
     c.ell += (A < ell2 && recorded[bub] == 0);
+    if (recorded[bub] == 0) c.unrecorded_min = std::min(c.unrecorded_min, A);
     c.bad += (flag & (kBadArea | kNotFinite)) != 0;
     total_area += A;
     total_gas += N;
@@ -494,6 +497,15 @@ std::string RateEvaluator::compare(const RateEvaluator& o, const Rates& mine, co
       bits(total_length()) != bits(o.total_length()))
     return "totals";
   if (bits(max_speed()) != bits(o.max_speed())) return "maximum speed";
+  // What the block scans read (short_films, small_bubbles, unrecorded_below).
+  if (film_counts_.size() != o.film_counts_.size() || bubble_counts_.size() != o.bubble_counts_.size())
+    return "block counts";
+  for (size_t blk = 0; blk < film_counts_.size(); ++blk)
+    if (film_counts_[blk].short_films != o.film_counts_[blk].short_films) return "block counts of short films";
+  for (size_t blk = 0; blk < bubble_counts_.size(); ++blk)
+    if (bubble_counts_[blk].small != o.bubble_counts_[blk].small ||
+        bits(bubble_counts_[blk].unrecorded_min) != bits(o.bubble_counts_[blk].unrecorded_min))
+      return "block counts of small bubbles or unrecorded areas";
   return "";
 }
 
@@ -506,11 +518,44 @@ std::vector<int32_t> scan(const std::vector<uint8_t>& flags, uint8_t mask) {
   return out;
 }
 
+// The flagged elements of the blocks of kSumBlock that `in_block` names.
+template <class InBlock>
+std::vector<int32_t> scan_blocks(const std::vector<uint8_t>& flags, uint8_t mask, int32_t block, size_t blocks,
+                                 InBlock in_block) {
+  std::vector<int32_t> out;
+  const int32_t n = static_cast<int32_t>(flags.size());
+  for (size_t blk = 0; blk < blocks; ++blk) {
+    if (!in_block(blk)) continue;
+    const int32_t end = std::min(n, static_cast<int32_t>(blk + 1) * block);
+    for (int32_t i = static_cast<int32_t>(blk) * block; i < end; ++i)
+      if (flags[i] & mask) out.push_back(i);
+  }
+  return out;
+}
+
 }  // namespace
 
-std::vector<int32_t> RateEvaluator::short_films() const { return scan(film_flag_, kShort); }
+std::vector<int32_t> RateEvaluator::short_films() const {
+  return scan_blocks(film_flag_, kShort, kSumBlock, film_counts_.size(),
+                     [&](size_t blk) { return film_counts_[blk].short_films > 0; });
+}
+std::vector<int32_t> RateEvaluator::small_bubbles() const {
+  return scan_blocks(bubble_flag_, kSmall, kSumBlock, bubble_counts_.size(),
+                     [&](size_t blk) { return bubble_counts_[blk].small > 0; });
+}
+std::vector<int32_t> RateEvaluator::unrecorded_below(const Froth& f, double ell2) const {
+  std::vector<int32_t> out;
+  const int32_t F = std::min(f.num_bubbles(), static_cast<int32_t>(area_.size()));
+  for (size_t blk = 0; blk < bubble_counts_.size(); ++blk) {
+    if (!(bubble_counts_[blk].unrecorded_min < ell2)) continue;
+    const int32_t end = std::min(F, static_cast<int32_t>(blk + 1) * kSumBlock);
+    for (int32_t b = static_cast<int32_t>(blk) * kSumBlock; b < end; ++b)
+      if (f.bubble_sides_at_ell[b] == 0 && area_[b] < ell2) out.push_back(b);
+  }
+  return out;
+}
+
 std::vector<int32_t> RateEvaluator::envelope_films() const { return scan(film_flag_, kEnvelope); }
-std::vector<int32_t> RateEvaluator::small_bubbles() const { return scan(bubble_flag_, kSmall); }
 std::vector<int32_t> RateEvaluator::failing_films() const {
   return scan(film_flag_, kBeyond | kNotFinite);
 }

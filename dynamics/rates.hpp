@@ -112,9 +112,17 @@ class RateEvaluator {
   // Tests and audits: "" if this evaluation (rates `mine`) gives what `other` (rates
   // `theirs`) gives, bit for bit, in everything update() promises; else what differs.
   std::string compare(const RateEvaluator& other, const Rates& mine, const Rates& theirs) const;
-  // Elements behind the flags (scanned only when asked for, which is rare).
+  // Elements behind the flags, scanned when asked for. Short films and small bubbles are
+  // asked for at every process and every step that has one (most steps of a large froth), so
+  // those two lists scan only the blocks whose counts are non-zero.
   std::vector<int32_t> short_films() const;
   std::vector<int32_t> small_bubbles() const;
+  // Bubbles with an area below ell2 whose side number at ell^2 is not recorded yet
+  // (bubble_sides_at_ell == 0), in index order; after processes, when the count is not kept.
+  // Scans only the blocks whose smallest such area (of their last evaluation) is below ell2:
+  // recording a side number only raises that smallest area, and every other change to it
+  // (an area, a compaction move) re-evaluates the block.
+  std::vector<int32_t> unrecorded_below(const Froth& f, double ell2) const;
   std::vector<int32_t> envelope_films() const;
   std::vector<int32_t> failing_films() const;    // beyond a semicircle, or not finite
   std::vector<int32_t> failing_bubbles() const;  // bad area or gas
@@ -182,6 +190,7 @@ class RateEvaluator {
   };
   struct BubbleCounts {
     int64_t small = 0, bad = 0, ell = 0;
+    double unrecorded_min = 0.0;  // the smallest area without a recorded side number (inf: none)
   };
   std::vector<FilmCounts> film_counts_;
   std::vector<BubbleCounts> bubble_counts_;

@@ -522,11 +522,8 @@ class Driver {
     if (p.validate_processes && !events.empty() && !check("after a topological process")) return false;
     // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
     // After processes the count is not kept (RateEvaluator::update): scan.
-    if (eval.flags().newly_below_ell > 0 || processed) {
-      const double ell2 = ell2_now();
-      for (int32_t b = 0; b < f.num_bubbles(); ++b)
-        if (f.bubble_sides_at_ell[b] == 0 && eval.area()[b] < ell2) f.bubble_sides_at_ell[b] = eval.sides()[b];
-    }
+    if (eval.flags().newly_below_ell > 0 || processed)
+      for (int32_t b : eval.unrecorded_below(f, ell2_now())) f.bubble_sides_at_ell[b] = eval.sides()[b];
     return true;
   }
 

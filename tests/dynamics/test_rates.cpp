@@ -166,3 +166,43 @@ TEST(Rates, LocalUpdateAfterProcessesGivesTheBitsOfAFullEvaluation) {
   omp_set_num_threads(threads);
 #endif
 }
+
+TEST(Rates, BlockScansListWhatAScanOfEveryElementLists) {
+  // short_films, small_bubbles and unrecorded_below scan only the blocks of 256 whose counts
+  // (or smallest unrecorded area) say they hold one. Against the definitions applied to every
+  // film and bubble, on a froth of 2000 bubbles (24 film blocks, 8 bubble blocks) with rc
+  // large enough that a few percent of films and bubbles trigger; then again after side
+  // numbers are recorded for half of the bubbles below ell^2 (which leaves the blocks'
+  // smallest areas low, so those blocks are scanned again and must still list only the rest).
+  Froth f = test::random_froth(2000, 11, 0, 1e3);
+  ModelParams m;
+  m.rc = 4.0;  // films of a random froth of mean area 1e3: a few percent below 4; 10 rc^2 = 160
+  RateEvaluator eval(m);
+  Rates r;
+  eval.evaluate(f, r);
+  std::vector<int32_t> shorts, smalls;
+  for (int32_t e = 0; e < f.num_films(); ++e)
+    if (norm(f.chord(2 * e)) < m.rc) shorts.push_back(e);
+  for (int32_t b = 0; b < f.num_bubbles(); ++b)
+    if (eval.area()[b] < 10.0 * m.rc * m.rc) smalls.push_back(b);
+  ASSERT_GT(shorts.size(), 20u);
+  ASSERT_GT(smalls.size(), 5u);
+  EXPECT_EQ(eval.short_films(), shorts);
+  EXPECT_EQ(eval.small_bubbles(), smalls);
+  const double ell2 = 400.0;
+  auto below = [&] {
+    std::vector<int32_t> out;
+    for (int32_t b = 0; b < f.num_bubbles(); ++b)
+      if (f.bubble_sides_at_ell[b] == 0 && eval.area()[b] < ell2) out.push_back(b);
+    return out;
+  };
+  const std::vector<int32_t> first = below();
+  ASSERT_GT(first.size(), 40u);
+  EXPECT_EQ(eval.unrecorded_below(f, ell2), first);
+  for (size_t i = 0; i < first.size(); i += 2) f.bubble_sides_at_ell[first[i]] = eval.sides()[first[i]];
+  EXPECT_EQ(eval.unrecorded_below(f, ell2), below());
+  EXPECT_EQ(below().size(), first.size() / 2);
+  // A threshold below every area lists nothing, and one above all lists every unrecorded one.
+  EXPECT_TRUE(eval.unrecorded_below(f, 0.0).empty());
+  EXPECT_EQ(eval.unrecorded_below(f, 1e30).size(), static_cast<size_t>(f.num_bubbles()) - (first.size() + 1) / 2);
+}
