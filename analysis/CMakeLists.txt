@@ -3,3 +3,6 @@
 add_library(froth_analysis structure.cpp estimators.cpp scaling.cpp)
 target_include_directories(froth_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(froth_analysis PUBLIC froth_geometry PRIVATE froth_warnings)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(froth_analysis PRIVATE OpenMP::OpenMP_CXX)
+endif()

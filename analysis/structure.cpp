@@ -76,28 +76,43 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
   if (F == 0) return out;
   const double mean_area = f.box.area() / F;
   out.ell2 = rc * std::sqrt(mean_area);
+  // Per bubble in parallel (a row of a froth of 1e6 bubbles took 1.6 s on one thread): side
+  // numbers first, then what each bubble adds (its area, neighbours, corners, rates); the
+  // sums by side number are then taken in bubble order and corner order on one thread, so
+  // they do not depend on the number of threads.
+  std::vector<int32_t> sides(F), first(F + 1);
+#pragma omp parallel for schedule(static)
+  for (int32_t b = 0; b < F; ++b) sides[b] = f.sides(b);
+  first[0] = 0;
+  for (int32_t b = 0; b < F; ++b) first[b + 1] = first[b] + sides[b];
+  std::vector<double> area(F), m(F), dadt(F), dtheta(first[F]);
+#pragma omp parallel for schedule(static)
+  for (int32_t b = 0; b < F; ++b) {
+    area[b] = bubble_area(f, b);
+    double neighbours = 0.0;
+    int32_t h = f.bubble_he[b], k = first[b];
+    do {
+      neighbours += sides[f.he_bubble[h ^ 1]];
+      dtheta[k++] = corner_angle(f, h) - 2.0 * std::numbers::pi / 3.0;
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+    m[b] = neighbours / sides[b];
+    dadt[b] = area_rate(f, r, b);
+  }
   struct Sum {
     int64_t count = 0, corners = 0, below = 0;
     double area = 0, m = 0, dtheta = 0, dadt = 0, dndt = 0;
   };
   std::map<int, Sum> by_n;
   for (int32_t b = 0; b < F; ++b) {
-    const int n = f.sides(b);
-    Sum& s = by_n[n];
+    Sum& s = by_n[sides[b]];
     ++s.count;
-    const double A = bubble_area(f, b);
-    s.area += A;
-    s.below += A < out.ell2;
-    double neighbours = 0.0;
-    int32_t h = f.bubble_he[b];
-    do {
-      neighbours += f.sides(f.he_bubble[h ^ 1]);
-      s.dtheta += corner_angle(f, h) - 2.0 * std::numbers::pi / 3.0;
-      ++s.corners;
-      h = f.he_next[h];
-    } while (h != f.bubble_he[b]);
-    s.m += neighbours / n;
-    s.dadt += area_rate(f, r, b);
+    s.area += area[b];
+    s.below += area[b] < out.ell2;
+    for (int32_t k = first[b]; k < first[b + 1]; ++k) s.dtheta += dtheta[k];
+    s.corners += sides[b];
+    s.m += m[b];
+    s.dadt += dadt[b];
     s.dndt += r.dgas[b];
   }
   for (const auto& [n, s] : by_n) {
