@@ -1,9 +1,13 @@
 // Observables by side number (analysis/structure.hpp) on froths with known answers.
 #include <gtest/gtest.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/structure.hpp"
@@ -166,6 +170,66 @@ TEST(Structure, GasRatesObeyTheTurningAngleIdentityAtLaplaceCurvatures) {
   for (const SideClass& c : s.classes) {
     EXPECT_NEAR(c.dndt, c.dndt_angle, 1e-9) << c.n;
     EXPECT_DOUBLE_EQ(c.dndt_von_neumann, m.D * m.sigma * (kPi / 3.0) * (c.n - 6));
+  }
+}
+
+TEST(Structure, ByBubbleInParallelSummedInBubbleOrder) {
+  // measure_structure works per bubble in parallel and sums by side number on one thread, in
+  // bubble and corner order: the same bits on one thread and two, and the bits of sums taken
+  // bubble by bubble, corner by corner, as written here.
+  Froth f = test::random_froth(3000, 23);
+  fill_gas(f, 1.0);
+  ModelParams m;
+  RateEvaluator eval(m);
+  Rates r;
+  eval.evaluate(f, r);
+  ForwardEuler euler;
+  euler.advance(f, r, eval, 0.01);  // curved films, moving vertices
+  eval.evaluate(f, r);
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Structure one = measure_structure(f, view(r), m.sigma, m.D, m.rc);
+  omp_set_num_threads(2);
+  const Structure two = measure_structure(f, view(r), m.sigma, m.D, m.rc);
+  omp_set_num_threads(threads);
+#else
+  const Structure one = measure_structure(f, view(r), m.sigma, m.D, m.rc);
+  const Structure two = one;
+#endif
+  ASSERT_EQ(one.classes.size(), two.classes.size());
+  for (size_t i = 0; i < one.classes.size(); ++i) {
+    const SideClass &a = one.classes[i], &b = two.classes[i];
+    EXPECT_EQ(a.count, b.count);
+    for (auto [x, y] : {std::pair{a.area_ratio, b.area_ratio}, {a.aboav_m, b.aboav_m}, {a.dtheta, b.dtheta},
+                        {a.dadt, b.dadt}, {a.dndt, b.dndt}})
+      EXPECT_EQ(x, y) << "n = " << a.n;
+  }
+  for (int n : {5, 6, 7}) {
+    int64_t count = 0, corners = 0;
+    double area = 0.0, aboav = 0.0, dtheta = 0.0, dadt = 0.0;
+    for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+      if (f.sides(b) != n) continue;
+      ++count;
+      area += bubble_area(f, b);
+      double neighbours = 0.0;
+      int32_t h = f.bubble_he[b];
+      do {
+        neighbours += f.sides(f.he_bubble[h ^ 1]);
+        dtheta += corner_angle(f, h) - 2.0 * kPi / 3.0;
+        ++corners;
+        h = f.he_next[h];
+      } while (h != f.bubble_he[b]);
+      aboav += neighbours / n;
+      dadt += area_rate(f, view(r), b);
+    }
+    const SideClass* c = of(one, n);
+    ASSERT_NE(c, nullptr);
+    EXPECT_EQ(c->count, count);
+    EXPECT_EQ(c->area_ratio, area / static_cast<double>(count) / (f.box.area() / f.num_bubbles()));
+    EXPECT_EQ(c->aboav_m, aboav / static_cast<double>(count));
+    EXPECT_EQ(c->dtheta, dtheta / static_cast<double>(corners));
+    EXPECT_EQ(c->dadt, dadt / static_cast<double>(count));
   }
 }
 
