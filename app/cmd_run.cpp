@@ -318,7 +318,8 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
     o << "  \"" << kCounterNames[i] << "\": " << r.last.counts.n[i] << ",\n";
   o << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"after_processes\": "
     << r.contact_local_checks << ", \"bubbles\": "
-    << r.contact_bubble_checks << ", \"exact_pairs\": " << r.contact_exact_tests << "},\n";
+    << r.contact_bubble_checks << ", \"exact_pairs\": " << r.contact_exact_tests
+    << ", \"steps_taken_back\": " << r.contact_travel_taken_back << "},\n";
   o << "  \"stage_seconds\": {";
   for (int i = 0; i < RunResult::kStages; ++i)
     o << (i ? ", " : "") << '"' << kStageNames[i] << "\": " << num(r.stage_seconds[i]);

@@ -29,6 +29,13 @@ void mean_rates(const Froth& f, const Rates& a, const Rates& b, Rates& mean) {
 
 }  // namespace
 
+VertexMotion* Integrator::sized_motion(int32_t V) const {
+  return motion_ && motion_->path.size() == static_cast<size_t>(V) &&
+                 motion_->block_over.size() == VertexMotion::blocks(V)
+             ? motion_
+             : nullptr;
+}
+
 StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, double dt) {
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
   if (r.kappa_rule == KappaRule::Laplace) {  // the Newton step, at the state of the step's start
@@ -47,17 +54,9 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
     f.x[v] = x;
     f.y[v] = y;
   };
-  VertexMotion* m = motion_ && motion_->path.size() == static_cast<size_t>(V) &&
-                            motion_->block_over.size() == VertexMotion::blocks(V)
-                        ? motion_
-                        : nullptr;
+  VertexMotion* m = sized_motion(V);
   int64_t over = 0;
-  // The path of one step, bounded by (|vx| + |vy|) dt >= |v| dt (no square root: it cost more
-  // than the screen's rechecks that the looser bound adds), rounded up: a few roundings of
-  // relative size 1e-16,
-  // and up to two of the coordinates themselves (the update and the wrap, each half an ulp of
-  // at most the box size, in both coordinates).
-  const double step = dt * (1.0 + 1e-14), rounding = 1e-15 * std::max(box.Lx, box.Ly);
+  const MotionStep ms(dt, box);
   maybe_parallel(F > 256, [&] {  // threads cost more than they save on small froths
     if (m) {
       double* path = m->path.data();
@@ -70,7 +69,7 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
         int64_t local = 0;
         for (int32_t v = blk * K; v < end; ++v) {
           move(v);
-          const double p = path[v] + step * (std::fabs(r.vx[v]) + std::fabs(r.vy[v])) + rounding;
+          const double p = path[v] + ms.travel(r.vx[v], r.vy[v]) + ms.rounding;
           path[v] = p;
           local += p > static_cast<double>(limit[v]);
         }
@@ -97,7 +96,25 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
   });
   if (m) m->over += over;
   // Every vertex moved by dt |v| <= dt max |v| (with a margin for the rounding of both).
-  return {true, 0.0, dt, dt, dt * eval.max_speed() * (1.0 + 1e-12) + rounding};
+  return {true, 0.0, dt, dt, dt * eval.max_speed() * (1.0 + 1e-12) + ms.rounding};
+}
+
+bool ForwardEuler::take_back_motion(const Froth& f, const Rates& r, double dt) {
+  const int32_t V = f.num_vertices();
+  VertexMotion* m = sized_motion(V);
+  if (!m) return false;
+  // advance() left p1 = (p0 + a) rounded, a = travel(v); p1 - a + slack >= p0 + (the distance
+  // between where step_back left the vertex and where it was before the step): the slack
+  // covers the three roundings of p0 + a, of the subtraction and of a (each at most an ulp,
+  // 2.2e-16 of |p1|, and of a) and the step back's own rounding of the coordinates (two
+  // roundings of at most the box size: within ms.rounding).
+  const MotionStep ms(dt, f.box);
+  for (int32_t v = 0; v < V; ++v) {
+    const double a = ms.travel(r.vx[v], r.vy[v]) + ms.rounding;
+    const double p1 = m->path[v];
+    m->path[v] = (p1 - a) + (1e-15 * (std::fabs(p1) + a) + 2.0 * ms.rounding);
+  }
+  return true;
 }
 
 void ForwardEuler::step_back(Froth& f, const Rates& r, double dt) {

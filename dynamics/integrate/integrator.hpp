@@ -61,6 +61,11 @@ class Integrator {
   // Takes the last advance back (a contact found in the state it made: the driver redoes the
   // step after a process on the state before). `start` and dt are what that advance was given.
   virtual void step_back(Froth& f, const Rates& start, double dt) = 0;
+  // After step_back: takes the travel the last advance added to the motion paths (set_motion)
+  // back out again, rounded up so that each path stays an upper bound of how far its vertex
+  // now is from where the screen last saw it. False (nothing changed) if this method cannot;
+  // the caller then counts the way back as travel instead (ContactScreen::add_motion).
+  virtual bool take_back_motion(const Froth& /*f*/, const Rates& /*start*/, double /*dt*/) { return false; }
   virtual std::string name() const = 0;
   // Order of accuracy in dt (for reports and convergence tests).
   virtual int order() const = 0;
@@ -73,6 +78,18 @@ class Integrator {
 
  protected:
   VertexMotion* motion_ = nullptr;
+  // motion_ if it fits a froth of V vertices, else null.
+  VertexMotion* sized_motion(int32_t V) const;
+  // The path of one Euler step of size dt, bounded by (|vx| + |vy|) dt >= |v| dt (no square
+  // root: it cost more than the screen's rechecks that the looser bound adds), rounded up: a
+  // few roundings of relative size 1e-16 (step), plus `rounding` for up to two of the
+  // coordinates themselves (the update and the wrap, each half an ulp of at most the box
+  // size, in both coordinates). A step adds travel() + rounding to a vertex's path.
+  struct MotionStep {
+    double step, rounding;
+    MotionStep(double dt, const Box& box) : step(dt * (1.0 + 1e-14)), rounding(1e-15 * std::max(box.Lx, box.Ly)) {}
+    double travel(double vx, double vy) const { return step * (std::fabs(vx) + std::fabs(vy)); }
+  };
 };
 
 // Forward Euler (the reference integrator of MODEL.md §3): all state from one evaluation.
@@ -84,6 +101,7 @@ class ForwardEuler final : public Integrator {
   // State minus dt times the rates (not bit for bit the state before: the paper's reference
   // runs were made this way, and changing it would change their trajectories at contacts).
   void step_back(Froth& f, const Rates& start, double dt) override;
+  bool take_back_motion(const Froth& f, const Rates& start, double dt) override;
   std::string name() const override { return "euler"; }
   int order() const override { return 1; }
 

@@ -230,6 +230,7 @@ void ContactScreen::mark_checked(const Froth& f, int32_t b) {
     ref_[h] = motion_.path[f.he_origin[h]];
     h = f.he_next[h];
   } while (h != f.bubble_he[b]);
+  checked_.push_back(b);
 }
 
 void ContactScreen::update_limits(const Froth& f, int32_t b) {
@@ -331,7 +332,39 @@ void ContactScreen::add_motion(const Froth& f, const std::vector<double>& x0, co
   }
 }
 
+bool ContactScreen::can_take_back(const Froth& f) const {
+  return local_update_ && stamp_ != 0 && stamp_ == f.topology.value() && sized_for(f);
+}
+
+void ContactScreen::took_step_back(const Froth& f, const std::vector<double>& x1, const std::vector<double>& y1) {
+  const int32_t V = f.num_vertices();
+  local_update_ = false;
+  if (x1.size() != static_cast<size_t>(V) || y1.size() != static_cast<size_t>(V)) {
+    stamp_ = 0;  // cannot happen from the driver; a full check is then the safe way
+    return;
+  }
+  ++stats_.travel_taken_back;
+  const double rounding = 1e-15 * std::max(f.box.Lx, f.box.Ly);
+  for (int32_t b : checked_) {
+    int32_t h = f.bubble_he[b];
+    do {
+      const int32_t v = f.he_origin[h];
+      const Vec2 d = f.box.min_image(f.pos(v) - Vec2{x1[v], y1[v]});
+      ref_[h] = std::min(ref_[h], motion_.path[v] - ((std::fabs(d.x) + std::fabs(d.y)) * (1.0 + 1e-14) + rounding));
+      h = f.he_next[h];
+    } while (h != f.bubble_he[b]);
+  }
+  for (int32_t b : checked_) update_limits(f, b);
+  checked_.clear();
+  for (int32_t v = 0; v < V; ++v)
+    if (motion_.path[v] > static_cast<double>(motion_.limit[v])) {
+      motion_.block_over[v / VertexMotion::kBlock] = 1;
+      ++motion_.over;
+    }
+}
+
 bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, Contact& c) {
+  local_update_ = false;
   if (stamp_ == 0) return false;  // a full check is due anyway
   if (changes.vertices.empty() && changes.moves.empty() && pending_.empty()) return false;
   for (const TopoChanges::Move& m : changes.moves) {
@@ -374,10 +407,13 @@ bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, 
 }
 
 bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c) {
+  checked_.clear();
+  local_update_ = false;
   if (stamp_ == 0 || stamp_ != f.topology.value() || !sized_for(f)) {
     pending_.clear();
     return full_check(f, c);
   }
+  local_update_ = true;
   todo_.clear();
   take_pending(f, nullptr);
   if (eval.flags().envelope > 0)

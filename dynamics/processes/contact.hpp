@@ -57,7 +57,9 @@
 // kept its vertices and films, so its budget still holds. Any other change of topology or
 // size, and invalidate(), make the next update check the whole froth. A contact found by an
 // update leaves the rest of that update's bubbles pending; the driver takes the step back
-// (add_motion: the way back counts as travel), handles the contact and calls
+// (with forward Euler the step's travel comes out of the paths again, and the bubbles that
+// update checked have their refs moved down by the way back: took_step_back; with the other
+// integrators the way back counts as travel: add_motion), handles the contact and calls
 // after_processes, which checks them with the bubbles around the contact's process.
 #pragma once
 
@@ -102,6 +104,7 @@ struct ContactStats {
   int64_t local_checks = 0;    // catching up after topological processes
   int64_t bubble_checks = 0;   // bubbles checked again because a budget or envelope ran out
   int64_t exact_tests = 0;     // pairs decided with exact predicates
+  int64_t travel_taken_back = 0;  // steps taken back whose travel left the paths (took_step_back)
 };
 
 class ContactScreen {
@@ -125,6 +128,16 @@ class ContactScreen {
   // the travel from (x0, y0) to their present positions to their paths, so that every
   // budget still holds.
   void add_motion(const Froth& f, const std::vector<double>& x0, const std::vector<double>& y0);
+  // The cheaper way for a step taken back right after the update that found its contact,
+  // when the integrator took the step's travel back out of the paths (take_back_motion): the
+  // paths then bound how far each vertex is from where it was before the step, which every
+  // budget from before the step allows. Only the bubbles that update checked again were
+  // checked after the step: their refs move down by the way back (x1, y1: where the vertices
+  // were after the step), their vertices' limits follow. can_take_back: that update was the
+  // last thing the screen did, and not a full check (a full check that finds a contact is
+  // done again at the next update anyway).
+  bool can_take_back(const Froth& f) const;
+  void took_step_back(const Froth& f, const std::vector<double>& x1, const std::vector<double>& y1);
 
   VertexMotion& motion() { return motion_; }
   // The films' x envelopes: |x - center[e]| <= envelope_width() (within [-1, 1]).
@@ -148,6 +161,8 @@ class ContactScreen {
 
   double width_;
   uint64_t stamp_ = 0;
+  std::vector<int32_t> checked_;  // bubbles checked since the last update() began
+  bool local_update_ = false;     // the last call was an update() without a full check
   std::vector<float> center_;      // per film, x envelope centre in the film's own orientation
   std::vector<double> budget_;     // per bubble
   std::vector<double> ref_;        // per half-edge: path of its origin when its bubble was checked

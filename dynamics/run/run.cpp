@@ -152,6 +152,7 @@ class Driver {
     result.contact_local_checks = screen.stats().local_checks;
     result.contact_bubble_checks = screen.stats().bubble_checks;
     result.contact_exact_tests = screen.stats().exact_tests;
+    result.contact_travel_taken_back = screen.stats().travel_taken_back;
     result.step = s.step;
     s.wall_s = wall_now();
     s.cpu_s = result.cpu_s = cpu_now();
@@ -334,7 +335,12 @@ class Driver {
     back_x = f.x;  // kept buffers: no allocation once sized
     back_y = f.y;
     integrator->step_back(f, prev, last_dt);
-    screen.add_motion(f, back_x, back_y);  // the way back is travel too: every budget holds
+    // The step's travel taken back out of the vertices' paths where the integrator can (its
+    // own bound, rounded up), else the way back counted as travel too: every budget holds.
+    if (p.contacts && screen.can_take_back(f) && integrator->take_back_motion(f, prev, last_dt))
+      screen.took_step_back(f, back_x, back_y);
+    else
+      screen.add_motion(f, back_x, back_y);
     --s.step;
     f.time = integrator->adaptive() ? t_before : static_cast<double>(s.step) * p.dt;
     s.t = f.time;

@@ -98,9 +98,10 @@ struct RunResult {
   double cpu_s = 0.0;  // CPU time of the whole run (all invocations, all threads)
   // The contact screen's work in this invocation (contact.hpp): whole-froth checks, local
   // catch-ups after processes, bubbles
-  // checked again, pairs decided with exact predicates.
+  // checked again, pairs decided with exact predicates, steps taken back whose travel was
+  // taken back out of the budgets.
   int64_t contact_full_checks = 0, contact_local_checks = 0, contact_bubble_checks = 0,
-          contact_exact_tests = 0;
+          contact_exact_tests = 0, contact_travel_taken_back = 0;
   // Where this invocation's wall time went, by stage of the driver (kStageNames): the rate
   // evaluation at the start of each step, the contact screen (with the contacts it found,
   // each a step taken back and a process), the topological processes (with the re-evaluation

@@ -317,8 +317,12 @@ void check_reproducer(const Reproducer& rep) {
     ContactLog log(d.origin);
     RunParams p = reproducer_run(true, rep.steps, true);  // full validation after every process
     p.validate_steps = 10;                                  // and every 10 steps
+    // A fresh screen checks the whole froth after every step as well: the running screen,
+    // which takes each contact's step and its travel back (took_step_back), misses nothing.
+    p.audit_contacts = true;
     const RunResult r = run(d.froth, m, p, s, log);
     EXPECT_EQ(r.end, RunEnd::Finished) << r.reason;
+    EXPECT_GT(r.contact_travel_taken_back, 0);  // the audit above covered the cheaper way back
     ASSERT_TRUE(validate(d.froth).valid());
     ASSERT_GE(log.events.size(), rep.expected.size());
     for (size_t i = 0; i < rep.expected.size(); ++i)
