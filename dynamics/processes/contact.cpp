@@ -350,7 +350,9 @@ void ContactScreen::took_step_back(const Froth& f, const std::vector<double>& x1
     do {
       const int32_t v = f.he_origin[h];
       const Vec2 d = f.box.min_image(f.pos(v) - Vec2{x1[v], y1[v]});
-      ref_[h] = std::min(ref_[h], motion_.path[v] - ((std::fabs(d.x) + std::fabs(d.y)) * (1.0 + 1e-14) + rounding));
+      // path - ref >= |d| (rounded up, also for the subtraction's rounding at large paths).
+      const double p = motion_.path[v];
+      ref_[h] = std::min(ref_[h], p - ((std::fabs(d.x) + std::fabs(d.y)) * (1.0 + 1e-14) + rounding + 1e-15 * std::fabs(p)));
       h = f.he_next[h];
     } while (h != f.bubble_he[b]);
   }
