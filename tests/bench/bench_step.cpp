@@ -266,8 +266,48 @@ void BM_SnapshotAgainstGenerated(benchmark::State& state) {
   state.counters["renumbered_over_generated"] = state.counters["renumbered_ns"] / state.counters["generated_ns"];
 }
 
+// Two threads against one (the goal: at least 1.7x at 1e5 and 1e6): two copies of
+// the same generated froth, one stepped on one thread and the other on all the machine's
+// threads, in alternating blocks of 5 steps within one process, because this VM's speed
+// drifts by tens of percent between runs (separate BM_EulerStep runs of one thread and two
+// minutes apart gave ratios from 1.3x to 2.4x). The plain step, as BM_EulerStep.
+void BM_ThreadScaling(benchmark::State& state) {
+  const int many = omp_get_num_procs();
+  constexpr int K = 2;
+  froth::Froth f[K] = {prepared(state.range(0)), {}};
+  f[1] = f[0];
+  froth::ModelParams m;
+  froth::RateEvaluator eval[K] = {froth::RateEvaluator(m), froth::RateEvaluator(m)};
+  froth::Rates r[K];
+  froth::ForwardEuler euler[K];
+  const int threads[K] = {1, many};
+  double t[K] = {};
+  int64_t steps = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < K; ++i) {
+      omp_set_num_threads(threads[i]);
+      const auto a = std::chrono::steady_clock::now();
+      for (int k = 0; k < 5; ++k) {
+        eval[i].evaluate(f[i], r[i]);
+        euler[i].advance(f[i], r[i], eval[i], 0.01);
+      }
+      t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    }
+    steps += 5;
+  }
+  const double per = 1e9 / (static_cast<double>(steps) * static_cast<double>(f[0].num_bubbles()));
+  state.counters["one_thread_ns"] = t[0] * per;
+  state.counters["all_threads_ns"] = t[1] * per;
+  state.counters["threads"] = many;
+  state.counters["speedup"] = t[0] / t[1];
+  // The trajectory does not depend on the thread count (rates.hpp): the two copies agree.
+  if (f[0].x != f[1].x || f[0].kappa != f[1].kappa || f[0].gas != f[1].gas)
+    state.SkipWithError("one thread and many stepped the froth differently");
+}
+
 }  // namespace
 
+BENCHMARK(BM_ThreadScaling)->Arg(100'000)->Arg(1'000'000)->ArgName("bubbles")->UseRealTime()->MinTime(10.0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SnapshotAgainstGenerated)->Arg(0)->Arg(1)->ArgName("threads")->UseRealTime()->MinTime(20.0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EulerStepOnSnapshot)
     ->ArgsProduct({{1, 0}, {0, 1}})
