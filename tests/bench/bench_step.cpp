@@ -5,8 +5,10 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <vector>
 
 #include "dynamics/film_pass.hpp"
 #include "dynamics/integrate/integrator.hpp"
@@ -88,6 +90,52 @@ void time_steps(benchmark::State& state, froth::Froth f, int threads, int parts)
 
 int threads_of(int64_t arg) { return arg == 0 ? omp_get_num_procs() : static_cast<int>(arg); }
 
+// One froth's stepping as runs have it (the contact screen on: contacts counted, not
+// handled) or the plain step.
+struct Stepper {
+  froth::RateEvaluator eval{froth::ModelParams{}};
+  froth::Rates r;
+  froth::ForwardEuler euler;
+  froth::ContactScreen screen;
+  froth::Contact c;
+  bool screened = false;
+  int64_t contacts = 0;
+  void start(const froth::Froth& f, bool with_screen) {
+    screened = with_screen;
+    if (screened) {
+      eval.set_envelope(&screen.envelope_center(), screen.envelope_width());
+      euler.set_motion(&screen.motion());
+    }
+    eval.evaluate(f, r);
+    if (screened) screen.update(f, eval, c);
+  }
+  void step(froth::Froth& f) {
+    eval.evaluate(f, r);
+    if (screened && screen.update(f, eval, c)) ++contacts;
+    euler.advance(f, r, eval, 0.01);
+  }
+};
+
+// Froths stepped in alternating blocks within each benchmark iteration, so that all see the
+// same machine (this VM's speed drifts by tens of percent over minutes): before each block
+// `before(i)`, then `block` calls of step(i). Returns each froth's seconds per step.
+template <class Before, class Step>
+std::vector<double> alternating_seconds(benchmark::State& state, int froths, int block, Before before, Step step) {
+  std::vector<double> t(froths, 0.0);
+  int64_t steps = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < froths; ++i) {
+      before(i);
+      const auto a = std::chrono::steady_clock::now();
+      for (int k = 0; k < block; ++k) step(i);
+      t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    }
+    steps += block;
+  }
+  for (double& x : t) x /= static_cast<double>(std::max<int64_t>(1, steps));
+  return t;
+}
+
 void step_benchmark(benchmark::State& state, int parts) {
   time_steps(state, prepared(state.range(0)), threads_of(state.range(1)), parts);
 }
@@ -110,41 +158,16 @@ void BM_EulerStepWithContacts(benchmark::State& state) {
 void BM_ContactOverhead(benchmark::State& state) {
   const int64_t n = state.range(0);
   omp_set_num_threads(1);
-  froth::Froth plain = prepared(n), screened = prepared(n);
-  froth::ModelParams m;
-  froth::RateEvaluator eval_p(m), eval_s(m);
-  froth::Rates r_p, r_s;
-  froth::ForwardEuler euler_p, euler_s;
-  froth::ContactScreen screen;
-  eval_s.set_envelope(&screen.envelope_center(), screen.envelope_width());
-  euler_s.set_motion(&screen.motion());
-  froth::Contact c;
-  eval_s.evaluate(screened, r_s);
-  screen.update(screened, eval_s, c);
-  using clock = std::chrono::steady_clock;
-  double t_plain = 0.0, t_screened = 0.0;
-  int64_t steps = 0;
-  for (auto _ : state) {
-    const auto a = clock::now();
-    for (int k = 0; k < 10; ++k) {
-      eval_p.evaluate(plain, r_p);
-      euler_p.advance(plain, r_p, eval_p, 0.01);
-    }
-    const auto b = clock::now();
-    for (int k = 0; k < 10; ++k) {
-      eval_s.evaluate(screened, r_s);
-      if (screen.update(screened, eval_s, c)) state.SkipWithError("contact in the benchmark froth");
-      euler_s.advance(screened, r_s, eval_s, 0.01);
-    }
-    const auto e = clock::now();
-    t_plain += std::chrono::duration<double>(b - a).count();
-    t_screened += std::chrono::duration<double>(e - b).count();
-    steps += 10;
-  }
-  const double per = 1e9 / (static_cast<double>(steps) * static_cast<double>(n));
-  state.counters["plain_ns"] = t_plain * per;
-  state.counters["screened_ns"] = t_screened * per;
-  state.counters["overhead_percent"] = 100.0 * (t_screened / t_plain - 1.0);
+  froth::Froth f[2] = {prepared(n), prepared(n)};
+  Stepper run[2];
+  run[0].start(f[0], false);
+  run[1].start(f[1], true);
+  const std::vector<double> t =
+      alternating_seconds(state, 2, 10, [](int) {}, [&](int i) { run[i].step(f[i]); });
+  if (run[1].contacts > 0) state.SkipWithError("contact in the benchmark froth");
+  state.counters["plain_ns"] = t[0] * 1e9 / static_cast<double>(n);
+  state.counters["screened_ns"] = t[1] * 1e9 / static_cast<double>(n);
+  state.counters["overhead_percent"] = 100.0 * (t[1] / t[0] - 1.0);
 }
 
 // The froth with its vertices and films numbered again in the order a walk of the bubble
@@ -233,37 +256,14 @@ void BM_SnapshotAgainstGenerated(benchmark::State& state) {
   froth::Froth f[K] = {froth::read_snapshot(path), {}, {}};
   f[1] = renumbered(f[0]);
   f[2] = prepared(f[0].num_bubbles());
-  froth::ModelParams m;
-  froth::RateEvaluator eval[K] = {froth::RateEvaluator(m), froth::RateEvaluator(m), froth::RateEvaluator(m)};
-  froth::Rates r[K];
-  froth::ForwardEuler euler[K];
-  froth::ContactScreen screen[K];
-  froth::Contact c;
-  for (int i = 0; i < K; ++i) {
-    eval[i].set_envelope(&screen[i].envelope_center(), screen[i].envelope_width());
-    euler[i].set_motion(&screen[i].motion());
-    eval[i].evaluate(f[i], r[i]);
-    screen[i].update(f[i], eval[i], c);
-  }
-  double t[K] = {};
-  int64_t steps = 0;
-  for (auto _ : state) {
-    for (int i = 0; i < K; ++i) {
-      const auto a = std::chrono::steady_clock::now();
-      for (int k = 0; k < 5; ++k) {
-        eval[i].evaluate(f[i], r[i]);
-        screen[i].update(f[i], eval[i], c);
-        euler[i].advance(f[i], r[i], eval[i], 0.01);
-      }
-      t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-    }
-    steps += 5;
-  }
+  Stepper run[K];
+  for (int i = 0; i < K; ++i) run[i].start(f[i], true);
+  const std::vector<double> t =
+      alternating_seconds(state, K, 5, [](int) {}, [&](int i) { run[i].step(f[i]); });
   const char* names[K] = {"snapshot_ns", "renumbered_ns", "generated_ns"};
-  for (int i = 0; i < K; ++i)
-    state.counters[names[i]] = t[i] * 1e9 / (static_cast<double>(steps) * static_cast<double>(f[i].num_bubbles()));
-  state.counters["snapshot_over_generated"] = state.counters["snapshot_ns"] / state.counters["generated_ns"];
-  state.counters["renumbered_over_generated"] = state.counters["renumbered_ns"] / state.counters["generated_ns"];
+  for (int i = 0; i < K; ++i) state.counters[names[i]] = t[i] * 1e9 / static_cast<double>(f[i].num_bubbles());
+  state.counters["snapshot_over_generated"] = t[0] / t[2];
+  state.counters["renumbered_over_generated"] = t[1] / t[2];
 }
 
 // Two threads against one (the goal: at least 1.7x at 1e5 and 1e6): two copies of
@@ -272,33 +272,17 @@ void BM_SnapshotAgainstGenerated(benchmark::State& state) {
 // drifts by tens of percent between runs (separate BM_EulerStep runs of one thread and two
 // minutes apart gave ratios from 1.3x to 2.4x). The plain step, as BM_EulerStep.
 void BM_ThreadScaling(benchmark::State& state) {
-  const int many = omp_get_num_procs();
-  constexpr int K = 2;
-  froth::Froth f[K] = {prepared(state.range(0)), {}};
+  const int threads[2] = {1, omp_get_num_procs()};
+  froth::Froth f[2] = {prepared(state.range(0)), {}};
   f[1] = f[0];
-  froth::ModelParams m;
-  froth::RateEvaluator eval[K] = {froth::RateEvaluator(m), froth::RateEvaluator(m)};
-  froth::Rates r[K];
-  froth::ForwardEuler euler[K];
-  const int threads[K] = {1, many};
-  double t[K] = {};
-  int64_t steps = 0;
-  for (auto _ : state) {
-    for (int i = 0; i < K; ++i) {
-      omp_set_num_threads(threads[i]);
-      const auto a = std::chrono::steady_clock::now();
-      for (int k = 0; k < 5; ++k) {
-        eval[i].evaluate(f[i], r[i]);
-        euler[i].advance(f[i], r[i], eval[i], 0.01);
-      }
-      t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-    }
-    steps += 5;
-  }
-  const double per = 1e9 / (static_cast<double>(steps) * static_cast<double>(f[0].num_bubbles()));
-  state.counters["one_thread_ns"] = t[0] * per;
-  state.counters["all_threads_ns"] = t[1] * per;
-  state.counters["threads"] = many;
+  Stepper run[2];
+  for (int i = 0; i < 2; ++i) run[i].start(f[i], false);
+  const std::vector<double> t = alternating_seconds(
+      state, 2, 5, [&](int i) { omp_set_num_threads(threads[i]); }, [&](int i) { run[i].step(f[i]); });
+  const double n = static_cast<double>(f[0].num_bubbles());
+  state.counters["one_thread_ns"] = t[0] * 1e9 / n;
+  state.counters["all_threads_ns"] = t[1] * 1e9 / n;
+  state.counters["threads"] = threads[1];
   state.counters["speedup"] = t[0] / t[1];
   // The trajectory does not depend on the thread count (rates.hpp): the two copies agree.
   if (f[0].x != f[1].x || f[0].kappa != f[1].kappa || f[0].gas != f[1].gas)
