@@ -46,14 +46,12 @@ void scalar_range(const Input& in, int32_t e0, int32_t e1, Result& res) {
     const ArcRatios ratio = arc_ratios(x);
     const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
     const double s = d * ratio.length, S = 0.25 * d * d * x * ratio.area;
-    double* w0 = in.walk + 4 * static_cast<int64_t>(in.at_he[2 * e]);
-    double* w1 = in.walk + 4 * static_cast<int64_t>(in.at_he[2 * e + 1]);
-    w0[0] = cx, w0[1] = cy, w0[2] = S, w0[3] = s;
-    w1[0] = -cx, w1[1] = -cy, w1[2] = -S, w1[3] = s;
-    double* t0 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e]);
-    double* t1 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e + 1]);
-    t0[0] = cosa * ux + x * uy, t0[1] = cosa * uy - x * ux;
-    t1[0] = -cosa * ux + x * uy, t1[1] = -cosa * uy - x * ux;
+    double* c = in.chord + 3 * static_cast<int64_t>(e);
+    c[0] = cx, c[1] = cy, c[2] = S;
+    in.length[e] = s;
+    double* t = in.tangent + 4 * static_cast<int64_t>(e);
+    t[0] = cosa * ux + x * uy, t[1] = cosa * uy - x * ux;
+    t[2] = -cosa * ux + x * uy, t[3] = -cosa * uy - x * ux;
     in.flag[e] = flag;
     res.short_films += (flag & kShort) != 0;
     res.beyond += (flag & kBeyond) != 0;
@@ -103,7 +101,6 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   const V mhLx = hn::Neg(hLx), mhLy = hn::Neg(hLy);
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5), quarter = hn::Set(d, 0.25);
   const V rc = hn::Set(d, in.rc), width = hn::Set(d, in.env_width), series_u = hn::Set(d, kArcSeriesU);
-  HWY_ALIGN double w0buf[4 * kMax], w1buf[4 * kMax], t0buf[2 * kMax], t1buf[2 * kMax];
   HWY_ALIGN double bx[kMax], bl[kMax], ba[kMax], bcx[kMax], bcy[kMax];
   // The arrays in locals: the stores below could alias `in` as far as the compiler knows.
   const double* HWY_RESTRICT X = in.x;
@@ -111,9 +108,8 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   const int32_t* HWY_RESTRICT origin = in.origin;
   const double* HWY_RESTRICT kappa = in.kappa;
   const float* HWY_RESTRICT env_center = in.env_center;
-  const int32_t* HWY_RESTRICT at_he = in.at_he;
-  const int32_t* HWY_RESTRICT slot_he = in.slot_he;
-  double* HWY_RESTRICT walk = in.walk;
+  double* HWY_RESTRICT chord = in.chord;
+  double* HWY_RESTRICT length_out = in.length;
   double* HWY_RESTRICT tangent = in.tangent;
   uint8_t* HWY_RESTRICT flag = in.flag;
   double total = 0.0;  // arc lengths in film order, as the scalar code adds them
@@ -160,21 +156,14 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
     const V cosa = hn::Sqrt(hn::IfThenElse(zero < one_minus, one_minus, zero));  // std::max(0, .)
     const V s = dd * length, S = quarter * dd * dd * x * area;
     const V cu = cosa * ux, cv = cosa * uy, xu = x * ux, xv = x * uy;
-    // Each film's two walk entries and two tangents as contiguous records, copied whole.
-    hn::StoreInterleaved4(cx, cy, S, s, d, w0buf);
-    hn::StoreInterleaved4(hn::Neg(cx), hn::Neg(cy), hn::Neg(S), s, d, w1buf);
-    hn::StoreInterleaved2(cu + xv, cv - xu, d, t0buf);
+    // Each film's records in film order: whole vectors, no scatter.
+    hn::StoreInterleaved3(cx, cy, S, d, chord + 3 * static_cast<int64_t>(e));
+    hn::StoreU(s, d, length_out + e);
     // (-cos) u, not -(cos u): the same NaN sign as the scalar code when u is NaN.
     const V mcosa = hn::Neg(cosa);
-    hn::StoreInterleaved2(mcosa * ux + xv, mcosa * uy - xu, d, t1buf);
-    for (int32_t i = 0; i < N; ++i) {
-      const int32_t f = e + i;
-      std::memcpy(walk + 4 * static_cast<int64_t>(at_he[2 * f]), w0buf + 4 * i, 4 * sizeof(double));
-      std::memcpy(walk + 4 * static_cast<int64_t>(at_he[2 * f + 1]), w1buf + 4 * i, 4 * sizeof(double));
-      std::memcpy(tangent + 2 * static_cast<int64_t>(slot_he[2 * f]), t0buf + 2 * i, 2 * sizeof(double));
-      std::memcpy(tangent + 2 * static_cast<int64_t>(slot_he[2 * f + 1]), t1buf + 2 * i, 2 * sizeof(double));
-      total += w0buf[4 * i + 3];
-    }
+    hn::StoreInterleaved4(cu + xv, cv - xu, mcosa * ux + xv, mcosa * uy - xu, d,
+                          tangent + 4 * static_cast<int64_t>(e));
+    for (int32_t i = 0; i < N; ++i) total += length_out[e + i];
     const auto any = hn::Or(hn::Or(beyond, not_finite), hn::Or(envelope, short_film));
     if (hn::AllFalse(d, any)) {
       std::memset(flag + e, 0, static_cast<size_t>(N));

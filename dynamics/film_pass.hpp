@@ -24,10 +24,9 @@ struct Input {
   double env_width;
   double rc;                // T1 trigger length
   double Lx, Ly;            // periodic box
-  const int32_t* at_he;     // boundary position of each half-edge
-  const int32_t* slot_he;   // vertex slot of each half-edge
-  double* walk;             // 4 doubles per boundary position: chord x, y, segment area, arc length
-  double* tangent;          // 2 doubles per vertex slot
+  double* chord;            // 3 doubles per film: chord x, y (origin[2e] to origin[2e+1]), segment area
+  double* length;           // per film: arc length
+  double* tangent;          // 4 doubles per film: the unit tangents into it at its start and end
   uint8_t* flag;            // per film
 };
 

@@ -21,6 +21,9 @@ using film_pass::kNotFinite;
 using film_pass::kShort;
 using film_pass::kSmall;
 
+// A half-edge's sign: +1 for a film's even half-edge, -1 for its odd one (exact negatives).
+constexpr double kSign[2] = {1.0, -1.0};
+
 }  // namespace
 
 void Rates::resize(const Froth& f) {
@@ -32,7 +35,10 @@ void Rates::resize(const Froth& f) {
 
 void RateEvaluator::resize(const Froth& f) {
   const size_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
-  tangent_.resize(2 * E);
+  chord_.resize(3 * E);
+  length_.resize(E);
+  tangent_.resize(4 * E);
+  flux_.resize(E);
   film_flag_.resize(E);
   area_.resize(F);
   pressure_.resize(F);
@@ -52,26 +58,20 @@ void RateEvaluator::build_boundaries(const Froth& f) {
   const size_t H = f.he_origin.size();
   // Room for the bubbles update() moves to the end (a froth of 1e6 bubbles has 200 MB of
   // layout: growing it in place of a process would copy it all).
-  walk_.reserve(H + H / 8 + 64);
-  across_.reserve(H + H / 8 + 64);
-  walk_.resize(H);
+  pos_he_.reserve(H + H / 8 + 64);
+  pos_he_.resize(H);
   offset_.resize(f.num_bubbles());
   len_.resize(f.num_bubbles());
   cap_.resize(f.num_bubbles());
-  across_.resize(H);
-  at_he_.resize(H);
-  slot_he_.resize(H);
-  for (int32_t k = 0; k < 3 * f.num_vertices(); ++k) slot_he_[f.vertex_he[k]] = k;
   int32_t k = 0;
   for (int32_t b = 0; b < f.num_bubbles(); ++b) {
     offset_[b] = k;
     int32_t h = f.bubble_he[b];
     do {
-      across_[k] = f.he_bubble[h ^ 1];
-      at_he_[h] = k;
+      pos_he_[k] = h;
       ++k;
       h = f.he_next[h];
-    } while (h != f.bubble_he[b] && k < static_cast<int32_t>(across_.size()));
+    } while (h != f.bubble_he[b] && k < static_cast<int32_t>(H));
     len_[b] = cap_[b] = k - offset_[b];
   }
   garbage_ = 0;
@@ -86,9 +86,8 @@ film_pass::Input RateEvaluator::film_input(const Froth& f) {
           envelope ? env_center_->data() : nullptr,
           env_width_,         Thresholds(p_).t1_length,
           f.box.Lx,           f.box.Ly,
-          at_he_.data(),      slot_he_.data(),
-          reinterpret_cast<double*>(walk_.data()), reinterpret_cast<double*>(tangent_.data()),
-          film_flag_.data()};
+          chord_.data(),      length_.data(),
+          tangent_.data(),    film_flag_.data()};
 }
 
 // Pass 2 on one block of bubbles: area by walking the boundary (polygon of chords +
@@ -97,6 +96,8 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
   const Thresholds th(p_);
   const double small_area = th.t2_area, ell2 = ell2_;
   const int32_t* recorded = f.bubble_sides_at_ell.data();
+  const int32_t* pos_he = pos_he_.data();
+  const double* chord = chord_.data();
   const int32_t b_end = std::min(f.num_bubbles(), (blk + 1) * kSumBlock);
   double total_area = 0.0, total_gas = 0.0;
   BubbleCounts c;
@@ -105,10 +106,14 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
     const int32_t lo = offset_[bub], n = len_[bub], hi = lo + n;
     double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
     for (int32_t k = lo; k < hi; ++k) {
-      const HalfWalk& w = walk_[k];
-      const double qx = px + w.cx, qy = py + w.cy;
+      // The film's chord and segment as this bubble goes round it: the even half-edge's, or
+      // their exact negatives.
+      const int32_t h = pos_he[k];
+      const double* ch = chord + 3 * static_cast<int64_t>(h >> 1);
+      const double sign = kSign[h & 1];
+      const double qx = px + sign * ch[0], qy = py + sign * ch[1];
       poly += px * qy - qx * py;
-      seg += w.S;
+      seg += sign * ch[2];
       px = qx;
       py = qy;
     }
@@ -140,12 +145,16 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
 void RateEvaluator::vertex_block(const Froth& f, Rates& r, int32_t blk) {
   const double gs = p_.gamma * p_.sigma;
   const int32_t v_end = std::min(f.num_vertices(), (blk + 1) * kSumBlock);
+  const int32_t* vertex_he = f.vertex_he.data();
+  const double* tangent = tangent_.data();
   double vmax2 = 0.0;
   for (int32_t v = blk * kSumBlock; v < v_end; ++v) {
     double sx = 0.0, sy = 0.0;
     for (int j = 0; j < 3; ++j) {
-      sx += tangent_[3 * v + j].x;
-      sy += tangent_[3 * v + j].y;
+      const int32_t h = vertex_he[3 * v + j];  // leaves v: film h >> 1 at its start or end
+      const double* t = tangent + 4 * static_cast<int64_t>(h >> 1) + 2 * (h & 1);
+      sx += t[0];
+      sy += t[1];
     }
     const double vx = gs * sx, vy = gs * sy;
     r.vx[v] = vx;
@@ -186,13 +195,42 @@ void RateEvaluator::count_bubble_block(int32_t blk, int sign) {
 namespace {
 
 // Pass 3 for one bubble: gas through every film, in proportion to its length and pressure
-// jump. Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
-template <class Walk>
-inline double gas_rate(const Walk* walk, const int32_t* across, const double* pressure, int32_t lo,
-                       int32_t hi, double P, double D) {
-  double flux = 0.0;
-  for (int32_t k = lo; k < hi; ++k) flux += (pressure[across[k]] - P) * walk[k].s;  // (P_other - P_b) s_e
-  return D * flux;
+// jump: (P_other - P_b) s_e, which is the film's flux (P_right - P_left) s_e or its exact
+// negative. Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
+inline double gas_rate(const int32_t* pos_he, const double* flux, int32_t lo, int32_t hi, double D) {
+  double sum = 0.0;
+  for (int32_t k = lo; k < hi; ++k) {
+    const int32_t h = pos_he[k];
+    sum += kSign[h & 1] * flux[h >> 1];
+  }
+  return D * sum;
+}
+
+// Pass 3b on films [e0, e1): the curvature rates (toward the Laplace value; the Laplace
+// residual itself when equilibrated) and the gas fluxes, streaming in film order.
+template <KappaRule rule, bool gas>
+void film_rates(const int32_t* left_right, const double* pressure, const double* kappa, const double* length,
+                double* dkappa, double* flux, double Gamma, double sigma, int32_t e0, int32_t e1) {
+  for (int32_t e = e0; e < e1; ++e) {
+    const double pl = pressure[left_right[2 * e]], pr = pressure[left_right[2 * e + 1]];
+    if constexpr (rule == KappaRule::Rate) dkappa[e] = Gamma * ((pl - pr) - sigma * kappa[e]);
+    if constexpr (rule == KappaRule::Laplace) dkappa[e] = (pl - pr) - sigma * kappa[e];
+    if constexpr (gas) flux[e] = (pr - pl) * length[e];
+  }
+}
+
+using FilmRates = void (*)(const int32_t*, const double*, const double*, const double*, double*, double*,
+                           double, double, int32_t, int32_t);
+
+// Pass 3b's code for this physics, or null when it has nothing to do.
+FilmRates film_rates_for(KappaRule rule, bool gas) {
+  switch (rule) {
+    case KappaRule::Rate: return gas ? film_rates<KappaRule::Rate, true> : film_rates<KappaRule::Rate, false>;
+    case KappaRule::Laplace:
+      return gas ? film_rates<KappaRule::Laplace, true> : film_rates<KappaRule::Laplace, false>;
+    case KappaRule::Fixed: return gas ? film_rates<KappaRule::Fixed, true> : nullptr;
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -203,7 +241,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
                      block_vmax2_.size() == static_cast<size_t>((V + kSumBlock - 1) / kSumBlock);
   if (!sized) resize(f);
   if (!sized || stamp_ != f.topology.value() || offset_.size() != static_cast<size_t>(F) ||
-      16 * garbage_ > static_cast<int64_t>(walk_.size()))
+      16 * garbage_ > static_cast<int64_t>(pos_he_.size()))
     build_boundaries(f);
   const CurvatureLevel level = p_.curvature;
   const bool gas_flows = p_.D != 0.0;
@@ -225,7 +263,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const int32_t film_blocks = static_cast<int32_t>(block_length_.size());
   const int32_t bubble_blocks = static_cast<int32_t>(block_area_.size());
   const int32_t vertex_blocks = static_cast<int32_t>(block_vmax2_.size());
-  static_assert(sizeof(HalfWalk) == 4 * sizeof(double) && sizeof(Tangent) == 2 * sizeof(double));
+  const FilmRates film_rates = film_rates_for(rule, gas_flows);
   const film_pass::Input films = film_input(f);
 
   // Threads cost more than they save on small froths.
@@ -242,37 +280,24 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
 #pragma omp for schedule(static)
     for (int32_t blk = 0; blk < bubble_blocks; ++blk) bubble_block(f, blk);
 
-    // Pass 3, bubbles: gas through every film (not done at D = 0: the rates are zero, set
-    // once above).
-#pragma omp for schedule(static) nowait
-    for (int32_t bub = 0; bub < (gas_flows ? F : 0); ++bub)
-      r.dgas[bub] = gas_rate(walk_.data(), across_.data(), pressure_.data(), offset_[bub],
-                             offset_[bub] + len_[bub], pressure_[bub], D);
-
-    // Pass 3b, films: curvature relaxation toward the Laplace value, streaming in film order.
-    // (Done inside pass 3 on each film's even half-edge it cost 15 ns per bubble more at 1e5,
-    // likely from the parity branch, a coin flip for the predictor, and from gathering kappa
-    // and scattering the rates.)
-    // Straight films: nothing to do.
+    // Pass 3b, films: curvature rates and gas fluxes, streaming in film order (not done
+    // for straight films without gas: the rates are zero, set once above).
     const int32_t* left_right = f.he_bubble.data();
-    if (level == CurvatureLevel::Dynamic) {
+    if (film_rates) {
 #pragma omp for schedule(static) nowait
-      for (int32_t e = 0; e < E; ++e) {
-        const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
-        r.dkappa[e] = Gamma * (jump - sigma * kappa[e]);
-      }
-    } else if (level == CurvatureLevel::Equilibrated) {  // the Laplace residual
-#pragma omp for schedule(static) nowait
-      for (int32_t e = 0; e < E; ++e) {
-        const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
-        r.dkappa[e] = jump - sigma * kappa[e];
-      }
+      for (int32_t blk = 0; blk < film_blocks; ++blk)
+        film_rates(left_right, pressure_.data(), kappa, length_.data(), r.dkappa.data(), flux_.data(), Gamma,
+                   sigma, blk * kSumBlock, std::min(E, (blk + 1) * kSumBlock));
     }
 
-    // Pass 4, vertices. It needs only pass 1, so passes 3, 3b and 4 run without barriers
-    // between them.
-#pragma omp for schedule(static) nowait
+    // Pass 4, vertices. It needs only pass 1, so it runs beside pass 3b.
+#pragma omp for schedule(static)
     for (int32_t blk = 0; blk < vertex_blocks; ++blk) vertex_block(f, r, blk);
+
+    // Pass 3, bubbles: the fluxes of their films summed (needs every flux of pass 3b).
+#pragma omp for schedule(static) nowait
+    for (int32_t bub = 0; bub < (gas_flows ? F : 0); ++bub)
+      r.dgas[bub] = gas_rate(pos_he_.data(), flux_.data(), offset_[bub], offset_[bub] + len_[bub], D);
   });
   // A non-finite position or curvature shows up as a non-finite chord or arc in pass 1, a
   // non-finite gas in pass 2 (counted there with the bad areas).
@@ -292,10 +317,9 @@ void RateEvaluator::place_bubble(const Froth& f, int32_t b) {
   // garbage_ = positions in the layout minus the bubbles' lengths.
   if (n > cap_[b]) {  // grown past its range: a new one at the end
     garbage_ += len_[b];
-    offset_[b] = static_cast<int32_t>(walk_.size());
+    offset_[b] = static_cast<int32_t>(pos_he_.size());
     cap_[b] = n;
-    walk_.resize(walk_.size() + n);
-    across_.resize(across_.size() + n);
+    pos_he_.resize(pos_he_.size() + n);
   } else {
     garbage_ += len_[b] - n;
   }
@@ -303,10 +327,7 @@ void RateEvaluator::place_bubble(const Froth& f, int32_t b) {
   int32_t k = offset_[b];
   h = start;
   for (int32_t i = 0; i < n; ++i, ++k) {
-    across_[k] = f.he_bubble[h ^ 1];
-    at_he_[h] = k;
-    const int32_t v = f.he_origin[h];
-    for (int j = 0; j < 3; ++j) slot_he_[f.vertex_he[3 * v + j]] = 3 * v + j;
+    pos_he_[k] = h;
     h = f.he_next[h];
   }
 }
@@ -351,8 +372,6 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
     count_bubble_block(blk, -1);
   resize(f);
   r.resize(f);
-  at_he_.resize(2 * static_cast<size_t>(E));
-  slot_he_.resize(2 * static_cast<size_t>(E));
   const int32_t film_blocks = static_cast<int32_t>(block_length_.size());
   const int32_t bubble_blocks = static_cast<int32_t>(block_area_.size());
   const int32_t vertex_blocks = static_cast<int32_t>(block_vmax2_.size());
@@ -383,7 +402,7 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
   };
   // The bubbles whose boundary or gas changed: around every vertex the processes moved or
   // made; on both sides of every film and around every vertex that took another's id; every
-  // bubble that did, and its neighbours (their across_ names it).
+  // bubble that did, and its neighbours (their boundaries name it).
   for (size_t i = vertices_from; i < vertices.size(); ++i) add_around(vertices[i]);
   for (size_t i = moves_from; i < moves.size(); ++i) {
     const TopoChanges::Move& m = moves[i];
@@ -426,7 +445,7 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
       films_todo_.push_back(e);
       if (mark_block(film_block_mark_, e / kSumBlock)) fblocks.push_back(e / kSumBlock);
       if (mark_block(vertex_block_mark_, v / kSumBlock)) vblocks.push_back(v / kSumBlock);
-      const int32_t o = across_[offset_[b] + i];
+      const int32_t o = f.he_bubble[h ^ 1];
       if (bubble_mark_[o] != dirty_mark && bubble_mark_[o] != ring_mark) {
         bubble_mark_[o] = ring_mark;
         ring_.push_back(o);
@@ -451,19 +470,18 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
     bubble_block(f, blk);
     count_bubble_block(blk, 1);
   }
+  // The films of the dirty bubbles: their curvature rates and fluxes (every other film keeps
+  // its length and the pressures on its sides), then the gas rates of those bubbles and of
+  // their neighbours.
+  const FilmRates film_rates = film_rates_for(r.kappa_rule, r.gas_flows);
+  if (film_rates)
+    for (int32_t e : films_todo_)
+      film_rates(f.he_bubble.data(), pressure_.data(), f.kappa.data(), length_.data(), r.dkappa.data(),
+                 flux_.data(), p_.Gamma, p_.sigma, e, e + 1);
   if (r.gas_flows) {
     for (const std::vector<int32_t>* list : {&dirty_, &ring_})
       for (int32_t b : *list)
-        r.dgas[b] = gas_rate(walk_.data(), across_.data(), pressure_.data(), offset_[b],
-                             offset_[b] + len_[b], pressure_[b], p_.D);
-  }
-  if (r.kappa_rule != KappaRule::Fixed) {
-    const int32_t* left_right = f.he_bubble.data();
-    const double G = r.kappa_rule == KappaRule::Rate ? p_.Gamma : 1.0;  // (1: the Laplace residual)
-    for (int32_t e : films_todo_) {
-      const double jump = pressure_[left_right[2 * e]] - pressure_[left_right[2 * e + 1]];
-      r.dkappa[e] = G * (jump - p_.sigma * f.kappa[e]);
-    }
+        r.dgas[b] = gas_rate(pos_he_.data(), flux_.data(), offset_[b], offset_[b] + len_[b], p_.D);
   }
   for (int32_t blk : vblocks) vertex_block(f, r, blk);
   stamp_ = f.topology.value();

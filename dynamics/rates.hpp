@@ -4,7 +4,7 @@
 //   gas fluxes         dN_b/dt    = D sum_{films e of b} (P_other - P_b) s_e
 // with areas from the geometry (polygon of chords + circular segments) and P_b = N_b / A_b.
 //
-// The evaluation is five flat passes (films, bubbles, bubbles, films, vertices); each writes
+// The evaluation is five flat passes (films, bubbles, films, vertices, bubbles); each writes
 // only its own outputs, so they run in parallel (OpenMP) without atomics. Every derivative is
 // summed per element in a fixed order, so the trajectory is the same for any thread count;
 // the froth-wide reductions (total area, gas, length) are deterministic for a given thread
@@ -101,7 +101,7 @@ class RateEvaluator {
   // Per-element results of the last evaluation.
   const std::vector<double>& area() const { return area_; }
   const std::vector<double>& pressure() const { return pressure_; }
-  double arc_length(int32_t e) const { return walk_[at_he_[2 * e]].s; }
+  double arc_length(int32_t e) const { return length_[e]; }
   const std::vector<int32_t>& sides() const { return sides_; }
   // Reductions of the last evaluation.
   // (After update() they are added up from the blocks when first asked for.)
@@ -152,28 +152,26 @@ class RateEvaluator {
   double ell2_ = 0.0;
   const std::vector<float>* env_center_ = nullptr;
   double env_width_ = 0.0;
-  // The film pass scatters what the later passes read into the order they read it, so that
-  // those passes stream instead of gathering: per half-edge in bubble-boundary order the
-  // chord, segment area (both signed for that bubble) and arc length (32 bytes: two to a
-  // cache line; splitting the length off measured slower); per vertex slot the
-  // film's tangent there.
-  struct HalfWalk {
-    double cx, cy, S, s;
-  };
-  struct Tangent {
-    double x, y;
-  };
-  std::vector<HalfWalk> walk_;     // by boundary position
-  std::vector<Tangent> tangent_;   // by vertex slot 3v + j
-  std::vector<int32_t> at_he_;     // boundary position of each half-edge
-  std::vector<int32_t> slot_he_;   // vertex slot of each half-edge
+  // What the film pass finds, per film in film order, so that it writes whole vectors: the
+  // chord and segment area (signed for the film's even half-edge; its odd one is the
+  // negative), the arc length, the unit tangents into the film at its start and end, and,
+  // once pressures are known, the gas flux (P_right - P_left) s through it. The later passes
+  // read them by half-edge (film h >> 1, sign or end h & 1). (They used to be scattered into
+  // the later passes' order by half-edge position and vertex slot, so that those passes
+  // streamed: that took 288 bytes per bubble and most of the film pass's time at 1e5 bubbles,
+  // its stores missing the cache.)
+  std::vector<double> chord_;    // 3 per film
+  std::vector<double> length_;   // per film
+  std::vector<double> tangent_;  // 4 per film
+  std::vector<double> flux_;     // per film, when gas flows
   // Bubble boundaries as contiguous ranges of boundary positions (bubble b: offset_[b] ..
-  // offset_[b] + len_[b]), so that the bubble passes stream instead of chasing he_next;
-  // across_ is the bubble on the other side of each position. Laid out in bubble order when
-  // the froth's topology stamp changes; after a process (update) a bubble whose boundary grew
-  // past its range (cap_) moves to the end, and the layout is laid out afresh at the next
-  // evaluate() once such garbage exceeds 1/16 of it.
-  std::vector<int32_t> offset_, len_, cap_, across_;
+  // offset_[b] + len_[b]) holding their half-edges, so that the bubble passes stream instead
+  // of chasing he_next. Laid out in bubble order when the froth's topology stamp changes;
+  // after a process (update) a bubble whose boundary grew past its range (cap_) moves to the
+  // end, and the layout is laid out afresh at the next evaluate() once such garbage exceeds
+  // 1/16 of it.
+  std::vector<int32_t> pos_he_;
+  std::vector<int32_t> offset_, len_, cap_;
   int64_t garbage_ = 0;
   uint64_t stamp_ = 0;
   std::vector<uint8_t> film_flag_;

@@ -28,7 +28,7 @@ using froth::film_pass::Result;
 // that wrap the box, and zero chords (a film whose two ends coincide).
 struct Films {
   std::vector<double> x, y, kappa;
-  std::vector<int32_t> origin, at_he, slot_he;
+  std::vector<int32_t> origin;
   std::vector<float> env;
   explicit Films(int32_t E, uint32_t seed) {
     std::mt19937_64 rng(seed);
@@ -58,17 +58,11 @@ struct Films {
       kappa.push_back(k);
       env.push_back(static_cast<float>((unit(rng) - 0.5) * 0.4));
     }
-    at_he.resize(2 * static_cast<size_t>(E));
-    slot_he.resize(2 * static_cast<size_t>(E));
-    std::iota(at_he.begin(), at_he.end(), 0);
-    std::iota(slot_he.begin(), slot_he.end(), 0);
-    std::shuffle(at_he.begin(), at_he.end(), rng);
-    std::shuffle(slot_he.begin(), slot_he.end(), rng);
   }
 };
 
 struct Out {
-  std::vector<double> walk, tangent;
+  std::vector<double> chord, length, tangent;
   std::vector<uint8_t> flag;
   Result res;
 };
@@ -76,12 +70,13 @@ struct Out {
 Out run(const Films& f, bool envelope, bool simd, int32_t e0, int32_t e1, double Lx, double Ly) {
   Out o;
   const size_t E = f.kappa.size();
-  o.walk.assign(8 * E, -7.0);
+  o.chord.assign(3 * E, -7.0);
+  o.length.assign(E, -7.0);
   o.tangent.assign(4 * E, -7.0);
   o.flag.assign(E, 0xff);
   const Input in{f.x.data(), f.y.data(), f.origin.data(), f.kappa.data(),
-                 envelope ? f.env.data() : nullptr, 0.05, 2.0, Lx, Ly, f.at_he.data(), f.slot_he.data(),
-                 o.walk.data(), o.tangent.data(), o.flag.data()};
+                 envelope ? f.env.data() : nullptr, 0.05, 2.0, Lx, Ly, o.chord.data(), o.length.data(),
+                 o.tangent.data(), o.flag.data()};
   o.res = simd ? froth::film_pass::run(in, e0, e1) : froth::film_pass::run_scalar(in, e0, e1);
   return o;
 }
@@ -123,7 +118,8 @@ TEST(FilmPass, EverySimdTargetGivesTheScalarBits) {
           const Out vec = run(films, envelope, true, e0, e1, Lx, Ly);
           SCOPED_TRACE(std::string(hwy::TargetName(t)) + (envelope ? " envelope" : "") + " box " +
                        std::to_string(Lx) + " films " + std::to_string(e0) + ".." + std::to_string(e1));
-          EXPECT_TRUE(same_bits(ref.walk, vec.walk));
+          EXPECT_TRUE(same_bits(ref.chord, vec.chord));
+          EXPECT_TRUE(same_bits(ref.length, vec.length));
           EXPECT_TRUE(same_bits(ref.tangent, vec.tangent));
           EXPECT_EQ(ref.flag, vec.flag);
           EXPECT_EQ(std::memcmp(&ref.res.length, &vec.res.length, sizeof(double)), 0)
