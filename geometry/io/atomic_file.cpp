@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <ostream>
+#include <streambuf>
+#include <vector>
 
 #include "geometry/errors.hpp"
 
@@ -91,6 +94,72 @@ void write_bytes(const std::string& path, const std::string& name, const char* d
     done += static_cast<size_t>(n);
   }
   if (::close(fd) != 0) throw_write_error(name, errno);
+}
+
+namespace {
+
+// A stream buffer over a file descriptor that remembers the first failed write's errno.
+class CheckedFileBuf : public std::streambuf {
+ public:
+  explicit CheckedFileBuf(int fd) : fd_(fd), buf_(1 << 20) { setp(buf_.data(), buf_.data() + buf_.size()); }
+  int error() const { return err_; }
+  // Writes out what is buffered; false (error() set) if the file did not take it all.
+  bool flush_all() {
+    const char* p = pbase();
+    size_t left = static_cast<size_t>(pptr() - pbase());
+    while (left > 0 && err_ == 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        err_ = n < 0 ? errno : ENOSPC;
+        break;
+      }
+      p += n;
+      left -= static_cast<size_t>(n);
+    }
+    setp(buf_.data(), buf_.data() + buf_.size());
+    return err_ == 0;
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!flush_all()) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return flush_all() ? 0 : -1; }
+
+ private:
+  int fd_;
+  std::vector<char> buf_;
+  int err_ = 0;
+};
+
+}  // namespace
+
+void write_stream_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  write_atomically(path, [&](const std::string& tmp) {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw_write_error(path, errno);
+    CheckedFileBuf buf(fd);
+    std::ostream out(&buf);
+    try {
+      write(out);
+      out.flush();
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    const int err = buf.error() ? buf.error() : (out ? 0 : EIO);
+    if (err) {
+      ::close(fd);
+      throw_write_error(path, err);
+    }
+    if (::close(fd) != 0) throw_write_error(path, errno);
+  });
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <iosfwd>
 #include <string>
 
 namespace froth {
@@ -22,5 +23,10 @@ void sync_file(const std::string& path);
 
 // Writes text to path atomically, every write checked.
 void write_text_atomically(const std::string& path, const std::string& text);
+
+// The same for text too large to hold in memory (an export of 1e6 bubbles is gigabytes):
+// write(out) streams it to the temporary file through a buffer whose every write is checked,
+// so that a full disk is reported with its cause instead of being lost in the stream's state.
+void write_stream_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 }  // namespace froth

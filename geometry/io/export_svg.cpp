@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <ostream>
 #include <sstream>
 
 #include "geometry/io/atomic_file.hpp"
@@ -59,7 +60,7 @@ struct Extent {
 };
 
 // Emits the path once for every periodic image that reaches into the box.
-void emit_images(std::ostringstream& out, const Box& box, const Extent& ext, const std::string& d,
+void emit_images(std::ostream& out, const Box& box, const Extent& ext, const std::string& d,
                  const std::string& attrs) {
   for (int sy = -1; sy <= 1; ++sy)
     for (int sx = -1; sx <= 1; ++sx) {
@@ -141,102 +142,103 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
   const double margin = 20.0, legend = 190.0;
   const double mean_area = box.area() / std::max(1, f.num_bubbles());
   const double stroke = std::max(0.02 * std::sqrt(mean_area), 0.6 / scale);
-  std::ostringstream out;
-  out.precision(10);
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W + 2 * margin + legend
-      << "\" height=\"" << H + 2 * margin << "\" viewBox=\"0 0 " << W + 2 * margin + legend << ' '
-      << H + 2 * margin << "\">\n"
-      << "<title>froth: " << f.num_bubbles() << " bubbles, t = " << f.time << "</title>\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << box.Lx << "\" height=\""
-      << box.Ly << "\"/></clipPath></defs>\n"
-      // Froth coordinates, y up, box at the origin.
-      << "<g transform=\"translate(" << margin << ',' << margin + H << ") scale(" << scale << ','
-      << -scale << ")\">\n<g clip-path=\"url(#box)\">\n<g id=\"bubbles\" stroke=\"none\">\n";
-  std::map<int, int> count;
-  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
-    const int n = f.sides(b);
-    ++count[n];
-    Extent ext;
-    const std::string d = bubble_path(f, b, 0.0, ext);
-    emit_images(out, box, ext, d,
-                std::string("fill=\"") + side_colour(n) + "\" data-bubble=\"" +
-                    std::to_string(f.bubble_id[b]) + "\" data-sides=\"" + std::to_string(n) + "\"");
-  }
-  out << "</g>\n<g id=\"films\" fill=\"none\" stroke=\"#202020\" stroke-width=\"" << stroke
-      << "\" stroke-linecap=\"round\">\n";
-  for (int32_t e = 0; e < f.num_films(); ++e) {
-    Extent ext;
-    const std::string d = film_path(f, e, stroke, ext);
-    emit_images(out, box, ext, d, "data-film=\"" + std::to_string(e) + "\"");
-  }
-  if (problems && !problems->valid()) {
-    // The problems, in red over the froth.
-    out << "</g>\n<g id=\"problems\" fill=\"none\" stroke=\"#e00000\" stroke-width=\"" << 3 * stroke
+  // Streamed to the file: a froth of 1e6 bubbles is about 0.8 GB of SVG.
+  write_stream_atomically(path, [&](std::ostream& out) {
+    out.precision(10);
+    out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+        << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W + 2 * margin + legend
+        << "\" height=\"" << H + 2 * margin << "\" viewBox=\"0 0 " << W + 2 * margin + legend << ' '
+        << H + 2 * margin << "\">\n"
+        << "<title>froth: " << f.num_bubbles() << " bubbles, t = " << f.time << "</title>\n"
+        << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+        << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << box.Lx << "\" height=\""
+        << box.Ly << "\"/></clipPath></defs>\n"
+        // Froth coordinates, y up, box at the origin.
+        << "<g transform=\"translate(" << margin << ',' << margin + H << ") scale(" << scale << ','
+        << -scale << ")\">\n<g clip-path=\"url(#box)\">\n<g id=\"bubbles\" stroke=\"none\">\n";
+    std::map<int, int> count;
+    for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+      const int n = f.sides(b);
+      ++count[n];
+      Extent ext;
+      const std::string d = bubble_path(f, b, 0.0, ext);
+      emit_images(out, box, ext, d,
+                  std::string("fill=\"") + side_colour(n) + "\" data-bubble=\"" +
+                      std::to_string(f.bubble_id[b]) + "\" data-sides=\"" + std::to_string(n) + "\"");
+    }
+    out << "</g>\n<g id=\"films\" fill=\"none\" stroke=\"#202020\" stroke-width=\"" << stroke
         << "\" stroke-linecap=\"round\">\n";
-    const double r = 0.15 * std::sqrt(mean_area);
-    for (const Problem& pr : problems->problems) {
-      const Names what = names_of(pr.kind);
-      const std::string tag = "data-problem=\"" + pr.kind + "\"";
-      for (size_t i = 0; i < pr.ids.size(); ++i) {
-        const int64_t id = pr.ids[i];
-        if (what == Names::Films && id >= 0 && id < f.num_films() && (pr.kind != "film_same_bubble" || i == 0)) {
-          const auto e = static_cast<int32_t>(id);
-          Extent ext;
-          const std::string d = film_path(f, e, 3 * stroke, ext);
-          emit_images(out, box, ext, d, tag + " data-film=\"" + std::to_string(e) + "\"");
-        } else if (what == Names::Vertices && id >= 0 && id < f.num_vertices()) {
-          const Vec2 v = f.pos(static_cast<int32_t>(id));
-          out << "<circle cx=\"" << v.x << "\" cy=\"" << v.y << "\" r=\"" << r << "\" " << tag
-              << " data-vertex=\"" << id << "\"/>\n";
-        } else if (what == Names::Bubbles && id >= 0 && id < f.num_bubbles() && i == 0) {
-          const auto b = static_cast<int32_t>(id);
-          Extent ext;
-          const std::string d = bubble_path(f, b, 3 * stroke, ext);
-          emit_images(out, box, ext, d, tag + " data-bubble=\"" + std::to_string(f.bubble_id[b]) + "\"");
+    for (int32_t e = 0; e < f.num_films(); ++e) {
+      Extent ext;
+      const std::string d = film_path(f, e, stroke, ext);
+      emit_images(out, box, ext, d, "data-film=\"" + std::to_string(e) + "\"");
+    }
+    if (problems && !problems->valid()) {
+      // The problems, in red over the froth.
+      out << "</g>\n<g id=\"problems\" fill=\"none\" stroke=\"#e00000\" stroke-width=\"" << 3 * stroke
+          << "\" stroke-linecap=\"round\">\n";
+      const double r = 0.15 * std::sqrt(mean_area);
+      for (const Problem& pr : problems->problems) {
+        const Names what = names_of(pr.kind);
+        const std::string tag = "data-problem=\"" + pr.kind + "\"";
+        for (size_t i = 0; i < pr.ids.size(); ++i) {
+          const int64_t id = pr.ids[i];
+          if (what == Names::Films && id >= 0 && id < f.num_films() && (pr.kind != "film_same_bubble" || i == 0)) {
+            const auto e = static_cast<int32_t>(id);
+            Extent ext;
+            const std::string d = film_path(f, e, 3 * stroke, ext);
+            emit_images(out, box, ext, d, tag + " data-film=\"" + std::to_string(e) + "\"");
+          } else if (what == Names::Vertices && id >= 0 && id < f.num_vertices()) {
+            const Vec2 v = f.pos(static_cast<int32_t>(id));
+            out << "<circle cx=\"" << v.x << "\" cy=\"" << v.y << "\" r=\"" << r << "\" " << tag
+                << " data-vertex=\"" << id << "\"/>\n";
+          } else if (what == Names::Bubbles && id >= 0 && id < f.num_bubbles() && i == 0) {
+            const auto b = static_cast<int32_t>(id);
+            Extent ext;
+            const std::string d = bubble_path(f, b, 3 * stroke, ext);
+            emit_images(out, box, ext, d, tag + " data-bubble=\"" + std::to_string(f.bubble_id[b]) + "\"");
+          }
         }
       }
     }
-  }
-  out << "</g>\n</g>\n<rect id=\"periodic-box\" x=\"0\" y=\"0\" width=\"" << box.Lx
-      << "\" height=\"" << box.Ly << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\""
-      << 2 * stroke << "\" stroke-dasharray=\"" << 6 / scale << ',' << 4 / scale << "\"/>\n</g>\n";
-  // Legend: side number, colour, share of bubbles.
-  const FrothStats s = froth_stats(f);
-  const double lx = W + 2 * margin + 10;
-  out << "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"13\">\n"
-      << "<text x=\"" << lx << "\" y=\"" << margin + 12 << "\" font-weight=\"bold\">sides n</text>\n";
-  double ly = margin + 24;
-  for (const auto& [n, c] : count) {
-    out << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"16\" height=\"16\" fill=\""
-        << side_colour(n) << "\" stroke=\"#202020\" stroke-width=\"0.5\"/>"
-        << "<text x=\"" << lx + 22 << "\" y=\"" << ly + 13 << "\">" << n << ": " << c << " ("
-        << std::round(1000.0 * c / f.num_bubbles()) / 10.0 << "%)</text>\n";
-    ly += 20;
-  }
-  out.precision(4);
-  out << "<text x=\"" << lx << "\" y=\"" << ly + 16 << "\">N = " << s.bubbles << "</text>\n"
-      << "<text x=\"" << lx << "\" y=\"" << ly + 34 << "\">mu2 = " << s.mu2 << "</text>\n"
-      << "<text x=\"" << lx << "\" y=\"" << ly + 52 << "\">E/E_hex = " << s.energy_ratio
-      << "</text>\n<text x=\"" << lx << "\" y=\"" << ly + 70 << "\">t = " << f.time
-      << "</text>\n</g>\n";
-  if (problems && !problems->valid()) {
-    out << "<g id=\"invalid-banner\" font-family=\"sans-serif\" fill=\"#e00000\">\n"
-        << "<text x=\"" << lx << "\" y=\"" << ly + 100 << "\" font-size=\"15\" font-weight=\"bold\">"
-        << "INVALID FROTH</text>\n<text x=\"" << lx << "\" y=\"" << ly + 118 << "\" font-size=\"12\">"
-        << problems->problems_total << " problem(s), in red</text>\n";
-    double y = ly + 136;
-    for (size_t i = 0; i < problems->problems.size() && i < 8; ++i, y += 15) {
-      std::string m = problems->problems[i].message;
-      if (m.size() > 30) m = m.substr(0, 29) + "...";
-      out << "<text x=\"" << lx << "\" y=\"" << y << "\" font-size=\"10\"><title>"
-          << escape_xml(problems->problems[i].message) << "</title>" << escape_xml(m) << "</text>\n";
+    out << "</g>\n</g>\n<rect id=\"periodic-box\" x=\"0\" y=\"0\" width=\"" << box.Lx
+        << "\" height=\"" << box.Ly << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\""
+        << 2 * stroke << "\" stroke-dasharray=\"" << 6 / scale << ',' << 4 / scale << "\"/>\n</g>\n";
+    // Legend: side number, colour, share of bubbles.
+    const FrothStats s = froth_stats(f);
+    const double lx = W + 2 * margin + 10;
+    out << "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"13\">\n"
+        << "<text x=\"" << lx << "\" y=\"" << margin + 12 << "\" font-weight=\"bold\">sides n</text>\n";
+    double ly = margin + 24;
+    for (const auto& [n, c] : count) {
+      out << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"16\" height=\"16\" fill=\""
+          << side_colour(n) << "\" stroke=\"#202020\" stroke-width=\"0.5\"/>"
+          << "<text x=\"" << lx + 22 << "\" y=\"" << ly + 13 << "\">" << n << ": " << c << " ("
+          << std::round(1000.0 * c / f.num_bubbles()) / 10.0 << "%)</text>\n";
+      ly += 20;
     }
-    out << "</g>\n";
-  }
-  out << "</svg>\n";
-  write_text_atomically(path, out.str());
+    out.precision(4);
+    out << "<text x=\"" << lx << "\" y=\"" << ly + 16 << "\">N = " << s.bubbles << "</text>\n"
+        << "<text x=\"" << lx << "\" y=\"" << ly + 34 << "\">mu2 = " << s.mu2 << "</text>\n"
+        << "<text x=\"" << lx << "\" y=\"" << ly + 52 << "\">E/E_hex = " << s.energy_ratio
+        << "</text>\n<text x=\"" << lx << "\" y=\"" << ly + 70 << "\">t = " << f.time
+        << "</text>\n</g>\n";
+    if (problems && !problems->valid()) {
+      out << "<g id=\"invalid-banner\" font-family=\"sans-serif\" fill=\"#e00000\">\n"
+          << "<text x=\"" << lx << "\" y=\"" << ly + 100 << "\" font-size=\"15\" font-weight=\"bold\">"
+          << "INVALID FROTH</text>\n<text x=\"" << lx << "\" y=\"" << ly + 118 << "\" font-size=\"12\">"
+          << problems->problems_total << " problem(s), in red</text>\n";
+      double y = ly + 136;
+      for (size_t i = 0; i < problems->problems.size() && i < 8; ++i, y += 15) {
+        std::string m = problems->problems[i].message;
+        if (m.size() > 30) m = m.substr(0, 29) + "...";
+        out << "<text x=\"" << lx << "\" y=\"" << y << "\" font-size=\"10\"><title>"
+            << escape_xml(problems->problems[i].message) << "</title>" << escape_xml(m) << "</text>\n";
+      }
+      out << "</g>\n";
+    }
+    out << "</svg>\n";
+  });
 }
 
 }  // namespace froth

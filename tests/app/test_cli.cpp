@@ -155,6 +155,32 @@ TEST(Cli, HugeNextBubbleIdIsNoAllocation) {
   }
 }
 
+// Exports stream to their file. A write the machine refuses (a file size limit here, which
+// fails writes with EFBIG where a full disk fails them with ENOSPC) in the middle of the
+// stream gives status 3 and the cause, the file it was to replace byte for byte as it was,
+// and no temporary left.
+TEST(Cli, AnExportTheDiskRefusesLeavesTheOldFile) {
+  ScratchDir dir("cli_export_refused");
+  ASSERT_EQ(run("generate --bubbles 2000 --seed 4 -o " + dir.file("f.h5"), dir).status, 0);
+  for (const char* fmt : {"vtp", "svg", "fe"}) {
+    SCOPED_TRACE(fmt);
+    const std::string out = dir.file(std::string("f.") + fmt);
+    std::ofstream(out) << "an earlier export\n";
+    // 200 blocks of 512 bytes: more than the stream's buffer, less than the file (1-3 MB).
+    const std::string cmd = "ulimit -f 200; " + std::string(FROTH_EXE) + " export " + dir.file("f.h5") +
+                            " --format " + fmt + " --force -o " + out + " 2> " + dir.file("e.txt");
+    const int raw = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(raw)) << "killed by signal " << WTERMSIG(raw);
+    EXPECT_EQ(WEXITSTATUS(raw), 3) << slurp(dir.file("e.txt"));
+    EXPECT_NE(slurp(dir.file("e.txt")).find("File too large"), std::string::npos) << slurp(dir.file("e.txt"));
+    EXPECT_EQ(slurp(out), "an earlier export\n");
+    EXPECT_FALSE(std::filesystem::exists(out + ".tmp"));
+    const Result ok = run("export " + dir.file("f.h5") + " --format " + fmt + " --force -o " + out, dir);
+    ASSERT_EQ(ok.status, 0) << ok.err;
+    EXPECT_GT(slurp(out).size(), 200u * 512u);
+  }
+}
+
 // Issue 12, case 10b: values that used to wrap or mean something else are refused, exit 2.
 TEST(Cli, WrappingAndNonFiniteFlagsAreRefused) {
   ScratchDir dir("cli_wrapping");

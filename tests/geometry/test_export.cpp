@@ -111,6 +111,53 @@ TEST(ExportVtp, CountsAndCellDataMatch) {
   }
 }
 
+// Each bubble's polygon goes round all its corners: on a froth of straight films it has one
+// point per side and the bubble's area (to round-off: about 1e-13 of an area here, 1e-9
+// allowed); with curved films each piece's chord cuts off at most its length times the chordal
+// tolerance, so the polygon's area is within the perimeter times the tolerance of the
+// bubble's. (The polygons used to leave out each bubble's first vertex.)
+TEST(ExportVtp, BubblePolygonsHaveEveryCornerAndTheBubblesArea) {
+  ScratchDir dir("vtp_polygons");
+  for (const bool curved : {false, true}) {
+    SCOPED_TRACE(curved ? "curved" : "straight");
+    const Froth f = curved ? curved_froth() : test::random_froth(120, 9);
+    export_vtp(f, dir.file("f.vtp"));
+    const ptree t = parse_xml(dir.file("f.vtp"));
+    const ptree& piece = t.get_child("VTKFile.PolyData.Piece");
+    const std::vector<double> xyz = numbers(piece.get<std::string>("Points.DataArray"));
+    std::vector<const ptree*> da;
+    collect(piece.get_child("Polys"), "DataArray", da);
+    ASSERT_EQ(da.size(), 2u);
+    const std::vector<double> conn = numbers(da[0]->data()), off = numbers(da[1]->data());
+    ASSERT_EQ(static_cast<int32_t>(off.size()), f.num_bubbles());
+    const double tol = chordal_tolerance(f, {});
+    size_t start = 0;
+    for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+      const auto end = static_cast<size_t>(off[b]);
+      double twice = 0.0;
+      for (size_t i = start; i < end; ++i) {
+        const auto p = static_cast<size_t>(conn[i]), q = static_cast<size_t>(conn[i + 1 < end ? i + 1 : start]);
+        twice += xyz[3 * p] * xyz[3 * q + 1] - xyz[3 * q] * xyz[3 * p + 1];
+      }
+      const double A = bubble_area(f, b);
+      if (curved) {
+        double perimeter = 0.0;
+        int32_t h = f.bubble_he[b];
+        do {
+          perimeter += f.arc(h).s;
+          h = f.he_next[h];
+        } while (h != f.bubble_he[b]);
+        EXPECT_GE(static_cast<int32_t>(end - start), f.sides(b)) << "bubble " << b;
+        EXPECT_LE(std::abs(0.5 * twice - A), perimeter * tol) << "bubble " << b;
+      } else {
+        EXPECT_EQ(static_cast<int32_t>(end - start), f.sides(b)) << "bubble " << b;
+        EXPECT_NEAR(0.5 * twice, A, 1e-9 * A) << "bubble " << b;
+      }
+      start = end;
+    }
+  }
+}
+
 TEST(ExportArr, CgalReadsBackAValidArrangementCoveringTheBox) {
   ScratchDir dir("arr");
   for (bool curved : {false, true}) {
