@@ -49,9 +49,10 @@ void scalar_range(const Input& in, int32_t e0, int32_t e1, Result& res) {
     double* c = in.chord + 3 * static_cast<int64_t>(e);
     c[0] = cx, c[1] = cy, c[2] = S;
     in.length[e] = s;
-    double* t = in.tangent + 4 * static_cast<int64_t>(e);
-    t[0] = cosa * ux + x * uy, t[1] = cosa * uy - x * ux;
-    t[2] = -cosa * ux + x * uy, t[3] = -cosa * uy - x * ux;
+    double* t0 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e]);
+    double* t1 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e + 1]);
+    t0[0] = cosa * ux + x * uy, t0[1] = cosa * uy - x * ux;
+    t1[0] = -cosa * ux + x * uy, t1[1] = -cosa * uy - x * ux;
     in.flag[e] = flag;
     res.short_films += (flag & kShort) != 0;
     res.beyond += (flag & kBeyond) != 0;
@@ -101,6 +102,7 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   const V mhLx = hn::Neg(hLx), mhLy = hn::Neg(hLy);
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5), quarter = hn::Set(d, 0.25);
   const V rc = hn::Set(d, in.rc), width = hn::Set(d, in.env_width), series_u = hn::Set(d, kArcSeriesU);
+  HWY_ALIGN double t0buf[2 * kMax], t1buf[2 * kMax];
   HWY_ALIGN double bx[kMax], bl[kMax], ba[kMax], bcx[kMax], bcy[kMax];
   // The arrays in locals: the stores below could alias `in` as far as the compiler knows.
   const double* HWY_RESTRICT X = in.x;
@@ -110,6 +112,7 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   const float* HWY_RESTRICT env_center = in.env_center;
   double* HWY_RESTRICT chord = in.chord;
   double* HWY_RESTRICT length_out = in.length;
+  const int32_t* HWY_RESTRICT slot_he = in.slot_he;
   double* HWY_RESTRICT tangent = in.tangent;
   uint8_t* HWY_RESTRICT flag = in.flag;
   double total = 0.0;  // arc lengths in film order, as the scalar code adds them
@@ -161,9 +164,16 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
     hn::StoreU(s, d, length_out + e);
     // (-cos) u, not -(cos u): the same NaN sign as the scalar code when u is NaN.
     const V mcosa = hn::Neg(cosa);
-    hn::StoreInterleaved4(cu + xv, cv - xu, mcosa * ux + xv, mcosa * uy - xu, d,
-                          tangent + 4 * static_cast<int64_t>(e));
-    for (int32_t i = 0; i < N; ++i) total += length_out[e + i];
+    hn::StoreInterleaved2(cu + xv, cv - xu, d, t0buf);
+    hn::StoreInterleaved2(mcosa * ux + xv, mcosa * uy - xu, d, t1buf);
+    // The tangents to the vertex slots, so that the vertex pass streams (gathering them there
+    // by half-edge measured slower).
+    for (int32_t i = 0; i < N; ++i) {
+      const int32_t f = e + i;
+      std::memcpy(tangent + 2 * static_cast<int64_t>(slot_he[2 * f]), t0buf + 2 * i, 2 * sizeof(double));
+      std::memcpy(tangent + 2 * static_cast<int64_t>(slot_he[2 * f + 1]), t1buf + 2 * i, 2 * sizeof(double));
+      total += length_out[f];
+    }
     const auto any = hn::Or(hn::Or(beyond, not_finite), hn::Or(envelope, short_film));
     if (hn::AllFalse(d, any)) {
       std::memset(flag + e, 0, static_cast<size_t>(N));

@@ -26,7 +26,8 @@ struct Input {
   double Lx, Ly;            // periodic box
   double* chord;            // 3 doubles per film: chord x, y (origin[2e] to origin[2e+1]), segment area
   double* length;           // per film: arc length
-  double* tangent;          // 4 doubles per film: the unit tangents into it at its start and end
+  const int32_t* slot_he;   // vertex slot of each half-edge
+  double* tangent;          // 2 doubles per vertex slot: the unit tangent into the film there
   uint8_t* flag;            // per film
 };
 

@@ -37,7 +37,8 @@ void RateEvaluator::resize(const Froth& f) {
   const size_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   chord_.resize(3 * E);
   length_.resize(E);
-  tangent_.resize(4 * E);
+  tangent_.resize(4 * E);  // 2 per vertex slot
+  slot_he_.resize(2 * E);
   flux_.resize(E);
   film_flag_.resize(E);
   area_.resize(F);
@@ -60,6 +61,7 @@ void RateEvaluator::build_boundaries(const Froth& f) {
   // layout: growing it in place of a process would copy it all).
   pos_he_.reserve(H + H / 8 + 64);
   pos_he_.resize(H);
+  for (int32_t k = 0; k < 3 * f.num_vertices(); ++k) slot_he_[f.vertex_he[k]] = k;
   offset_.resize(f.num_bubbles());
   len_.resize(f.num_bubbles());
   cap_.resize(f.num_bubbles());
@@ -87,7 +89,8 @@ film_pass::Input RateEvaluator::film_input(const Froth& f) {
           env_width_,         Thresholds(p_).t1_length,
           f.box.Lx,           f.box.Ly,
           chord_.data(),      length_.data(),
-          tangent_.data(),    film_flag_.data()};
+          slot_he_.data(),    tangent_.data(),
+          film_flag_.data()};
 }
 
 // Pass 2 on one block of bubbles: area by walking the boundary (polygon of chords +
@@ -145,16 +148,13 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
 void RateEvaluator::vertex_block(const Froth& f, Rates& r, int32_t blk) {
   const double gs = p_.gamma * p_.sigma;
   const int32_t v_end = std::min(f.num_vertices(), (blk + 1) * kSumBlock);
-  const int32_t* vertex_he = f.vertex_he.data();
   const double* tangent = tangent_.data();
   double vmax2 = 0.0;
   for (int32_t v = blk * kSumBlock; v < v_end; ++v) {
     double sx = 0.0, sy = 0.0;
     for (int j = 0; j < 3; ++j) {
-      const int32_t h = vertex_he[3 * v + j];  // leaves v: film h >> 1 at its start or end
-      const double* t = tangent + 4 * static_cast<int64_t>(h >> 1) + 2 * (h & 1);
-      sx += t[0];
-      sy += t[1];
+      sx += tangent[2 * (3 * v + j)];
+      sy += tangent[2 * (3 * v + j) + 1];
     }
     const double vx = gs * sx, vy = gs * sy;
     r.vx[v] = vx;
@@ -328,6 +328,8 @@ void RateEvaluator::place_bubble(const Froth& f, int32_t b) {
   h = start;
   for (int32_t i = 0; i < n; ++i, ++k) {
     pos_he_[k] = h;
+    const int32_t v = f.he_origin[h];
+    for (int j = 0; j < 3; ++j) slot_he_[f.vertex_he[3 * v + j]] = 3 * v + j;
     h = f.he_next[h];
   }
 }

@@ -162,7 +162,8 @@ class RateEvaluator {
   // its stores missing the cache.)
   std::vector<double> chord_;    // 3 per film
   std::vector<double> length_;   // per film
-  std::vector<double> tangent_;  // 4 per film
+  std::vector<double> tangent_;  // 2 per vertex slot 3v + j
+  std::vector<int32_t> slot_he_; // vertex slot of each half-edge
   std::vector<double> flux_;     // per film, when gas flows
   // Bubble boundaries as contiguous ranges of boundary positions (bubble b: offset_[b] ..
   // offset_[b] + len_[b]) holding their half-edges, so that the bubble passes stream instead

@@ -28,7 +28,7 @@ using froth::film_pass::Result;
 // that wrap the box, and zero chords (a film whose two ends coincide).
 struct Films {
   std::vector<double> x, y, kappa;
-  std::vector<int32_t> origin;
+  std::vector<int32_t> origin, slot_he;
   std::vector<float> env;
   explicit Films(int32_t E, uint32_t seed) {
     std::mt19937_64 rng(seed);
@@ -58,6 +58,9 @@ struct Films {
       kappa.push_back(k);
       env.push_back(static_cast<float>((unit(rng) - 0.5) * 0.4));
     }
+    slot_he.resize(2 * static_cast<size_t>(E));
+    std::iota(slot_he.begin(), slot_he.end(), 0);
+    std::shuffle(slot_he.begin(), slot_he.end(), rng);
   }
 };
 
@@ -76,7 +79,7 @@ Out run(const Films& f, bool envelope, bool simd, int32_t e0, int32_t e1, double
   o.flag.assign(E, 0xff);
   const Input in{f.x.data(), f.y.data(), f.origin.data(), f.kappa.data(),
                  envelope ? f.env.data() : nullptr, 0.05, 2.0, Lx, Ly, o.chord.data(), o.length.data(),
-                 o.tangent.data(), o.flag.data()};
+                 f.slot_he.data(), o.tangent.data(), o.flag.data()};
   o.res = simd ? froth::film_pass::run(in, e0, e1) : froth::film_pass::run_scalar(in, e0, e1);
   return o;
 }
