@@ -181,6 +181,34 @@ TEST(Cli, AnExportTheDiskRefusesLeavesTheOldFile) {
   }
 }
 
+// An arrangement that cannot fit in memory (CGAL's exact arrangement takes about 1.5 kB a
+// segment) is refused at once with status 3, its size and what to change, instead of being
+// built until the kernel kills the process. Here curved films cut to a tolerance of 1e-9 give
+// a thousand pieces each, millions of segments, against an address space of 2 GB.
+TEST(Cli, AnArrangementTooLargeForMemoryIsRefusedAtOnce) {
+  ScratchDir dir("cli_arr_memory");
+  froth::Froth f = froth::test::random_froth(2000, 5, 4);
+  froth::test::curve_films(f, 0.2, 7);
+  froth::fill_gas(f, 1.0);
+  froth::write_snapshot(f, dir.file("f.h5"));
+  const std::string cmd = "ulimit -v 2000000; " + std::string(FROTH_EXE) + " export " + dir.file("f.h5") +
+                          " --format arr --tolerance 1e-9 -o " + dir.file("f.arr") + " 2> " + dir.file("e.txt");
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw)) << "killed by signal " << WTERMSIG(raw);
+  const std::string err = slurp(dir.file("e.txt"));
+  EXPECT_EQ(WEXITSTATUS(raw), 3) << err;
+  EXPECT_NE(err.find("segments"), std::string::npos) << err;
+  EXPECT_NE(err.find("raise --tolerance"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("f.arr")));
+  // At the default tolerance it fits, and is written.
+  const std::string ok = "ulimit -v 2000000; " + std::string(FROTH_EXE) + " export " + dir.file("f.h5") +
+                         " --format arr -o " + dir.file("f.arr") + " 2> " + dir.file("e.txt");
+  const int raw_ok = std::system(ok.c_str());
+  ASSERT_TRUE(WIFEXITED(raw_ok));
+  EXPECT_EQ(WEXITSTATUS(raw_ok), 0) << slurp(dir.file("e.txt"));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("f.arr")));
+}
+
 // Issue 12, case 10b: values that used to wrap or mean something else are refused, exit 2.
 TEST(Cli, WrappingAndNonFiniteFlagsAreRefused) {
   ScratchDir dir("cli_wrapping");
