@@ -154,12 +154,13 @@ class RateEvaluator {
   double env_width_ = 0.0;
   // What the film pass finds, per film in film order, so that it writes whole vectors: the
   // chord and segment area (signed for the film's even half-edge; its odd one is the
-  // negative), the arc length, the unit tangents into the film at its start and end, and,
-  // once pressures are known, the gas flux (P_right - P_left) s through it. The later passes
-  // read them by half-edge (film h >> 1, sign or end h & 1). (They used to be scattered into
-  // the later passes' order by half-edge position and vertex slot, so that those passes
-  // streamed: that took 288 bytes per bubble and most of the film pass's time at 1e5 bubbles,
-  // its stores missing the cache.)
+  // negative), the arc length, and, once pressures are known, the gas flux
+  // (P_right - P_left) s through it. The bubble passes read them by half-edge (film h >> 1,
+  // sign h & 1). The film's end tangents go to their vertex slots instead, so that the vertex
+  // pass streams: gathering them there by half-edge measured slower than the scatter. (The
+  // chords used to be scattered to the bubble-boundary positions too, so that the bubble
+  // passes streamed: 64 bytes of scattered stores per film, which missed the cache at 1e5
+  // bubbles and above and took most of the film pass's time.)
   std::vector<double> chord_;    // 3 per film
   std::vector<double> length_;   // per film
   std::vector<double> tangent_;  // 2 per vertex slot 3v + j
