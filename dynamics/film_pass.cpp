@@ -159,7 +159,7 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
     const V cosa = hn::Sqrt(hn::IfThenElse(zero < one_minus, one_minus, zero));  // std::max(0, .)
     const V s = dd * length, S = quarter * dd * dd * x * area;
     const V cu = cosa * ux, cv = cosa * uy, xu = x * ux, xv = x * uy;
-    // Each film's records in film order: whole vectors, no scatter.
+    // Chord, segment area and length in film order: whole vectors, no scatter.
     hn::StoreInterleaved3(cx, cy, S, d, chord + 3 * static_cast<int64_t>(e));
     hn::StoreU(s, d, length_out + e);
     // (-cos) u, not -(cos u): the same NaN sign as the scalar code when u is NaN.
