@@ -29,6 +29,9 @@ void mean_rates(const Froth& f, const Rates& a, const Rates& b, Rates& mean) {
 
 }  // namespace
 
+Integrator::MotionStep::MotionStep(double dt, const Box& box)
+    : step(dt * (1.0 + 1e-14)), rounding(VertexMotion::rounding(box)) {}
+
 VertexMotion* Integrator::sized_motion(int32_t V) const {
   return motion_ && motion_->path.size() == static_cast<size_t>(V) &&
                  motion_->block_over.size() == VertexMotion::blocks(V)

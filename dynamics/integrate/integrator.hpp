@@ -80,14 +80,12 @@ class Integrator {
   VertexMotion* motion_ = nullptr;
   // motion_ if it fits a froth of V vertices, else null.
   VertexMotion* sized_motion(int32_t V) const;
-  // The path of one Euler step of size dt, bounded by (|vx| + |vy|) dt >= |v| dt (no square
-  // root: it cost more than the screen's rechecks that the looser bound adds), rounded up: a
-  // few roundings of relative size 1e-16 (step), plus `rounding` for up to two of the
-  // coordinates themselves (the update and the wrap, each half an ulp of at most the box
-  // size, in both coordinates). A step adds travel() + rounding to a vertex's path.
+  // The path of one Euler step of size dt, as VertexMotion::travel bounds a displacement but
+  // from the velocity: (|vx| + |vy|) dt (1 + 1e-14) >= |v| dt. A step adds travel() +
+  // rounding (VertexMotion::rounding) to a vertex's path.
   struct MotionStep {
     double step, rounding;
-    MotionStep(double dt, const Box& box) : step(dt * (1.0 + 1e-14)), rounding(1e-15 * std::max(box.Lx, box.Ly)) {}
+    MotionStep(double dt, const Box& box);
     double travel(double vx, double vy) const { return step * (std::fabs(vx) + std::fabs(vy)); }
   };
 };

@@ -186,11 +186,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
     if (x < 0.0 || x >= box.Lx || y < 0.0 || y >= box.Ly) return box.wrap({x, y});
     return Vec2{x, y};
   };
-  VertexMotion* m = motion_ && motion_->path.size() == static_cast<size_t>(V) &&
-                            motion_->block_over.size() == VertexMotion::blocks(V)
-                        ? motion_
-                        : nullptr;
-  const double rounding = 1e-15 * std::max(box.Lx, box.Ly);
+  VertexMotion* m = sized_motion(V);
   bool ok = true, stop = false;
   double tau = 0.0;
   fast_path_.assign(fast_.size(), 0.0);
@@ -292,12 +288,13 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
         }
       }
       const bool last = delta >= h - tau;
+      const MotionStep fast_step(delta, box);
       for (size_t i = 0; i < fast_.size(); ++i) {
         const int32_t v = fast_[i];
         const Vec2 w = wrapped(f.x[v] + delta * fvx_[i], f.y[v] + delta * fvy_[i]);
         f.x[v] = w.x;
         f.y[v] = w.y;
-        if (m) m->path[v] += delta * (1.0 + 1e-14) * (std::fabs(fvx_[i]) + std::fabs(fvy_[i])) + rounding;
+        if (m) m->path[v] += fast_step.travel(fvx_[i], fvy_[i]) + fast_step.rounding;
         fast_path_[i] += delta * std::sqrt(fvx_[i] * fvx_[i] + fvy_[i] * fvy_[i]);
         fast_reach_ = std::max(fast_reach_, fast_path_[i]);
       }
@@ -327,14 +324,14 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   if (ok) {
     taken = tau;
     // The slow part: one Euler step of tau from the rates at the start.
-    const double step = tau * (1.0 + 1e-14);
+    const MotionStep slow(tau, box);
     int64_t over = 0;
     for (int32_t v = 0; v < V; ++v) {
       if (vertex_mark_[v] != 1) {
         const Vec2 w = wrapped(x0_[v] + tau * r.vx[v], y0_[v] + tau * r.vy[v]);
         f.x[v] = w.x;
         f.y[v] = w.y;
-        if (m) m->path[v] += step * (std::fabs(r.vx[v]) + std::fabs(r.vy[v])) + rounding;
+        if (m) m->path[v] += slow.travel(r.vx[v], r.vy[v]) + slow.rounding;
       }
       if (m && m->path[v] > static_cast<double>(m->limit[v])) {
         m->block_over[v / VertexMotion::kBlock] = 1;

@@ -320,10 +320,10 @@ void ContactScreen::add_motion(const Froth& f, const std::vector<double>& x0, co
   if (stamp_ == 0 || motion_.path.size() != static_cast<size_t>(V) || x0.size() != static_cast<size_t>(V) ||
       motion_.block_over.size() != VertexMotion::blocks(V))
     return;  // a full check is due anyway
-  const double rounding = 1e-15 * std::max(f.box.Lx, f.box.Ly);
+  const double rounding = VertexMotion::rounding(f.box);
   for (int32_t v = 0; v < V; ++v) {
     const Vec2 d = f.box.min_image(f.pos(v) - Vec2{x0[v], y0[v]});
-    const double p = motion_.path[v] + (std::fabs(d.x) + std::fabs(d.y)) * (1.0 + 1e-14) + rounding;
+    const double p = motion_.path[v] + VertexMotion::travel(d.x, d.y) + rounding;
     motion_.path[v] = p;
     if (p > static_cast<double>(motion_.limit[v])) {
       motion_.block_over[v / VertexMotion::kBlock] = 1;
@@ -344,7 +344,7 @@ void ContactScreen::took_step_back(const Froth& f, const std::vector<double>& x1
     return;
   }
   ++stats_.travel_taken_back;
-  const double rounding = 1e-15 * std::max(f.box.Lx, f.box.Ly);
+  const double rounding = VertexMotion::rounding(f.box);
   for (int32_t b : checked_) {
     int32_t h = f.bubble_he[b];
     do {
@@ -352,7 +352,7 @@ void ContactScreen::took_step_back(const Froth& f, const std::vector<double>& x1
       const Vec2 d = f.box.min_image(f.pos(v) - Vec2{x1[v], y1[v]});
       // path - ref >= |d| (rounded up, also for the subtraction's rounding at large paths).
       const double p = motion_.path[v];
-      ref_[h] = std::min(ref_[h], p - ((std::fabs(d.x) + std::fabs(d.y)) * (1.0 + 1e-14) + rounding + 1e-15 * std::fabs(p)));
+      ref_[h] = std::min(ref_[h], p - (VertexMotion::travel(d.x, d.y) + rounding + 1e-15 * std::fabs(p)));
       h = f.he_next[h];
     } while (h != f.bubble_he[b]);
   }

@@ -63,6 +63,8 @@
 // after_processes, which checks them with the bubbles around the contact's process.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -84,6 +86,12 @@ struct VertexMotion {
   static constexpr int32_t kBlock = 256;
   std::vector<uint8_t> block_over;
   static size_t blocks(size_t vertices) { return (vertices + kBlock - 1) / kBlock; }
+  // What a path gains, rounded up, when its vertex moves by (dx, dy): travel() >= |d| with a
+  // few roundings of relative size 1e-16 (|dx| + |dy|: no square root, which cost more than the
+  // rechecks the looser bound adds), plus rounding() for up to two roundings of each
+  // coordinate itself (an update and a wrap, each half an ulp of at most the box size).
+  static double travel(double dx, double dy) { return (std::fabs(dx) + std::fabs(dy)) * (1.0 + 1e-14); }
+  static double rounding(const Box& box) { return 1e-15 * std::max(box.Lx, box.Ly); }
 };
 
 constexpr int kMaxChain = 3;

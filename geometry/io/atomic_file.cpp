@@ -56,6 +56,19 @@ void sync_path(const std::string& path, bool directory) {
   if (rc != 0 && !(directory && (err == EINVAL || err == EBADF))) throw_write_error(path, err, "sync");
 }
 
+// Writes size bytes to fd, retrying short and interrupted writes: 0, or the errno of the
+// write that failed (ENOSPC for one that wrote nothing).
+int write_all(int fd, const char* data, size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : ENOSPC;
+    data += n;
+    size -= static_cast<size_t>(n);
+  }
+  return 0;
+}
+
 }  // namespace
 
 void sync_file(const std::string& path) { sync_path(path, false); }
@@ -82,16 +95,9 @@ void write_atomically(const std::string& path,
 void write_bytes(const std::string& path, const std::string& name, const char* data, size_t size) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw_write_error(name, errno);
-  size_t done = 0;
-  while (done < size) {
-    const ssize_t n = ::write(fd, data + done, size - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : ENOSPC;
-      ::close(fd);
-      throw_write_error(name, err);
-    }
-    done += static_cast<size_t>(n);
+  if (const int err = write_all(fd, data, size)) {
+    ::close(fd);
+    throw_write_error(name, err);
   }
   if (::close(fd) != 0) throw_write_error(name, errno);
 }
@@ -105,18 +111,7 @@ class CheckedFileBuf : public std::streambuf {
   int error() const { return err_; }
   // Writes out what is buffered; false (error() set) if the file did not take it all.
   bool flush_all() {
-    const char* p = pbase();
-    size_t left = static_cast<size_t>(pptr() - pbase());
-    while (left > 0 && err_ == 0) {
-      const ssize_t n = ::write(fd_, p, left);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        err_ = n < 0 ? errno : ENOSPC;
-        break;
-      }
-      p += n;
-      left -= static_cast<size_t>(n);
-    }
+    if (err_ == 0) err_ = write_all(fd_, pbase(), static_cast<size_t>(pptr() - pbase()));
     setp(buf_.data(), buf_.data() + buf_.size());
     return err_ == 0;
   }
