@@ -6,11 +6,20 @@
 // froth that was a fifth of the run time.)
 #pragma once
 
+#include <cstdint>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 namespace froth {
+
+// Froths of more bubbles than this step on more than one thread; smaller ones on one, where a
+// step's parallel regions (their barriers) cost more than they save. Measured here with
+// BM_ThreadScaling (one thread and two stepping copies of a froth in alternating blocks), two
+// threads against one: 0.69-0.85x at 1000 bubbles, 0.99x at 1500, 0.85-1.10x at 2000, 1.25x
+// at 3000, 1.37x at 4000.
+constexpr int32_t kParallelBubbles = 1500;
 
 template <class Body>
 void maybe_parallel(bool enough_work, Body&& body) {

@@ -266,8 +266,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   const FilmRates film_rates = film_rates_for(rule, gas_flows);
   const film_pass::Input films = film_input(f);
 
-  // Threads cost more than they save on small froths.
-  maybe_parallel(F > 256, [&] {
+  maybe_parallel(F > kParallelBubbles, [&] {
     // Pass 1, films: chord, arc, tangents, length, segment area (film_pass.hpp: vectorised).
 #pragma omp for schedule(static)
     for (int32_t blk = 0; blk < film_blocks; ++blk) {

@@ -60,7 +60,7 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
   VertexMotion* m = sized_motion(V);
   int64_t over = 0;
   const MotionStep ms(dt, box);
-  maybe_parallel(F > 256, [&] {  // threads cost more than they save on small froths
+  maybe_parallel(F > kParallelBubbles, [&] {
     if (m) {
       double* path = m->path.data();
       const float* limit = m->limit.data();

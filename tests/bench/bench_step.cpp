@@ -289,9 +289,49 @@ void BM_ThreadScaling(benchmark::State& state) {
     state.SkipWithError("one thread and many stepped the froth differently");
 }
 
+// How the step's cost grows with the froth (the goal: at most 1.3x from 1e3 to 1e6
+// bubbles, one thread): generated froths of 1e3, 1e4, 1e5 and 1e6 bubbles, prepared alike,
+// stepped in turn within one process, each for about 5e6 bubble-steps a turn (5000 steps of
+// 1e3, 5 of 1e6), because this VM's speed drifts by tens of percent between runs (separate
+// BM_EulerStep runs gave 1.2x to 2.1x for the same code). The plain step, as BM_EulerStep.
+// Counters: ns per bubble-step of each size, and each against 1e3.
+void BM_SizeScaling(benchmark::State& state) {
+  omp_set_num_threads(threads_of(state.range(0)));
+  constexpr int K = 4;
+  const int64_t sizes[K] = {1'000, 10'000, 100'000, 1'000'000};
+  froth::Froth f[K];
+  Stepper run[K];
+  for (int i = 0; i < K; ++i) {
+    f[i] = prepared(sizes[i]);
+    run[i].start(f[i], false);
+  }
+  std::vector<double> t(K, 0.0);
+  std::vector<int64_t> steps(K, 0);
+  for (auto _ : state) {
+    for (int i = 0; i < K; ++i) {
+      const int64_t block = 5'000'000 / f[i].num_bubbles();
+      const auto a = std::chrono::steady_clock::now();
+      for (int64_t k = 0; k < block; ++k) run[i].step(f[i]);
+      t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+      steps[i] += block;
+    }
+  }
+  const char* names[K] = {"ns_1e3", "ns_1e4", "ns_1e5", "ns_1e6"};
+  double ns[K];
+  for (int i = 0; i < K; ++i) {
+    ns[i] = t[i] * 1e9 / static_cast<double>(std::max<int64_t>(1, steps[i]) * f[i].num_bubbles());
+    state.counters[names[i]] = ns[i];
+  }
+  state.counters["1e4_over_1e3"] = ns[1] / ns[0];
+  state.counters["1e5_over_1e3"] = ns[2] / ns[0];
+  state.counters["1e6_over_1e3"] = ns[3] / ns[0];
+  state.counters["threads"] = threads_of(state.range(0));
+}
+
 }  // namespace
 
-BENCHMARK(BM_ThreadScaling)->Arg(100'000)->Arg(1'000'000)->ArgName("bubbles")->UseRealTime()->MinTime(10.0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SizeScaling)->Arg(1)->Arg(0)->ArgName("threads")->UseRealTime()->MinTime(30.0)->Unit(benchmark::kSecond);
+BENCHMARK(BM_ThreadScaling)->Arg(1'000)->Arg(1'500)->Arg(2'000)->Arg(3'000)->Arg(4'000)->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->ArgName("bubbles")->UseRealTime()->MinTime(10.0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SnapshotAgainstGenerated)->Arg(0)->Arg(1)->ArgName("threads")->UseRealTime()->MinTime(20.0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EulerStepOnSnapshot)
     ->ArgsProduct({{1, 0}, {0, 1}})

@@ -13,6 +13,7 @@
 #include <omp.h>
 #endif
 
+#include "dynamics/parallel.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"
 #include "geometry/generate.hpp"
@@ -76,7 +77,8 @@ Outcome run_on(int threads) {
 #else
   (void)threads;
 #endif
-  // 2000 bubbles: above the size (256) below which the passes stay on one thread.
+  // 2000 bubbles: above the size below which the passes stay on one thread (checked at the
+  // end: the processes must not take the froth below it).
   Froth f = test::random_froth(2000, 17);
   // The reference setting of MODEL.md §6 but rc = 0.5, so that the short films of a fresh
   // Voronoi froth make many processes in a few hundred steps (dt = 0.01 is far below the
@@ -113,6 +115,7 @@ Outcome run_on(int threads) {
   o.log = obs.log.h;
   o.events = obs.count;
   o.steps = s.step;
+  EXPECT_GT(f.num_bubbles(), kParallelBubbles);
   EXPECT_TRUE(validate(f).valid());
   return o;
 }
