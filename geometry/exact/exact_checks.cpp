@@ -15,9 +15,15 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <sstream>
+#include <type_traits>
 
 #include "geometry/exact/exact_checks.hpp"
 
@@ -42,6 +48,41 @@ struct FilmInfo {
   double h;          // sagitta
   double xmin, xmax, ymin, ymax;  // bounding box in the tail's frame
   bool straight;
+};
+
+// Storage for n elements, not initialised (the caller constructs each one in place), of a size
+// that a check allocates once and frees at its end (one FilmInfo per film: 400 MB at 1e6
+// bubbles). Large blocks are 2 MB aligned and advised as huge pages: a froth of 1e6 bubbles
+// took 1.5 s to fault in 4 kB pages for what the rest of its crossing check does in 1.3 s
+// (page faults cost about 12 us each on this VM), and as much again each time.
+template <class T>
+class RawArray {
+  static_assert(std::is_trivially_destructible_v<T>);
+
+ public:
+  explicit RawArray(size_t n) {
+    const size_t bytes = std::max<size_t>(1, n * sizeof(T));
+    constexpr size_t kHuge = size_t{2} << 20;
+    void* p = nullptr;
+    if (bytes >= 4 * kHuge) {
+      p = std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge);
+#ifdef MADV_HUGEPAGE
+      if (p) madvise(p, bytes, MADV_HUGEPAGE);  // a hint: without it, 4 kB pages
+#endif
+    } else {
+      p = std::malloc(bytes);
+    }
+    if (!p) throw std::bad_alloc();
+    p_.reset(static_cast<T*>(p));
+  }
+  T& operator[](size_t i) { return p_.get()[i]; }
+  const T& operator[](size_t i) const { return p_.get()[i]; }
+
+ private:
+  struct Free {
+    void operator()(T* p) const { std::free(p); }
+  };
+  std::unique_ptr<T, Free> p_;
 };
 
 // One end of a film in a pair's frame: a vertex plus an integer lattice shift.
@@ -249,9 +290,9 @@ void check_vertex_order_exact(const Froth& f, ValidationReport& r) {
 void check_crossings_exact(const Froth& f, ValidationReport& r) {
   const int32_t E = f.num_films();
   const Box& box = f.box;
-  std::vector<FilmInfo> films(E);
+  RawArray<FilmInfo> films(static_cast<size_t>(E));  // each built in place, in parallel
 #pragma omp parallel for schedule(static) if (E > 3000)
-  for (int32_t e = 0; e < E; ++e) films[e] = film_info(f, e);
+  for (int32_t e = 0; e < E; ++e) new (&films[e]) FilmInfo(film_info(f, e));
   // Periodic grid, about two films per cell, cells no smaller than the typical film.
   const double target = std::sqrt(box.area() / std::max(1, E) * 2.0);
   const int nx = std::max(1, static_cast<int>(box.Lx / target));
