@@ -118,22 +118,29 @@ struct Stepper {
 
 // Froths stepped in alternating blocks within each benchmark iteration, so that all see the
 // same machine (this VM's speed drifts by tens of percent over minutes): before each block
-// `before(i)`, then `block` calls of step(i). Returns each froth's seconds per step.
+// `before(i)`, then blocks[i] calls of step(i). Returns each froth's seconds per step.
 template <class Before, class Step>
-std::vector<double> alternating_seconds(benchmark::State& state, int froths, int block, Before before, Step step) {
+std::vector<double> alternating_seconds(benchmark::State& state, const std::vector<int64_t>& blocks, Before before,
+                                        Step step) {
+  const size_t froths = blocks.size();
   std::vector<double> t(froths, 0.0);
-  int64_t steps = 0;
+  int64_t turns = 0;
   for (auto _ : state) {
-    for (int i = 0; i < froths; ++i) {
-      before(i);
+    for (size_t i = 0; i < froths; ++i) {
+      before(static_cast<int>(i));
       const auto a = std::chrono::steady_clock::now();
-      for (int k = 0; k < block; ++k) step(i);
+      for (int64_t k = 0; k < blocks[i]; ++k) step(static_cast<int>(i));
       t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
     }
-    steps += block;
+    ++turns;
   }
-  for (double& x : t) x /= static_cast<double>(std::max<int64_t>(1, steps));
+  for (size_t i = 0; i < froths; ++i) t[i] /= static_cast<double>(std::max<int64_t>(1, turns * blocks[i]));
   return t;
+}
+// The same with blocks of `block` steps for all froths.
+template <class Before, class Step>
+std::vector<double> alternating_seconds(benchmark::State& state, int froths, int block, Before before, Step step) {
+  return alternating_seconds(state, std::vector<int64_t>(froths, block), before, step);
 }
 
 void step_benchmark(benchmark::State& state, int parts) {
@@ -305,21 +312,14 @@ void BM_SizeScaling(benchmark::State& state) {
     f[i] = prepared(sizes[i]);
     run[i].start(f[i], false);
   }
-  std::vector<double> t(K, 0.0);
-  std::vector<int64_t> steps(K, 0);
-  for (auto _ : state) {
-    for (int i = 0; i < K; ++i) {
-      const int64_t block = 5'000'000 / f[i].num_bubbles();
-      const auto a = std::chrono::steady_clock::now();
-      for (int64_t k = 0; k < block; ++k) run[i].step(f[i]);
-      t[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-      steps[i] += block;
-    }
-  }
+  std::vector<int64_t> blocks(K);
+  for (int i = 0; i < K; ++i) blocks[i] = 5'000'000 / f[i].num_bubbles();
+  const std::vector<double> t =
+      alternating_seconds(state, blocks, [](int) {}, [&](int i) { run[i].step(f[i]); });
   const char* names[K] = {"ns_1e3", "ns_1e4", "ns_1e5", "ns_1e6"};
   double ns[K];
   for (int i = 0; i < K; ++i) {
-    ns[i] = t[i] * 1e9 / static_cast<double>(std::max<int64_t>(1, steps[i]) * f[i].num_bubbles());
+    ns[i] = t[i] * 1e9 / static_cast<double>(f[i].num_bubbles());
     state.counters[names[i]] = ns[i];
   }
   state.counters["1e4_over_1e3"] = ns[1] / ns[0];
