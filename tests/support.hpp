@@ -8,10 +8,39 @@
 #include <string>
 #include <unistd.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "geometry/froth.hpp"
 #include "geometry/generate.hpp"
 
 namespace froth::test {
+
+// Sets the OpenMP thread count for its lifetime and restores the one it found when it dies,
+// also when an ASSERT_* leaves the test early (without OpenMP: nothing to set).
+class ThreadCountGuard {
+ public:
+  ThreadCountGuard() {
+#ifdef _OPENMP
+    saved_ = omp_get_max_threads();
+#endif
+  }
+  explicit ThreadCountGuard(int threads) : ThreadCountGuard() { set(threads); }
+  ~ThreadCountGuard() { set(saved_); }
+  ThreadCountGuard(const ThreadCountGuard&) = delete;
+  ThreadCountGuard& operator=(const ThreadCountGuard&) = delete;
+  void set(int threads) {
+#ifdef _OPENMP
+    omp_set_num_threads(threads);
+#else
+    (void)threads;
+#endif
+  }
+
+ private:
+  int saved_ = 1;
+};
 
 inline Froth hex_froth_of(int64_t n) {
   GenerateParams p;

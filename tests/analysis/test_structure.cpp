@@ -1,8 +1,5 @@
 // Observables by side number (analysis/structure.hpp) on froths with known answers.
 #include <gtest/gtest.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include <cmath>
 #include <numbers>
@@ -186,25 +183,8 @@ TEST(Structure, ByBubbleInParallelSummedInBubbleOrder) {
   ForwardEuler euler;
   euler.advance(f, r, eval, 0.01);  // curved films, moving vertices
   eval.evaluate(f, r);
-#ifdef _OPENMP
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
+  test::ThreadCountGuard threads(1);
   const Structure one = measure_structure(f, view(r), m.sigma, m.D, m.rc);
-  omp_set_num_threads(2);
-  const Structure two = measure_structure(f, view(r), m.sigma, m.D, m.rc);
-  omp_set_num_threads(threads);
-#else
-  const Structure one = measure_structure(f, view(r), m.sigma, m.D, m.rc);
-  const Structure two = one;
-#endif
-  ASSERT_EQ(one.classes.size(), two.classes.size());
-  for (size_t i = 0; i < one.classes.size(); ++i) {
-    const SideClass &a = one.classes[i], &b = two.classes[i];
-    EXPECT_EQ(a.count, b.count);
-    for (auto [x, y] : {std::pair{a.area_ratio, b.area_ratio}, {a.aboav_m, b.aboav_m}, {a.dtheta, b.dtheta},
-                        {a.dadt, b.dadt}, {a.dndt, b.dndt}})
-      EXPECT_EQ(x, y) << "n = " << a.n;
-  }
   for (int n : {5, 6, 7}) {
     int64_t count = 0, corners = 0;
     double area = 0.0, aboav = 0.0, dtheta = 0.0, dadt = 0.0;
@@ -230,6 +210,19 @@ TEST(Structure, ByBubbleInParallelSummedInBubbleOrder) {
     EXPECT_EQ(c->aboav_m, aboav / static_cast<double>(count));
     EXPECT_EQ(c->dtheta, dtheta / static_cast<double>(corners));
     EXPECT_EQ(c->dadt, dadt / static_cast<double>(count));
+  }
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP: no second thread to compare the sums of one thread with";
+#endif
+  threads.set(2);
+  const Structure two = measure_structure(f, view(r), m.sigma, m.D, m.rc);
+  ASSERT_EQ(one.classes.size(), two.classes.size());
+  for (size_t i = 0; i < one.classes.size(); ++i) {
+    const SideClass &a = one.classes[i], &b = two.classes[i];
+    EXPECT_EQ(a.count, b.count);
+    for (auto [x, y] : {std::pair{a.area_ratio, b.area_ratio}, {a.aboav_m, b.aboav_m}, {a.dtheta, b.dtheta},
+                        {a.dadt, b.dadt}, {a.dndt, b.dndt}})
+      EXPECT_EQ(x, y) << "n = " << a.n;
   }
 }
 

@@ -193,10 +193,7 @@ TEST(Contact, LocalCatchUpAfterProcessesMissesNothing) {
   // unrelaxed random froth coarsening fast (D = 1) has hundreds of T1s and T2s in its first
   // steps; at every step a fresh screen checks the whole froth as well and the run stops if
   // it finds a contact the running screen did not. Full validation every 50 steps.
-#ifdef _OPENMP
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-#endif
+  test::ThreadCountGuard one_thread(1);
   for (uint64_t seed : {3, 4}) {
     Froth f = test::random_froth(150, seed, 0, 30.0);  // small bubbles: fast coarsening
     ModelParams m;
@@ -217,9 +214,6 @@ TEST(Contact, LocalCatchUpAfterProcessesMissesNothing) {
     EXPECT_GT(r.contact_local_checks, 30);
     EXPECT_TRUE(validate(f).valid());
   }
-#ifdef _OPENMP
-  omp_set_num_threads(threads);
-#endif
 }
 
 RunParams reproducer_run(bool contacts, int64_t steps, bool validate_processes) {
@@ -300,11 +294,8 @@ struct Reproducer {
 };
 
 void check_reproducer(const Reproducer& rep) {
-#ifdef _OPENMP
   // One thread, as the scene has it (the driver leaves the thread count to its caller).
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-#endif
+  test::ThreadCountGuard one_thread(1);
   ModelParams m;  // the reference setting of data/scenes/long.ini
   m.D = 0.2;
   m.rc = 0.01;
@@ -342,9 +333,6 @@ void check_reproducer(const Reproducer& rep) {
     EXPECT_GE(r.step, first_contact);
     EXPECT_LE(r.step, first_contact + 10) << r.reason;
   }
-#ifdef _OPENMP
-  omp_set_num_threads(threads);
-#endif
 }
 
 TEST(Contact, Seed103CutDownRunsOnThroughItsContact) {

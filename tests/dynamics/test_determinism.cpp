@@ -18,29 +18,13 @@
 #include "dynamics/run/run.hpp"
 #include "geometry/generate.hpp"
 #include "geometry/validate.hpp"
+#include "dynamics/state_hash.hpp"
 #include "support.hpp"
 
 namespace froth {
 namespace {
 
-// FNV-1a over the bytes of everything handed to it.
-struct Hash {
-  uint64_t h = 1469598103934665603ull;
-  void bytes(const void* p, size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
-  }
-  template <class T>
-  void vec(const std::vector<T>& v) {
-    const uint64_t n = v.size();
-    bytes(&n, sizeof n);
-    bytes(v.data(), v.size() * sizeof(T));
-  }
-  template <class T>
-  void val(const T& v) {
-    bytes(&v, sizeof v);
-  }
-};
+using test::Hash;
 
 class EventLog : public RunObserver {
  public:
@@ -97,21 +81,7 @@ Outcome run_on(int threads) {
   const RunResult r = run(f, m, p, s, obs);
   Outcome o;
   o.failure = r.end == RunEnd::Failed ? r.reason : obs.message;
-  Hash h;
-  h.val(f.time);
-  h.val(f.box);
-  h.vec(f.x);
-  h.vec(f.y);
-  h.vec(f.kappa);
-  h.vec(f.gas);
-  h.vec(f.he_origin);
-  h.vec(f.he_bubble);
-  h.vec(f.bubble_id);
-  h.vec(f.bubble_he);
-  h.vec(f.bubble_sides_at_ell);
-  h.vec(f.film_fresh_until);
-  h.val(s.counts.n);
-  o.state = h.h;
+  o.state = test::state_hash(f, s);
   o.log = obs.log.h;
   o.events = obs.count;
   o.steps = s.step;
@@ -121,6 +91,10 @@ Outcome run_on(int threads) {
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveTheSameStateBitForBit) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP: there is no second thread to compare with";
+#endif
+  test::ThreadCountGuard restore;
   const Outcome one = run_on(1), two = run_on(2);
   ASSERT_EQ(one.failure, "");
   ASSERT_EQ(two.failure, "");
@@ -131,9 +105,6 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameStateBitForBit) {
   EXPECT_EQ(one.events, two.events);
   EXPECT_EQ(one.log, two.log);
   EXPECT_EQ(one.state, two.state);
-#ifdef _OPENMP
-  omp_set_num_threads(1);
-#endif
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 // every SIMD target this machine has, for every kind of film the pass tells apart.
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include "dynamics/rates.hpp"
 #include "geometry/arc.hpp"
 #include "geometry/generate.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -148,7 +148,7 @@ TEST(FilmPass, EverySimdTargetGivesTheScalarBits) {
 // A coarsening froth stepped with the vectorised pass and with the scalar one stays the same
 // to the last bit: positions, curvatures and gas after 300 steps.
 TEST(FilmPass, SteppingWithAndWithoutSimdGivesTheSameFroth) {
-  omp_set_num_threads(1);
+  froth::test::ThreadCountGuard one_thread(1);
   froth::GenerateParams g;
   g.bubbles = 400;
   g.seed = 3;

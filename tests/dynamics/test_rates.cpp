@@ -128,10 +128,7 @@ TEST(Rates, LocalUpdateAfterProcessesGivesTheBitsOfAFullEvaluation) {
   // with bubbles moved to its end, is evaluated in full), and stops at the first bit that
   // differs. Unrelaxed random froths coarsening fast (D = 1) have hundreds of T1s and T2s;
   // 1200 bubbles span several blocks of 256 films, bubbles and vertices. Each model level.
-#ifdef _OPENMP
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-#endif
+  test::ThreadCountGuard one_thread(1);
   struct Case {
     int bubbles;
     uint64_t seed;
@@ -162,9 +159,6 @@ TEST(Rates, LocalUpdateAfterProcessesGivesTheBitsOfAFullEvaluation) {
     EXPECT_GE(q.events, c.D > 0 ? 100 : 5) << "seed " << c.seed;
     EXPECT_TRUE(validate(f).valid());
   }
-#ifdef _OPENMP
-  omp_set_num_threads(threads);
-#endif
 }
 
 TEST(Rates, BlockScansListWhatAScanOfEveryElementLists) {
