@@ -1,5 +1,7 @@
 #include "analysis/structure.hpp"
 
+#include "geometry/stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -37,10 +39,8 @@ double segment_rate(const Froth& f, const RateView& r, int32_t e) {
   const Vec2 c = f.chord(2 * e);
   const double d = norm(c), k = f.kappa[e];
   const double x = std::clamp(0.5 * k * d, -1.0, 1.0);
-  const ArcRatios ratio = arc_ratios(x);
-  const double F = x * ratio.area;
-  const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
-  const double Fp = 2.0 / cosa - 2.0 * ratio.area;
+  const double F = x * arc_ratios(x).area;
+  const double Fp = 2.0 * arc_area_slope(x);
   const Vec2 u = (1.0 / d) * c;
   const double dd = u.x * (r.vx[b] - r.vx[a]) + u.y * (r.vy[b] - r.vy[a]);
   return (0.5 * d * F + 0.125 * k * d * d * Fp) * dd + 0.125 * d * d * d * Fp * r.dkappa[e];
@@ -75,7 +75,7 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
   const int32_t F = f.num_bubbles();
   if (F == 0) return out;
   const double mean_area = f.box.area() / F;
-  out.ell2 = rc * std::sqrt(mean_area);
+  out.ell2 = vanishing_area(rc, f.box.area(), F);
   // Per bubble in parallel (a row of a froth of 1e6 bubbles took 1.6 s on one thread): side
   // numbers first, then what each bubble adds (its area, neighbours, corners, rates); the
   // sums by side number are then taken in bubble order and corner order on one thread, so

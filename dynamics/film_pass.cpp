@@ -5,6 +5,8 @@
 #define HWY_TARGET_INCLUDE "dynamics/film_pass.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+// The periodic images of Box lane by lane, once per target (a Highway -inl header).
+#include "geometry/box_lanes-inl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,14 +22,10 @@ namespace {
 
 // Films [e0, e1), adding to res: the reference code, one film at a time.
 void scalar_range(const Input& in, int32_t e0, int32_t e1, Result& res) {
-  const double hLx = 0.5 * in.Lx, hLy = 0.5 * in.Ly;
   for (int32_t e = e0; e < e1; ++e) {
     const int32_t a = in.origin[2 * e], b = in.origin[2 * e + 1];
-    double cx = in.x[b] - in.x[a], cy = in.y[b] - in.y[a];
-    if (cx > hLx) cx -= in.Lx;
-    else if (cx < -hLx) cx += in.Lx;
-    if (cy > hLy) cy -= in.Ly;
-    else if (cy < -hLy) cy += in.Ly;
+    const Vec2 mi = in.box.min_image_in_box({in.x[b] - in.x[a], in.y[b] - in.y[a]});
+    const double cx = mi.x, cy = mi.y;
     const double d = std::sqrt(cx * cx + cy * cy);
     const double k = in.kappa[e];
     uint8_t flag = 0;
@@ -43,16 +41,17 @@ void scalar_range(const Input& in, int32_t e0, int32_t e1, Result& res) {
     const double ux = cx * inv_d, uy = cy * inv_d;  // n = (uy, -ux)
     // Straight films need no branch: the ratios are exactly 1 and 2/3 at x = 0, so s = d,
     // S = 0 and cos(alpha) = 1 exactly.
-    const ArcRatios ratio = arc_ratios(x);
-    const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
-    const double s = d * ratio.length, S = 0.25 * d * d * x * ratio.area;
+    const double cosa = arc_cos(x);
+    const ArcMeasure m = arc_measure(d, x);
+    const double s = m.s, S = m.S;
     double* c = in.chord + 3 * static_cast<int64_t>(e);
     c[0] = cx, c[1] = cy, c[2] = S;
     in.length[e] = s;
     double* t0 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e]);
     double* t1 = in.tangent + 2 * static_cast<int64_t>(in.slot_he[2 * e + 1]);
-    t0[0] = cosa * ux + x * uy, t0[1] = cosa * uy - x * ux;
-    t1[0] = -cosa * ux + x * uy, t1[1] = -cosa * uy - x * ux;
+    const ArcTangents t = arc_tangents(ux, uy, x, cosa);
+    t0[0] = t.ax, t0[1] = t.ay;
+    t1[0] = t.bx, t1[1] = t.by;
     in.flag[e] = flag;
     res.short_films += (flag & kShort) != 0;
     res.beyond += (flag & kBeyond) != 0;
@@ -97,9 +96,7 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
     scalar_range(in, e0, e1, res);
     return res;
   }
-  const V Lx = hn::Set(d, in.Lx), Ly = hn::Set(d, in.Ly);
-  const V hLx = hn::Set(d, 0.5 * in.Lx), hLy = hn::Set(d, 0.5 * in.Ly);
-  const V mhLx = hn::Neg(hLx), mhLy = hn::Neg(hLy);
+  const froth::HWY_NAMESPACE::BoxLanes<decltype(d)> box(d, in.box);
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5), quarter = hn::Set(d, 0.25);
   const V rc = hn::Set(d, in.rc), width = hn::Set(d, in.env_width), series_u = hn::Set(d, kArcSeriesU);
   HWY_ALIGN double t0buf[2 * kMax], t1buf[2 * kMax];
@@ -126,8 +123,7 @@ Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
       bcy[i] = Y[b] - Y[a];
     }
     V cx = hn::Load(d, bcx), cy = hn::Load(d, bcy);
-    cx = hn::IfThenElse(cx > hLx, cx - Lx, hn::IfThenElse(cx < mhLx, cx + Lx, cx));
-    cy = hn::IfThenElse(cy > hLy, cy - Ly, hn::IfThenElse(cy < mhLy, cy + Ly, cy));
+    box.min_image_in_box(cx, cy);
     const V dd = hn::Sqrt(cx * cx + cy * cy);
     V x = half * hn::LoadU(d, kappa + e) * dd;
     const auto beyond = hn::Abs(x) > one;

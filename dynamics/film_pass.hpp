@@ -11,6 +11,8 @@
 
 #include <cstdint>
 
+#include "geometry/box.hpp"
+
 namespace froth::film_pass {
 
 enum : uint8_t { kShort = 1, kSmall = 2, kBeyond = 4, kBadArea = 8, kNotFinite = 16, kEnvelope = 32 };
@@ -23,7 +25,7 @@ struct Input {
   const float* env_center;  // contact envelopes per film, or null
   double env_width;
   double rc;                // T1 trigger length
-  double Lx, Ly;            // periodic box
+  Box box;                  // periodic box: chords are its minimum images (Box::Lanes)
   double* chord;            // 3 doubles per film: chord x, y (origin[2e] to origin[2e+1]), segment area
   double* length;           // per film: arc length
   const int32_t* slot_he;   // vertex slot of each half-edge

@@ -21,6 +21,12 @@ namespace froth {
 // at 3000, 1.37x at 4000.
 constexpr int32_t kParallelBubbles = 1500;
 
+// Elements (films, bubbles, vertices) per block of the step's block-wise work: the sums taken
+// per block and added in block order (so that totals do not depend on the thread count), the
+// flag counts that let scans skip blocks without a trigger, and the contact screen's blocks of
+// vertices past their check limit.
+constexpr int32_t kElementBlock = 256;
+
 template <class Body>
 void maybe_parallel(bool enough_work, Body&& body) {
 #ifdef _OPENMP

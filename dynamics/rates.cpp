@@ -87,7 +87,7 @@ film_pass::Input RateEvaluator::film_input(const Froth& f) {
           f.he_origin.data(), f.kappa.data(),
           envelope ? env_center_->data() : nullptr,
           env_width_,         Thresholds(p_).t1_length,
-          f.box.Lx,           f.box.Ly,
+          f.box,
           chord_.data(),      length_.data(),
           slot_he_.data(),    tangent_.data(),
           film_flag_.data()};

@@ -19,6 +19,7 @@
 
 #include "dynamics/film_pass.hpp"
 #include "dynamics/model_params.hpp"
+#include "dynamics/parallel.hpp"
 #include "dynamics/processes/changes.hpp"
 #include "geometry/froth.hpp"
 
@@ -183,7 +184,7 @@ class RateEvaluator {
   // block order after the passes: the totals do not depend on the number of threads.
   // Per block also its flag counts and (vertices) its largest speed squared, so that update()
   // re-evaluates blocks and adds up.
-  static constexpr int32_t kSumBlock = 256;
+  static constexpr int32_t kSumBlock = kElementBlock;
   std::vector<double> block_length_, block_area_, block_gas_, block_vmax2_;
   struct FilmCounts {
     int64_t short_films = 0, beyond = 0, not_finite = 0, envelope = 0;

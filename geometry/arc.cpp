@@ -25,16 +25,17 @@ ArcGeometry arc_geometry(Vec2 c, double kappa, bool* beyond_semicircle) {
     if (beyond_semicircle) *beyond_semicircle = true;
     x = std::copysign(1.0, x);
   }
-  const double cosa = std::sqrt(std::max(0.0, 1.0 - x * x));
+  const double cosa = arc_cos(x);
   g.alpha = std::asin(x);
-  const ArcRatios ratio = arc_ratios(x);
-  g.s = g.d * ratio.length;
   // S = (alpha - sin cos) / kappa^2 = (d^2 / 4) x [(alpha - x cos) / x^3]: exact 0 at kappa = 0.
-  g.S = 0.25 * g.d * g.d * x * ratio.area;
+  const ArcMeasure m = arc_measure(g.d, x);
+  g.s = m.s;
+  g.S = m.S;
   // (1 - cos alpha) / kappa = (d/2) tan(alpha/2): no cancellation, exact 0 at kappa = 0.
   g.h = 0.5 * g.d * std::tan(0.5 * g.alpha);
-  g.ta = cosa * g.u + x * g.n;
-  g.tb = (-cosa) * g.u + x * g.n;
+  const ArcTangents t = arc_tangents(g.u.x, g.u.y, x, cosa);
+  g.ta = {t.ax, t.ay};
+  g.tb = {t.bx, t.by};
   return g;
 }
 

@@ -131,6 +131,39 @@ inline ArcRatios arc_ratios(double x) {
   return {alpha / x, (alpha - x * cosa) / (u * x)};
 }
 
+// The formulas above, once, for every code that computes an arc's parts without building an
+// ArcGeometry (the passes of a rate evaluation, the multirate substeps, the measurements).
+// With x = sin(alpha) = kappa d / 2 in [-1, 1]:
+//   cos(alpha), 0 for a semicircle;
+inline double arc_cos(double x) { return std::sqrt(std::max(0.0, 1.0 - x * x)); }
+//   the unit tangents into the film at the tail, t_a = cos u + x n, and at the head,
+//   t_b = -cos u + x n, for the unit chord direction u = (ux, uy), n = (uy, -ux);
+struct ArcTangents {
+  double ax, ay, bx, by;
+};
+inline ArcTangents arc_tangents(double ux, double uy, double x, double cosa) {
+  return {cosa * ux + x * uy, cosa * uy - x * ux, -cosa * ux + x * uy, -cosa * uy - x * ux};
+}
+//   the arc length s and the signed segment area S over a chord of length d;
+struct ArcMeasure {
+  double s, S;
+};
+inline ArcMeasure arc_measure(double d, double x) {
+  const ArcRatios r = arc_ratios(x);
+  return {d * r.length, 0.25 * d * d * x * r.area};
+}
+//   the slope of the segment area with the curvature, dS/dkappa = (d^3 / 4) arc_area_slope(x),
+//   arc_area_slope = 1 / cos(alpha) - area ratio (from S = (d^2 / 4) x area(x)): 1/3 at x = 0;
+inline double arc_area_slope(double x) { return 1.0 / arc_cos(x) - arc_ratios(x).area; }
+//   the same to within 1% (a Jacobian's accuracy, integrate/laplace.cpp): the series
+//   1/3 + 3 x^2 / 10 below |x| = 0.3, the closed form above with cos(alpha) kept from 0.
+inline double arc_area_slope_estimate(double x) {
+  const double u = x * x;
+  return u < 0.09 ? 1.0 / 3.0 + 0.3 * u : 1.0 / std::max(1e-6, std::sqrt(1.0 - u)) - arc_ratios(x).area;
+}
+// The vectorised film pass (dynamics/film_pass.cpp) does the same lane by lane, with the
+// same operations in the same order.
+
 // Offset from the tail of the point at arc length l along the film (0 <= l <= s); exact on
 // straight films, without cancellation for small kappa l.
 Vec2 arc_point(const ArcGeometry& g, double l);

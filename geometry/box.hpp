@@ -1,10 +1,14 @@
 // The periodic rectangular box (a torus) Lx x Ly with its origin at (0, 0).
 // This is the only place that knows the periods: every other file asks min_image() for a
-// displacement, wrap() for a position, image_offset() / image() for a periodic image (so that a
-// sheared box changes this file only).
+// displacement (the film pass its lane form, box_lanes-inl.hpp), wrap() or contains() for a position,
+// image_offset() / image() for a periodic image, cell() and period_crossings() for the period
+// cells of exact arrangements, and scale() for box-relative tolerances (geometry/numerics.hpp):
+// a sheared box changes this file only.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace froth {
 
@@ -47,6 +51,19 @@ struct Box {
   double Ly = 1.0;
 
   double area() const { return Lx * Ly; }
+  // The largest period: box-relative tolerances (numerics.hpp) are multiples of it.
+  double scale() const { return std::max(Lx, Ly); }
+  // The lattice vectors of the periodic images: image (kx, ky) is kx a1 + ky a2 away.
+  Vec2 a1() const { return {Lx, 0.0}; }
+  Vec2 a2() const { return {0.0, Ly}; }
+
+  // Whether position p is inside [0, Lx) x [0, Ly), where stored positions must be.
+  bool contains(Vec2 p) const { return p.x >= 0.0 && p.x < Lx && p.y >= 0.0 && p.y < Ly; }
+  // Whether displacement d is its own minimum image without ambiguity: every component below
+  // half its period (a film that spans half the box has two images of the same length).
+  bool is_unambiguous_image(Vec2 d) const {
+    return std::fabs(d.x) < 0.5 * Lx && std::fabs(d.y) < 0.5 * Ly;
+  }
 
   // Displacement d reduced to its minimum image, each component in [-L/2, L/2].
   Vec2 min_image(Vec2 d) const {
@@ -54,6 +71,7 @@ struct Box {
   }
   // The same for the displacement between two positions inside the box (each component in
   // (-L, L)): one comparison instead of a rounding, for the hot loops.
+  // The film pass does the same lane by lane: box_lanes-inl.hpp, which must stay in step.
   Vec2 min_image_in_box(Vec2 d) const {
     if (d.x > 0.5 * Lx) d.x -= Lx;
     else if (d.x < -0.5 * Lx) d.x += Lx;
@@ -61,6 +79,7 @@ struct Box {
     else if (d.y < -0.5 * Ly) d.y += Ly;
     return d;
   }
+
   // The integer lattice shift (kx, ky) such that d + (kx Lx, ky Ly) is the minimum image.
   // Used where an exact representation needs the image as integers (exact predicates).
   void image_shift(Vec2 d, int& kx, int& ky) const {
@@ -81,6 +100,23 @@ struct Box {
     const Vec2 o = image_offset(kx, ky);
     return !(x1 + o.x < 0 || x0 + o.x > Lx || y1 + o.y < 0 || y0 + o.y > Ly);
   }
+  // The period cell (kx, ky) holding the point (x, y), decided exactly in the number type T
+  // (the point minus image_offset(kx, ky) lies in [0, Lx) x [0, Ly)); to_double(T) -> double
+  // gives the first guess.
+  template <class T, class ToDouble>
+  void cell(const T& x, const T& y, ToDouble to_double, long& kx, long& ky) const {
+    kx = cell_index(x, T(Lx), to_double(x) / Lx);
+    ky = cell_index(y, T(Ly), to_double(y) / Ly);
+  }
+  // Appends to ts the parameters t in (0, 1), exact in T, where the segment from (px, py) to
+  // (qx, qy) crosses a boundary of the period cells (unsorted, possibly repeated).
+  template <class T, class ToDouble>
+  void period_crossings(const T& px, const T& py, const T& qx, const T& qy, ToDouble to_double,
+                        std::vector<T>& ts) const {
+    crossings(px, qx, T(Lx), Lx, to_double, ts);
+    crossings(py, qy, T(Ly), Ly, to_double, ts);
+  }
+
   // Position p brought into [0, Lx) x [0, Ly).
   Vec2 wrap(Vec2 p) const {
     double x = p.x - Lx * std::floor(p.x / Lx);
@@ -90,6 +126,29 @@ struct Box {
     if (x < 0.0) x = 0.0;
     if (y < 0.0) y = 0.0;
     return {x, y};
+  }
+
+ private:
+  // Index k of the period interval [k L, (k+1) L) holding v, exactly (L the period in T,
+  // guess about v / L).
+  template <class T>
+  static long cell_index(const T& v, const T& L, double guess) {
+    long k = static_cast<long>(std::floor(guess));
+    while (v < L * T(k)) --k;
+    while (v >= L * T(k + 1)) ++k;
+    return k;
+  }
+  template <class T, class ToDouble>
+  static void crossings(const T& u, const T& w, const T& L, double Ld, ToDouble to_double,
+                        std::vector<T>& ts) {
+    if (u == w) return;
+    const T& lo = std::min(u, w);
+    const T& hi = std::max(u, w);
+    const long k0 = cell_index(lo, L, to_double(lo) / Ld), k1 = cell_index(hi, L, to_double(hi) / Ld);
+    for (long k = k0; k <= k1 + 1; ++k) {
+      const T t = (L * T(k) - u) / (w - u);
+      if (t > 0 && t < 1) ts.push_back(t);
+    }
   }
 };
 

@@ -3,6 +3,7 @@
 // E_hex = N sigma sqrt(2 sqrt(3) <A>), the energy of a hexagonal froth of the same N and <A>.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -23,6 +24,14 @@ struct FrothStats {
 };
 
 FrothStats froth_stats(const Froth& f, double sigma = 1.0);
+
+// ell^2 = rc L, L = sqrt(<A>) = sqrt(box area / N) (MODEL.md §4): the area below which a
+// bubble counts as vanishing (its side number is recorded for the T2_n statistics; processes
+// on smaller bubbles are not macroscopic). The one formula: the triggers (Thresholds::ell2)
+// and the measurements by side number use it.
+inline double vanishing_area(double rc, double box_area, int64_t bubbles) {
+  return rc * std::sqrt(box_area / static_cast<double>(bubbles));
+}
 
 // The two formulas froth_stats uses, for callers that have the side numbers and the total
 // film length at hand already (the run's time series):

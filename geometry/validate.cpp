@@ -152,7 +152,7 @@ void check_geometry(const Froth& f, const ValidateOptions& opt, ValidationReport
   }
   const int64_t before = r.problems_total;
   for (int32_t v = 0; v < V; ++v)
-    if (!(f.x[v] >= 0.0 && f.x[v] < box.Lx && f.y[v] >= 0.0 && f.y[v] < box.Ly))
+    if (!box.contains(f.pos(v)))
       add_problem(r, "vertex_outside", "vertex " + str(v) + " is not inside the box", {v});
   for (int32_t e = 0; e < E; ++e)
     if (!std::isfinite(f.kappa[e]))
@@ -168,7 +168,7 @@ void check_geometry(const Froth& f, const ValidateOptions& opt, ValidationReport
       add_problem(r, "zero_film", "film " + str(e) + " has zero length", {e});
       continue;
     }
-    if (!(std::fabs(c.x) < 0.5 * box.Lx && std::fabs(c.y) < 0.5 * box.Ly))
+    if (!box.is_unambiguous_image(c))
       add_problem(r, "long_film", "film " + str(e) + " spans half the box or more: its periodic "
                   "image is ambiguous (the box is too small for this froth)", {e});
     bool beyond = false;

@@ -30,7 +30,7 @@ void mean_rates(const Froth& f, const Rates& a, const Rates& b, Rates& mean) {
 }  // namespace
 
 Integrator::MotionStep::MotionStep(double dt, const Box& box)
-    : step(dt * (1.0 + 1e-14)), rounding(VertexMotion::rounding(box)) {}
+    : step(dt * (1.0 + numerics::kBoundRounding)), rounding(VertexMotion::rounding(box)) {}
 
 VertexMotion* Integrator::sized_motion(int32_t V) const {
   return motion_ && motion_->path.size() == static_cast<size_t>(V) &&
@@ -49,7 +49,7 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
   const Box box = f.box;
   auto move = [&](int32_t v) {
     double x = f.x[v] + dt * r.vx[v], y = f.y[v] + dt * r.vy[v];
-    if (x < 0.0 || x >= box.Lx || y < 0.0 || y >= box.Ly) {
+    if (!box.contains({x, y})) {
       const Vec2 w = box.wrap({x, y});
       x = w.x;
       y = w.y;
@@ -99,7 +99,7 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
   });
   if (m) m->over += over;
   // Every vertex moved by dt |v| <= dt max |v| (with a margin for the rounding of both).
-  return {true, 0.0, dt, dt, dt * eval.max_speed() * (1.0 + 1e-12) + ms.rounding};
+  return {true, 0.0, dt, dt, dt * eval.max_speed() * (1.0 + numerics::kReachMargin) + ms.rounding};
 }
 
 bool ForwardEuler::take_back_motion(const Froth& f, const Rates& r, double dt) {

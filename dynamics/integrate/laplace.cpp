@@ -21,13 +21,10 @@ void LaplaceSolve::slopes(const Froth& f, const std::vector<double>* chords) {
       const Vec2 c = f.box.min_image_in_box({f.x[b] - f.x[a], f.y[b] - f.y[a]});
       d = std::sqrt(dot(c, c));
     }
-    // S = (d^2 / 4) x area(x), x = kappa d / 2: dS/dkappa = (d^3 / 4) (1 / cos(alpha) - area(x))
-    // = (d^3 / 4) (1/3 + 3 x^2 / 10 + O(x^4)): the series below |x| = 0.3 (within 1%, plenty
-    // for a Jacobian), the closed form above.
-    const double x = std::clamp(0.5 * f.kappa[e] * d, -1.0, 1.0), u = x * x;
-    const double shape = u < 0.09 ? 1.0 / 3.0 + 0.3 * u
-                                  : 1.0 / std::max(1e-6, std::sqrt(1.0 - u)) - arc_ratios(x).area;
-    const double s = 0.25 * d * d * d * shape;
+    // dS/dkappa = (d^3 / 4) arc_area_slope(x), x = kappa d / 2, to within 1%: plenty for a
+    // Jacobian.
+    const double x = std::clamp(0.5 * f.kappa[e] * d, -1.0, 1.0);
+    const double s = 0.25 * d * d * d * arc_area_slope_estimate(x);
     slope_[e] = s;
     bubble_slope_[f.he_bubble[2 * e]] += s;
     bubble_slope_[f.he_bubble[2 * e + 1]] += s;

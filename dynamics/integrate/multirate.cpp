@@ -8,7 +8,9 @@
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/integrate/laplace.hpp"
 #include "dynamics/processes/contact.hpp"
+#include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
+#include "geometry/numerics.hpp"
 
 namespace froth {
 
@@ -55,8 +57,8 @@ StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval
     double taken = 0.0;
     if (attempt(f, r, eval, h, taken)) {
       // The slow vertices moved by at most taken max |v|, each fast one by its path.
-      const double reach = std::max(taken * eval.max_speed(), fast_reach_) * (1.0 + 1e-12) +
-                           2e-15 * std::max(f.box.Lx, f.box.Ly);
+      const double reach = std::max(taken * eval.max_speed(), fast_reach_) * (1.0 + numerics::kReachMargin) +
+                           numerics::kChordRounding * f.box.scale();
       return {true, 0.0, dt_, taken, reach};
     }
     restore(f);
@@ -67,7 +69,8 @@ StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval
 
 bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval, double h, double& taken) {
   const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
-  const double gs = m_.gamma * m_.sigma, rc = m_.rc, floor = 0.25 * m_.rc, t2_area = 10.0 * rc * rc;
+  const Thresholds th(m_);
+  const double gs = m_.gamma * m_.sigma, rc = th.t1_length, floor = th.fresh_floor, t2_area = th.t2_area;
   const bool curv = r.kappa_rule == KappaRule::Rate || r.kappa_rule == KappaRule::Laplace;
   const Box box = f.box;
   stats_ = {};
@@ -183,7 +186,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   // Chords in the substeps: every position is in the box.
   auto chord = [&](int32_t k) { return box.min_image_in_box(f.pos(f.head(k)) - f.pos(f.he_origin[k])); };
   auto wrapped = [&](double x, double y) {
-    if (x < 0.0 || x >= box.Lx || y < 0.0 || y >= box.Ly) return box.wrap({x, y});
+    if (!box.contains({x, y})) return box.wrap({x, y});
     return Vec2{x, y};
   };
   VertexMotion* m = sized_motion(V);
@@ -215,9 +218,9 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
             break;
           }
           lmin = std::min(lmin, d);
-          const double ux = c.x / d, uy = c.y / d, cosa = std::sqrt(1.0 - x * x);
-          sx += cosa * ux + x * uy;
-          sy += cosa * uy - x * ux;
+          const ArcTangents t = arc_tangents(c.x / d, c.y / d, x, arc_cos(x));
+          sx += t.ax;
+          sy += t.ay;
         }
         fvx_[i] = gs * sx;
         fvy_[i] = gs * sy;
@@ -236,9 +239,9 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
           twice_poly += cross(p, q);
           const double d = std::sqrt(dot(c, c)), x = 0.5 * f.kappa_of(k) * d;
           if (!(std::fabs(x) <= 1.0)) ok = false;
-          const ArcRatios ratio = arc_ratios(std::clamp(x, -1.0, 1.0));
-          segments += 0.25 * d * d * x * ratio.area;  // signed so that it adds to this bubble
-          const double sk = d * ratio.length;
+          const ArcMeasure arc = arc_measure(d, std::clamp(x, -1.0, 1.0));
+          segments += arc.S;  // signed so that it adds to this bubble
+          const double sk = arc.s;
           ws_[wfilm_of_[Froth::film_of(k)]] = sk;
           perim += sk;
           p = q;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "geometry/exact/exact_checks.hpp"
+#include "geometry/numerics.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth {
@@ -132,7 +133,7 @@ double ContactScreen::bubble_budget(const Froth& f, int32_t b, Contact& c) {
     K = std::max(K, s.K);
     p = p + s.c;
   }
-  const double L = std::max(box.Lx, box.Ly), margin = 1e-9 * L;
+  const double L = box.scale(), margin = numerics::kDecisionMargin * L;
   double budget = std::numeric_limits<double>::infinity();
   // The periodic shift of film e's stored tail in this bubble's frame (side k starts at s.p).
   auto shift = [&](int k, int& sx, int& sy) {
@@ -211,7 +212,7 @@ double ContactScreen::bubble_budget(const Froth& f, int32_t b, Contact& c) {
     const double g1 = ccw_gap(a1, q0), g2 = ccw_gap(q1, a0);
     const double widths = (a1 - a0) + (q1 - q0);
     const double g = std::min(g1, g2);
-    if (g > 1e-9 && std::fabs(g1 + g2 + widths - 2.0 * M_PI) < 1e-9) {
+    if (g > numerics::kAngleMargin && std::fabs(g1 + g2 + widths - 2.0 * M_PI) < numerics::kAngleMargin) {
       budget = std::min(budget, 0.5 * std::min(a.d, q.d) * std::sin(0.5 * g));
       continue;
     }

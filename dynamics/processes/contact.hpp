@@ -72,6 +72,7 @@
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/froth.hpp"
+#include "geometry/numerics.hpp"
 
 namespace froth {
 
@@ -83,15 +84,17 @@ struct VertexMotion {
   int64_t over = 0;           // vertices past their limit after the last step
   // Blocks of kBlock vertices holding one past its limit (set by the integrator per block,
   // so the screen looks only there instead of scanning every vertex).
-  static constexpr int32_t kBlock = 256;
+  static constexpr int32_t kBlock = kElementBlock;
   std::vector<uint8_t> block_over;
   static size_t blocks(size_t vertices) { return (vertices + kBlock - 1) / kBlock; }
   // What a path gains, rounded up, when its vertex moves by (dx, dy): travel() >= |d| with a
   // few roundings of relative size 1e-16 (|dx| + |dy|: no square root, which cost more than the
   // rechecks the looser bound adds), plus rounding() for up to two roundings of each
   // coordinate itself (an update and a wrap, each half an ulp of at most the box size).
-  static double travel(double dx, double dy) { return (std::fabs(dx) + std::fabs(dy)) * (1.0 + 1e-14); }
-  static double rounding(const Box& box) { return 1e-15 * std::max(box.Lx, box.Ly); }
+  static double travel(double dx, double dy) {
+    return (std::fabs(dx) + std::fabs(dy)) * (1.0 + numerics::kBoundRounding);
+  }
+  static double rounding(const Box& box) { return numerics::kCoordinateRounding * box.scale(); }
 };
 
 constexpr int kMaxChain = 3;
@@ -117,8 +120,11 @@ struct ContactStats {
 
 class ContactScreen {
  public:
+  // The default half-width of the envelope of x = kappa d / 2 given to a film when it is
+  // (re)checked: a film whose x leaves it is checked again.
+  static constexpr double kEnvelopeWidth = 0.05;
   // envelope_width: half-width of the x envelope given to a film when it is (re)checked.
-  explicit ContactScreen(double envelope_width = 0.05) : width_(envelope_width) {}
+  explicit ContactScreen(double envelope_width = kEnvelopeWidth) : width_(envelope_width) {}
 
   // Screens froth f in its present state; `eval` holds the evaluation at this state (its
   // envelope flags). A full check after any change of topology or size, otherwise only the

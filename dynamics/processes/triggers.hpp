@@ -6,8 +6,15 @@
 #include <cstdint>
 
 #include "dynamics/model_params.hpp"
+#include "geometry/stats.hpp"
 
 namespace froth {
+
+// Limits that end a run whose processes do not converge: more topological processes in one
+// step, or more contacts without a step, than a froth ever needs (the campaigns' largest
+// counts are far below them) mean the resolution loops, and the run stops loudly.
+inline constexpr int64_t kMaxProcessesPerStep = 10000;
+inline constexpr int64_t kMaxContactsPerStep = 1000;
 
 struct Thresholds {
   // T1: a film whose chord is shorter than rc.
@@ -34,12 +41,8 @@ struct Thresholds {
         short_new_film(0.25 * m.rc),
         rc(m.rc) {}
 
-  // ell^2 = rc L(t), L = sqrt(<A>) = sqrt(box area / N): the area below which a bubble counts
-  // as vanishing (its side number is recorded for the T2_n statistics; processes on smaller
-  // bubbles are not macroscopic).
-  double ell2(double box_area, int64_t bubbles) const {
-    return rc * std::sqrt(box_area / static_cast<double>(bubbles));
-  }
+  // ell^2 = rc L(t) (geometry/stats.hpp, vanishing_area).
+  double ell2(double box_area, int64_t bubbles) const { return vanishing_area(rc, box_area, bubbles); }
   // Whether a film of chord d made at a process is still exempt from the T1 trigger at time t.
   bool fresh(double t, double fresh_until, double d) const {
     return t < fresh_until && d >= fresh_floor;

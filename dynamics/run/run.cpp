@@ -392,9 +392,10 @@ class Driver {
       fail("contact: " + c.describe() + "; there is no step to take back");
       return false;
     }
-    if (++contact_guard > 1000) {  // the froth it stops on: the one before the step, valid
+    if (++contact_guard > kMaxContactsPerStep) {  // it stops on the froth before the step, valid
       step_back();
-      fail("contact: " + c.describe() + "; more than 1000 contacts without a step (the films are "
+      fail("contact: " + c.describe() + "; more than " + std::to_string(kMaxContactsPerStep) +
+           " contacts without a step (the films are "
            "flattened and the step bulges them back; the froth before the step is kept)");
       return false;
     }
@@ -481,8 +482,8 @@ class Driver {
       bool is_t2 = false;
       const int32_t which = next_trigger(is_t2);
       if (which < 0) break;  // only fresh films are short
-      if (guard > 10000) {
-        fail("more than 10000 topological processes in one step");
+      if (guard > kMaxProcessesPerStep) {
+        fail("more than " + std::to_string(kMaxProcessesPerStep) + " topological processes in one step");
         return false;
       }
       events.clear();

@@ -13,7 +13,7 @@ namespace {
 using Q = CGAL::Exact_rational;
 using RPoint = Rational_kernel::Point_2;
 
-// A vertex position plus (kx Lx, ky Ly), exactly.
+// A position moved to its periodic image (kx, ky), exactly.
 RPoint exact_point(const Froth& f, Vec2 p, int kx, int ky) {
   Q x, y;
   f.box.image(Q(p.x), Q(p.y), kx, ky, x, y);
@@ -60,37 +60,22 @@ void build_circle_segment_arrangement(const Froth& f, Circle_arrangement& arr) {
 }
 
 void build_segment_arrangement(const Froth& f, double tolerance, Segment_arrangement& arr) {
-  const Q Lx(f.box.Lx), Ly(f.box.Ly);
   std::vector<Rational_kernel::Segment_2> segs;
-  // Index of the period cell [k L, (k+1) L) holding value v, decided exactly.
-  auto cell = [](const Q& v, const Q& L, double Ld) {
-    long k = static_cast<long>(std::floor(CGAL::to_double(v) / Ld));
-    while (v < L * Q(k)) --k;
-    while (v >= L * Q(k + 1)) ++k;
-    return k;
-  };
+  auto to_double = [](const Q& v) { return CGAL::to_double(v); };
   auto add_cut = [&](const RPoint& p, const RPoint& q) {
     if (p == q) return;
     // Parameters where the segment crosses a period line, then one piece per cell.
     std::vector<Q> ts{Q(0), Q(1)};
-    auto crossings = [&](const Q& u, const Q& w, const Q& L, double Ld) {
-      if (u == w) return;
-      const long k0 = cell(std::min(u, w), L, Ld), k1 = cell(std::max(u, w), L, Ld);
-      for (long k = k0; k <= k1 + 1; ++k) {
-        const Q t = (L * Q(k) - u) / (w - u);
-        if (t > 0 && t < 1) ts.push_back(t);
-      }
-    };
-    crossings(p.x(), q.x(), Lx, f.box.Lx);
-    crossings(p.y(), q.y(), Ly, f.box.Ly);
+    f.box.period_crossings(p.x(), p.y(), q.x(), q.y(), to_double, ts);
     std::sort(ts.begin(), ts.end());
     ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
     for (size_t i = 0; i + 1 < ts.size(); ++i) {
       const RPoint s(p.x() + ts[i] * (q.x() - p.x()), p.y() + ts[i] * (q.y() - p.y()));
       const RPoint t(p.x() + ts[i + 1] * (q.x() - p.x()), p.y() + ts[i + 1] * (q.y() - p.y()));
       const Q mx = (s.x() + t.x()) / 2, my = (s.y() + t.y()) / 2;
-      const int kx = -static_cast<int>(cell(mx, Lx, f.box.Lx));
-      const int ky = -static_cast<int>(cell(my, Ly, f.box.Ly));
+      long cx, cy;
+      f.box.cell(mx, my, to_double, cx, cy);
+      const int kx = -static_cast<int>(cx), ky = -static_cast<int>(cy);
       Q sx, sy, tx, ty;
       f.box.image(s.x(), s.y(), kx, ky, sx, sy);
       f.box.image(t.x(), t.y(), kx, ky, tx, ty);
@@ -115,7 +100,9 @@ void build_segment_arrangement(const Froth& f, double tolerance, Segment_arrange
       prev = p;
     }
   }
-  const RPoint c00(0, 0), c10(Lx, 0), c11(Lx, Ly), c01(0, Ly);
+  // The box's outline: the corners of period cell (0, 0).
+  const RPoint c00 = exact_point(f, {0, 0}, 0, 0), c10 = exact_point(f, {0, 0}, 1, 0),
+               c11 = exact_point(f, {0, 0}, 1, 1), c01 = exact_point(f, {0, 0}, 0, 1);
   segs.emplace_back(c00, c10);
   segs.emplace_back(c10, c11);
   segs.emplace_back(c11, c01);

@@ -27,10 +27,16 @@
 
 #include "geometry/exact/exact_checks.hpp"
 
+#include "geometry/numerics.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth {
 namespace {
+
+// Validation's passes run in parallel for froths of more bubbles than this (2000 vertices,
+// 3000 films): below it a whole check takes milliseconds and the threads' start-up is not
+// repaid. (The step's own threshold, dynamics/parallel.hpp, is measured for the step.)
+constexpr int32_t kParallelValidationBubbles = 1000;
 
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CK = CGAL::Exact_circular_kernel_2;
@@ -121,11 +127,11 @@ class PairChecker {
   //    chord and its tangent at p (width |alpha| < pi/2); disjoint sectors keep them apart.
   bool clearly_apart(const FilmInfo& a, const FilmInfo& b, const End& a0, const End& a1,
                      const End& b0, const End& b1) const {
-    const double L = std::max(f_.box.Lx, f_.box.Ly);
+    const double L = f_.box.scale();
     const bool s00 = a0 == b0, s01 = a0 == b1, s10 = a1 == b0, s11 = a1 == b1;
     const int shared = s00 + s01 + s10 + s11;
     if (shared == 0) {
-      const double margin = 1e-9 * L;
+      const double margin = numerics::kDecisionMargin * L;
       return segment_distance(at(a0), at(a1), at(b0), at(b1)) >
              std::fabs(a.h) + std::fabs(b.h) + margin;
     }
@@ -155,8 +161,9 @@ class PairChecker {
     const double widths = (ahi - alo) + (bhi - blo);
     // Going round the circle: A, the gap g1, B, the gap g2 make exactly one turn when the
     // sectors are disjoint; overlapping sectors make the gaps wrap and the sum exceed a turn.
-    const double margin = 1e-6;
-    return g1 > margin && g2 > margin && std::fabs(g1 + g2 + widths - 2 * M_PI) < 1e-9;
+    const double margin = numerics::kSectorGap;
+    return g1 > margin && g2 > margin &&
+           std::fabs(g1 + g2 + widths - 2 * M_PI) < numerics::kAngleMargin;
   }
 
   Epick::Point_2 dpoint(const End& e) const { return {f_.x[e.v], f_.y[e.v]}; }
@@ -265,7 +272,7 @@ bool vertex_order_ok(const Froth& f, int32_t v, bool& distinct) {
 
 void check_vertex_order_exact(const Froth& f, ValidationReport& r) {
   std::vector<int32_t> bad;
-#pragma omp parallel if (f.num_vertices() > 2000)
+#pragma omp parallel if (f.num_bubbles() > kParallelValidationBubbles)
   {
     std::vector<int32_t> mine;
 #pragma omp for schedule(static) nowait
@@ -291,14 +298,14 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
   const int32_t E = f.num_films();
   const Box& box = f.box;
   RawArray<FilmInfo> films(static_cast<size_t>(E));  // each built in place, in parallel
-#pragma omp parallel for schedule(static) if (E > 3000)
+#pragma omp parallel for schedule(static) if (f.num_bubbles() > kParallelValidationBubbles)
   for (int32_t e = 0; e < E; ++e) new (&films[e]) FilmInfo(film_info(f, e));
   // Periodic grid, about two films per cell, cells no smaller than the typical film.
   const double target = std::sqrt(box.area() / std::max(1, E) * 2.0);
   const int nx = std::max(1, static_cast<int>(box.Lx / target));
   const int ny = std::max(1, static_cast<int>(box.Ly / target));
   const double wx = box.Lx / nx, wy = box.Ly / ny;
-  const double margin = 1e-9 * std::max(box.Lx, box.Ly);
+  const double margin = numerics::kDecisionMargin * box.scale();
   auto cell_range = [&](double lo, double hi, double w, int n, int& c0, int& c1) {
     c0 = static_cast<int>(std::floor((lo - margin) / w));
     c1 = static_cast<int>(std::floor((hi + margin) / w));
@@ -333,7 +340,7 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
   // overlap of their boxes (in the frame of the lower-numbered film).
   const PairChecker checker(f);
   std::vector<std::pair<int32_t, int32_t>> crossing;
-#pragma omp parallel if (E > 3000)
+#pragma omp parallel if (f.num_bubbles() > kParallelValidationBubbles)
   {
     std::vector<std::pair<int32_t, int32_t>> mine;
 #pragma omp for schedule(dynamic, 256) nowait
@@ -535,7 +542,7 @@ void check_local(const Froth& f, const std::vector<int32_t>& vertices, Validatio
   films.erase(std::unique(films.begin(), films.end()), films.end());
   auto info = [&](int32_t e) { return film_info(f, e); };
   const PairChecker checker(f);
-  const double margin = 1e-9 * std::max(f.box.Lx, f.box.Ly);
+  const double margin = numerics::kDecisionMargin * f.box.scale();
   for (int32_t e : films) {
     const FilmInfo a = info(e);
     const double reach = std::hypot(a.xmax - a.xmin, a.ymax - a.ymin);  // a stays this near its tail

@@ -78,7 +78,7 @@ Out run(const Films& f, bool envelope, bool simd, int32_t e0, int32_t e1, double
   o.tangent.assign(4 * E, -7.0);
   o.flag.assign(E, 0xff);
   const Input in{f.x.data(), f.y.data(), f.origin.data(), f.kappa.data(),
-                 envelope ? f.env.data() : nullptr, 0.05, 2.0, Lx, Ly, o.chord.data(), o.length.data(),
+                 envelope ? f.env.data() : nullptr, 0.05, 2.0, froth::Box{Lx, Ly}, o.chord.data(), o.length.data(),
                  f.slot_he.data(), o.tangent.data(), o.flag.data()};
   o.res = simd ? froth::film_pass::run(in, e0, e1) : froth::film_pass::run_scalar(in, e0, e1);
   return o;
