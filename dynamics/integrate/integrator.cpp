@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "dynamics/parallel.hpp"
-#include "dynamics/processes/contact.hpp"
+#include "dynamics/motion.hpp"
 #include "geometry/errors.hpp"
 
 namespace froth {

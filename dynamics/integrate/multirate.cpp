@@ -7,7 +7,7 @@
 
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/integrate/laplace.hpp"
-#include "dynamics/processes/contact.hpp"
+#include "dynamics/motion.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
 #include "geometry/numerics.hpp"
