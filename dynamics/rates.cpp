@@ -236,6 +236,7 @@ FilmRates film_rates_for(KappaRule rule, bool gas) {
 }  // namespace
 
 void RateEvaluator::evaluate(const Froth& f, Rates& r) {
+  compactions_.clear();  // a layout of this froth as it is now
   const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   const bool sized = film_flag_.size() == static_cast<size_t>(E) && area_.size() == static_cast<size_t>(F) &&
                      block_vmax2_.size() == static_cast<size_t>((V + kSumBlock - 1) / kSumBlock);
@@ -333,9 +334,12 @@ void RateEvaluator::place_bubble(const Froth& f, int32_t b) {
   }
 }
 
+void RateEvaluator::compacted(const Froth&, Element kind, int32_t from, int32_t to) {
+  compactions_.push_back({kind, from, to});
+}
+
 void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>& vertices,
-                           size_t vertices_from, const std::vector<TopoChanges::Move>& moves,
-                           size_t moves_from) {
+                           size_t vertices_from) {
   const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   const int32_t F0 = static_cast<int32_t>(offset_.size());
   // Without a layout of the froth before the processes: all of it.
@@ -346,9 +350,8 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
   }
   // The compaction moves, in order, on the bubbles' ranges (a moved bubble keeps its range;
   // the removed one's is garbage).
-  for (size_t i = moves_from; i < moves.size(); ++i) {
-    const TopoChanges::Move& m = moves[i];
-    if (m.kind != 'b') continue;
+  for (const EditLog::Move& m : compactions_) {
+    if (m.kind != Element::Bubble) continue;
     const size_t from = static_cast<size_t>(m.from), to = static_cast<size_t>(m.to);
     if (from + 1 != offset_.size() || to > from) {  // not the compaction this layout knows
       evaluate(f, r);
@@ -405,14 +408,13 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
   // made; on both sides of every film and around every vertex that took another's id; every
   // bubble that did, and its neighbours (their boundaries name it).
   for (size_t i = vertices_from; i < vertices.size(); ++i) add_around(vertices[i]);
-  for (size_t i = moves_from; i < moves.size(); ++i) {
-    const TopoChanges::Move& m = moves[i];
-    if (m.kind == 'v') {
+  for (const EditLog::Move& m : compactions_) {
+    if (m.kind == Element::Vertex) {
       add_around(m.to);
-    } else if (m.kind == 'e' && m.to < E) {
+    } else if (m.kind == Element::Film && m.to < E) {
       add(f.he_bubble[2 * m.to]);
       add(f.he_bubble[2 * m.to + 1]);
-    } else if (m.kind == 'b' && m.to < F) {
+    } else if (m.kind == Element::Bubble && m.to < F) {
       add(m.to);
       const int32_t start = f.bubble_he[m.to];
       int32_t h = start, n = 0;
@@ -422,6 +424,7 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
       } while (h != start && ++n < 2 * E);
     }
   }
+  compactions_.clear();  // all taken into the layout and the dirty bubbles
   for (int32_t b : dirty_) place_bubble(f, b);
   // What depends on them: the blocks of their films, of themselves and of their vertices,
   // the gas rates of their neighbours, the curvature rates of their films. The last block of

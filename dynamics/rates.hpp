@@ -20,7 +20,7 @@
 #include "dynamics/film_pass.hpp"
 #include "dynamics/model_params.hpp"
 #include "dynamics/parallel.hpp"
-#include "dynamics/processes/changes.hpp"
+#include "geometry/edit.hpp"
 #include "geometry/froth.hpp"
 
 namespace froth {
@@ -64,16 +64,17 @@ struct EvalFlags {
   bool failed() const { return beyond_semicircle + bad_area + not_finite > 0; }
 };
 
-class RateEvaluator {
+class RateEvaluator final : public CompactionListener {
  public:
   explicit RateEvaluator(const ModelParams& p) : p_(p) {}
 
   // Evaluates all derivatives of f into r (resized if the froth changed size).
   void evaluate(const Froth& f, Rates& r);
   // The same after topological processes, at the cost of what they changed: the last
-  // evaluation (evaluate or update, into the same r) was of the froth just before them, and
-  // `vertices` and `moves` are what they changed since (TopoChanges: the vertices they moved or
-  // made, the compaction moves in order). Only the bubbles around those vertices and
+  // evaluation (evaluate or update, into the same r) was of the froth just before them,
+  // `vertices` from `vertices_from` are the vertices they moved or made (EditLog), and their
+  // compaction moves have been told to this evaluator as a listener of the TopologyEngine
+  // (compacted). Only the bubbles around those vertices and
   // elements are walked again, the films, bubbles and vertices next to them re-evaluated (a
   // block of 256 around each, so that the block sums are those of a full evaluation), the
   // totals added up again from the blocks. Everything the run reads before its next step is
@@ -83,8 +84,11 @@ class RateEvaluator {
   // and newly_below_ell (counted with ell^2 at the evaluation of each block; after a process,
   // scan the bubbles instead). Tested against evaluate() after every process of long runs
   // (RunParams::audit_local_rates).
-  void update(const Froth& f, Rates& r, const std::vector<int32_t>& vertices, size_t vertices_from,
-              const std::vector<TopoChanges::Move>& moves, size_t moves_from);
+  void update(const Froth& f, Rates& r, const std::vector<int32_t>& vertices, size_t vertices_from);
+  // A compaction move of a process (CompactionListener): kept for the next update(), which
+  // moves the bubble's place in the layout and re-evaluates around it; an evaluate() forgets
+  // them.
+  void compacted(const Froth& f, Element kind, int32_t from, int32_t to) override;
 
   const ModelParams& params() const { return p_; }
   // ell^2 = rc L(t) for the newly_below_ell count (0: not counted).
@@ -176,6 +180,7 @@ class RateEvaluator {
   std::vector<int32_t> pos_he_;
   std::vector<int32_t> offset_, len_, cap_;
   int64_t garbage_ = 0;
+  std::vector<EditLog::Move> compactions_;  // told since the last evaluation
   uint64_t stamp_ = 0;
   std::vector<uint8_t> film_flag_;
   // Bubbles.

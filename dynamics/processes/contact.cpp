@@ -305,12 +305,7 @@ bool ContactScreen::recheck_todo(const Froth& f, Contact& c) {
   return false;
 }
 
-void ContactScreen::take_pending(const Froth& f, const TopoChanges* changes) {
-  if (changes)  // the bubbles' ids after the compaction moves
-    for (const TopoChanges::Move& m : changes->moves)
-      if (m.kind == 'b')
-        for (int32_t& b : pending_)
-          if (b == m.from) b = m.to;
+void ContactScreen::take_pending(const Froth& f) {
   for (int32_t b : pending_)
     if (b >= 0 && b < f.num_bubbles()) todo_.push_back(b);
   pending_.clear();
@@ -366,28 +361,43 @@ void ContactScreen::took_step_back(const Froth& f, const std::vector<double>& x1
     }
 }
 
-bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, Contact& c) {
-  local_update_ = false;
-  if (stamp_ == 0) return false;  // a full check is due anyway
-  if (changes.vertices.empty() && changes.moves.empty() && pending_.empty()) return false;
-  for (const TopoChanges::Move& m : changes.moves) {
-    const size_t from = static_cast<size_t>(m.from), to = static_cast<size_t>(m.to);
-    if (m.kind == 'v' && from < motion_.path.size()) {
+void ContactScreen::compacted(const Froth&, Element kind, int32_t from_id, int32_t to_id) {
+  if (stamp_ == 0) return;  // a full check is due anyway
+  compacted_ = true;
+  const size_t from = static_cast<size_t>(from_id), to = static_cast<size_t>(to_id);
+  switch (kind) {
+    case Element::Vertex:
+      if (from >= motion_.path.size()) break;
       motion_.path[to] = motion_.path[from];
       motion_.limit[to] = motion_.limit[from];
       motion_.path.pop_back();
       motion_.limit.pop_back();
-    } else if (m.kind == 'e' && from < center_.size()) {
+      break;
+    case Element::Film:
+      if (from >= center_.size()) break;
       center_[to] = center_[from];
       ref_[2 * to] = ref_[2 * from];
       ref_[2 * to + 1] = ref_[2 * from + 1];
       center_.pop_back();
       ref_.resize(ref_.size() - 2);
-    } else if (m.kind == 'b' && from < budget_.size()) {
-      budget_[to] = budget_[from];
-      budget_.pop_back();
-    }
+      break;
+    case Element::Bubble:
+      if (from < budget_.size()) {
+        budget_[to] = budget_[from];
+        budget_.pop_back();
+      }
+      for (int32_t& b : pending_)  // the bubbles still to check, by their ids after the move
+        if (b == from_id) b = to_id;
+      break;
   }
+}
+
+bool ContactScreen::after_processes(const Froth& f, const EditLog& changes, Contact& c) {
+  local_update_ = false;
+  const bool compacted = compacted_;
+  compacted_ = false;
+  if (stamp_ == 0) return false;  // a full check is due anyway
+  if (changes.vertices.empty() && !compacted && pending_.empty()) return false;
   // Fewer vertices may mean fewer blocks; a flag kept on a block is only a look too many.
   motion_.block_over.resize(VertexMotion::blocks(motion_.path.size()));
   if (!sized_for(f)) {
@@ -395,7 +405,7 @@ bool ContactScreen::after_processes(const Froth& f, const TopoChanges& changes, 
     return false;
   }
   todo_.clear();
-  take_pending(f, &changes);
+  take_pending(f);
   for (int32_t v : changes.vertices) {
     if (v < 0 || v >= f.num_vertices()) continue;
     for (int j = 0; j < 3; ++j) {
@@ -418,7 +428,7 @@ bool ContactScreen::update(const Froth& f, const RateEvaluator& eval, Contact& c
   }
   local_update_ = true;
   todo_.clear();
-  take_pending(f, nullptr);
+  take_pending(f);
   if (eval.flags().envelope > 0)
     for (int32_t e : eval.envelope_films()) {
       reset_envelope(f, e);

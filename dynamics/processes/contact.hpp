@@ -97,7 +97,7 @@ struct ContactStats {
   int64_t travel_taken_back = 0;  // steps taken back whose travel left the paths (took_step_back)
 };
 
-class ContactScreen {
+class ContactScreen final : public CompactionListener {
  public:
   // The default half-width of the envelope of x = kappa d / 2 given to a film when it is
   // (re)checked: a film whose x leaves it is checked again.
@@ -112,10 +112,15 @@ class ContactScreen {
   bool update(const Froth& f, const RateEvaluator& eval, Contact& c);
   // Forces a full check at the next update (after the state was changed by hand).
   void invalidate() { stamp_ = 0; }
-  // Catches up with the topological processes logged in `changes` (before the next step).
+  // Catches up with the topological processes logged in `changes` (before the next step):
+  // their compaction moves have permuted the screen's per-element data already (compacted,
+  // as a listener of the TopologyEngine), the bubbles around their vertices are checked.
   // Returns true and fills c if a bubble around them has films touching (the processes'
   // own exact checks make that a failure of theirs).
-  bool after_processes(const Froth& f, const TopoChanges& changes, Contact& c);
+  bool after_processes(const Froth& f, const EditLog& changes, Contact& c);
+  // A compaction move of a process (CompactionListener): the per-vertex paths and limits,
+  // the per-film envelopes and refs, the per-bubble budgets and the pending bubbles follow.
+  void compacted(const Froth& f, Element kind, int32_t from, int32_t to) override;
 
   // The vertices were moved outside the integrator (the driver taking a step back): adds
   // the travel from (x0, y0) to their present positions to their paths, so that every
@@ -150,12 +155,13 @@ class ContactScreen {
   void mark_checked(const Froth& f, int32_t b);
   void update_limits(const Froth& f, int32_t b);
   void set_limit(int32_t v, double lim);
-  void take_pending(const Froth& f, const TopoChanges* changes);
+  void take_pending(const Froth& f);
 
   double width_;
   uint64_t stamp_ = 0;
   std::vector<int32_t> checked_;  // bubbles checked since the last update() began
   bool local_update_ = false;     // the last call was an update() without a full check
+  bool compacted_ = false;        // compaction moves since the last after_processes()
   std::vector<float> center_;      // per film, x envelope centre in the film's own orientation
   std::vector<double> budget_;     // per bubble
   std::vector<double> ref_;        // per half-edge: path of its origin when its bubble was checked

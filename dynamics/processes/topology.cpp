@@ -6,7 +6,7 @@
 #include <numeric>
 
 #include "dynamics/processes/triggers.hpp"
-#include "dynamics/processes/undo.hpp"
+#include "geometry/undo.hpp"
 #include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
 
@@ -16,34 +16,6 @@ namespace {
 using H = int32_t;
 
 H twin(H h) { return h ^ 1; }
-
-// Makes v a three-fold vertex with spokes s[0..2] counter-clockwise: origins, clockwise slots
-// and the next pointers of the incoming half-edges (next(twin(s_j)) = the clockwise next).
-void set_vertex(Froth& f, UndoLog& u, int32_t v, H s0, H s1, H s2) {
-  const H s[3] = {s0, s1, s2};
-  for (int j = 0; j < 3; ++j) u.set(f.he_origin, s[j], v);
-  u.set(f.vertex_he, 3 * v + 0, s0);
-  u.set(f.vertex_he, 3 * v + 1, s2);
-  u.set(f.vertex_he, 3 * v + 2, s1);
-  for (int j = 0; j < 3; ++j) u.set(f.he_next, twin(s[j]), s[(j + 2) % 3]);
-}
-
-// Slot index of half-edge h at its origin.
-int slot_of(const Froth& f, H h) {
-  const int32_t v = f.he_origin[h];
-  for (int j = 0; j < 3; ++j)
-    if (f.vertex_he[3 * v + j] == h) return j;
-  return -1;
-}
-
-// The other two spokes at the origin of h, counter-clockwise starting after h.
-void others_ccw(const Froth& f, H h, H& first, H& second) {
-  const int32_t v = f.he_origin[h];
-  const int j = slot_of(f, h);
-  // Slots run clockwise: counter-clockwise after slot j comes slot j+2, then j+1.
-  first = f.vertex_he[3 * v + (j + 2) % 3];
-  second = f.vertex_he[3 * v + (j + 1) % 3];
-}
 
 Vec2 tangent_from(const Froth& f, Vec2 m, H s) {
   const Vec2 c = f.box.min_image(f.pos(f.head(s)) - m);
@@ -68,7 +40,7 @@ bool TopologyEngine::local_valid(const Froth& f, const std::vector<int32_t>& tou
 bool TopologyEngine::finish_try(Froth& f, const std::vector<int32_t>& touched, EventKind kind,
                                 int64_t id, std::string& why) {
   f.topology.renew();
-  changes_.vertices.insert(changes_.vertices.end(), touched.begin(), touched.end());
+  edit_.log().vertices.insert(edit_.log().vertices.end(), touched.begin(), touched.end());
   if (veto_ && veto_(kind, id)) {
     why = "vetoed by a test";
     return false;
@@ -82,88 +54,29 @@ bool TopologyEngine::process(const Froth& f, Impl&& impl) {
     index_.build(f, keep_index_);
     moved_ = 0.0;
   }
-  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
+  const EditLog::Mark from = edit_.log().mark();
   const bool ok = impl();
-  undo_.clear();
-  if (ok) touch_index(f, log_v, log_m);
+  if (ok) {
+    touch_index(f, from);
+    edit_.commit(f, from);  // the listeners told of its compaction moves (the index among them)
+  } else {
+    edit_.undo().clear();
+  }
   return ok;
 }
 
-void TopologyEngine::touch_index(const Froth& f, size_t vertices_from, size_t moves_from) {
+void TopologyEngine::touch_index(const Froth& f, EditLog::Mark from) {
   if (!index_.built()) return;
-  for (size_t i = vertices_from; i < changes_.vertices.size(); ++i) {
-    const int32_t v = changes_.vertices[i];
+  const std::vector<int32_t>& vertices = edit_.log().vertices;
+  for (size_t i = from.vertices; i < vertices.size(); ++i) {
+    const int32_t v = vertices[i];
     if (v < 0 || v >= f.num_vertices()) continue;
     for (int j = 0; j < 3; ++j) index_.touch(f, f.vertex_he[3 * v + j] >> 1);
   }
-  for (size_t i = moves_from; i < changes_.moves.size(); ++i)
-    if (changes_.moves[i].kind == 'e') index_.touch(f, changes_.moves[i].to);
 }
 
-int32_t remove_vertex(Froth& f, int32_t v, UndoLog& u) {
-  const int32_t last = f.num_vertices() - 1;
-  if (v != last) {
-    u.set(f.x, v, f.x[last]);
-    u.set(f.y, v, f.y[last]);
-    for (int j = 0; j < 3; ++j) {
-      const H h = f.vertex_he[3 * last + j];
-      u.set(f.vertex_he, 3 * v + j, h);
-      u.set(f.he_origin, h, v);
-    }
-  }
-  u.pop(f.x);
-  u.pop(f.y);
-  u.shrink(f.vertex_he, 3 * static_cast<size_t>(last));
-  return last;
-}
-
-int32_t remove_film(Froth& f, int32_t e, UndoLog& u) {
-  const int32_t last = f.num_films() - 1;
-  if (e != last) {
-    for (int side = 0; side < 2; ++side) {
-      const H from = 2 * last + side, to = 2 * e + side;
-      // Who points at `from`: its predecessor around its bubble (the twin of the spoke
-      // counter-clockwise after it at its origin), its vertex slot, its bubble's start.
-      const int32_t v = f.he_origin[from];
-      const int j = slot_of(f, from);
-      const H prev = twin(f.vertex_he[3 * v + (j + 2) % 3]);
-      u.set(f.he_next, prev, to);
-      u.set(f.vertex_he, 3 * v + j, to);
-      if (f.bubble_he[f.he_bubble[from]] == from) u.set(f.bubble_he, f.he_bubble[from], to);
-      u.set(f.he_origin, to, f.he_origin[from]);
-      u.set(f.he_bubble, to, f.he_bubble[from]);
-      u.set(f.he_next, to, f.he_next[from]);
-    }
-    // A half-edge that followed its own twin (only at a vertex of degree one) cannot occur.
-    u.set(f.kappa, e, f.kappa[last]);
-    u.set(f.film_fresh_until, e, f.film_fresh_until[last]);
-  }
-  u.pop(f.kappa);
-  u.pop(f.film_fresh_until);
-  u.shrink(f.he_origin, 2 * static_cast<size_t>(last));
-  u.shrink(f.he_next, 2 * static_cast<size_t>(last));
-  u.shrink(f.he_bubble, 2 * static_cast<size_t>(last));
-  return last;
-}
-
-int32_t remove_bubble(Froth& f, int32_t b, UndoLog& u) {
-  const int32_t last = f.num_bubbles() - 1;
-  if (b != last) {
-    H h = f.bubble_he[last];
-    do {
-      u.set(f.he_bubble, h, b);
-      h = f.he_next[h];
-    } while (h != f.bubble_he[last]);
-    u.set(f.gas, b, f.gas[last]);
-    u.set(f.bubble_he, b, f.bubble_he[last]);
-    u.set(f.bubble_id, b, f.bubble_id[last]);
-    u.set(f.bubble_sides_at_ell, b, f.bubble_sides_at_ell[last]);
-  }
-  u.pop(f.gas);
-  u.pop(f.bubble_he);
-  u.pop(f.bubble_id);
-  u.pop(f.bubble_sides_at_ell);
-  return last;
+void TopologyEngine::IndexListener::compacted(const Froth& f, Element kind, int32_t, int32_t to) {
+  if (kind == Element::Film && index.built()) index.touch(f, to);
 }
 
 // The resolutions tried in turn (documented in topology.hpp), as the repair they are.
@@ -227,13 +140,13 @@ bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S
     const H g = 2 * e, g1 = 2 * e + 1;  // g: M -> w, g1: w -> M
     const Vec2 dir = (1.0 / size[k]) * F[k];
     const Vec2 pw = f.box.wrap(m + sp.length * dir);
-    undo_.set(f.x, w, pw.x);
-    undo_.set(f.y, w, pw.y);
-    undo_.set(f.kappa, e, 0.0);
-    undo_.set(f.film_fresh_until, e, f.time + p_.fresh_time);
-    undo_.set(f.he_bubble, g, Fc[kn]);
-    undo_.set(f.he_bubble, g1, Fc[kp]);
-    set_vertex(f, undo_, w, S[k], S[kn], g1);
+    undo().set(f.x, w, pw.x);
+    undo().set(f.y, w, pw.y);
+    undo().set(f.kappa, e, 0.0);
+    undo().set(f.film_fresh_until, e, f.time + p_.fresh_time);
+    undo().set(f.he_bubble, g, Fc[kn]);
+    undo().set(f.he_bubble, g1, Fc[kp]);
+    edit_.set_vertex(f, w, S[k], S[kn], g1);
     touched.push_back(w);
     // M keeps the others, with g where the pair was; the face between the pair leaves M.
     std::vector<int32_t> S2, F2;
@@ -252,14 +165,14 @@ bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S
   }
   if (Fc[0] == Fc[1] || Fc[1] == Fc[2] || Fc[0] == Fc[2]) return false;
   const Vec2 pm = f.box.wrap(m);
-  undo_.set(f.x, M, pm.x);
-  undo_.set(f.y, M, pm.y);
-  set_vertex(f, undo_, M, S[0], S[1], S[2]);
+  undo().set(f.x, M, pm.x);
+  undo().set(f.y, M, pm.y);
+  edit_.set_vertex(f, M, S[0], S[1], S[2]);
   touched.push_back(M);
   for (int32_t v : touched)
     for (int j = 0; j < 3; ++j) {
       const H s = f.vertex_he[3 * v + j];
-      undo_.set(f.bubble_he, f.he_bubble[s], s);
+      undo().set(f.bubble_he, f.he_bubble[s], s);
     }
   return true;
 }
@@ -329,21 +242,20 @@ bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoE
     others_ccw(f, 2 * e + 1, b2, b1);
     flat = {a2 >> 1, a1 >> 1, b2 >> 1, b1 >> 1};
   }
-  const size_t entry = undo_.mark();
+  const size_t entry = undo().mark();
   std::vector<double> k0;
   for (int32_t w : flat) k0.push_back(f.kappa[w]);
   std::array<Split, 4> rules = repair_rules();
   for (Split& r : rules) r.switch_only = forced;
   constexpr double kScales[] = {1.0, 0.5, 0.25, 0.125, 0.0};
-  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
+  const EditLog::Mark log = edit_.log().mark();
   for (int k = 0; k < 5; ++k) {
     for (int i = 0; i < 4; ++i) {
       if (k > 0)
-        for (size_t j = 0; j < flat.size(); ++j) undo_.set(f.kappa, flat[j], kScales[k] * k0[j]);
+        for (size_t j = 0; j < flat.size(); ++j) undo().set(f.kappa, flat[j], kScales[k] * k0[j]);
       bool reverted = false;
       std::string fail;
-      changes_.vertices.resize(log_v);
-      changes_.moves.resize(log_m);
+      edit_.log().truncate(log);
       if (try_t1(f, e, rules[i], reverted, fail)) {
         ev.kind = reverted ? EventKind::T1Reverted : EventKind::T1;
         ev.repair = split_repair(i);
@@ -351,12 +263,11 @@ bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoE
         events.push_back(ev);
         return true;
       }
-      undo_.rollback(f, entry);
+      undo().rollback(f, entry);
       if (i == 0 && k == 0) why = fail;
     }
   }
-  changes_.vertices.resize(log_v);
-  changes_.moves.resize(log_m);
+  edit_.log().truncate(log);
   why = "T1 on film " + std::to_string(e) + " gives no valid froth: " + why;
   return false;
 }
@@ -411,15 +322,11 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
   };
   std::sort(dead_v.rbegin(), dead_v.rend());
   for (int32_t v : dead_v) {
-    const int32_t from = remove_vertex(f, v, undo_);
-    renumber(from, v);
-    for (int32_t& w : changes_.vertices)
-      if (w == from) w = v;
-    changes_.moves.push_back({'v', from, v});
+    renumber(edit_.remove_vertex(f, v), v);  // (the logged vertices are renumbered too)
   }
   std::sort(dead_e.rbegin(), dead_e.rend());
-  for (int32_t e : dead_e) changes_.moves.push_back({'e', remove_film(f, e, undo_), e});
-  changes_.moves.push_back({'b', remove_bubble(f, b, undo_), b});
+  for (int32_t e : dead_e) edit_.remove_film(f, e);
+  edit_.remove_bubble(f, b);
   return finish_try(f, touched, EventKind::T2, id, why);
 }
 
@@ -447,22 +354,20 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
   }
   (void)ell2;
   const int64_t id = f.bubble_id[b];
-  const size_t entry = undo_.mark(), events_at = events.size();
+  const size_t entry = undo().mark(), events_at = events.size();
   const std::array<Split, 4> rules = repair_rules();
   std::string first_fail;
-  const size_t log_v = changes_.vertices.size(), log_m = changes_.moves.size();
+  const EditLog::Mark log = edit_.log().mark();
   for (int i = 0; i < 4; ++i) {
     std::string fail;
-    changes_.vertices.resize(log_v);
-    changes_.moves.resize(log_m);
+    edit_.log().truncate(log);
     if (try_t2(f, b, rules[i], fail)) {
       ev.repair = split_repair(i);
       events.push_back(ev);
       return true;
     }
-    undo_.rollback(f, entry);
-    changes_.vertices.resize(log_v);
-    changes_.moves.resize(log_m);
+    undo().rollback(f, entry);
+    edit_.log().truncate(log);
     if (i == 0) first_fail = fail;
     if (ev.sides == 3) break;  // a three-fold vertex has no other resolution
   }
@@ -483,15 +388,14 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
             if (t2_impl(f, k, ell2, events, why, depth + 1)) return true;
             // The retry failed too: the triangle comes back, with its events (the froth is
             // left exactly as it was, as topology.hpp promises).
-            undo_.rollback(f, entry);
+            undo().rollback(f, entry);
             events.resize(events_at);
-            changes_.vertices.resize(log_v);
-            changes_.moves.resize(log_m);
+            edit_.log().truncate(log);
             return false;
           }
           return true;  // it went with the triangle
         }
-        undo_.rollback(f, entry);  // a failed inner T2 has rolled back to its own mark already
+        undo().rollback(f, entry);  // a failed inner T2 has rolled back to its own mark already
         break;
       }
       h = f.he_next[h];

@@ -25,9 +25,8 @@
 #include <vector>
 
 #include "dynamics/model_params.hpp"
-#include "dynamics/processes/changes.hpp"
 #include "dynamics/processes/events.hpp"
-#include "dynamics/processes/undo.hpp"
+#include "geometry/edit.hpp"
 #include "geometry/exact/exact_checks.hpp"
 #include "geometry/froth.hpp"
 
@@ -45,9 +44,18 @@ struct TopoEvent {
 
 class TopologyEngine {
  public:
-  TopoChanges& changes() { return changes_; }
+  // What the processes since the last changes().clear() changed (edit.hpp): the vertices
+  // they moved or made, the compaction moves.
+  EditLog& changes() { return edit_.log(); }
+  // Keepers of per-element data beside the froth (the rate evaluator, the contact screen)
+  // are told of every compaction move of a process that succeeded (edit.hpp). The engine's
+  // own local-check index listens from the start.
+  void listen(CompactionListener* l) { edit_.listen(l); }
+  void unlisten(CompactionListener* l) { edit_.unlisten(l); }
 
-  explicit TopologyEngine(const ModelParams& p) : p_(p) {}
+  explicit TopologyEngine(const ModelParams& p) : p_(p) { edit_.listen(&index_listener_); }
+  TopologyEngine(const TopologyEngine&) = delete;
+  TopologyEngine& operator=(const TopologyEngine&) = delete;
 
   // Tests only: a veto on the local check of every try (kind T1 with the id of the film's
   // left bubble, or T2 with the bubble's id; true fails the try as a crossing would), to
@@ -134,32 +142,33 @@ class TopologyEngine {
                int depth);
 
   ModelParams p_;
-  // Every edit of the process under way (undo.hpp): a failed try is rolled back to the mark
-  // its process took, at the cost of what it changed; cleared when t1() or t2() returns.
-  UndoLog undo_;
-  TopoChanges changes_;
+  // Every edit of the process under way goes through edit_ (edit.hpp), and so through its undo
+  // log: a failed try is rolled back to the mark its process took, at the cost of what it
+  // changed; the undo log is cleared when t1() or t2() returns.
+  FrothEditor edit_;
+  UndoLog& undo() { return edit_.undo(); }
   Veto veto_;
   LocalCheckIndex index_;
+  // The index follows the compaction: a film that took another's id is touched.
+  struct IndexListener final : CompactionListener {
+    explicit IndexListener(LocalCheckIndex& i) : index(i) {}
+    void compacted(const Froth& f, Element kind, int32_t from, int32_t to) override;
+    LocalCheckIndex& index;
+  } index_listener_{index_};
   bool use_index_ = false;
   bool keep_index_ = false;
   double moved_ = 0.0;  // bound of the vertices' travel since the index was built
   bool local_valid(const Froth& f, const std::vector<int32_t>& touched, std::string& why);
-  // After a process: the films it changed go into the index (from changes_ since the marks).
-  void touch_index(const Froth& f, size_t vertices_from, size_t moves_from);
+  // After a process: the films at the vertices it changed go into the index (its moved films
+  // follow through IndexListener).
+  void touch_index(const Froth& f, EditLog::Mark from);
   // The end of every try: the edits logged, the test veto, the local exact check.
   bool finish_try(Froth& f, const std::vector<int32_t>& touched, EventKind kind, int64_t id,
                   std::string& why);
-  // One public process: the index built for this state if due, impl() run, the undo log
-  // cleared, the films it changed touched in the index.
+  // One public process: the index built for this state if due, impl() run, then committed
+  // (the listeners told of its compaction moves) or not, the undo log cleared.
   template <class Impl>
   bool process(const Froth& f, Impl&& impl);
 };
-
-// Compaction after a T2: removes an element no live element refers to, moving the last one
-// into its slot (and updating every reference to it), every write through the undo log.
-// Return the id the moved one had.
-int32_t remove_vertex(Froth& f, int32_t v, UndoLog& u);
-int32_t remove_film(Froth& f, int32_t e, UndoLog& u);
-int32_t remove_bubble(Froth& f, int32_t b, UndoLog& u);
 
 }  // namespace froth

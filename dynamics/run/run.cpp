@@ -108,6 +108,9 @@ class Driver {
         progress_step(state.step) {
     rates.resize(f);
     topo.keep_index(true);
+    // The evaluator's layout and the screen's budgets follow the processes' compaction.
+    topo.listen(&eval);
+    topo.listen(&screen);
     s.t = f.time;
     if (!(s.dt > 0.0)) s.dt = p.dt;
     if (p.contacts) {
@@ -419,7 +422,7 @@ class Driver {
     // The screen catches up around the process (and the bubbles its update had still to
     // check when it found the contact). A contact left there has no step to take back.
     if (!flanking) {
-      TopoChanges& ch = topo.changes();
+      EditLog& ch = topo.changes();
       for (int32_t e : {c.film_a, c.film_b})
         for (int k = 0; k < 2; ++k) ch.vertices.push_back(f.he_origin[2 * e + k]);
     }
@@ -489,8 +492,8 @@ class Driver {
       events.clear();
       std::string why;
       const double ell2 = ell2_now();
-      const TopoChanges& ch = topo.changes();
-      const size_t vertices_from = ch.vertices.size(), moves_from = ch.moves.size();
+      const EditLog& ch = topo.changes();
+      const size_t vertices_from = ch.vertices.size();
       const bool ok = is_t2 ? topo.t2(f, which, ell2, events, why) : topo.t1(f, which, ell2, events, why);
       if (!ok) {
         fail("topological process failed: " + why);
@@ -498,7 +501,7 @@ class Driver {
       }
       // The rates again, where the process changed them (the same bits as a full evaluation).
       eval.set_ell2(ell2_now());
-      eval.update(f, rates, ch.vertices, vertices_from, ch.moves, moves_from);
+      eval.update(f, rates, ch.vertices, vertices_from);
       processed = true;
       if (p.audit_local_rates && !audit_rates()) return false;
       record(false);

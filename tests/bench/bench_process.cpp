@@ -66,6 +66,7 @@ void BM_ProcessCost(benchmark::State& state) {
     froth::Froth f = s.froth;
     froth::TopologyEngine topo(m);
     froth::RateEvaluator eval(m);
+    topo.listen(&eval);  // the layout follows the compaction of T2s
     froth::Rates rates;
     eval.evaluate(f, rates);
     std::vector<froth::TopoEvent> events;
@@ -77,13 +78,13 @@ void BM_ProcessCost(benchmark::State& state) {
       if (e >= f.num_films() || froth::norm(f.chord(2 * e)) >= m.rc) continue;  // gone in a T2
       ++tried;
       events.clear();
-      const froth::TopoChanges& ch = topo.changes();
-      const size_t v0 = ch.vertices.size(), m0 = ch.moves.size();
+      const froth::EditLog& ch = topo.changes();
+      const size_t v0 = ch.vertices.size();
       const auto p0 = std::chrono::steady_clock::now();
       done += topo.t1(f, e, 0.1, events, why);
       const auto u0 = std::chrono::steady_clock::now();
       process_each.push_back(1e6 * std::chrono::duration<double>(u0 - p0).count());
-      eval.update(f, rates, ch.vertices, v0, ch.moves, m0);
+      eval.update(f, rates, ch.vertices, v0);
       const double us = std::chrono::duration<double>(std::chrono::steady_clock::now() - u0).count();
       update_seconds += us;
       update_each.push_back(1e6 * us);

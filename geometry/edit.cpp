@@ -1,0 +1,132 @@
+#include "geometry/edit.hpp"
+
+#include <algorithm>
+
+namespace froth {
+namespace {
+
+int32_t twin(int32_t h) { return h ^ 1; }
+
+}  // namespace
+
+const char* element_name(Element kind) {
+  switch (kind) {
+    case Element::Vertex: return "vertex";
+    case Element::Film: return "film";
+    case Element::Bubble: return "bubble";
+  }
+  return "?";
+}
+
+int slot_of(const Froth& f, int32_t h) {
+  const int32_t v = f.he_origin[h];
+  for (int j = 0; j < 3; ++j)
+    if (f.vertex_he[3 * v + j] == h) return j;
+  return -1;
+}
+
+void others_ccw(const Froth& f, int32_t h, int32_t& first, int32_t& second) {
+  const int32_t v = f.he_origin[h];
+  const int j = slot_of(f, h);
+  // Slots run clockwise: counter-clockwise after slot j comes slot j+2, then j+1.
+  first = f.vertex_he[3 * v + (j + 2) % 3];
+  second = f.vertex_he[3 * v + (j + 1) % 3];
+}
+
+void FrothEditor::listen(CompactionListener* l) {
+  if (std::find(listeners_.begin(), listeners_.end(), l) == listeners_.end()) listeners_.push_back(l);
+}
+
+void FrothEditor::unlisten(CompactionListener* l) {
+  listeners_.erase(std::remove(listeners_.begin(), listeners_.end(), l), listeners_.end());
+}
+
+void FrothEditor::set_vertex(Froth& f, int32_t v, int32_t s0, int32_t s1, int32_t s2) {
+  const int32_t s[3] = {s0, s1, s2};
+  for (int j = 0; j < 3; ++j) undo_.set(f.he_origin, s[j], v);
+  undo_.set(f.vertex_he, 3 * v + 0, s0);
+  undo_.set(f.vertex_he, 3 * v + 1, s2);
+  undo_.set(f.vertex_he, 3 * v + 2, s1);
+  for (int j = 0; j < 3; ++j) undo_.set(f.he_next, twin(s[j]), s[(j + 2) % 3]);
+}
+
+int32_t FrothEditor::remove_vertex(Froth& f, int32_t v) {
+  const int32_t last = f.num_vertices() - 1;
+  if (v != last) {
+    undo_.set(f.x, v, f.x[last]);
+    undo_.set(f.y, v, f.y[last]);
+    for (int j = 0; j < 3; ++j) {
+      const int32_t h = f.vertex_he[3 * last + j];
+      undo_.set(f.vertex_he, 3 * v + j, h);
+      undo_.set(f.he_origin, h, v);
+    }
+  }
+  undo_.pop(f.x);
+  undo_.pop(f.y);
+  undo_.shrink(f.vertex_he, 3 * static_cast<size_t>(last));
+  for (int32_t& w : log_.vertices)
+    if (w == last) w = v;
+  log_.moves.push_back({Element::Vertex, last, v});
+  return last;
+}
+
+int32_t FrothEditor::remove_film(Froth& f, int32_t e) {
+  const int32_t last = f.num_films() - 1;
+  if (e != last) {
+    for (int side = 0; side < 2; ++side) {
+      const int32_t from = 2 * last + side, to = 2 * e + side;
+      // Who points at `from`: its predecessor around its bubble (the twin of the spoke
+      // counter-clockwise after it at its origin), its vertex slot, its bubble's start.
+      const int32_t v = f.he_origin[from];
+      const int j = slot_of(f, from);
+      const int32_t prev = twin(f.vertex_he[3 * v + (j + 2) % 3]);
+      undo_.set(f.he_next, prev, to);
+      undo_.set(f.vertex_he, 3 * v + j, to);
+      if (f.bubble_he[f.he_bubble[from]] == from) undo_.set(f.bubble_he, f.he_bubble[from], to);
+      undo_.set(f.he_origin, to, f.he_origin[from]);
+      undo_.set(f.he_bubble, to, f.he_bubble[from]);
+      undo_.set(f.he_next, to, f.he_next[from]);
+    }
+    // A half-edge that followed its own twin (only at a vertex of degree one) cannot occur.
+    undo_.set(f.kappa, e, f.kappa[last]);
+    undo_.set(f.film_fresh_until, e, f.film_fresh_until[last]);
+  }
+  undo_.pop(f.kappa);
+  undo_.pop(f.film_fresh_until);
+  undo_.shrink(f.he_origin, 2 * static_cast<size_t>(last));
+  undo_.shrink(f.he_next, 2 * static_cast<size_t>(last));
+  undo_.shrink(f.he_bubble, 2 * static_cast<size_t>(last));
+  log_.moves.push_back({Element::Film, last, e});
+  return last;
+}
+
+int32_t FrothEditor::remove_bubble(Froth& f, int32_t b) {
+  const int32_t last = f.num_bubbles() - 1;
+  if (b != last) {
+    int32_t h = f.bubble_he[last];
+    do {
+      undo_.set(f.he_bubble, h, b);
+      h = f.he_next[h];
+    } while (h != f.bubble_he[last]);
+    undo_.set(f.gas, b, f.gas[last]);
+    undo_.set(f.bubble_he, b, f.bubble_he[last]);
+    undo_.set(f.bubble_id, b, f.bubble_id[last]);
+    undo_.set(f.bubble_sides_at_ell, b, f.bubble_sides_at_ell[last]);
+  }
+  undo_.pop(f.gas);
+  undo_.pop(f.bubble_he);
+  undo_.pop(f.bubble_id);
+  undo_.pop(f.bubble_sides_at_ell);
+  log_.moves.push_back({Element::Bubble, last, b});
+  return last;
+}
+
+void FrothEditor::commit(const Froth& f, EditLog::Mark from) {
+  undo_.clear();
+  for (size_t i = from.moves; i < log_.moves.size(); ++i) {
+    const EditLog::Move& m = log_.moves[i];
+    for (CompactionListener* l : listeners_) l->compacted(f, m.kind, m.from, m.to);
+  }
+}
+
+}  // namespace froth
