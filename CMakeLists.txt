@@ -13,6 +13,7 @@ option(FROTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FROTH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FROTH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(FROTH_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+option(FROTH_ASSERTS "Check the code's invariants with FROTH_ASSERT (geometry/assert.hpp)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -28,6 +29,10 @@ if(FROTH_SANITIZE OR FROTH_FUZZ)
 endif()
 if(FROTH_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+# Assertions in every build but the release one: debug, sanitizers, fuzzing.
+if(FROTH_ASSERTS OR FROTH_SANITIZE OR FROTH_FUZZ OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_compile_definitions(FROTH_ASSERTS)
 endif()
 
 find_package(CGAL 5.5 REQUIRED)

@@ -73,6 +73,7 @@ double area_rate(const Froth& f, const RateView& r, int32_t b) {
 Structure measure_structure(const Froth& f, const RateView& r, double sigma, double D, double rc) {
   Structure out;
   const int32_t F = f.num_bubbles();
+  FROTH_ASSERT(r.vx && r.vy && r.dkappa && r.dgas, "measure_structure: rates missing");
   if (F == 0) return out;
   const double mean_area = f.box.area() / F;
   out.ell2 = vanishing_area(rc, f.box.area(), F);

@@ -2,7 +2,8 @@
 # processes and contacts (processes/) and the run driver (run/). No CGAL and no file I/O here.
 add_library(froth_dynamics
   model_params.cpp rates.cpp film_pass.cpp integrate/integrator.cpp integrate/multirate.cpp integrate/laplace.cpp processes/contact.cpp processes/events.cpp
-  processes/topology.cpp run/run.cpp)
+  processes/topology.cpp processes/resolve_contact.cpp
+  run/run.cpp run/context.cpp run/stages.cpp run/schedule.cpp)
 target_include_directories(froth_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(hwy REQUIRED)
 target_link_libraries(froth_dynamics PUBLIC froth_geometry PRIVATE froth_warnings hwy::hwy)

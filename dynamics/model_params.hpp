@@ -1,5 +1,6 @@
 // Parameters of the force-based vertex model (MODEL.md §3, defaults from the reference setting
-// of MODEL.md §6). The dynamics that use them arrive with the continuous-dynamics issue.
+// of MODEL.md §6), read by the rate evaluation (rates.hpp), the integrators and the thresholds
+// of the topological processes (processes/triggers.hpp).
 #pragma once
 
 #include <string>

@@ -194,7 +194,7 @@ void RateEvaluator::count_bubble_block(int32_t blk, int sign) {
 
 namespace {
 
-// Pass 3 for one bubble: gas through every film, in proportion to its length and pressure
+// Pass 5 for one bubble: gas through every film, in proportion to its length and pressure
 // jump: (P_other - P_b) s_e, which is the film's flux (P_right - P_left) s_e or its exact
 // negative. Each film's flux enters its two bubbles as exact negatives: total gas is conserved.
 inline double gas_rate(const int32_t* pos_he, const double* flux, int32_t lo, int32_t hi, double D) {
@@ -206,7 +206,7 @@ inline double gas_rate(const int32_t* pos_he, const double* flux, int32_t lo, in
   return D * sum;
 }
 
-// Pass 3b on films [e0, e1): the curvature rates (toward the Laplace value; the Laplace
+// Pass 3 on films [e0, e1): the curvature rates (toward the Laplace value; the Laplace
 // residual itself when equilibrated) and the gas fluxes, streaming in film order.
 template <KappaRule rule, bool gas>
 void film_rates(const int32_t* left_right, const double* pressure, const double* kappa, const double* length,
@@ -222,7 +222,7 @@ void film_rates(const int32_t* left_right, const double* pressure, const double*
 using FilmRates = void (*)(const int32_t*, const double*, const double*, const double*, double*, double*,
                            double, double, int32_t, int32_t);
 
-// Pass 3b's code for this physics, or null when it has nothing to do.
+// Pass 3's code for this physics, or null when it has nothing to do.
 FilmRates film_rates_for(KappaRule rule, bool gas) {
   switch (rule) {
     case KappaRule::Rate: return gas ? film_rates<KappaRule::Rate, true> : film_rates<KappaRule::Rate, false>;
@@ -280,7 +280,7 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
 #pragma omp for schedule(static)
     for (int32_t blk = 0; blk < bubble_blocks; ++blk) bubble_block(f, blk);
 
-    // Pass 3b, films: curvature rates and gas fluxes, streaming in film order (not done
+    // Pass 3, films: curvature rates and gas fluxes, streaming in film order (not done
     // for straight films without gas: the rates are zero, set once above).
     const int32_t* left_right = f.he_bubble.data();
     if (film_rates) {
@@ -290,11 +290,11 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
                    sigma, blk * kSumBlock, std::min(E, (blk + 1) * kSumBlock));
     }
 
-    // Pass 4, vertices. It needs only pass 1, so it runs beside pass 3b.
+    // Pass 4, vertices. It needs only pass 1, so it runs beside pass 3.
 #pragma omp for schedule(static)
     for (int32_t blk = 0; blk < vertex_blocks; ++blk) vertex_block(f, r, blk);
 
-    // Pass 3, bubbles: the fluxes of their films summed (needs every flux of pass 3b).
+    // Pass 5, bubbles: the fluxes of their films summed (needs every flux of pass 3).
 #pragma omp for schedule(static) nowait
     for (int32_t bub = 0; bub < (gas_flows ? F : 0); ++bub)
       r.dgas[bub] = gas_rate(pos_he_.data(), flux_.data(), offset_[bub], offset_[bub] + len_[bub], D);
@@ -340,6 +340,7 @@ void RateEvaluator::compacted(const Froth&, Element kind, int32_t from, int32_t 
 
 void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>& vertices,
                            size_t vertices_from) {
+  FROTH_ASSERT(vertices_from <= vertices.size(), "update: a mark past the changed vertices");
   const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   const int32_t F0 = static_cast<int32_t>(offset_.size());
   // Without a layout of the froth before the processes: all of it.

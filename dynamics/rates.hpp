@@ -4,8 +4,10 @@
 //   gas fluxes         dN_b/dt    = D sum_{films e of b} (P_other - P_b) s_e
 // with areas from the geometry (polygon of chords + circular segments) and P_b = N_b / A_b.
 //
-// The evaluation is five flat passes (films, bubbles, films, vertices, bubbles); each writes
-// only its own outputs, so they run in parallel (OpenMP) without atomics. Every derivative is
+// The evaluation is five flat passes, numbered so in rates.cpp: 1 films (chord, arc, tangents,
+// length, segment: film_pass.hpp), 2 bubbles (area, pressure, sides), 3 films (curvature
+// rates, gas fluxes), 4 vertices (velocities; beside pass 3), 5 bubbles (gas rates); each
+// writes only its own outputs, so they run in parallel (OpenMP) without atomics. Every derivative is
 // summed per element in a fixed order, so the trajectory is the same for any thread count;
 // the froth-wide reductions (total area, gas, length) are deterministic for a given thread
 // count. Scratch is sized once per froth size:

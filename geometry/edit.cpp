@@ -42,6 +42,11 @@ void FrothEditor::unlisten(CompactionListener* l) {
 }
 
 void FrothEditor::set_vertex(Froth& f, int32_t v, int32_t s0, int32_t s1, int32_t s2) {
+  FROTH_ASSERT(v >= 0 && v < f.num_vertices(), "set_vertex: vertex id out of range");
+  FROTH_ASSERT(s0 >= 0 && s1 >= 0 && s2 >= 0 && s0 < f.num_halfedges() && s1 < f.num_halfedges() &&
+                   s2 < f.num_halfedges(),
+               "set_vertex: half-edge id out of range");
+  FROTH_ASSERT(s0 != s1 && s1 != s2 && s0 != s2, "set_vertex: a vertex needs three different spokes");
   const int32_t s[3] = {s0, s1, s2};
   for (int j = 0; j < 3; ++j) undo_.set(f.he_origin, s[j], v);
   undo_.set(f.vertex_he, 3 * v + 0, s0);
@@ -52,6 +57,7 @@ void FrothEditor::set_vertex(Froth& f, int32_t v, int32_t s0, int32_t s1, int32_
 
 int32_t FrothEditor::remove_vertex(Froth& f, int32_t v) {
   const int32_t last = f.num_vertices() - 1;
+  FROTH_ASSERT(v >= 0 && v <= last, "remove_vertex: vertex id out of range");
   if (v != last) {
     undo_.set(f.x, v, f.x[last]);
     undo_.set(f.y, v, f.y[last]);
@@ -72,6 +78,7 @@ int32_t FrothEditor::remove_vertex(Froth& f, int32_t v) {
 
 int32_t FrothEditor::remove_film(Froth& f, int32_t e) {
   const int32_t last = f.num_films() - 1;
+  FROTH_ASSERT(e >= 0 && e <= last, "remove_film: film id out of range");
   if (e != last) {
     for (int side = 0; side < 2; ++side) {
       const int32_t from = 2 * last + side, to = 2 * e + side;
@@ -102,6 +109,7 @@ int32_t FrothEditor::remove_film(Froth& f, int32_t e) {
 
 int32_t FrothEditor::remove_bubble(Froth& f, int32_t b) {
   const int32_t last = f.num_bubbles() - 1;
+  FROTH_ASSERT(b >= 0 && b <= last, "remove_bubble: bubble id out of range");
   if (b != last) {
     int32_t h = f.bubble_he[last];
     do {
@@ -122,6 +130,9 @@ int32_t FrothEditor::remove_bubble(Froth& f, int32_t b) {
 }
 
 void FrothEditor::commit(const Froth& f, EditLog::Mark from) {
+  FROTH_ASSERT(from.moves <= log_.moves.size() && from.vertices <= log_.vertices.size(),
+               "commit: a mark past the edit log");
+  FROTH_ASSERT(sizes_in_step(f), "commit: a process left the froth's arrays out of step");
   undo_.clear();
   for (size_t i = from.moves; i < log_.moves.size(); ++i) {
     const EditLog::Move& m = log_.moves[i];

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "geometry/assert.hpp"
 #include "geometry/froth.hpp"
 #include "geometry/undo.hpp"
 
@@ -46,6 +47,7 @@ struct EditLog {
   Mark mark() const { return {vertices.size(), moves.size()}; }
   // Back to an earlier mark (a try that was rolled back).
   void truncate(Mark m) {
+    FROTH_ASSERT(m.vertices <= vertices.size() && m.moves <= moves.size(), "truncate: a mark past the log");
     vertices.resize(m.vertices);
     moves.resize(m.moves);
   }

@@ -23,6 +23,14 @@ int32_t Froth::sides(int32_t b) const {
   return n;
 }
 
+bool sizes_in_step(const Froth& f) {
+  const size_t V = f.x.size(), E = f.kappa.size(), F = f.gas.size();
+  return f.y.size() == V && f.vertex_he.size() == 3 * V && f.he_origin.size() == 2 * E &&
+         f.he_next.size() == 2 * E && f.he_bubble.size() == 2 * E && f.film_fresh_until.size() == E &&
+         f.bubble_he.size() == F && f.bubble_id.size() == F && f.bubble_sides_at_ell.size() == F &&
+         3 * V == 2 * E;
+}
+
 double bubble_area(const Froth& f, int32_t b) {
   // Shoelace over the unwrapped boundary, relative to the first vertex (keeps round-off small).
   const int32_t start = f.bubble_he[b];

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "geometry/arc.hpp"
+#include "geometry/assert.hpp"
 #include "geometry/box.hpp"
 
 namespace froth {
@@ -72,16 +73,31 @@ struct Froth {
 
   static int32_t twin(int32_t h) { return h ^ 1; }
   static int32_t film_of(int32_t h) { return h >> 1; }
-  int32_t head(int32_t h) const { return he_origin[twin(h)]; }
-  Vec2 pos(int32_t v) const { return {x[v], y[v]}; }
+  int32_t head(int32_t h) const {
+    FROTH_ASSERT(h >= 0 && h < num_halfedges(), "half-edge id out of range");
+    return he_origin[twin(h)];
+  }
+  Vec2 pos(int32_t v) const {
+    FROTH_ASSERT(v >= 0 && v < num_vertices(), "vertex id out of range");
+    return {x[v], y[v]};
+  }
   // Minimum-image chord of half-edge h, from its origin to its head.
   Vec2 chord(int32_t h) const { return box.min_image(pos(head(h)) - pos(he_origin[h])); }
   // Curvature as seen from half-edge h: kappa of its film, negated for the odd half-edge
   // (the arc bulges to the right of h when positive, away from he_bubble[h]).
-  double kappa_of(int32_t h) const { return (h & 1) ? -kappa[film_of(h)] : kappa[film_of(h)]; }
+  double kappa_of(int32_t h) const {
+    FROTH_ASSERT(h >= 0 && h < num_halfedges(), "half-edge id out of range");
+    return (h & 1) ? -kappa[film_of(h)] : kappa[film_of(h)];
+  }
   ArcGeometry arc(int32_t h) const { return arc_geometry(chord(h), kappa_of(h)); }
   int32_t sides(int32_t b) const;
 };
+
+// Whether the per-element arrays are in step: 3 vertex slots per vertex, 2 half-edges per film
+// (origin, next, bubble), one curvature and fresh time per film, one gas, start, id and side
+// record per bubble, and the counts of a three-fold network (3V = 2E). Cheap: FROTH_ASSERT it
+// where an edit or a stage ends.
+bool sizes_in_step(const Froth& f);
 
 // Area of bubble b: the polygon of its minimum-image chords walked from bubble_he[b], plus
 // the segment areas of its films (+S on the left of a film, -S on the right).

@@ -26,6 +26,7 @@ class UndoLog {
   }
   template <class T>
   void pop(std::vector<T>& a) {
+    FROTH_ASSERT(!a.empty(), "pop: an empty array");
     entries_.push_back({&a, tag<T>(), true, a.size() - 1, bits(a.back())});
     a.pop_back();
   }
@@ -38,6 +39,7 @@ class UndoLog {
   // Undoes every edit since `m`, newest first; the froth's topology stamp is renewed (its
   // caches are rebuilt, as after any edit).
   void rollback(Froth& f, size_t m) {
+    FROTH_ASSERT(m <= entries_.size(), "rollback: a mark past the undo log");
     while (entries_.size() > m) {
       const Entry& e = entries_.back();
       switch (e.type) {

@@ -5,51 +5,16 @@
 // end of the step in which it appears, deciding each candidate with exact predicates
 // (films_meet_exact), at a cost of a few percent of the step.
 //
-// Why only films of one bubble are screened. A froth starts valid (validate) and its films
-// move continuously. Two films that come to touch approach each other across the region
-// between them, and just before they touch that region is the inside of one bubble (no other
-// film is in the way: that would be an earlier contact). Both films are then on that bubble's
-// boundary, drawn in the bubble's own frame (a bubble is a disk, it never wraps around the
-// torus). So the first contact is always between two films of one bubble, and no crossing
-// between films of different bubbles can arise without one.
-//
-// The budget of a bubble (why a contact cannot slip past the screen). For each film the screen
-// keeps an envelope [lo, hi] of x = kappa d / 2 (the film's sine of half the turning angle),
-// enforced every step by the rate evaluation, which flags a film whose x leaves it. While x is
-// in its envelope the arc lies in the quadrilateral Q = {a + l c + m R(c) : l in [0, 1],
-// m in [min(0, k(lo)), max(0, k(hi))]}, with c = b - a the chord, R(c) = (c_y, -c_x) the chord
-// turned to the film's right and k(x) = h / d = tan(asin(x) / 2) / 2 the signed sagitta per
-// chord length (an arc of at most a semicircle is a graph over its chord, at offsets between 0
-// and its sagitta). Q's corners are linear in a and c; if a and b move by at most M, each
-// corner moves by at most M + |m| 2M <= (1 + 2K) M, K = max |m|, so the quadrilateral stays
-// within (1 + 2K) M of where it was (a convex set is the hull of its corners). Hence:
-//  - two films of the bubble that share no vertex and whose quadrilaterals were at distance
-//    g apart (lower bound: the distance of their chords minus the two sagitta envelopes, or,
-//    where that is too coarse, the distance of the regions themselves, each cut down to the
-//    triangle between its chord and the tangent lines at the envelope's largest turning,
-//    inside which an arc of at most a semicircle lies; the corners of that trapezoid are
-//    again linear in a and c with |m| <= K) cannot meet while every vertex of the bubble has moved less than g / (2 (1 + 2K));
-//  - two films that share a vertex p lie, seen from p, in angular sectors between each chord
-//    and the envelope of tangent directions asin(lo) .. asin(hi) (an arc of at most a semicircle
-//    is seen from its end between its chord and its tangent). Sectors disjoint by an angle g
-//    on both sides keep the arcs apart but for p; a chord of length d whose ends move by at
-//    most M turns by at most asin(2M / d), so the sectors stay disjoint while
-//    M < min(d1, d2) sin(g / 2) / 2. This covers the cyclic order at p too.
-// The bubble's budget is the least of these bounds over its pairs of films. Each vertex
-// accumulates a bound of the length of the path it travelled ((|vx| + |vy|) dt >= |v| dt per
-// Euler step, rounded up; the path bounds the displacement) and carries a limit: the least, over its three bubbles, of
-// the path it had when that bubble was last checked plus that bubble's budget. A vertex past
-// its limit or a film out of its envelope sends its bubbles to be checked again: the bounds
-// are recomputed from the present geometry, and every pair that the double-precision bounds
-// cannot clear (bound below 1e-9 of the box) is decided with exact predicates. A bubble with
-// such a pair has budget 0 and is checked again after any motion; for two films at one
-// vertex the exact decision includes the cyclic order of the films there (an order that flips
-// while the sectors overlap, without the films meeting elsewhere, is a contact too). So at every step's end each
-// pair of films of a bubble is either certified apart by a bound that still holds or decided
-// exactly. Between step ends the trajectory of forward Euler is the straight line of each
-// coordinate; the path bound covers the vertices on it, the curvature envelope is enforced
-// at the step ends only (mid-step excursions of x are second order in dt, below the
-// resolution of a fixed step).
+// Why this finds every contact (only films of one bubble can be the first to touch; the budget
+// of a bubble bounds how far its vertices may travel before two of its films could meet; the
+// exact decision of the pairs the bounds cannot clear; what the path bounds cover between
+// step ends) is written out in docs/contact_screen.md. In short: every film keeps an envelope
+// of x = kappa d / 2 (enforced by the rate evaluation), every bubble a budget (the least
+// clearance of its pairs of films over (1 + 2K), or for films at one vertex the angular gap
+// of their sectors), every vertex a path travelled (rounded up, motion.hpp) and a limit; a
+// vertex past its limit or a film out of its envelope sends its bubbles to be checked again,
+// and every pair the double-precision bounds cannot clear (below numerics::kDecisionMargin of
+// the box) is decided with exact predicates.
 //
 // After topological processes the screen catches up locally (after_processes): it repeats
 // the compaction moves on its own arrays, resets the envelopes of the films at every vertex

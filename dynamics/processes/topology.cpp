@@ -200,6 +200,7 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
 
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
                         std::string& why, const std::array<int32_t, 2>* walls) {
+  FROTH_ASSERT(e >= 0 && e < f.num_films(), "t1: film id out of range");
   return process(f, [&] { return t1_impl(f, e, ell2, events, why, walls); });
 }
 
@@ -247,19 +248,18 @@ bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoE
   for (int32_t w : flat) k0.push_back(f.kappa[w]);
   std::array<Split, 4> rules = repair_rules();
   for (Split& r : rules) r.switch_only = forced;
-  constexpr double kScales[] = {1.0, 0.5, 0.25, 0.125, 0.0};
   const EditLog::Mark log = edit_.log().mark();
-  for (int k = 0; k < 5; ++k) {
+  for (size_t k = 0; k < kCurvatureLadder.size(); ++k) {
     for (int i = 0; i < 4; ++i) {
       if (k > 0)
-        for (size_t j = 0; j < flat.size(); ++j) undo().set(f.kappa, flat[j], kScales[k] * k0[j]);
+        for (size_t j = 0; j < flat.size(); ++j) undo().set(f.kappa, flat[j], kCurvatureLadder[k] * k0[j]);
       bool reverted = false;
       std::string fail;
       edit_.log().truncate(log);
       if (try_t1(f, e, rules[i], reverted, fail)) {
         ev.kind = reverted ? EventKind::T1Reverted : EventKind::T1;
         ev.repair = split_repair(i);
-        ev.repair.scale = kScales[k];
+        ev.repair.scale = kCurvatureLadder[k];
         events.push_back(ev);
         return true;
       }
@@ -332,6 +332,7 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
 
 bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
                         std::string& why) {
+  FROTH_ASSERT(b >= 0 && b < f.num_bubbles(), "t2: bubble id out of range");
   return process(f, [&] { return t2_impl(f, b, ell2, events, why, 0); });
 }
 

@@ -111,9 +111,9 @@ class TopologyEngine {
   // than pi inside the bubble) meet at the new vertex with their tangents crossed: no
   // circular arcs with their present curvatures can join there. Their curvature is the slow
   // variable (relaxation time 1 / (Gamma sigma), against l / (gamma sigma) for the vertex),
-  // so it is the one reset: if no split is valid, the walls' curvatures are scaled by 1/2,
-  // 1/4, 1/8 and 0 in turn (chords and gas kept; areas change by the segment areas) until one
-  // is, logged in `repair` as "walls_x0.5" and so on. A T1 on a short film whose walls
+  // so it is the one reset: if no split is valid, the walls' curvatures are scaled down the
+  // curvature ladder of triggers.hpp (1/2, 1/4, 1/8, 1/16, 0) in turn (chords and gas kept;
+  // areas change by the segment areas) until one is, logged in `repair` as "walls_x0.5" and so on. A T1 on a short film whose walls
   // converge meets the same geometry: when no repair rule gives a valid froth, the four films
   // at its ends are flattened the same way.
   bool t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events, std::string& why,

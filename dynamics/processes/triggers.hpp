@@ -2,6 +2,7 @@
 // topological process, which films are exempt, and the lengths the resolutions try.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -15,6 +16,13 @@ namespace froth {
 // counts are far below them) mean the resolution loops, and the run stops loudly.
 inline constexpr int64_t kMaxProcessesPerStep = 10000;
 inline constexpr int64_t kMaxContactsPerStep = 1000;
+
+// The curvature ladder: the factors by which films in the way are flattened, in turn, when
+// their curvatures are what keeps a process or a contact from a valid froth (the walls of a
+// T1 whose splits all fail, topology.hpp; the two films of an adjacent contact,
+// resolve_contact.hpp, which start one rung down: their froth at the first rung is the one
+// before the contact). Chords and gas are kept; areas change by the segment areas.
+inline constexpr std::array<double, 6> kCurvatureLadder = {1.0, 0.5, 0.25, 0.125, 0.0625, 0.0};
 
 struct Thresholds {
   // T1: a film whose chord is shorter than rc.

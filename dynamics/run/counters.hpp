@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "dynamics/processes/events.hpp"
+
 namespace froth {
 
 enum class Counter : uint8_t {
@@ -31,5 +33,39 @@ struct EventCounts {
   int64_t& operator[](Counter c) { return n[static_cast<size_t>(c)]; }
   int64_t operator[](Counter c) const { return n[static_cast<size_t>(c)]; }
 };
+
+// Which counters an event of each kind adds one to, in one table: every T1 that changed the
+// topology counts in T1Total, and in T1Macro too when all four bubbles were above ell^2; a
+// contact T1 also in T1Contact; a T2 in the class of the side number its bubble had at ell^2
+// (t2_class).
+struct EventCounting {
+  EventKind kind;
+  Counter first;
+  bool contact;  // T1Contact as well
+  bool t1;       // T1Total (first) plus T1Macro when macroscopic
+};
+inline constexpr EventCounting kEventCounting[] = {
+    {EventKind::T1, Counter::T1Total, false, true},
+    {EventKind::Contact, Counter::T1Total, true, true},
+    {EventKind::T1Reverted, Counter::T1Reverted, false, false},
+    {EventKind::Flatten, Counter::Flatten, false, false},
+    {EventKind::T2, Counter::T2Other, false, false},  // by side number: t2_class
+};
+
+// The T2 counter of a bubble with n sides at ell^2.
+inline Counter t2_class(int n) {
+  return n == 3 ? Counter::T2_3 : n == 4 ? Counter::T2_4 : n == 5 ? Counter::T2_5 : Counter::T2Other;
+}
+
+// Adds an event of this kind to the counters (macroscopic: a T1's four bubbles all above
+// ell^2; sides_at_ell: a T2's side number at ell^2).
+inline void count_event(EventCounts& c, EventKind kind, bool macroscopic, int sides_at_ell) {
+  for (const EventCounting& k : kEventCounting) {
+    if (k.kind != kind) continue;
+    ++c[kind == EventKind::T2 ? t2_class(sides_at_ell) : k.first];
+    if (k.t1) c[Counter::T1Macro] += macroscopic;
+    if (k.contact) ++c[Counter::T1Contact];
+  }
+}
 
 }  // namespace froth

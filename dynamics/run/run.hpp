@@ -86,6 +86,10 @@ struct Rates;
 
 enum class RunEnd { Finished, Interrupted, WallBudget, Failed };
 
+// The stages of a step, as RunResult::stage_seconds and kStageNames order them
+// (run/stages.hpp).
+enum class Stage : int { Evaluate, Contacts, Processes, Outputs, Step };
+
 struct RunResult {
   RunEnd end = RunEnd::Finished;
   std::string reason;  // what ended the run, for a person
@@ -109,6 +113,7 @@ struct RunResult {
   // measurements, snapshots, checkpoints, validation), and the integrator's step.
   static constexpr int kStages = 5;
   double stage_seconds[kStages] = {};
+  double& seconds(Stage stage) { return stage_seconds[static_cast<int>(stage)]; }
 };
 inline constexpr const char* kStageNames[RunResult::kStages] = {"evaluate", "contacts", "processes",
                                                                "outputs", "step"};

@@ -1,0 +1,112 @@
+#include "dynamics/run/context.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <sstream>
+
+#include "dynamics/run/counters.hpp"
+#include "geometry/stats.hpp"
+#include "geometry/validate.hpp"
+
+namespace froth {
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+RunContext::RunContext(Froth& f, const ModelParams& m, const RunParams& p, RunState& s,
+                       RunObserver& o)
+    : froth(f),
+      model(m),
+      params(p),
+      state(s),
+      observer(o),
+      integrator(make_integrator(p.integrator, p.adaptive, m, p.dt)),
+      evaluator(m),
+      topology(m),
+      thresholds(m),
+      audit_evaluator(m),
+      started(Clock::now()),
+      wall_base(s.wall_s),
+      cpu_base(s.cpu_s - process_cpu_seconds()),
+      last_checkpoint_time(started),
+      last_progress(started),
+      progress_step(s.step) {
+  rates.resize(f);
+  topology.keep_index(true);
+  // The evaluator's layout and the screen's budgets follow the processes' compaction.
+  topology.listen(&evaluator);
+  topology.listen(&screen);
+  state.t = f.time;
+  if (!(state.dt > 0.0)) state.dt = p.dt;
+  if (p.contacts) {
+    evaluator.set_envelope(&screen.envelope_center(), screen.envelope_width());
+    integrator->set_motion(&screen.motion());
+  }
+}
+
+SeriesRow RunContext::make_row(double wall) const {
+  SeriesRow r;
+  r.step = state.step;
+  r.t = froth.time;
+  r.t_tilde = run_clock(model, froth.time);
+  r.bubbles = froth.num_bubbles();
+  const double N = r.bubbles;
+  r.mean_area = froth.box.area() / N;
+  r.energy_ratio = energy_ratio(model.sigma * evaluator.total_length(), N, r.mean_area, model.sigma);
+  r.mu2 = side_number_mu2(evaluator.sides());
+  r.gas_total = evaluator.total_gas();
+  r.area_error = std::fabs(evaluator.total_area() - froth.box.area()) / froth.box.area();
+  r.max_speed = evaluator.max_speed();
+  r.wall_s = wall;
+  r.counts = state.counts;
+  return r;
+}
+
+SeriesRow RunContext::event_time() const {
+  SeriesRow r;
+  r.step = state.step;
+  r.t = froth.time;
+  r.t_tilde = run_clock(model, froth.time);
+  r.bubbles = froth.num_bubbles();
+  r.wall_s = wall_now();
+  r.counts = state.counts;
+  return r;
+}
+
+void RunContext::fail(const std::string& why) {
+  std::ostringstream m;
+  m.precision(10);
+  m << "step " << state.step << " (t = " << froth.time << ", t~ = " << run_clock(model, froth.time)
+    << "): " << why;
+  result.end = RunEnd::Failed;
+  result.reason = m.str();
+  observer.failure(froth, result.reason);
+}
+
+bool RunContext::check(const char* when) {
+  const ValidationReport v = validate(froth);
+  if (v.valid()) return true;
+  std::string why = std::string("the froth failed validation ") + when + ":";
+  for (size_t i = 0; i < v.problems.size() && i < 10; ++i) why += "\n  " + v.problems[i].message;
+  if (v.problems_total > 10) why += "\n  and " + std::to_string(v.problems_total - 10) + " more";
+  fail(why);
+  return false;
+}
+
+void RunContext::record(bool contact) {
+  for (TopoEvent& ev : events) {
+    if (contact && ev.kind == EventKind::T1) ev.kind = EventKind::Contact;
+    count_event(state.counts, ev.kind, ev.macroscopic, ev.sides_at_ell);
+    ++state.events;
+    observer.event(ev, event_time());
+  }
+}
+
+}  // namespace froth

@@ -1,0 +1,363 @@
+#include "dynamics/run/stages.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "dynamics/processes/resolve_contact.hpp"
+#include "dynamics/run/schedule.hpp"
+
+namespace froth::stage {
+namespace {
+
+template <class T>
+std::string list(const std::vector<T>& ids, const char* what) {
+  std::ostringstream s;
+  s << what;
+  for (size_t i = 0; i < ids.size() && i < 10; ++i) s << (i ? ", " : " ") << ids[i];
+  if (ids.size() > 10) s << " and " << ids.size() - 10 << " more";
+  return s.str();
+}
+
+// RunParams::audit_local_rates: the local re-evaluation against a full one.
+bool audit_rates(RunContext& ctx) {
+  ctx.audit_evaluator.set_ell2(ctx.ell2_now());
+  ctx.audit_evaluator.evaluate(ctx.froth, ctx.audit_rates);
+  const std::string d = ctx.evaluator.compare(ctx.audit_evaluator, ctx.rates, ctx.audit_rates);
+  if (d.empty()) return true;
+  ctx.fail("rate audit: after a topological process the evaluation differs from a full one in the " + d);
+  return false;
+}
+
+// The next due process: the smallest bubble below the T2 area, else the shortest film below
+// the T1 length that is not a fresh one (triggers.hpp). -1 if none.
+int32_t next_trigger(const RunContext& ctx, bool& is_t2) {
+  const RateEvaluator& eval = ctx.evaluator;
+  int32_t best = -1;
+  double best_v = 0.0;
+  if (eval.flags().small_bubbles > 0) {
+    for (int32_t b : eval.small_bubbles())
+      if (best < 0 || eval.area()[b] < best_v) {
+        best = b;
+        best_v = eval.area()[b];
+      }
+    is_t2 = true;
+    return best;
+  }
+  const Froth& f = ctx.froth;
+  for (int32_t e : eval.short_films()) {
+    const double d = norm(f.chord(2 * e));
+    if (ctx.thresholds.fresh(f.time, f.film_fresh_until[e], d)) continue;  // just made
+    if (best < 0 || d < best_v) {
+      best = e;
+      best_v = d;
+    }
+  }
+  is_t2 = false;
+  return best;
+}
+
+// A contact found in the state the last step made (resolve_contact.hpp): the step is taken
+// back, the contact's process done on the froth before it, the step then taken again.
+bool handle_contact(RunContext& ctx, const Contact& c) {
+  if (!contact_has_process(c)) {
+    ctx.fail("contact: " + c.describe() + "; froth has no process for this contact (a pinch-off)");
+    return false;
+  }
+  if (!ctx.stepped) {
+    ctx.fail("contact: " + c.describe() + "; there is no step to take back");
+    return false;
+  }
+  if (++ctx.contacts_without_step > kMaxContactsPerStep) {  // it stops on the froth before the step, valid
+    step_back(ctx);
+    ctx.fail("contact: " + c.describe() + "; more than " + std::to_string(kMaxContactsPerStep) +
+             " contacts without a step (the films are "
+             "flattened and the step bulges them back; the froth before the step is kept)");
+    return false;
+  }
+  step_back(ctx);
+  ctx.events.clear();
+  std::string why;
+  if (!resolve_contact(ctx.froth, ctx.topology, ctx.screen, c, ctx.ell2_now(), ctx.events, why)) {
+    ctx.fail(why);
+    return false;
+  }
+  ctx.record(true);
+  if (ctx.params.validate_processes && !ctx.check("after a contact process")) return false;
+  return true;
+}
+
+// The processes due, one after another (between begin_processes and end_processes).
+bool process_all(RunContext& ctx) {
+  const RunParams& p = ctx.params;
+  const auto processes_start = Clock::now();
+  ctx.processed = false;
+  for (int guard = 0; ctx.evaluator.flags().triggered() && !ctx.evaluator.flags().failed(); ++guard) {
+    // A step can hold hundreds of processes (a fresh froth of 1e6 bubbles: minutes of them).
+    // Once they have taken p.interrupt_processes_after_s, a signal stops the run between two
+    // of them: the froth is then part way through its step, so no checkpoint is written and
+    // the run resumes from the last one. (A signal during a short step waits for its end and
+    // its checkpoint, as between steps.)
+    if (guard > 0 && seconds_since(processes_start) >= p.interrupt_processes_after_s &&
+        ctx.observer.interrupted()) {
+      ctx.result.end = RunEnd::Interrupted;
+      ctx.result.reason = "interrupted during the topological processes of step " +
+                          std::to_string(ctx.state.step) + " (the froth goes back to the last checkpoint, step " +
+                          std::to_string(ctx.state.last_checkpoint_step) + "); resume to go on";
+      ctx.result.interrupted_mid_step = true;
+      return false;
+    }
+    bool is_t2 = false;
+    const int32_t which = next_trigger(ctx, is_t2);
+    if (which < 0) break;  // only fresh films are short
+    if (guard > kMaxProcessesPerStep) {
+      ctx.fail("more than " + std::to_string(kMaxProcessesPerStep) + " topological processes in one step");
+      return false;
+    }
+    ctx.events.clear();
+    std::string why;
+    const double ell2 = ctx.ell2_now();
+    const EditLog& ch = ctx.topology.changes();
+    const size_t vertices_from = ch.vertices.size();
+    const bool ok = is_t2 ? ctx.topology.t2(ctx.froth, which, ell2, ctx.events, why)
+                          : ctx.topology.t1(ctx.froth, which, ell2, ctx.events, why);
+    if (!ok) {
+      ctx.fail("topological process failed: " + why);
+      return false;
+    }
+    // The rates again, where the process changed them (the same bits as a full evaluation).
+    ctx.evaluator.set_ell2(ctx.ell2_now());
+    ctx.evaluator.update(ctx.froth, ctx.rates, ch.vertices, vertices_from);
+    ctx.processed = true;
+    if (p.audit_local_rates && !audit_rates(ctx)) return false;
+    ctx.record(false);
+  }
+  return true;
+}
+
+// How far a step of dt can move any vertex (the local-check index is kept while the sum
+// stays below its margin): the velocity is gamma sigma times a sum of three unit tensions.
+double step_reach(const ModelParams& m, double dt) { return 3.0 * m.gamma * m.sigma * dt * (1.0 + 1e-9); }
+
+}  // namespace
+
+void evaluate(RunContext& ctx) {
+  Froth& f = ctx.froth;
+  // Straight films: whatever curvature the input or a topological process gave a film.
+  if (ctx.model.curvature == CurvatureLevel::Straight) std::fill(f.kappa.begin(), f.kappa.end(), 0.0);
+  std::swap(ctx.rates, ctx.prev_rates);
+  ctx.evaluator.set_ell2(ctx.ell2_now());
+  ctx.evaluator.evaluate(f, ctx.rates);
+  // The layout update() left (bubbles moved to its end) evaluated in full, against a fresh one.
+  if (ctx.params.audit_local_rates && ctx.processed && !audit_rates(ctx)) ctx.audit_failed = true;
+}
+
+void step_back(RunContext& ctx) {
+  Froth& f = ctx.froth;
+  ctx.topology.moved(ctx.last_reach);  // back where the step started: as far again
+  ctx.back_x = f.x;  // kept buffers: no allocation once sized
+  ctx.back_y = f.y;
+  ctx.integrator->step_back(f, ctx.prev_rates, ctx.last_dt);
+  // The step's travel taken back out of the vertices' paths where the integrator can (its
+  // own bound, rounded up), else the way back counted as travel too: every budget holds.
+  if (ctx.params.contacts && ctx.screen.can_take_back(f) &&
+      ctx.integrator->take_back_motion(f, ctx.prev_rates, ctx.last_dt))
+    ctx.screen.took_step_back(f, ctx.back_x, ctx.back_y);
+  else
+    ctx.screen.add_motion(f, ctx.back_x, ctx.back_y);
+  --ctx.state.step;
+  f.time = ctx.integrator->adaptive() ? ctx.t_before : static_cast<double>(ctx.state.step) * ctx.params.dt;
+  ctx.state.t = f.time;
+  ctx.stepped = false;
+}
+
+Screened screen_contacts(RunContext& ctx) {
+  if (!ctx.params.contacts || ctx.evaluator.flags().failed()) return Screened::Go;  // numerics() reports it
+  Contact c;
+  if (ctx.screen.update(ctx.froth, ctx.evaluator, c))
+    return handle_contact(ctx, c) ? Screened::Again : Screened::Stop;
+  if (ctx.params.audit_contacts) {
+    ContactScreen fresh;
+    Contact missed;
+    if (fresh.update(ctx.froth, ctx.evaluator, missed)) {
+      ctx.fail("contact screen audit: a full check finds " + missed.describe() +
+               ", the running screen did not");
+      return Screened::Stop;
+    }
+  }
+  return Screened::Go;
+}
+
+bool processes(RunContext& ctx) {
+  ctx.topology.begin_processes();
+  const bool ok = process_all(ctx);
+  ctx.topology.end_processes();
+  return ok;
+}
+
+bool settle(RunContext& ctx) {
+  if (ctx.params.contacts) {
+    Contact c;
+    if (ctx.screen.after_processes(ctx.froth, ctx.topology.changes(), c)) {
+      ctx.fail("contact after a topological process: " + c.describe());
+      return false;
+    }
+  }
+  ctx.topology.changes().clear();
+  if (ctx.params.validate_processes && !ctx.events.empty() && !ctx.check("after a topological process"))
+    return false;
+  // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
+  // After processes the count is not kept (RateEvaluator::update): scan.
+  if (ctx.evaluator.flags().newly_below_ell > 0 || ctx.processed)
+    for (int32_t b : ctx.evaluator.unrecorded_below(ctx.froth, ctx.ell2_now()))
+      ctx.froth.bubble_sides_at_ell[b] = ctx.evaluator.sides()[b];
+  return true;
+}
+
+bool numerics(RunContext& ctx) {
+  const RateEvaluator& eval = ctx.evaluator;
+  if (ctx.stage_failed) {
+    ctx.fail("numerical failure inside step " + std::to_string(ctx.state.step) + " of the " +
+             ctx.integrator->name() +
+             " integrator: one of its stages met a film beyond a semicircle or a non-finite value "
+             "(is dt below the stability limit l_min / (gamma sigma)?); the froth is kept as it was "
+             "before that step");
+    return false;
+  }
+  if (!eval.flags().failed()) return true;
+  std::vector<std::string> parts;
+  if (!eval.failing_vertices(ctx.froth).empty())
+    parts.push_back(list(eval.failing_vertices(ctx.froth), "vertices at non-finite positions:"));
+  if (!eval.failing_films().empty())
+    parts.push_back(list(eval.failing_films(), "films curved beyond a semicircle or not finite:"));
+  if (!eval.failing_bubbles().empty())
+    parts.push_back(list(eval.failing_bubbles(), "bubbles with non-positive area or bad gas:"));
+  std::string why = "numerical failure (is dt below the stability limit l_min / (gamma sigma)?): ";
+  for (size_t i = 0; i < parts.size(); ++i) why += (i ? "; " : "") + parts[i];
+  ctx.fail(why);
+  return false;
+}
+
+bool outputs(RunContext& ctx, bool& row_done) {
+  const RunParams& p = ctx.params;
+  RunState& s = ctx.state;
+  const double clock = run_clock(ctx.model, ctx.froth.time);
+  if (row_due(p, s, clock)) {
+    ctx.observer.row(ctx.make_row(ctx.wall_now()));
+    ctx.observer.row_state(ctx.froth, ctx.rates);
+    ++s.rows;
+    s.last_row_step = s.step;
+    row_done = true;
+    schedule_next_row(p, s, clock);
+  }
+  if (snapshot_due(p, s, clock)) {
+    if (!ctx.check("at a snapshot")) return false;
+    ctx.observer.snapshot(ctx.froth, s.next_snapshot);
+    schedule_next_snapshot(p, s, clock);
+  }
+  return true;
+}
+
+bool end(RunContext& ctx, bool row_done) {
+  const RunParams& p = ctx.params;
+  RunState& s = ctx.state;
+  const double clock = run_clock(ctx.model, ctx.froth.time);
+  std::string reached;
+  if (p.t_tilde_end > 0.0 && clock >= p.t_tilde_end) reached = "reached the end time";
+  if (p.stop_bubbles > 0 && ctx.froth.num_bubbles() <= p.stop_bubbles) reached = "reached stop.bubbles";
+  if (p.max_steps > 0 && s.step >= p.max_steps) reached = "reached stop.steps";
+  if (reached.empty()) return false;
+  if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
+    ctx.observer.row(ctx.make_row(ctx.wall_now()));
+    ctx.observer.row_state(ctx.froth, ctx.rates);
+    ++s.rows;
+    s.last_row_step = s.step;
+  }
+  if (!ctx.check("at the end")) return true;
+  ctx.observer.snapshot(ctx.froth, -1);
+  s.last_checkpoint_step = s.step;
+  s.wall_s = ctx.wall_now();
+  s.cpu_s = ctx.cpu_now();
+  ctx.observer.checkpoint(ctx.froth, s);
+  ctx.result.end = RunEnd::Finished;
+  ctx.result.reason = reached;
+  return true;
+}
+
+bool checkpoint(RunContext& ctx) {
+  const RunParams& p = ctx.params;
+  RunState& s = ctx.state;
+  const bool budget = p.wall_seconds > 0.0 && seconds_since(ctx.started) >= p.wall_seconds;
+  const bool interrupted = ctx.observer.interrupted();
+  const bool due =
+      s.step > s.last_checkpoint_step &&
+      ((p.checkpoint_steps > 0 && s.step - s.last_checkpoint_step >= p.checkpoint_steps) ||
+       (p.checkpoint_seconds > 0.0 && seconds_since(ctx.last_checkpoint_time) >= p.checkpoint_seconds));
+  if (budget || interrupted || due) {
+    if (!ctx.check("at a checkpoint")) return true;
+    s.last_checkpoint_step = s.step;
+    s.wall_s = ctx.wall_now();  // what a resumed run starts counting from
+    s.cpu_s = ctx.cpu_now();
+    ctx.observer.checkpoint(ctx.froth, s);
+    ctx.last_checkpoint_time = Clock::now();
+    if (budget || interrupted) {
+      ctx.result.end = budget ? RunEnd::WallBudget : RunEnd::Interrupted;
+      ctx.result.reason = budget ? "used the wall-clock budget (stop.wall_seconds); resume to go on"
+                                 : "interrupted; resume to go on";
+      return true;
+    }
+  } else if (p.validate_steps > 0 && s.step % p.validate_steps == 0) {
+    if (!ctx.check("on schedule")) return true;
+  }
+  return false;
+}
+
+void progress(RunContext& ctx) {
+  if (seconds_since(ctx.last_progress) < 1.0) return;
+  const double dt_wall = seconds_since(ctx.last_progress);
+  const double rate = static_cast<double>(ctx.state.step - ctx.progress_step) / dt_wall;
+  double eta = std::numeric_limits<double>::quiet_NaN();
+  const double clock = run_clock(ctx.model, ctx.froth.time);
+  if (ctx.params.t_tilde_end > 0.0 && rate > 0.0)
+    eta = (ctx.params.t_tilde_end - clock) / (run_clock(ctx.model, ctx.params.dt) * rate);
+  ctx.observer.progress(ctx.make_row(ctx.wall_now()), rate, eta);
+  ctx.last_progress = Clock::now();
+  ctx.progress_step = ctx.state.step;
+}
+
+void advance(RunContext& ctx) {
+  Froth& f = ctx.froth;
+  RunState& s = ctx.state;
+  const bool adaptive = ctx.integrator->adaptive();
+  double h = ctx.params.dt, target = std::numeric_limits<double>::infinity();
+  if (adaptive) {
+    h = s.dt;
+    target = landing(ctx.params, ctx.model, s, h);
+    if (std::isfinite(target)) h = target - s.t;
+  }
+  const StepResult r = ctx.integrator->advance(f, ctx.rates, ctx.evaluator, h);
+  ctx.last_dt = r.dt;
+  // How far the vertices went, for the kept index of the local checks: the method's bound if
+  // it has one (forward Euler: dt times the largest speed), else three unit tensions.
+  ctx.last_reach = std::min(step_reach(ctx.model, h), r.reach);
+  ctx.topology.moved(ctx.last_reach);
+  if (!r.accepted) {  // back to where the step started; numerics() stops the run there
+    ctx.integrator->step_back(f, ctx.rates, r.dt);
+    ctx.stage_failed = true;
+    return;
+  }
+  ctx.stepped = true;
+  ++s.step;
+  ctx.t_before = s.t;
+  if (adaptive) {
+    s.t = r.dt == h && std::isfinite(target) ? target : s.t + r.dt;
+    f.time = s.t;
+  } else {
+    f.time = static_cast<double>(s.step) * ctx.params.dt;  // not accumulated: the same after a resume
+    s.t = f.time;
+  }
+  s.dt = r.dt_next;
+}
+
+}  // namespace froth::stage
