@@ -59,16 +59,14 @@ int32_t FrothEditor::remove_vertex(Froth& f, int32_t v) {
   const int32_t last = f.num_vertices() - 1;
   FROTH_ASSERT(v >= 0 && v <= last, "remove_vertex: vertex id out of range");
   if (v != last) {
-    undo_.set(f.x, v, f.x[last]);
-    undo_.set(f.y, v, f.y[last]);
+    undo_.copy_each(v, last, f.x, f.y);
     for (int j = 0; j < 3; ++j) {
       const int32_t h = f.vertex_he[3 * last + j];
       undo_.set(f.vertex_he, 3 * v + j, h);
       undo_.set(f.he_origin, h, v);
     }
   }
-  undo_.pop(f.x);
-  undo_.pop(f.y);
+  undo_.pop_each(f.x, f.y);
   undo_.shrink(f.vertex_he, 3 * static_cast<size_t>(last));
   for (int32_t& w : log_.vertices)
     if (w == last) w = v;
@@ -95,11 +93,9 @@ int32_t FrothEditor::remove_film(Froth& f, int32_t e) {
       undo_.set(f.he_next, to, f.he_next[from]);
     }
     // A half-edge that followed its own twin (only at a vertex of degree one) cannot occur.
-    undo_.set(f.kappa, e, f.kappa[last]);
-    undo_.set(f.film_fresh_until, e, f.film_fresh_until[last]);
+    undo_.copy_each(e, last, f.kappa, f.film_fresh_until);
   }
-  undo_.pop(f.kappa);
-  undo_.pop(f.film_fresh_until);
+  undo_.pop_each(f.kappa, f.film_fresh_until);
   undo_.shrink(f.he_origin, 2 * static_cast<size_t>(last));
   undo_.shrink(f.he_next, 2 * static_cast<size_t>(last));
   undo_.shrink(f.he_bubble, 2 * static_cast<size_t>(last));
@@ -116,15 +112,9 @@ int32_t FrothEditor::remove_bubble(Froth& f, int32_t b) {
       undo_.set(f.he_bubble, h, b);
       h = f.he_next[h];
     } while (h != f.bubble_he[last]);
-    undo_.set(f.gas, b, f.gas[last]);
-    undo_.set(f.bubble_he, b, f.bubble_he[last]);
-    undo_.set(f.bubble_id, b, f.bubble_id[last]);
-    undo_.set(f.bubble_sides_at_ell, b, f.bubble_sides_at_ell[last]);
+    undo_.copy_each(b, last, f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell);
   }
-  undo_.pop(f.gas);
-  undo_.pop(f.bubble_he);
-  undo_.pop(f.bubble_id);
-  undo_.pop(f.bubble_sides_at_ell);
+  undo_.pop_each(f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell);
   log_.moves.push_back({Element::Bubble, last, b});
   return last;
 }

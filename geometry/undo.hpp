@@ -30,6 +30,16 @@ class UndoLog {
     entries_.push_back({&a, tag<T>(), true, a.size() - 1, bits(a.back())});
     a.pop_back();
   }
+  // Element `from` copied into slot `to` of every array given, in order.
+  template <class... A>
+  void copy_each(size_t to, size_t from, A&... arrays) {
+    (set(arrays, to, arrays[from]), ...);
+  }
+  // The last element popped from every array given, in order.
+  template <class... A>
+  void pop_each(A&... arrays) {
+    (pop(arrays), ...);
+  }
   // Pops until a has n elements.
   template <class T>
   void shrink(std::vector<T>& a, size_t n) {

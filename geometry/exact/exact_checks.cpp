@@ -36,7 +36,7 @@ namespace {
 // Validation's passes run in parallel for froths of more bubbles than this (2000 vertices,
 // 3000 films): below it a whole check takes milliseconds and the threads' start-up is not
 // repaid. (The step's own threshold, dynamics/parallel.hpp, is measured for the step.)
-constexpr int32_t kParallelValidationBubbles = 1000;
+[[maybe_unused]] constexpr int32_t kParallelValidationBubbles = 1000;
 
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CK = CGAL::Exact_circular_kernel_2;
