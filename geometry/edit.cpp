@@ -10,12 +10,8 @@ int32_t twin(int32_t h) { return h ^ 1; }
 }  // namespace
 
 const char* element_name(Element kind) {
-  switch (kind) {
-    case Element::Vertex: return "vertex";
-    case Element::Film: return "film";
-    case Element::Bubble: return "bubble";
-  }
-  return "?";
+  static constexpr const char* kNames[] = {"vertex", "film", "bubble"};  // in Element's order
+  return kNames[static_cast<int>(kind)];
 }
 
 int slot_of(const Froth& f, int32_t h) {
