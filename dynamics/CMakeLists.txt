@@ -1,7 +1,8 @@
 # The vertex model (model parameters, rates), its integrators (integrate/), topological
 # processes and contacts (processes/) and the run driver (run/). No CGAL and no file I/O here.
 add_library(froth_dynamics
-  model_params.cpp rates.cpp film_pass.cpp integrate/integrator.cpp integrate/multirate.cpp integrate/laplace.cpp processes/contact.cpp processes/events.cpp
+  model_params.cpp rates.cpp film_pass.cpp integrate/integrator.cpp integrate/euler.cpp integrate/heun.cpp integrate/adaptive.cpp
+  integrate/multirate.cpp integrate/laplace.cpp processes/contact.cpp processes/events.cpp
   processes/topology.cpp run/run.cpp)
 target_include_directories(froth_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(hwy REQUIRED)

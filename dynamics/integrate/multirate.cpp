@@ -1,12 +1,11 @@
-// Multirate forward Euler (integrator.hpp): substeps for the vertices of short films, and
+// Multirate forward Euler (multirate.hpp): substeps for the vertices of short films, and
 // linearly implicit steps for the stiff curvatures and the gas of small bubbles.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include "dynamics/integrate/integrator.hpp"
-#include "dynamics/integrate/laplace.hpp"
+#include "dynamics/integrate/multirate.hpp"
 #include "dynamics/motion.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
@@ -38,20 +37,10 @@ void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateE
   stats_.solver_iterations = laplace_.iterations();
 }
 
-void MultirateEuler::restore(Froth& f) const {
-  f.x = x0_;
-  f.y = y0_;
-  f.kappa = kappa0_;
-  f.gas = gas0_;
-}
-
-void MultirateEuler::step_back(Froth& f, const Rates&, double) { restore(f); }
+void MultirateEuler::step_back(Froth& f, const Rates&, double) { start_.restore(f); }
 
 StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, double dt) {
-  x0_ = f.x;  // kept buffers: no allocation once sized
-  y0_ = f.y;
-  kappa0_ = f.kappa;
-  gas0_ = f.gas;
+  start_.save(f);
   double h = dt;
   for (int tries = 0; tries < 30 && h >= a_.dt_min; ++tries) {
     double taken = 0.0;
@@ -61,7 +50,7 @@ StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval
                            numerics::kChordRounding * f.box.scale();
       return {true, 0.0, dt_, taken, reach};
     }
-    restore(f);
+    start_.restore(f);
     h *= 0.25;
   }
   return {false, 0.0, h, h};
@@ -73,6 +62,9 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   const double gs = m_.gamma * m_.sigma, rc = th.t1_length, floor = th.fresh_floor, t2_area = th.t2_area;
   const bool curv = r.kappa_rule == KappaRule::Rate || r.kappa_rule == KappaRule::Laplace;
   const Box box = f.box;
+  const std::vector<double>& x0 = start_.x();
+  const std::vector<double>& y0 = start_.y();
+  const std::vector<double>& kappa0 = start_.kappa();
   stats_ = {};
   if (film_mark_.size() != static_cast<size_t>(E)) film_mark_.assign(E, 0);
   if (vertex_mark_.size() != static_cast<size_t>(V)) vertex_mark_.assign(V, 0);
@@ -304,14 +296,14 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       tau = last ? h : tau + delta;
       ++stats_.substeps;
       for (int32_t v : near_) {
-        const Vec2 w = wrapped(x0_[v] + tau * r.vx[v], y0_[v] + tau * r.vy[v]);
+        const Vec2 w = wrapped(x0[v] + tau * r.vx[v], y0[v] + tau * r.vy[v]);
         f.x[v] = w.x;
         f.y[v] = w.y;
       }
       if (curv)
         for (const std::vector<int32_t>* films : {&near_films_, &fast_films_})
           for (int32_t e : *films)
-            if (!watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0_[e] + tau * dk_[e];
+            if (!watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0[e] + tau * dk_[e];
       // Triggers crossed in this substep end the step here.
       for (size_t i = 0; i < fast_films_.size(); ++i) {
         const Vec2 c = chord(2 * fast_films_[i]);
@@ -331,7 +323,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
     int64_t over = 0;
     for (int32_t v = 0; v < V; ++v) {
       if (vertex_mark_[v] != 1) {
-        const Vec2 w = wrapped(x0_[v] + tau * r.vx[v], y0_[v] + tau * r.vy[v]);
+        const Vec2 w = wrapped(x0[v] + tau * r.vx[v], y0[v] + tau * r.vy[v]);
         f.x[v] = w.x;
         f.y[v] = w.y;
         if (m) m->path[v] += slow.travel(r.vx[v], r.vy[v]) + slow.rounding;
@@ -347,7 +339,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       // 2 * 3 gamma sigma tau, and only a film that could be is measured.
       const double grow = 6.0 * gs * tau;
       for (int32_t e = 0; e < E; ++e) {
-        const double k = watch_curv && wfilm_of_[e] >= 0 ? f.kappa[e] : kappa0_[e] + tau * dk_[e];
+        const double k = watch_curv && wfilm_of_[e] >= 0 ? f.kappa[e] : kappa0[e] + tau * dk_[e];
         f.kappa[e] = k;
         if (std::fabs(k) * (chord0_[e] + grow) > 2.0) {
           const Vec2 c = chord(2 * e);
@@ -364,8 +356,9 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       // which keeps a tiny bubble's gas from overshooting. Each film still moves as much gas
       // out of one bubble as into the other.
       const double D = m_.D;
+      const std::vector<double>& gas0 = start_.gas();
       for (int32_t b = 0; b < F; ++b) {
-        f.gas[b] = gas0_[b] + tau * r.dgas[b];
+        f.gas[b] = gas0[b] + tau * r.dgas[b];
         perimeter_[b] = area[b] > 0.0 ? tau * D * perimeter_[b] / area[b] : 0.0;  // now the stiffness
       }
       for (int32_t e = 0; e < E; ++e) {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis/structure.hpp"
-#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/integrate/euler.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "dynamics/film_pass.hpp"
-#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/integrate/euler.hpp"
 #include "dynamics/processes/contact.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/generate.hpp"

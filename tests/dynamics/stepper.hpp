@@ -1,11 +1,12 @@
-// Stepping a froth with forward Euler in tests, without the run driver.
+// Stepping a froth with an integrator (forward Euler unless told) in tests, without the run
+// driver.
 #pragma once
 
 #include <functional>
 #include <stdexcept>
 #include <string>
 
-#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/integrate/euler.hpp"
 #include "dynamics/rates.hpp"
 
 namespace froth::test {

@@ -11,7 +11,7 @@
 #include <omp.h>
 #endif
 
-#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/integrate/euler.hpp"
 #include "dynamics/processes/contact.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "dynamics/film_pass.hpp"
-#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/integrate/euler.hpp"
 #include "dynamics/rates.hpp"
 #include "geometry/arc.hpp"
 #include "geometry/generate.hpp"

@@ -9,6 +9,9 @@
 #include <limits>
 #include <numbers>
 
+#include "dynamics/integrate/adaptive.hpp"
+#include "dynamics/integrate/heun.hpp"
+#include "dynamics/integrate/multirate.hpp"
 #include "dynamics/stepper.hpp"
 #include "geometry/validate.hpp"
 #include "support.hpp"

@@ -1,0 +1,85 @@
+// Multirate forward Euler: the stiffness of the vertex model is local (a film of length l
+// relaxes at a rate of order 2 gamma sigma / l, MODEL.md §7), so only what needs it takes
+// small or implicit steps. Each step of size dt (the slow step):
+//  - the films shorter than fast_factor gamma sigma dt now, or by the end of the step at
+//    their present rate, are fast, and so are their ends (the fast vertices); they take Euler
+//    substeps of at most substep l_min / (gamma sigma), l_min the shortest of their films
+//    then (not below the fresh-film floor rc / 4), with velocities from their three films,
+//    whose other ends and curvatures move on linearly from the start of the step;
+//  - the slow vertices take one Euler step from the rates at the start;
+//  - the curvatures: the films of bubbles whose breathing mode Euler could not follow take a
+//    linearly implicit step together, the others Euler's (laplace.hpp); at the equilibrated
+//    level all take the Newton step to their Laplace values;
+//  - the gas: Euler's step, with the flux across films between bubbles where the gas is stiff
+//    at this step (dt D (S_l / A_l + S_r / A_r) > 1, S the perimeters) divided by that number
+//    (the diagonal linearly implicit step); each film still moves as much gas out of one
+//    bubble as into the other, so total gas is conserved as in Euler;
+//  - the bubbles small enough to reach the T2 area within the step are watched: their area,
+//    perimeter and pressure are measured every substep, and their films' gas fluxes and
+//    curvatures follow in the substeps.
+// The step stops at the end of the substep where a fast film falls below rc (or below the
+// fresh floor) or a watched bubble below 10 rc^2, with the slow part advanced to that time:
+// no trigger of MODEL.md §4 is stepped over. A substep that meets a film beyond a semicircle
+// or a non-finite value, or a step that would end with a film beyond a semicircle, is taken
+// again at a quarter. First order; with no fast film and no stiff or watched bubble it is
+// forward Euler. StepResult::error is 0 (no estimate); dt_next is always the slow step.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dynamics/integrate/integrator.hpp"
+#include "dynamics/integrate/laplace.hpp"
+
+namespace froth {
+
+class MultirateEuler final : public Integrator {
+ public:
+  // dt: the slow step (scene key integrator.dt), which every step tries again.
+  MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt);
+  StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
+  // Exact: the state before the step is kept.
+  void step_back(Froth& f, const Rates& start, double dt) override;
+  std::string name() const override { return "multirate"; }
+  int order() const override { return 1; }
+  bool adaptive() const override { return true; }
+  // What the last accepted advance did (tests, reports).
+  struct Stats {
+    int64_t fast_vertices = 0, substeps = 0, watched = 0, stiff_bubbles = 0, solver_iterations = 0;
+    bool stopped_early = false;
+  };
+  const Stats& stats() const { return stats_; }
+
+ private:
+  // One try of the step at size h: false if a substep failed (the froth is then restored).
+  bool attempt(Froth& f, const Rates& r, const RateEvaluator& eval, double h, double& taken);
+  // The curvature increments per unit step dk_ for a step h (the stiff ones solved together).
+  void curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h);
+  LaplaceSolve laplace_;
+  AdaptiveParams a_;
+  ModelParams m_;
+  double dt_;
+  Stats stats_;
+  SavedState start_;
+  // Per film its chord at the step's start, per bubble the bound of its perimeter (pi / 2
+  // times its chords'; in the slow gas step its stiffness instead), per film dk_ (the
+  // curvature step per unit time).
+  std::vector<double> chord0_, perimeter_, dk_;
+  // The fast vertices and films, the near ones, the watched bubbles.
+  std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
+  // Marks: vertex 1 fast, 2 near (a slow vertex whose position the substeps need); film 1
+  // fast, 2 near (its curvature moves on with the substeps). 0 between tries.
+  std::vector<uint8_t> film_mark_, vertex_mark_;
+  // Per fast vertex its velocity in the substep and its path; per fast film its chord after
+  // the last substep; per watched bubble its area then.
+  std::vector<double> fvx_, fvy_, fast_d_, watch_area_, fast_path_;
+  // The watched bubbles' films (wfilm_of_: per film its index, or -1) and their state in the
+  // substeps; watch_of_: per bubble its index among the watched, or -1.
+  std::vector<int32_t> wfilm_of_, wfilms_, watch_of_;
+  // Per watched film the gas it moved in the substeps (to its left bubble), its flux at the
+  // step's start and its arc length now; per watched bubble its gas, perimeter and pressure.
+  std::vector<double> wq_, wflux0_, ws_, watch_gas_, watch_perim_, watch_P_;
+  double fast_reach_ = 0.0;  // the longest path of a fast vertex in the step
+};
+
+}  // namespace froth
