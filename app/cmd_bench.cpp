@@ -26,6 +26,7 @@
 #include "app/run_files.hpp"
 #include "analysis/estimators.hpp"
 #include "app/scene.hpp"
+#include "dynamics/integrate/integrator.hpp"
 #include "dynamics/run/run.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/generate.hpp"
@@ -157,7 +158,8 @@ int stability(const std::string& scene_path, const std::string& out, const std::
   std::ofstream table(csv.string() + ".tmp");
   table << "method,rc,edge,first_failure,steps_at_edge\n";
   std::printf("%-10s %7s %12s %14s\n", "method", "rc", "edge", "first failure");
-  for (const char* method : {"euler", "heun", "multirate", "adaptive"}) {
+  for (const MethodInfo& info : methods()) {
+    const char* method = info.name;
     const bool adaptive = std::string(method) == "adaptive";
     for (double rc : {0.04, 0.02, 0.01, 0.005}) {
       Scene sc = scene;
@@ -234,8 +236,8 @@ EnsembleCase parse_case(const std::string& spec, const char* option) {
   if (f.size() < 2 || f.size() > 3)
     throw InputError(what + ": expected METHOD:STEP or METHOD:STEP:LEVEL (e.g. multirate:0.2)");
   EnsembleCase c{f[0], f.size() == 3 ? f[2] : "dynamic", f[1]};
-  if (c.method != "euler" && c.method != "heun" && c.method != "adaptive" && c.method != "multirate")
-    throw InputError(what + ": unknown method '" + c.method + "' (euler, heun, adaptive, multirate)");
+  if (!find_method(c.method))
+    throw InputError(what + ": unknown method '" + c.method + "' (" + integrator_names() + ")");
   char* end = nullptr;
   c.value = std::strtod(c.setting.c_str(), &end);
   if (c.setting.empty() || *end != '\0' || !std::isfinite(c.value) || !(c.value > 0.0))

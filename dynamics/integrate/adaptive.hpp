@@ -18,13 +18,10 @@ namespace froth {
 
 class AdaptiveHeun final : public Integrator {
  public:
-  explicit AdaptiveHeun(const AdaptiveParams& a) : a_(a) {}
+  explicit AdaptiveHeun(const AdaptiveParams& a) : Integrator(Method::Adaptive), a_(a) {}
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
   // Exact: the state before the step is kept.
   void step_back(Froth& f, const Rates& start, double dt) override;
-  std::string name() const override { return "adaptive"; }
-  int order() const override { return 2; }
-  bool adaptive() const override { return true; }
   // The step bound at f with rates r (model time; infinite if nothing shrinks).
   double shrink_bound(const Froth& f, const Rates& r) const;
 

@@ -13,13 +13,12 @@ namespace froth {
 
 class ForwardEuler final : public Integrator {
  public:
+  ForwardEuler() : Integrator(Method::Euler) {}
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
   // State minus dt times the rates (not bit for bit the state before: the paper's reference
   // runs were made this way, and changing it would change their trajectories at contacts).
   void step_back(Froth& f, const Rates& start, double dt) override;
   bool take_back_motion(const Froth& f, const Rates& start, double dt) override;
-  std::string name() const override { return "euler"; }
-  int order() const override { return 1; }
 
  private:
   LaplaceSolve laplace_;

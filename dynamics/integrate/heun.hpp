@@ -34,11 +34,10 @@ class HeunStages {
 
 class Heun final : public Integrator {
  public:
+  Heun() : Integrator(Method::Heun) {}
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
   // Exact: the state before the step is kept.
   void step_back(Froth& f, const Rates& start, double dt) override;
-  std::string name() const override { return "heun"; }
-  int order() const override { return 2; }
 
  private:
   HeunStages stages_;

@@ -8,6 +8,50 @@
 #include "geometry/errors.hpp"
 
 namespace froth {
+namespace {
+
+// The methods (Method order). heun and adaptive do not work at the equilibrated level: each of
+// their stages would need the curvatures solved.
+constexpr MethodInfo kMethods[] = {
+    {Method::Euler, "euler", "forward Euler: all state from one evaluation a step (first order, the paper's)", 1,
+     false, true},
+    {Method::Heun, "heun", "Heun's method: an Euler predictor and the mean of its rates and the start's (second order, two evaluations a step)",
+     2, false, false},
+    {Method::Adaptive, "adaptive", "Heun with its Euler step as error estimate: steps chosen to meet the tolerances", 2,
+     true, false},
+    {Method::Multirate, "multirate", "forward Euler at dt with substeps only for the vertices of short films and linearly implicit steps for stiff curvatures and gas (first order)",
+     1, true, true},
+};
+static_assert(static_cast<int>(Method::Multirate) + 1 == std::size(kMethods));
+
+// "a, b, c" of the names of the methods that pass `keep`, with `last` before the last one.
+template <class Keep>
+std::string join_names(Keep keep, const char* last) {
+  std::string names, pending;
+  for (const MethodInfo& m : kMethods) {
+    if (!keep(m)) continue;
+    if (!pending.empty()) names += names.empty() ? pending : ", " + pending;
+    pending = m.name;
+  }
+  return names.empty() ? pending : names + last + pending;
+}
+
+}  // namespace
+
+std::span<const MethodInfo> methods() { return kMethods; }
+
+const MethodInfo& method_info(Method m) { return kMethods[static_cast<int>(m)]; }
+
+const MethodInfo* find_method(std::string_view name) {
+  for (const MethodInfo& m : kMethods)
+    if (name == m.name) return &m;
+  return nullptr;
+}
+
+const char* integrator_names() {
+  static const std::string names = join_names([](const MethodInfo&) { return true; }, ", ");
+  return names.c_str();
+}
 
 void SavedState::save(const Froth& f) {
   x_ = f.x;  // copies into kept buffers: no allocation once sized
@@ -49,23 +93,22 @@ void check_adaptive_params(const AdaptiveParams& a) {
 
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a,
                                             const ModelParams& m, double dt) {
-  if (m.curvature == CurvatureLevel::Equilibrated && (name == "heun" || name == "adaptive"))
-    throw InputError("model.curvature = equilibrated works with integrator.method = euler or multirate, not " +
-                     name + " (its stages would each need the curvatures solved)");
-  if (name == "euler") return std::make_unique<ForwardEuler>();
-  if (name == "heun") return std::make_unique<Heun>();
-  if (name == "adaptive") {
-    check_adaptive_params(a);
-    return std::make_unique<AdaptiveHeun>(a);
+  const MethodInfo* info = find_method(name);
+  if (!info)
+    throw InputError("integrator.method: unknown integrator '" + name + "' (available: " + integrator_names() +
+                     ")");
+  if (m.curvature == CurvatureLevel::Equilibrated && !info->equilibrated)
+    throw InputError("model.curvature = equilibrated works with integrator.method = " +
+                     join_names([](const MethodInfo& k) { return k.equilibrated; }, " or ") + ", not " + name +
+                     " (its stages would each need the curvatures solved)");
+  if (info->adaptive) check_adaptive_params(a);
+  switch (info->method) {
+    case Method::Euler: return std::make_unique<ForwardEuler>();
+    case Method::Heun: return std::make_unique<Heun>();
+    case Method::Adaptive: return std::make_unique<AdaptiveHeun>(a);
+    case Method::Multirate: return std::make_unique<MultirateEuler>(a, m, dt);
   }
-  if (name == "multirate") {
-    check_adaptive_params(a);
-    return std::make_unique<MultirateEuler>(a, m, dt);
-  }
-  throw InputError("integrator.method: unknown integrator '" + name + "' (available: " +
-                   integrator_names() + ")");
+  return nullptr;  // (every Method is a case above)
 }
-
-const char* integrator_names() { return "euler, heun, adaptive, multirate"; }
 
 }  // namespace froth

@@ -1,5 +1,6 @@
 // Time integrators of the continuous dynamics (MODEL.md §3): the interface every method
-// implements, the saved copy of the integrated state, and the factory. The driver evaluates the rates at the
+// implements, the table of the methods (their names are spelled there and nowhere else), the
+// saved copy of the integrated state, and the factory. The driver evaluates the rates at the
 // start of every step itself (to find triggers and failures before moving), then asks the
 // integrator to advance; an integrator with more stages evaluates the others itself, on the
 // froth's own arrays (the integrated state: positions, curvatures and gas), and leaves the
@@ -10,7 +11,9 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dynamics/rates.hpp"
@@ -54,6 +57,26 @@ struct AdaptiveParams {
 // Throws InputError naming the key of the first unusable setting.
 void check_adaptive_params(const AdaptiveParams& a);
 
+// The methods, in the order of the table below.
+enum class Method : uint8_t { Euler, Heun, Adaptive, Multirate };
+
+// One row of the table of methods: what the factory, the messages and the help know of it.
+struct MethodInfo {
+  Method method;
+  const char* name;     // scene key integrator.method
+  const char* summary;  // one line, for help and reports
+  int order;            // order of accuracy in dt
+  bool adaptive;        // chooses its own steps (advance's dt is then an upper bound)
+  bool equilibrated;    // works at model.curvature = equilibrated (its stages need no solve each)
+};
+// Every method, in Method order.
+std::span<const MethodInfo> methods();
+const MethodInfo& method_info(Method m);
+// The method called `name`, or null.
+const MethodInfo* find_method(std::string_view name);
+// The names, for messages and help: "euler, heun, adaptive, multirate".
+const char* integrator_names();
+
 // The integrated state of a froth saved at a step's start: its vertex positions x, y (length,
 // in the box), film curvatures kappa (1 / length, signed as in arc.hpp) and bubble gas N,
 // copied into kept buffers (no allocation once sized). restore() writes them back bit for
@@ -73,6 +96,7 @@ class SavedState {
 
 class Integrator {
  public:
+  explicit Integrator(Method m) : info_(&method_info(m)) {}
   virtual ~Integrator() = default;
   // Advances positions, curvatures and gas of f by dt. `start` holds the rates at f on entry,
   // evaluated by `eval`. Model time is set by the caller.
@@ -85,11 +109,13 @@ class Integrator {
   // now is from where the screen last saw it. False (nothing changed) if this method cannot;
   // the caller then counts the way back as travel instead.
   virtual bool take_back_motion(const Froth& /*f*/, const Rates& /*start*/, double /*dt*/) { return false; }
-  virtual std::string name() const = 0;
+  // The method's row of the table.
+  const MethodInfo& info() const { return *info_; }
+  std::string name() const { return info_->name; }
   // Order of accuracy in dt (for reports and convergence tests).
-  virtual int order() const = 0;
+  int order() const { return info_->order; }
   // True if the method chooses its own steps (advance's dt is then an upper bound).
-  virtual bool adaptive() const { return false; }
+  bool adaptive() const { return info_->adaptive; }
   // When set, every advance adds to motion->path[v] an upper bound of the path vertex v
   // travelled and counts in motion->over the vertices that passed motion->limit[v] (the
   // contact screen's budgets, motion.hpp). Ignored while its size does not match the froth.
@@ -107,6 +133,9 @@ class Integrator {
     MotionStep(double dt, const Box& box);
     double travel(double vx, double vy) const { return step * (std::fabs(vx) + std::fabs(vy)); }
   };
+
+ private:
+  const MethodInfo* info_;
 };
 
 // The integrator called `name`; throws InputError for an unknown name, or for a method that
@@ -115,7 +144,5 @@ class Integrator {
 // gamma sigma, and dt is the slow step it tries every step).
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a = {},
                                             const ModelParams& m = {}, double dt = 0.01);
-// The names make_integrator knows, for messages and help ("euler, heun, adaptive, multirate").
-const char* integrator_names();
 
 }  // namespace froth

@@ -14,7 +14,7 @@
 namespace froth {
 
 MultirateEuler::MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt)
-    : a_(a), m_(m), dt_(dt) {}
+    : Integrator(Method::Multirate), a_(a), m_(m), dt_(dt) {}
 
 // The curvatures (laplace.hpp). Dynamic: the bubbles with h Gamma a_b sum_b s > 3/4 are
 // stiff (forward Euler on their breathing mode, at rate up to Gamma (sigma + 2 a_b sum s),

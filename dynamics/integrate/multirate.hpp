@@ -40,9 +40,6 @@ class MultirateEuler final : public Integrator {
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
   // Exact: the state before the step is kept.
   void step_back(Froth& f, const Rates& start, double dt) override;
-  std::string name() const override { return "multirate"; }
-  int order() const override { return 1; }
-  bool adaptive() const override { return true; }
   // What the last accepted advance did (tests, reports).
   struct Stats {
     int64_t fast_vertices = 0, substeps = 0, watched = 0, stiff_bubbles = 0, solver_iterations = 0;

@@ -1,5 +1,5 @@
-// The integrators' interface (dynamics/integrate/integrator.hpp): the saved state the methods
-// restore from, to the bit.
+// The integrators' interface (dynamics/integrate/integrator.hpp): the table of methods and the
+// factory, and the saved state the methods restore from, to the bit.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -12,6 +12,7 @@
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/integrate/multirate.hpp"
 #include "dynamics/stepper.hpp"
+#include "geometry/errors.hpp"
 #include "support.hpp"
 
 namespace froth {
@@ -27,6 +28,62 @@ void expect_same_state(const Froth& a, const Froth& b) {
   EXPECT_TRUE(same_bits(a.y, b.y));
   EXPECT_TRUE(same_bits(a.kappa, b.kappa));
   EXPECT_TRUE(same_bits(a.gas, b.gas));
+}
+
+// Every name of the table makes its method, whose name, order and adaptivity are the table's;
+// at the equilibrated level the methods the table allows there are made and the others
+// refused, naming the key.
+TEST(Integrators, EveryNameInTheTableMakesItsMethod) {
+  ASSERT_EQ(methods().size(), 4u);
+  EXPECT_STREQ(integrator_names(), "euler, heun, adaptive, multirate");
+  ModelParams equilibrated;
+  equilibrated.curvature = CurvatureLevel::Equilibrated;
+  for (const MethodInfo& info : methods()) {
+    SCOPED_TRACE(info.name);
+    const std::unique_ptr<Integrator> method = make_integrator(info.name);
+    ASSERT_NE(method, nullptr);
+    EXPECT_EQ(method->name(), info.name);
+    EXPECT_EQ(&method->info(), &info);
+    EXPECT_EQ(method->order(), info.order);
+    EXPECT_EQ(method->adaptive(), info.adaptive);
+    EXPECT_EQ(find_method(info.name), &info);
+    EXPECT_EQ(&method_info(info.method), &info);
+    EXPECT_NE(std::string(integrator_names()).find(info.name), std::string::npos);
+    EXPECT_GT(std::string(info.summary).size(), 20u);
+    if (info.equilibrated) {
+      EXPECT_EQ(make_integrator(info.name, {}, equilibrated)->name(), info.name);
+    } else {
+      try {
+        make_integrator(info.name, {}, equilibrated);
+        ADD_FAILURE() << "made at the equilibrated level";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("model.curvature"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("euler or multirate"), std::string::npos) << e.what();
+      }
+    }
+  }
+  // The orders the convergence tests measure.
+  EXPECT_EQ(method_info(Method::Euler).order, 1);
+  EXPECT_EQ(method_info(Method::Heun).order, 2);
+  EXPECT_EQ(method_info(Method::Multirate).order, 1);
+}
+
+// An unknown name (names are case-sensitive) is an InputError naming the key, the name and
+// every name there is.
+TEST(Integrators, AnUnknownNameIsAnInputErrorListingTheNames) {
+  for (const char* name : {"rk4", "Euler", ""}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(find_method(name), nullptr);
+    try {
+      make_integrator(name);
+      ADD_FAILURE() << "made an integrator";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("integrator.method"), std::string::npos) << what;
+      EXPECT_NE(what.find("'" + std::string(name) + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find(integrator_names()), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(SavedState, RestoreGivesBackTheExactBits) {
