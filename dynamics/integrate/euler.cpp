@@ -17,16 +17,7 @@ StepResult ForwardEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, 
     laplace_.solve(f, eval, r.dkappa, sigma, 1.0, 0.0, sigma, newton_);
   }
   const Box box = f.box;
-  auto move = [&](int32_t v) {
-    double x = f.x[v] + dt * r.vx[v], y = f.y[v] + dt * r.vy[v];
-    if (!box.contains({x, y})) {
-      const Vec2 w = box.wrap({x, y});
-      x = w.x;
-      y = w.y;
-    }
-    f.x[v] = x;
-    f.y[v] = y;
-  };
+  auto move = [&](int32_t v) { place(box, f, v, f.x[v] + dt * r.vx[v], f.y[v] + dt * r.vy[v]); };
   VertexMotion* m = sized_motion(V);
   int64_t over = 0;
   const MotionStep ms(dt, box);

@@ -125,6 +125,16 @@ class Integrator {
   VertexMotion* motion_ = nullptr;
   // motion_ if it fits a froth of V vertices, else null.
   VertexMotion* sized_motion(int32_t V) const;
+  // Vertex v of f moved to (x, y), wrapped into the box if it left it (box: f's).
+  static void place(const Box& box, Froth& f, int32_t v, double x, double y) {
+    if (!box.contains({x, y})) {
+      const Vec2 w = box.wrap({x, y});
+      x = w.x;
+      y = w.y;
+    }
+    f.x[v] = x;
+    f.y[v] = y;
+  }
   // The path of one Euler step of size dt, as VertexMotion::travel bounds a displacement but
   // from the velocity: (|vx| + |vy|) dt (1 + 1e-14) >= |v| dt. A step adds travel() +
   // rounding (VertexMotion::rounding) to a vertex's path.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics/integrate/boundary.hpp"
 #include "geometry/arc.hpp"
 
 namespace froth {
@@ -49,14 +50,6 @@ int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std
   const int32_t n = static_cast<int32_t>(bubbles_.size());
   iterations_ = 0;
   if (n == 0) return 0;
-  auto boundary = [&](int32_t b, auto&& each) {
-    const int32_t start = f.bubble_he[b];
-    int32_t k = start;
-    do {
-      each(k);
-      k = f.he_next[k];
-    } while (k != start);
-  };
   // The system as compact rows: A x = diag x - sum_{films f of b} g s_f x_other(f) (diag =
   // c / a_b + g sum_f s_f; only the other bubbles in the system have a column), and on the
   // same walk the right-hand side (U^T S f)_b and the Jacobi preconditioner.
@@ -72,7 +65,7 @@ int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std
     diag_[i] = c * area[b] / P[b] + g * bubble_slope_[b];
     inv_diag_[i] = 1.0 / diag_[i];
     double sum = 0.0;
-    boundary(b, [&](int32_t k) {
+    for_each_side(f, b, [&](int32_t k) {
       const int32_t e = Froth::film_of(k);
       const int32_t j = index_[f.he_bubble[k ^ 1]];
       if (j >= 0) {

@@ -1,20 +1,127 @@
 // Multirate forward Euler (multirate.hpp): substeps for the vertices of short films, and
-// linearly implicit steps for the stiff curvatures and the gas of small bubbles.
+// linearly implicit steps for the stiff curvatures and the gas of small bubbles. A try of a
+// step runs its stages in order: choose the fast set, the curvature steps, choose the watched
+// bubbles and their films, the substeps, the slow part (vertices, curvatures, gas).
+#include "dynamics/integrate/multirate.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include "dynamics/integrate/multirate.hpp"
+#include "dynamics/integrate/boundary.hpp"
 #include "dynamics/motion.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
 #include "geometry/numerics.hpp"
 
 namespace froth {
+namespace {
+
+// The chord of half-edge k in the substeps: every position is in the box. (The stages pass
+// their own copy of f.box to this and to place(): for the compiler a store into the froth's
+// arrays could change the froth's box, which it would then read again after every store.)
+inline Vec2 chord_in_box(const Box& box, const Froth& f, int32_t k) {
+  return box.min_image_in_box(f.pos(f.head(k)) - f.pos(f.he_origin[k]));
+}
+
+}  // namespace
 
 MultirateEuler::MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt)
     : Integrator(Method::Multirate), a_(a), m_(m), dt_(dt) {}
+
+void MultirateEuler::step_back(Froth& f, const Rates&, double) { start_.restore(f); }
+
+StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, double dt) {
+  start_.save(f);
+  double h = dt;
+  for (int tries = 0; tries < 30 && h >= a_.dt_min; ++tries) {
+    double taken = 0.0;
+    if (attempt(f, r, eval, h, taken)) {
+      // The slow vertices moved by at most taken max |v|, each fast one by its path.
+      const double reach = std::max(taken * eval.max_speed(), fast_reach_) * (1.0 + numerics::kReachMargin) +
+                           numerics::kChordRounding * f.box.scale();
+      return {true, 0.0, dt_, taken, reach};
+    }
+    start_.restore(f);
+    h *= 0.25;
+  }
+  return {false, 0.0, h, h};
+}
+
+bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval, double h, double& taken) {
+  const Thresholds th(m_);
+  const Try t{r,
+              eval,
+              h,
+              m_.gamma * m_.sigma,
+              th.t1_length,
+              th.fresh_floor,
+              th.t2_area,
+              r.kappa_rule == KappaRule::Rate || r.kappa_rule == KappaRule::Laplace,
+              r.kappa_rule == KappaRule::Rate,
+              r.gas_flows,
+              sized_motion(f.num_vertices())};
+  stats_ = {};
+  choose_fast(f, t);
+  if (t.curv) curvature_steps(f, r, eval, h);
+  choose_watched(f, t);
+  watch_films(f, t);
+  double tau = 0.0;
+  bool stop = false;
+  bool ok = substeps(f, t, tau, stop);
+  stats_.stopped_early = stop && tau < h;
+  if (ok) {
+    taken = tau;
+    slow_vertices(f, t, tau);
+    if (t.curv) ok = slow_curvatures(f, t, tau);
+  }
+  if (ok && t.gas) slow_gas(f, t, tau);
+  clear_marks();
+  return ok;
+}
+
+// The fast films: short now, or by the end of the step at their present rate (d^2 + h d dd/dt
+// < fast_length d, d dd/dt from the chord and the end velocities). Every film's chord at the
+// start is kept (the curvature slopes and the semicircle check read them), and each bubble's
+// perimeter bound: pi / 2 times its chords', at least its arcs' for arcs up to a semicircle.
+void MultirateEuler::choose_fast(const Froth& f, const Try& t) {
+  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
+  const Box box = f.box;
+  const Rates& r = t.r;
+  if (film_mark_.size() != static_cast<size_t>(E)) film_mark_.assign(E, 0);
+  if (vertex_mark_.size() != static_cast<size_t>(V)) vertex_mark_.assign(V, 0);
+  fast_.clear();
+  near_.clear();
+  fast_films_.clear();
+  near_films_.clear();
+  watched_.clear();
+  fast_d_.clear();
+  const double fast_length = a_.fast_factor * t.gs * t.h;
+  chord0_.resize(E);
+  perimeter_.assign(F, 0.0);
+  for (int32_t e = 0; e < E; ++e) {
+    const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
+    const Vec2 c = box.min_image_in_box({f.x[b] - f.x[a], f.y[b] - f.y[a]});
+    const double d = std::sqrt(dot(c, c));
+    chord0_[e] = d;
+    perimeter_[f.he_bubble[2 * e]] += d;
+    perimeter_[f.he_bubble[2 * e + 1]] += d;
+    if (d >= fast_length) {
+      const double rate_d = c.x * (r.vx[b] - r.vx[a]) + c.y * (r.vy[b] - r.vy[a]);  // = d * dd/dt
+      if (!(d * d + t.h * rate_d < fast_length * d)) continue;
+    }
+    film_mark_[e] = 1;
+    fast_films_.push_back(e);
+    fast_d_.push_back(d);
+    for (int32_t v : {a, b})
+      if (!vertex_mark_[v]) {  // (no vertex is near yet)
+        vertex_mark_[v] = 1;
+        fast_.push_back(v);
+      }
+  }
+  for (int32_t b = 0; b < F; ++b) perimeter_[b] *= 0.5 * std::numbers::pi;
+}
 
 // The curvatures (laplace.hpp). Dynamic: the bubbles with h Gamma a_b sum_b s > 3/4 are
 // stiff (forward Euler on their breathing mode, at rate up to Gamma (sigma + 2 a_b sum s),
@@ -37,45 +144,10 @@ void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateE
   stats_.solver_iterations = laplace_.iterations();
 }
 
-void MultirateEuler::step_back(Froth& f, const Rates&, double) { start_.restore(f); }
-
-StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, double dt) {
-  start_.save(f);
-  double h = dt;
-  for (int tries = 0; tries < 30 && h >= a_.dt_min; ++tries) {
-    double taken = 0.0;
-    if (attempt(f, r, eval, h, taken)) {
-      // The slow vertices moved by at most taken max |v|, each fast one by its path.
-      const double reach = std::max(taken * eval.max_speed(), fast_reach_) * (1.0 + numerics::kReachMargin) +
-                           numerics::kChordRounding * f.box.scale();
-      return {true, 0.0, dt_, taken, reach};
-    }
-    start_.restore(f);
-    h *= 0.25;
-  }
-  return {false, 0.0, h, h};
-}
-
-bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval, double h, double& taken) {
-  const int32_t V = f.num_vertices(), E = f.num_films(), F = f.num_bubbles();
-  const Thresholds th(m_);
-  const double gs = m_.gamma * m_.sigma, rc = th.t1_length, floor = th.fresh_floor, t2_area = th.t2_area;
-  const bool curv = r.kappa_rule == KappaRule::Rate || r.kappa_rule == KappaRule::Laplace;
-  const Box box = f.box;
-  const std::vector<double>& x0 = start_.x();
-  const std::vector<double>& y0 = start_.y();
-  const std::vector<double>& kappa0 = start_.kappa();
-  stats_ = {};
-  if (film_mark_.size() != static_cast<size_t>(E)) film_mark_.assign(E, 0);
-  if (vertex_mark_.size() != static_cast<size_t>(V)) vertex_mark_.assign(V, 0);
-  fast_.clear();
-  near_.clear();
-  fast_films_.clear();
-  near_films_.clear();
-  watched_.clear();
-  fast_d_.clear();
-  // Marks: vertex 1 fast, 2 near (a slow vertex whose position the substeps need); film 1 fast,
-  // 2 near (its curvature moves on with the substeps).
+// The watched bubbles: small enough that their area could reach the T2 trigger within the
+// step (every boundary point moves at most 3 gamma sigma). Their vertices and films are near,
+// and so are the films and other ends of the fast vertices' films.
+void MultirateEuler::choose_watched(const Froth& f, const Try& t) {
   auto near_vertex = [&](int32_t v) {
     if (!vertex_mark_[v]) {
       vertex_mark_[v] = 2;
@@ -88,48 +160,17 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
       near_films_.push_back(e);
     }
   };
-  // The fast films: short now, or by the end of the step at their present rate.
-  const double fast_length = a_.fast_factor * gs * h;
-  chord0_.resize(E);
-  perimeter_.assign(F, 0.0);
-  for (int32_t e = 0; e < E; ++e) {
-    const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
-    const Vec2 c = box.min_image_in_box({f.x[b] - f.x[a], f.y[b] - f.y[a]});
-    const double d = std::sqrt(dot(c, c));
-    chord0_[e] = d;
-    perimeter_[f.he_bubble[2 * e]] += d;
-    perimeter_[f.he_bubble[2 * e + 1]] += d;
-    if (d >= fast_length) {
-      const double rate_d = c.x * (r.vx[b] - r.vx[a]) + c.y * (r.vy[b] - r.vy[a]);  // = d * dd/dt
-      if (!(d * d + h * rate_d < fast_length * d)) continue;
-    }
-    film_mark_[e] = 1;
-    fast_films_.push_back(e);
-    fast_d_.push_back(d);
-    for (int32_t v : {a, b})
-      if (!vertex_mark_[v]) {  // (no vertex is near yet)
-        vertex_mark_[v] = 1;
-        fast_.push_back(v);
-      }
-  }
-  // The watched bubbles: small enough that their area could reach the T2 trigger within the
-  // step (every boundary point moves at most 3 gamma sigma; perimeter_ is pi / 2 times the
-  // chords', at least the arcs' for arcs up to a semicircle).
-  const std::vector<double>& area = eval.area();
-  for (int32_t b = 0; b < F; ++b) perimeter_[b] *= 0.5 * std::numbers::pi;
-  if (curv) curvature_steps(f, r, eval, h);
+  const std::vector<double>& area = t.eval.area();
+  const int32_t F = f.num_bubbles();
   watch_area_.clear();
   for (int32_t b = 0; b < F; ++b)
-    if (area[b] < t2_area + 3.0 * gs * h * perimeter_[b] && area[b] >= t2_area) {
+    if (area[b] < t.t2_area + 3.0 * t.gs * t.h * perimeter_[b] && area[b] >= t.t2_area) {
       watched_.push_back(b);
       watch_area_.push_back(area[b]);
-      const int32_t start = f.bubble_he[b];
-      int32_t k = start;
-      do {
+      for_each_side(f, b, [&](int32_t k) {
         near_vertex(f.he_origin[k]);
         near_film(Froth::film_of(k));
-        k = f.he_next[k];
-      } while (k != start);
+      });
     }
   for (int32_t v : fast_)
     for (int j = 0; j < 3; ++j) {
@@ -139,12 +180,15 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
     }
   stats_.fast_vertices = static_cast<int64_t>(fast_.size());
   stats_.watched = static_cast<int64_t>(watched_.size());
-  // The films of watched bubbles: their gas fluxes and curvatures follow the bubble's area in
-  // the substeps (a collapsing bubble's pressure N / A rises within one slow step; frozen at
-  // the step's start, its films stayed too straight and its gas too slow to leave, and 30%
-  // more bubbles vanished as triangles than in forward Euler at the paper's step).
-  const bool gas = r.gas_flows;
-  const std::vector<double>& P0 = eval.pressure();
+}
+
+// The films of watched bubbles: their gas fluxes and curvatures follow the bubble's area in
+// the substeps (a collapsing bubble's pressure N / A rises within one slow step; frozen at
+// the step's start, its films stayed too straight and its gas too slow to leave, and 30%
+// more bubbles vanished as triangles than in forward Euler at the paper's step).
+void MultirateEuler::watch_films(const Froth& f, const Try& t) {
+  const std::vector<double>& P0 = t.eval.pressure();
+  const int32_t E = f.num_films(), F = f.num_bubbles();
   if (wfilm_of_.size() != static_cast<size_t>(E)) wfilm_of_.assign(E, -1);
   if (watch_of_.size() != static_cast<size_t>(F)) watch_of_.assign(F, -1);
   wfilms_.clear();
@@ -158,233 +202,279 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
     watch_of_[watched_[i]] = static_cast<int32_t>(i);
     watch_gas_[i] = f.gas[watched_[i]];
   }
-  for (int32_t b : watched_) {
-    const int32_t start = f.bubble_he[b];
-    int32_t k = start;
-    do {
+  for (int32_t b : watched_)
+    for_each_side(f, b, [&](int32_t k) {
       const int32_t e = Froth::film_of(k);
-      if (wfilm_of_[e] < 0) {
-        wfilm_of_[e] = static_cast<int32_t>(wfilms_.size());
-        wfilms_.push_back(e);
-        wq_.push_back(0.0);
-        ws_.push_back(eval.arc_length(e));
-        wflux0_.push_back(gas ? m_.D * eval.arc_length(e) * (P0[f.he_bubble[2 * e + 1]] - P0[f.he_bubble[2 * e]]) : 0.0);
-      }
-      k = f.he_next[k];
-    } while (k != start);
-  }
-  const bool watch_curv = r.kappa_rule == KappaRule::Rate;
+      if (wfilm_of_[e] >= 0) return;
+      wfilm_of_[e] = static_cast<int32_t>(wfilms_.size());
+      wfilms_.push_back(e);
+      wq_.push_back(0.0);
+      const double s = t.eval.arc_length(e);
+      ws_.push_back(s);
+      wflux0_.push_back(t.gas ? m_.D * s * (P0[f.he_bubble[2 * e + 1]] - P0[f.he_bubble[2 * e]]) : 0.0);
+    });
+}
 
-  // Chords in the substeps: every position is in the box.
-  auto chord = [&](int32_t k) { return box.min_image_in_box(f.pos(f.head(k)) - f.pos(f.he_origin[k])); };
-  auto wrapped = [&](double x, double y) {
-    if (!box.contains({x, y})) return box.wrap({x, y});
-    return Vec2{x, y};
-  };
-  VertexMotion* m = sized_motion(V);
-  bool ok = true, stop = false;
-  double tau = 0.0;
+bool MultirateEuler::substeps(Froth& f, const Try& t, double& tau, bool& stop) {
   fast_path_.assign(fast_.size(), 0.0);
   fast_reach_ = 0.0;
   fvx_.resize(fast_.size());
   fvy_.resize(fast_.size());
-  if (fast_.empty() && watched_.empty()) tau = h;  // forward Euler
-  else {
-    for (int64_t sub = 0; tau < h; ++sub) {
-      if (sub > 1000000) {  // the fast films can no longer be followed
-        ok = false;
-        break;
-      }
-      // Velocities of the fast vertices from their three films, and the shortest of those.
-      double lmin = std::numeric_limits<double>::infinity();
-      for (size_t i = 0; i < fast_.size(); ++i) {
-        const int32_t v = fast_[i];
-        double sx = 0.0, sy = 0.0;
-        for (int j = 0; j < 3; ++j) {
-          const int32_t k = f.vertex_he[3 * v + j];
-          const Vec2 c = chord(k);
-          const double d = std::sqrt(dot(c, c));
-          const double x = 0.5 * f.kappa_of(k) * d;
-          if (!(d > 0.0) || !(std::fabs(x) <= 1.0)) {
-            ok = false;
-            break;
-          }
-          lmin = std::min(lmin, d);
-          const ArcTangents t = arc_tangents(c.x / d, c.y / d, x, arc_cos(x));
-          sx += t.ax;
-          sy += t.ay;
-        }
-        fvx_[i] = gs * sx;
-        fvy_[i] = gs * sy;
-      }
-      if (!ok) break;
-      // The watched bubbles now: areas, perimeters, arc lengths of their films, pressures. One
-      // that has crossed the T2 area in the last substep ends the step here.
-      for (size_t i = 0; i < watched_.size(); ++i) {
-        const int32_t start = f.bubble_he[watched_[i]];
-        int32_t k = start;
-        Vec2 p{0.0, 0.0};
-        double twice_poly = 0.0, segments = 0.0, perim = 0.0;
-        do {
-          const Vec2 c = chord(k);
-          const Vec2 q = p + c;
-          twice_poly += cross(p, q);
-          const double d = std::sqrt(dot(c, c)), x = 0.5 * f.kappa_of(k) * d;
-          if (!(std::fabs(x) <= 1.0)) ok = false;
-          const ArcMeasure arc = arc_measure(d, std::clamp(x, -1.0, 1.0));
-          segments += arc.S;  // signed so that it adds to this bubble
-          const double sk = arc.s;
-          ws_[wfilm_of_[Froth::film_of(k)]] = sk;
-          perim += sk;
-          p = q;
-          k = f.he_next[k];
-        } while (k != start);
-        const double A = 0.5 * twice_poly + segments;
-        if (!(A > 0.0)) ok = false;
-        if (A < t2_area && watch_area_[i] >= t2_area) stop = true;
-        watch_area_[i] = A;
-        watch_perim_[i] = perim;
-        watch_P_[i] = watch_gas_[i] / A;
-      }
-      if (!ok || stop) break;
-      double delta = h - tau;
-      if (!fast_.empty()) delta = std::min(delta, a_.substep * std::max(lmin, floor) / gs);
-      // A watched bubble's vertices change its area at most at 3 gamma sigma times its
-      // perimeter: it may lose a substep's fraction of its way to the T2 area (at least of half
-      // that area).
-      for (size_t i = 0; i < watched_.size(); ++i)
-        delta = std::min(delta, a_.substep * std::max(watch_area_[i] - t2_area, 0.5 * t2_area) /
-                                    (3.0 * gs * watch_perim_[i]));
-      // Their films' gas fluxes and curvature rates at the pressures now (the other side's at
-      // the step's start unless it is watched too), an Euler substep (each film's flux cut as
-      // in the slow step where the gas is stiff at this substep).
-      for (size_t j = 0; j < wfilms_.size(); ++j) {
-        const int32_t e = wfilms_[j], left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
-        const int32_t wl = watch_of_[left], wr = watch_of_[right];
-        const double Pl = wl >= 0 ? watch_P_[wl] : P0[left], Pr = wr >= 0 ? watch_P_[wr] : P0[right];
-        if (gas) {
-          auto stiffness = [&](int32_t b, int32_t w) {
-            return w >= 0 ? watch_perim_[w] / watch_area_[w] : (area[b] > 0.0 ? perimeter_[b] / area[b] : 0.0);
-          };
-          const double x = delta * m_.D * (stiffness(left, wl) + stiffness(right, wr));
-          const double q = delta * m_.D * ws_[j] * (Pr - Pl) / std::max(1.0, x);
-          wq_[j] += q;
-          if (wl >= 0) watch_gas_[wl] += q;
-          if (wr >= 0) watch_gas_[wr] -= q;
-        }
-        if (watch_curv) {
-          // Euler where it is stable; where the film's Gershgorin bound g (laplace.hpp) says it
-          // is not (the long walls of a small needle bubble), the diagonal linearly implicit step.
-          const std::vector<double>& bs = laplace_.bubble_slope();
-          const double g = (wl >= 0 ? watch_P_[wl] / watch_area_[wl] : (area[left] > 0.0 ? P0[left] / area[left] : 0.0)) * bs[left] +
-                           (wr >= 0 ? watch_P_[wr] / watch_area_[wr] : (area[right] > 0.0 ? P0[right] / area[right] : 0.0)) * bs[right];
-          const double dG = delta * m_.Gamma;
-          f.kappa[e] += dG * (Pl - Pr - m_.sigma * f.kappa[e]) / std::max(1.0, dG * (m_.sigma + g));
-        }
-      }
-      const bool last = delta >= h - tau;
-      const MotionStep fast_step(delta, box);
-      for (size_t i = 0; i < fast_.size(); ++i) {
-        const int32_t v = fast_[i];
-        const Vec2 w = wrapped(f.x[v] + delta * fvx_[i], f.y[v] + delta * fvy_[i]);
-        f.x[v] = w.x;
-        f.y[v] = w.y;
-        if (m) m->path[v] += fast_step.travel(fvx_[i], fvy_[i]) + fast_step.rounding;
-        fast_path_[i] += delta * std::sqrt(fvx_[i] * fvx_[i] + fvy_[i] * fvy_[i]);
-        fast_reach_ = std::max(fast_reach_, fast_path_[i]);
-      }
-      tau = last ? h : tau + delta;
-      ++stats_.substeps;
-      for (int32_t v : near_) {
-        const Vec2 w = wrapped(x0[v] + tau * r.vx[v], y0[v] + tau * r.vy[v]);
-        f.x[v] = w.x;
-        f.y[v] = w.y;
-      }
-      if (curv)
-        for (const std::vector<int32_t>* films : {&near_films_, &fast_films_})
-          for (int32_t e : *films)
-            if (!watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0[e] + tau * dk_[e];
-      // Triggers crossed in this substep end the step here.
-      for (size_t i = 0; i < fast_films_.size(); ++i) {
-        const Vec2 c = chord(2 * fast_films_[i]);
-        const double d = std::sqrt(dot(c, c));
-        if (!std::isfinite(d)) ok = false;
-        if ((d < rc && fast_d_[i] >= rc) || (d < floor && fast_d_[i] >= floor)) stop = true;
-        fast_d_[i] = d;
-      }
-      if (!ok || stop) break;
+  if (fast_.empty() && watched_.empty()) {  // forward Euler
+    tau = t.h;
+    return true;
+  }
+  for (int64_t sub = 0; tau < t.h; ++sub) {
+    if (sub > 1000000) return false;  // the fast films can no longer be followed
+    double lmin = std::numeric_limits<double>::infinity();
+    if (!fast_velocities(f, t, lmin)) return false;
+    // A watched bubble that has crossed the T2 area in the last substep ends the step here.
+    if (!measure_watched(f, t, stop)) return false;
+    if (stop) return true;
+    const double delta = substep_size(t, tau, lmin);
+    watched_films_substep(f, t, delta);
+    const bool last = delta >= t.h - tau;
+    move_fast(f, t, delta);
+    tau = last ? t.h : tau + delta;
+    ++stats_.substeps;
+    follow_slow(f, t, tau);
+    // Triggers crossed in this substep end the step here.
+    if (!fast_triggers(f, t, stop)) return false;
+    if (stop) return true;
+  }
+  return true;
+}
+
+// The velocities of the fast vertices from their three films, and the shortest of those
+// films. False at a film of no length or beyond a semicircle.
+bool MultirateEuler::fast_velocities(const Froth& f, const Try& t, double& lmin) {
+  const Box box = f.box;
+  const double gs = t.gs;
+  for (size_t i = 0; i < fast_.size(); ++i) {
+    const int32_t v = fast_[i];
+    double sx = 0.0, sy = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      const int32_t k = f.vertex_he[3 * v + j];
+      const Vec2 c = chord_in_box(box, f, k);
+      const double d = std::sqrt(dot(c, c));
+      const double x = 0.5 * f.kappa_of(k) * d;
+      if (!(d > 0.0) || !(std::fabs(x) <= 1.0)) return false;
+      lmin = std::min(lmin, d);
+      const ArcTangents a = arc_tangents(c.x / d, c.y / d, x, arc_cos(x));
+      sx += a.ax;
+      sy += a.ay;
+    }
+    fvx_[i] = gs * sx;
+    fvy_[i] = gs * sy;
+  }
+  return true;
+}
+
+// The watched bubbles now: areas (the polygon of their chords plus the arcs' segments, as
+// the rate evaluation's bubble pass sums them), perimeters, the arc lengths of their films,
+// pressures. stop: one crossed the T2 area since the last substep. False at a film beyond a
+// semicircle or an area that is not positive (every bubble is still measured).
+bool MultirateEuler::measure_watched(const Froth& f, const Try& t, bool& stop) {
+  const Box box = f.box;
+  const double t2_area = t.t2_area;
+  bool ok = true;
+  for (size_t i = 0; i < watched_.size(); ++i) {
+    Vec2 p{0.0, 0.0};
+    double twice_poly = 0.0, segments = 0.0, perim = 0.0;
+    for_each_side(f, watched_[i], [&](int32_t k) {
+      const Vec2 c = chord_in_box(box, f, k);
+      const Vec2 q = p + c;
+      twice_poly += cross(p, q);
+      const double d = std::sqrt(dot(c, c)), x = 0.5 * f.kappa_of(k) * d;
+      if (!(std::fabs(x) <= 1.0)) ok = false;
+      const ArcMeasure arc = arc_measure(d, std::clamp(x, -1.0, 1.0));
+      segments += arc.S;  // signed so that it adds to this bubble
+      ws_[wfilm_of_[Froth::film_of(k)]] = arc.s;
+      perim += arc.s;
+      p = q;
+    });
+    const double A = 0.5 * twice_poly + segments;
+    if (!(A > 0.0)) ok = false;
+    if (A < t2_area && watch_area_[i] >= t2_area) stop = true;
+    watch_area_[i] = A;
+    watch_perim_[i] = perim;
+    watch_P_[i] = watch_gas_[i] / A;
+  }
+  return ok;
+}
+
+// The substep from tau: to the end of the step, at most substep l_min / (gamma sigma) where
+// there are fast films (l_min not below the fresh floor), and for each watched bubble at most
+// a substep's fraction of its way to the T2 area (at least of half that area) at the fastest
+// its vertices can change its area, 3 gamma sigma times its perimeter.
+double MultirateEuler::substep_size(const Try& t, double tau, double lmin) const {
+  double delta = t.h - tau;
+  if (!fast_.empty()) delta = std::min(delta, a_.substep * std::max(lmin, t.floor) / t.gs);
+  for (size_t i = 0; i < watched_.size(); ++i)
+    delta = std::min(delta, a_.substep * std::max(watch_area_[i] - t.t2_area, 0.5 * t.t2_area) /
+                                (3.0 * t.gs * watch_perim_[i]));
+  return delta;
+}
+
+// The watched films' gas fluxes and curvature rates at the pressures now (the other side's at
+// the step's start unless it is watched too), an Euler substep of delta: each film's flux cut
+// as in the slow step where the gas is stiff at this substep, and its curvature's step where
+// Euler would be unstable.
+void MultirateEuler::watched_films_substep(Froth& f, const Try& t, double delta) {
+  const std::vector<double>& area = t.eval.area();
+  const std::vector<double>& P0 = t.eval.pressure();
+  for (size_t j = 0; j < wfilms_.size(); ++j) {
+    const int32_t e = wfilms_[j], left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
+    const int32_t wl = watch_of_[left], wr = watch_of_[right];
+    const double Pl = wl >= 0 ? watch_P_[wl] : P0[left], Pr = wr >= 0 ? watch_P_[wr] : P0[right];
+    if (t.gas) {
+      auto stiffness = [&](int32_t b, int32_t w) {
+        return w >= 0 ? watch_perim_[w] / watch_area_[w] : (area[b] > 0.0 ? perimeter_[b] / area[b] : 0.0);
+      };
+      const double x = delta * m_.D * (stiffness(left, wl) + stiffness(right, wr));
+      const double q = delta * m_.D * ws_[j] * (Pr - Pl) / std::max(1.0, x);
+      wq_[j] += q;
+      if (wl >= 0) watch_gas_[wl] += q;
+      if (wr >= 0) watch_gas_[wr] -= q;
+    }
+    if (t.watch_curv) {
+      // Euler where it is stable; where the film's Gershgorin bound g (laplace.hpp) says it
+      // is not (the long walls of a small needle bubble), the diagonal linearly implicit step.
+      const std::vector<double>& bs = laplace_.bubble_slope();
+      const double g = (wl >= 0 ? watch_P_[wl] / watch_area_[wl] : (area[left] > 0.0 ? P0[left] / area[left] : 0.0)) * bs[left] +
+                       (wr >= 0 ? watch_P_[wr] / watch_area_[wr] : (area[right] > 0.0 ? P0[right] / area[right] : 0.0)) * bs[right];
+      const double dG = delta * m_.Gamma;
+      f.kappa[e] += dG * (Pl - Pr - m_.sigma * f.kappa[e]) / std::max(1.0, dG * (m_.sigma + g));
     }
   }
-  stats_.stopped_early = stop && tau < h;
-  if (ok) {
-    taken = tau;
-    // The slow part: one Euler step of tau from the rates at the start.
-    const MotionStep slow(tau, box);
-    int64_t over = 0;
-    for (int32_t v = 0; v < V; ++v) {
-      if (vertex_mark_[v] != 1) {
-        const Vec2 w = wrapped(x0[v] + tau * r.vx[v], y0[v] + tau * r.vy[v]);
-        f.x[v] = w.x;
-        f.y[v] = w.y;
-        if (m) m->path[v] += slow.travel(r.vx[v], r.vy[v]) + slow.rounding;
-      }
-      if (m && m->path[v] > static_cast<double>(m->limit[v])) {
-        m->block_over[v / VertexMotion::kBlock] = 1;
-        ++over;
-      }
+}
+
+// The fast vertices' Euler substep of delta, their motion paths (the contact screen's, and
+// their own for the step's reach).
+void MultirateEuler::move_fast(Froth& f, const Try& t, double delta) {
+  const Box box = f.box;
+  const MotionStep fast_step(delta, box);
+  for (size_t i = 0; i < fast_.size(); ++i) {
+    const int32_t v = fast_[i];
+    place(box, f, v, f.x[v] + delta * fvx_[i], f.y[v] + delta * fvy_[i]);
+    if (t.motion) t.motion->path[v] += fast_step.travel(fvx_[i], fvy_[i]) + fast_step.rounding;
+    fast_path_[i] += delta * std::sqrt(fvx_[i] * fvx_[i] + fvy_[i] * fvy_[i]);
+    fast_reach_ = std::max(fast_reach_, fast_path_[i]);
+  }
+}
+
+// The near vertices and the near and fast films' curvatures at tau, on their lines from the
+// step's start (a watched film's curvature follows its own substeps instead).
+void MultirateEuler::follow_slow(Froth& f, const Try& t, double tau) {
+  const std::vector<double>& x0 = start_.x();
+  const std::vector<double>& y0 = start_.y();
+  const std::vector<double>& kappa0 = start_.kappa();
+  const Box box = f.box;
+  for (int32_t v : near_) place(box, f, v, x0[v] + tau * t.r.vx[v], y0[v] + tau * t.r.vy[v]);
+  if (t.curv)
+    for (const std::vector<int32_t>* films : {&near_films_, &fast_films_})
+      for (int32_t e : *films)
+        if (!t.watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0[e] + tau * dk_[e];
+}
+
+// stop: a fast film fell below rc, or below the fresh floor, in the last substep. False at a
+// chord that is not finite (every film is still measured).
+bool MultirateEuler::fast_triggers(const Froth& f, const Try& t, bool& stop) {
+  const Box box = f.box;
+  const double rc = t.rc, floor = t.floor;
+  bool ok = true;
+  for (size_t i = 0; i < fast_films_.size(); ++i) {
+    const Vec2 c = chord_in_box(box, f, 2 * fast_films_[i]);
+    const double d = std::sqrt(dot(c, c));
+    if (!std::isfinite(d)) ok = false;
+    if ((d < rc && fast_d_[i] >= rc) || (d < floor && fast_d_[i] >= floor)) stop = true;
+    fast_d_[i] = d;
+  }
+  return ok;
+}
+
+// The slow vertices: one Euler step of tau from the rates at the start. Every vertex's path
+// past its limit is counted (the fast ones' paths grew in the substeps).
+void MultirateEuler::slow_vertices(Froth& f, const Try& t, double tau) {
+  const int32_t V = f.num_vertices();
+  const std::vector<double>& x0 = start_.x();
+  const std::vector<double>& y0 = start_.y();
+  VertexMotion* m = t.motion;
+  const Box box = f.box;
+  const MotionStep slow(tau, box);
+  int64_t over = 0;
+  for (int32_t v = 0; v < V; ++v) {
+    if (vertex_mark_[v] != 1) {
+      place(box, f, v, x0[v] + tau * t.r.vx[v], y0[v] + tau * t.r.vy[v]);
+      if (m) m->path[v] += slow.travel(t.r.vx[v], t.r.vy[v]) + slow.rounding;
     }
-    if (m) m->over += over;
-    if (curv) {
-      // No film may end beyond a semicircle: its chord is at most its first one plus
-      // 2 * 3 gamma sigma tau, and only a film that could be is measured.
-      const double grow = 6.0 * gs * tau;
-      for (int32_t e = 0; e < E; ++e) {
-        const double k = watch_curv && wfilm_of_[e] >= 0 ? f.kappa[e] : kappa0[e] + tau * dk_[e];
-        f.kappa[e] = k;
-        if (std::fabs(k) * (chord0_[e] + grow) > 2.0) {
-          const Vec2 c = chord(2 * e);
-          if (!(std::fabs(k) * std::sqrt(dot(c, c)) <= 2.0)) ok = false;
-        }
-      }
+    if (m && m->path[v] > static_cast<double>(m->limit[v])) {
+      m->block_over[v / VertexMotion::kBlock] = 1;
+      ++over;
     }
   }
-  if (ok) {
-    if (r.gas_flows) {
-      // The Euler step, then for the films between bubbles whose gas is stiff at this step
-      // (tau D (S_l / A_l + S_r / A_r) > 1, S the perimeter, here its bound) the flux is cut
-      // by that factor: the linearly implicit step with the diagonal of the gas Jacobian,
-      // which keeps a tiny bubble's gas from overshooting. Each film still moves as much gas
-      // out of one bubble as into the other.
-      const double D = m_.D;
-      const std::vector<double>& gas0 = start_.gas();
-      for (int32_t b = 0; b < F; ++b) {
-        f.gas[b] = gas0[b] + tau * r.dgas[b];
-        perimeter_[b] = area[b] > 0.0 ? tau * D * perimeter_[b] / area[b] : 0.0;  // now the stiffness
-      }
-      for (int32_t e = 0; e < E; ++e) {
-        const int32_t left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
-        const double stiff = perimeter_[left] + perimeter_[right];
-        if (!(stiff > 1.0) || wfilm_of_[e] >= 0) continue;
-        const double q = tau * D * eval.arc_length(e) * (P0[right] - P0[left]) * (1.0 / stiff - 1.0);
-        f.gas[left] += q;
-        f.gas[right] -= q;
-      }
-      // The watched films: what the substeps moved instead of the slow step's share.
-      for (size_t j = 0; j < wfilms_.size(); ++j) {
-        const int32_t e = wfilms_[j];
-        const double dq = wq_[j] - tau * wflux0_[j];
-        f.gas[f.he_bubble[2 * e]] += dq;
-        f.gas[f.he_bubble[2 * e + 1]] -= dq;
-      }
+  if (m) m->over += over;
+}
+
+// Every curvature at tau (a watched film's as its substeps left it). No film may end beyond a
+// semicircle: its chord is at most its first one plus 2 * 3 gamma sigma tau, and only a film
+// that could be is measured.
+bool MultirateEuler::slow_curvatures(Froth& f, const Try& t, double tau) {
+  const int32_t E = f.num_films();
+  const std::vector<double>& kappa0 = start_.kappa();
+  const Box box = f.box;
+  const double grow = 6.0 * t.gs * tau;
+  bool ok = true;
+  for (int32_t e = 0; e < E; ++e) {
+    const double k = t.watch_curv && wfilm_of_[e] >= 0 ? f.kappa[e] : kappa0[e] + tau * dk_[e];
+    f.kappa[e] = k;
+    if (std::fabs(k) * (chord0_[e] + grow) > 2.0) {
+      const Vec2 c = chord_in_box(box, f, 2 * e);
+      if (!(std::fabs(k) * std::sqrt(dot(c, c)) <= 2.0)) ok = false;
     }
   }
+  return ok;
+}
+
+// The gas: the Euler step, then for the films between bubbles whose gas is stiff at this step
+// (tau D (S_l / A_l + S_r / A_r) > 1, S the perimeter, here its bound) the flux is cut by
+// that factor: the linearly implicit step with the diagonal of the gas Jacobian, which keeps
+// a tiny bubble's gas from overshooting. Each film still moves as much gas out of one bubble
+// as into the other.
+void MultirateEuler::slow_gas(Froth& f, const Try& t, double tau) {
+  const int32_t E = f.num_films(), F = f.num_bubbles();
+  const std::vector<double>& gas0 = start_.gas();
+  const std::vector<double>& area = t.eval.area();
+  const std::vector<double>& P0 = t.eval.pressure();
+  const double D = m_.D;
+  for (int32_t b = 0; b < F; ++b) {
+    f.gas[b] = gas0[b] + tau * t.r.dgas[b];
+    perimeter_[b] = area[b] > 0.0 ? tau * D * perimeter_[b] / area[b] : 0.0;  // now the stiffness
+  }
+  for (int32_t e = 0; e < E; ++e) {
+    const int32_t left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
+    const double stiff = perimeter_[left] + perimeter_[right];
+    if (!(stiff > 1.0) || wfilm_of_[e] >= 0) continue;
+    const double q = tau * D * t.eval.arc_length(e) * (P0[right] - P0[left]) * (1.0 / stiff - 1.0);
+    f.gas[left] += q;
+    f.gas[right] -= q;
+  }
+  // The watched films: what the substeps moved instead of the slow step's share.
+  for (size_t j = 0; j < wfilms_.size(); ++j) {
+    const int32_t e = wfilms_[j];
+    const double dq = wq_[j] - tau * wflux0_[j];
+    f.gas[f.he_bubble[2 * e]] += dq;
+    f.gas[f.he_bubble[2 * e + 1]] -= dq;
+  }
+}
+
+void MultirateEuler::clear_marks() {
   for (int32_t v : fast_) vertex_mark_[v] = 0;
   for (int32_t v : near_) vertex_mark_[v] = 0;
   for (int32_t e : fast_films_) film_mark_[e] = 0;
   for (int32_t e : near_films_) film_mark_[e] = 0;
   for (int32_t b : watched_) watch_of_[b] = -1;
   for (int32_t e : wfilms_) wfilm_of_[e] = -1;
-  return ok;
 }
 
 }  // namespace froth

@@ -48,10 +48,49 @@ class MultirateEuler final : public Integrator {
   const Stats& stats() const { return stats_; }
 
  private:
-  // One try of the step at size h: false if a substep failed (the froth is then restored).
+  // What every stage of one try of the step reads.
+  struct Try {
+    const Rates& r;             // the rates at the step's start
+    const RateEvaluator& eval;  // their evaluation (areas, pressures, arc lengths at the start)
+    double h;                   // the step tried (model time)
+    double gs;                  // gamma sigma (length / time per unit tension)
+    double rc, floor, t2_area;  // the T1 length, the fresh-film floor rc / 4, the T2 area 10 rc^2
+    bool curv;                  // curvatures move (dynamic or equilibrated)
+    bool watch_curv;            // the watched films' curvatures follow the substeps (dynamic)
+    bool gas;                   // gas flows
+    VertexMotion* motion;       // the motion paths to add to, or null
+  };
+  // One try of the step at size h: false if a substep failed (the froth is then to be
+  // restored); taken: the model time it advanced (h, or less where it stopped at a trigger).
   bool attempt(Froth& f, const Rates& r, const RateEvaluator& eval, double h, double& taken);
+  // The stages of a try, in order.
+  // The fast films and vertices, the chords at the start and the perimeter bounds.
+  void choose_fast(const Froth& f, const Try& t);
   // The curvature increments per unit step dk_ for a step h (the stiff ones solved together).
   void curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h);
+  // The watched bubbles, and the near vertices and films (slow ones the substeps move on).
+  void choose_watched(const Froth& f, const Try& t);
+  // The watched bubbles' films and their state for the substeps.
+  void watch_films(const Froth& f, const Try& t);
+  // The substeps up to h or to the substep where a trigger is crossed (stop); tau: the time
+  // reached. False if a substep met a state the model cannot evaluate.
+  bool substeps(Froth& f, const Try& t, double& tau, bool& stop);
+  // The parts of one substep.
+  bool fast_velocities(const Froth& f, const Try& t, double& lmin);
+  bool measure_watched(const Froth& f, const Try& t, bool& stop);
+  double substep_size(const Try& t, double tau, double lmin) const;
+  void watched_films_substep(Froth& f, const Try& t, double delta);
+  void move_fast(Froth& f, const Try& t, double delta);
+  void follow_slow(Froth& f, const Try& t, double tau);
+  bool fast_triggers(const Froth& f, const Try& t, bool& stop);
+  // The slow part over tau: the slow vertices' Euler step and the motion paths, then every
+  // curvature (false if a film could end beyond a semicircle), then the gas.
+  void slow_vertices(Froth& f, const Try& t, double tau);
+  bool slow_curvatures(Froth& f, const Try& t, double tau);
+  void slow_gas(Froth& f, const Try& t, double tau);
+  // The marks back to their rest state (all clear), for the next try.
+  void clear_marks();
+
   LaplaceSolve laplace_;
   AdaptiveParams a_;
   ModelParams m_;
