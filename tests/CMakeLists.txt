@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(froth_tests
   geometry/test_arc.cpp geometry/test_generate.cpp geometry/test_validate.cpp
   geometry/test_snapshot.cpp geometry/test_export.cpp app/test_cli.cpp
-  dynamics/test_rates.cpp dynamics/test_film_pass.cpp dynamics/test_physics.cpp dynamics/test_topology.cpp dynamics/test_contact.cpp dynamics/test_determinism.cpp dynamics/test_golden.cpp dynamics/test_integrator.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
+  dynamics/test_rates.cpp dynamics/test_film_pass.cpp dynamics/test_physics.cpp dynamics/test_topology.cpp dynamics/test_contact.cpp dynamics/test_determinism.cpp dynamics/test_golden.cpp dynamics/test_integrator.cpp dynamics/test_euler.cpp dynamics/test_heun.cpp dynamics/test_adaptive.cpp dynamics/test_multirate.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
   app/test_run_cli.cpp)
 find_package(hwy REQUIRED)
 target_link_libraries(froth_tests PRIVATE froth_geometry froth_dynamics froth_analysis froth_warnings
