@@ -1,4 +1,9 @@
+// The integrators' interface: the table of methods, the saved state and the factory
+// (integrator.hpp).
 #include "dynamics/integrate/integrator.hpp"
+
+#include <iterator>
+#include <string>
 
 #include "dynamics/integrate/adaptive.hpp"
 #include "dynamics/integrate/euler.hpp"
@@ -10,17 +15,13 @@
 namespace froth {
 namespace {
 
-// The methods (Method order). heun and adaptive do not work at the equilibrated level: each of
-// their stages would need the curvatures solved.
+// The methods (Method order): name, summary, order, adaptive, equilibrated. heun and adaptive
+// do not work at the equilibrated level: each of their stages would need the curvatures solved.
 constexpr MethodInfo kMethods[] = {
-    {Method::Euler, "euler", "forward Euler: all state from one evaluation a step (first order, the paper's)", 1,
-     false, true},
-    {Method::Heun, "heun", "Heun's method: an Euler predictor and the mean of its rates and the start's (second order, two evaluations a step)",
-     2, false, false},
-    {Method::Adaptive, "adaptive", "Heun with its Euler step as error estimate: steps chosen to meet the tolerances", 2,
-     true, false},
-    {Method::Multirate, "multirate", "forward Euler at dt with substeps only for the vertices of short films and linearly implicit steps for stiff curvatures and gas (first order)",
-     1, true, true},
+    {Method::Euler, "euler", "forward Euler: all state from one evaluation a step (the paper's)", 1, false, true},
+    {Method::Heun, "heun", "Heun's method: an Euler predictor, then the step with the mean rates", 2, false, false},
+    {Method::Adaptive, "adaptive", "Heun with its Euler step as error estimate: steps meet the tolerances", 2, true, false},
+    {Method::Multirate, "multirate", "Euler at dt, substeps for short films, implicit stiff curvatures and gas", 1, true, true},
 };
 static_assert(static_cast<int>(Method::Multirate) + 1 == std::size(kMethods));
 

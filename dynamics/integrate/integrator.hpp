@@ -63,8 +63,8 @@ enum class Method : uint8_t { Euler, Heun, Adaptive, Multirate };
 // One row of the table of methods: what the factory, the messages and the help know of it.
 struct MethodInfo {
   Method method;
-  const char* name;     // scene key integrator.method
-  const char* summary;  // one line, for help and reports
+  const char* name;     // its value of the scene key integrator.method
+  const char* summary;  // one line saying what it is (for help text)
   int order;            // order of accuracy in dt
   bool adaptive;        // chooses its own steps (advance's dt is then an upper bound)
   bool equilibrated;    // works at model.curvature = equilibrated (its stages need no solve each)

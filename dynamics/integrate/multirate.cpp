@@ -95,7 +95,6 @@ void MultirateEuler::choose_fast(const Froth& f, const Try& t) {
   near_.clear();
   fast_films_.clear();
   near_films_.clear();
-  watched_.clear();
   fast_d_.clear();
   const double fast_length = a_.fast_factor * t.gs * t.h;
   chord0_.resize(E);
@@ -162,6 +161,7 @@ void MultirateEuler::choose_watched(const Froth& f, const Try& t) {
   };
   const std::vector<double>& area = t.eval.area();
   const int32_t F = f.num_bubbles();
+  watched_.clear();
   watch_area_.clear();
   for (int32_t b = 0; b < F; ++b)
     if (area[b] < t.t2_area + 3.0 * t.gs * t.h * perimeter_[b] && area[b] >= t.t2_area) {
