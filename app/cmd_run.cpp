@@ -2,13 +2,17 @@
 //   scene.ini        the scene as resolved (every key written out)
 //   initial.h5       the froth the run started from
 //   timeseries.csv   one row per output time
+//   structure.csv    at every output time, one row per side number (analysis/structure.hpp)
 //   events.csv       one row per topological process
 //   snapshots/       s0000.h5, ... at output.snapshot_t_tilde (validated)
 //   checkpoint.h5    the latest checkpoint: the froth and, in its parameters, the run state
 //   final.h5         the froth at the end; failure.h5 the froth a failure happened on
 //   summary.json     how the run ended
 //   .lock            held (flock) by the one froth process working on the directory
-// Every file is written to NAME.tmp and renamed.
+// Every snapshot carries the resolved scene in its parameters (scene.KEY). Every file but the
+// event log is written to NAME.tmp and renamed (the two tables whole at every row); the event
+// log is appended to, synced before each checkpoint that counts its rows, and cut back to that
+// count when the run resumes (--resume).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>

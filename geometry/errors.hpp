@@ -31,14 +31,13 @@ class ResourceError : public Error {
   using Error::Error;
 };
 
-// The error for a failed write of `path` with errno `err`: ResourceError for a full disk, a
-// quota, a file size limit, a read-only file system or an I/O error (a run stopped by one
-// resumes from its last checkpoint); InputError otherwise (a missing directory, no
-// permission: fix the path and rerun).
 // Whether errno `err` is the machine's trouble (a full disk, a quota, a file size limit, a
 // read-only file system, an I/O error, no memory): exit status 3 rather than 2.
 bool machine_error(int err);
 
+// The error for a failed write of `path` with errno `err`: ResourceError where machine_error
+// says so (a run stopped by one resumes from its last checkpoint); InputError otherwise (a
+// missing directory, no permission: fix the path and rerun).
 [[noreturn]] void throw_write_error(const std::string& path, int err, const std::string& doing = "write");
 
 }  // namespace froth
