@@ -24,7 +24,7 @@
 
 #include "analysis/scaling.hpp"
 #include "app/cli.hpp"
-#include "app/run_files.hpp"
+#include "app/run_dir.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
 
@@ -32,48 +32,6 @@ namespace froth::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, sep)) out.push_back(cell);
-  if (!line.empty() && line.back() == sep) out.emplace_back();
-  return out;
-}
-
-// A CSV file as rows of named columns; the columns asked for must be there.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  size_t column(const std::string& name, const fs::path& file) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw InputError(file.string() + ": no column '" + name + "'");
-  }
-};
-
-Table read_csv(const fs::path& file, bool required) {
-  Table t;
-  std::ifstream in(file);
-  if (!in) {
-    if (required) throw InputError(file.string() + ": cannot read it");
-    return t;
-  }
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(file.string() + ": empty");
-  t.header = split(line, ',');
-  while (std::getline(in, line))
-    if (!line.empty()) t.rows.push_back(split(line, ','));
-  return t;
-}
-
-double number(const std::string& s, const fs::path& file) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0') throw InputError(file.string() + ": '" + s + "' is not a number");
-  return v;
-}
 
 // section.key -> value of a run's resolved scene.ini (empty if there is none).
 std::map<std::string, std::string> scene_values(const fs::path& file) {
@@ -96,43 +54,39 @@ Sample read_sample(const fs::path& dir) {
   Sample s;
   s.name = dir.string();
   {
-    const fs::path file = dir / "timeseries.csv";
-    const Table t = read_csv(file, true);
-    const size_t ct = t.column("t_tilde", file), cb = t.column("bubbles", file),
-                 ca = t.column("mean_area", file), ce = t.column("energy_ratio", file),
-                 cm = t.column("mu2", file);
-    for (const auto& r : t.rows) {
-      if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
-      s.rows.push_back({number(r[ct], file), number(r[cb], file), number(r[ca], file),
-                        number(r[ce], file), number(r[cm], file)});
+    using C = SeriesCsv;
+    const CsvSchema& k = C::schema();
+    const CsvTable t = CsvTable::read(dir / run_file::kSeries, true);
+    const size_t ct = t.find(k, C::t_tilde), cb = t.find(k, C::bubbles), ca = t.find(k, C::mean_area),
+                 ce = t.find(k, C::energy_ratio), cm = t.find(k, C::mu2);
+    for (size_t r = 0; r < t.rows.size(); ++r)
+      s.rows.push_back({t.number(r, ct), t.number(r, cb), t.number(r, ca), t.number(r, ce), t.number(r, cm)});
+  }
+  {
+    using C = StructureCsv;
+    const CsvSchema& k = C::schema();
+    const CsvTable t = CsvTable::read(dir / run_file::kStructure, false);
+    if (!t.header.empty()) {
+      const size_t ct = t.find(k, C::t_tilde), cn = t.find(k, C::n), cp = t.find(k, C::p),
+                   ca = t.find(k, C::area_ratio), cm = t.find(k, C::aboav_m), cd = t.find(k, C::dtheta),
+                   cA = t.find(k, C::dadt), cN = t.find(k, C::dndt), cv = t.find(k, C::dndt_von_neumann),
+                   cg = t.find(k, C::dndt_angle);
+      for (size_t r = 0; r < t.rows.size(); ++r)
+        s.classes.push_back({t.number(r, ct), static_cast<int>(t.number(r, cn)), t.number(r, cp),
+                             t.number(r, ca), t.number(r, cm), t.number(r, cd), t.number(r, cA),
+                             t.number(r, cN), t.number(r, cv), t.number(r, cg)});
     }
   }
   {
-    const fs::path file = dir / "structure.csv";
-    const Table t = read_csv(file, false);
+    using C = EventsCsv;
+    const CsvSchema& k = C::schema();
+    const CsvTable t = CsvTable::read(dir / run_file::kEvents, false);
     if (!t.header.empty()) {
-      const size_t ct = t.column("t_tilde", file), cn = t.column("n", file), cp = t.column("p", file),
-                   ca = t.column("area_ratio", file), cm = t.column("aboav_m", file),
-                   cd = t.column("dtheta", file), cA = t.column("dadt", file), cN = t.column("dndt", file),
-                   cv = t.column("dndt_von_neumann", file), cg = t.column("dndt_angle", file);
-      for (const auto& r : t.rows) {
-        if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
-        s.classes.push_back({number(r[ct], file), static_cast<int>(number(r[cn], file)), number(r[cp], file),
-                             number(r[ca], file), number(r[cm], file), number(r[cd], file),
-                             number(r[cA], file), number(r[cN], file), number(r[cv], file),
-                             number(r[cg], file)});
-      }
-    }
-  }
-  {
-    const fs::path file = dir / "events.csv";
-    const Table t = read_csv(file, false);
-    if (!t.header.empty()) {
-      const size_t ct = t.column("t_tilde", file), ck = t.column("kind", file),
-                   cs = t.column("sides_at_ell", file), cm = t.column("macroscopic", file);
-      for (const auto& r : t.rows) {
-        if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
-        s.events.push_back({number(r[ct], file), r[ck], static_cast<int>(number(r[cs], file)), r[cm] == "1"});
+      const size_t ct = t.find(k, C::t_tilde), ck = t.find(k, C::kind), cs = t.find(k, C::sides_at_ell),
+                   cm = t.find(k, C::macroscopic);
+      for (size_t r = 0; r < t.rows.size(); ++r) {
+        const double when = t.number(r, ct);  // checks the row's length before its cells are read
+        s.events.push_back({when, t.rows[r][ck], static_cast<int>(t.number(r, cs)), t.rows[r][cm] == "1"});
       }
     }
   }
@@ -141,18 +95,19 @@ Sample read_sample(const fs::path& dir) {
 
 // The run directories a path stands for: an ensemble's samples, or one run.
 std::vector<fs::path> run_dirs(const fs::path& p) {
-  if (fs::exists(p / "ensemble.json")) {
+  if (fs::exists(p / kEnsembleRecord)) {
     std::vector<fs::path> out;
     for (const auto& entry : fs::directory_iterator(p))
-      if (entry.is_directory() && entry.path().filename().string().rfind("sample_", 0) == 0 &&
+      if (entry.is_directory() && entry.path().filename().string().rfind(kSamplePrefix, 0) == 0 &&
           run_status(entry.path()) == "finished")
         out.push_back(entry.path());
     std::sort(out.begin(), out.end());
     if (out.empty()) throw InputError(p.string() + ": an ensemble with no finished sample yet");
     return out;
   }
-  if (fs::exists(p / "timeseries.csv")) return {p};
-  throw InputError(p.string() + ": neither a run directory (timeseries.csv) nor an ensemble (ensemble.json)");
+  if (fs::exists(p / run_file::kSeries)) return {p};
+  throw InputError(p.string() + ": neither a run directory (" + run_file::kSeries + ") nor an ensemble (" +
+                   kEnsembleRecord + ")");
 }
 
 std::string num(double v) {
@@ -224,7 +179,7 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
   const ScalingValues v = scaling_values(samples, from, to);
   // The model of the first sample (the figures scale the angle deviations by gamma / D).
-  const std::map<std::string, std::string> model = scene_values(fs::path(samples.front().name) / "scene.ini");
+  const std::map<std::string, std::string> model = scene_values(fs::path(samples.front().name) / run_file::kScene);
   auto model_value = [&](const char* key) {
     const auto it = model.find(key);
     return it == model.end() ? std::string("null") : it->second;

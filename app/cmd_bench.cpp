@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "app/cli.hpp"
-#include "app/run_files.hpp"
+#include "app/run_dir.hpp"
 #include "analysis/estimators.hpp"
 #include "app/scene.hpp"
 #include "dynamics/run/run.hpp"

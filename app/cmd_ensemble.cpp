@@ -41,7 +41,7 @@
 #include <vector>
 
 #include "app/cli.hpp"
-#include "app/run_files.hpp"
+#include "app/run_dir.hpp"
 #include "app/run_lock.hpp"
 #include "app/scene.hpp"
 #include "geometry/errors.hpp"
@@ -172,7 +172,7 @@ int emit_slurm(const fs::path& dir, int64_t samples, const SlurmOptions& so) {
   if (so.threads == 0) b << "export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}\n";
   b << "echo \"froth: sample $SLURM_ARRAY_TASK_ID, attempt $((${SLURM_RESTART_COUNT:-0} + 1)), on $(hostname), "
        "$(date -u +%FT%TZ)\"\n";
-  b << "exec " << shell_quote(exe) << " ensemble " << shell_quote((abs / "scene.ini").string())
+  b << "exec " << shell_quote(exe) << " ensemble " << shell_quote((abs / run_file::kScene).string())
     << " --samples " << samples << " -o " << shell_quote(abs.string())
     << " --sample \"$SLURM_ARRAY_TASK_ID\"\n";
   write_text_atomically(script.string(), b.str());
@@ -243,15 +243,15 @@ int cmd_ensemble(const std::vector<std::string>& args) {
                                    : fs::path(out);
   const std::string resolved = resolved_ini(scene);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(dir.string() + " exists and is not a directory");
-  if (fs::exists(dir / "ensemble.json")) {
-    if (read_text(dir / "scene.ini") != resolved)
+  if (fs::exists(dir / kEnsembleRecord)) {
+    if (read_text(dir / run_file::kScene) != resolved)
       throw InputError(dir.string() + " holds an ensemble of another scene (its scene.ini differs); "
                        "use another -o, or the same scene and --set values");
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
     throw InputError(dir.string() + " exists and is not an ensemble directory; use another -o");
   }
   const bool task = only >= 0;
-  if (task && !fs::exists(dir / "ensemble.json"))
+  if (task && !fs::exists(dir / kEnsembleRecord))
     throw InputError(dir.string() + " holds no ensemble; --sample runs one sample of an ensemble "
                      "prepared by --emit slurm (or by a local froth ensemble)");
   fs::create_directories(dir);
@@ -260,7 +260,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
   if (!task) lock.emplace(dir, "froth ensemble");
   const uint64_t base = scene.generate.seed;
   if (!task) {
-    write_text_atomically((dir / "scene.ini").string(), resolved);
+    write_text_atomically((dir / run_file::kScene).string(), resolved);
     std::ostringstream j;
     j << "{\n  \"scene\": \"scene.ini\",\n  \"base_seed\": " << base << ",\n  \"samples\": " << samples
       << ",\n  \"seeds\": [";
@@ -268,7 +268,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
     j << "],\n  \"dirs\": [";
     for (int64_t k = 0; k < samples; ++k) j << (k ? ", " : "") << '"' << sample_name(k) << '"';
     j << "]\n}\n";
-    write_text_atomically((dir / "ensemble.json").string(), j.str());
+    write_text_atomically((dir / kEnsembleRecord).string(), j.str());
   }
   if (!emit.empty()) {
     SlurmOptions so{slurm_time, partition, mem.empty() ? "1G" : mem, scene.run.threads};
@@ -289,7 +289,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
     } else if (st == "failed") {  // deterministic: running it again fails again
       ++failed;
       std::cerr << "froth ensemble: " << sample_name(k) << " failed before (see "
-                << (dir / (sample_name(k) + ".log")).string() << "); not run again\n";
+                << (dir / sample_log(k)).string() << "); not run again\n";
     } else {
       todo.push_back(k);
     }
@@ -336,10 +336,10 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       const int64_t k = todo[next++];
       const fs::path sd = dir / sample_name(k);
       std::vector<std::string> a;
-      if (fs::exists(sd / "checkpoint.h5") && fs::exists(sd / "scene.ini")) {
+      if (fs::exists(sd / run_file::kCheckpoint) && fs::exists(sd / run_file::kScene)) {
         a = {"run", "--resume", sd.string()};
       } else {
-        a = {"run", (dir / "scene.ini").string(), "-o", sd.string(), "--force", "--set",
+        a = {"run", (dir / run_file::kScene).string(), "-o", sd.string(), "--force", "--set",
              "froth.seed=" + std::to_string(sample_seed(base, k))};
       }
       running.push_back({start(a, dir / (sample_name(k) + ".log")), k, std::chrono::steady_clock::now()});
@@ -363,7 +363,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       } else {
         ++failed;
         std::cerr << (tty ? "\n" : "") << "froth ensemble: " << sample_name(running[i].sample)
-                  << " ended with status " << code << " (see " << (dir / (sample_name(running[i].sample) + ".log")).string()
+                  << " ended with status " << code << " (see " << (dir / sample_log(running[i].sample)).string()
                   << ")\n";
       }
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));

@@ -37,6 +37,7 @@
 
 #include "app/cli.hpp"
 #include "analysis/structure.hpp"
+#include "app/run_dir.hpp"
 #include "app/run_lock.hpp"
 #include "app/scene.hpp"
 #include "dynamics/processes/topology.hpp"
@@ -56,45 +57,79 @@ std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
 
-// The time-series columns: the state of the froth, then the event counters (counters.hpp).
-std::string series_header() {
-  std::string h = "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s";
-  for (const char* name : kCounterNames) h += std::string(",") + name;
-  return h;
+std::string series_row(const SeriesRow& r) {
+  using C = SeriesCsv;
+  CsvRow row(C::schema());
+  row[C::step] = std::to_string(r.step);
+  row[C::t] = csv_number(r.t);
+  row[C::t_tilde] = csv_number(r.t_tilde);
+  row[C::bubbles] = std::to_string(r.bubbles);
+  row[C::mean_area] = csv_number(r.mean_area);
+  row[C::energy_ratio] = csv_number(r.energy_ratio);
+  row[C::mu2] = csv_number(r.mu2);
+  row[C::gas_total] = csv_number(r.gas_total);
+  row[C::area_error] = csv_number(r.area_error);
+  row[C::max_speed] = csv_number(r.max_speed);
+  row[C::wall_s] = csv_number(r.wall_s);
+  for (size_t i = 0; i < kCounters; ++i) row[C::kCounters + i] = std::to_string(r.counts.n[i]);
+  return row.text();
 }
-const char* kEventHeader = "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair";
-// The structure by side number at every row of the time series (analysis/structure.hpp).
-const char* kStructureHeader =
-    "row,step,t_tilde,n,count,p,area_ratio,aboav_m,dtheta,dadt,dndt,dndt_von_neumann,"
-    "dndt_angle,below_ell,ell2";
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string csv_row(const SeriesRow& r) {
-  std::ostringstream o;
-  o << r.step << ',' << num(r.t) << ',' << num(r.t_tilde) << ',' << r.bubbles << ','
-    << num(r.mean_area) << ',' << num(r.energy_ratio) << ',' << num(r.mu2) << ','
-    << num(r.gas_total) << ',' << num(r.area_error) << ',' << num(r.max_speed) << ','
-    << num(r.wall_s);
-  for (int64_t c : r.counts.n) o << ',' << c;
-  return o.str();
+// Values joined by ';' (the bubbles of a process and their areas share one cell each).
+template <class T, class F>
+std::string joined(const std::vector<T>& v, F&& text) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ";" : "") + text(v[i]);
+  return s;
 }
 
 std::string event_row(const TopoEvent& e, const SeriesRow& w) {
-  std::ostringstream o;
-  o << w.step << ',' << num(w.t) << ',' << num(w.t_tilde) << ',' << event_kind_name(e.kind) << ','
-    << e.sides << ','
-    << e.sides_at_ell << ',';
-  for (size_t i = 0; i < e.bubbles.size(); ++i) o << (i ? ";" : "") << e.bubbles[i];
-  o << ',';
-  for (size_t i = 0; i < e.areas.size(); ++i) o << (i ? ";" : "") << num(e.areas[i]);
+  using C = EventsCsv;
+  CsvRow row(C::schema());
+  row[C::step] = std::to_string(w.step);
+  row[C::t] = csv_number(w.t);
+  row[C::t_tilde] = csv_number(w.t_tilde);
+  row[C::kind] = event_kind_name(e.kind);
+  row[C::sides] = std::to_string(e.sides);
+  row[C::sides_at_ell] = std::to_string(e.sides_at_ell);
+  row[C::bubbles] = joined(e.bubbles, [](int64_t id) { return std::to_string(id); });
+  row[C::areas] = joined(e.areas, csv_number);
   const bool t1 = e.kind != EventKind::T2 && e.kind != EventKind::Flatten;
-  o << ',' << (t1 ? (e.macroscopic ? "1" : "0") : "") << ',' << repair_text(e.kind, e.repair);
-  return o.str();
+  row[C::macroscopic] = t1 ? (e.macroscopic ? "1" : "0") : "";
+  row[C::repair] = repair_text(e.kind, e.repair);
+  return row.text();
+}
+
+// The rows of structure.csv for time-series row `row` at `when`: one per side number.
+void append_structure_rows(std::vector<std::string>& out, const Structure& s, size_t index,
+                           const SeriesRow& when) {
+  using C = StructureCsv;
+  for (const SideClass& c : s.classes) {
+    CsvRow row(C::schema());
+    row[C::row] = std::to_string(index);
+    row[C::step] = std::to_string(when.step);
+    row[C::t_tilde] = csv_number(when.t_tilde);
+    row[C::n] = std::to_string(c.n);
+    row[C::count] = std::to_string(c.count);
+    row[C::p] = csv_number(c.p);
+    row[C::area_ratio] = csv_number(c.area_ratio);
+    row[C::aboav_m] = csv_number(c.aboav_m);
+    row[C::dtheta] = csv_number(c.dtheta);
+    row[C::dadt] = csv_number(c.dadt);
+    row[C::dndt] = csv_number(c.dndt);
+    row[C::dndt_von_neumann] = csv_number(c.dndt_von_neumann);
+    row[C::dndt_angle] = csv_number(c.dndt_angle);
+    row[C::below_ell] = std::to_string(c.below_ell);
+    row[C::ell2] = csv_number(s.ell2);
+    out.push_back(row.text());
+  }
+}
+
+// A table of a run directory, written whole: the header and every line.
+void write_table(const fs::path& file, const CsvSchema& schema, const std::vector<std::string>& lines) {
+  std::string text = schema.header() + "\n";
+  for (const std::string& line : lines) text += line + "\n";
+  write_text_atomically(file.string(), text);
 }
 
 // Run state in a checkpoint's parameters (exact: integers, and %.17g for the wall time).
@@ -119,10 +154,10 @@ void for_each_state_field(State& s, F&& f) {
 
 void put_state(std::map<std::string, std::string>& m, const RunState& s, bool finished) {
   for_each_state_field(s, [&](const std::string& key, int64_t v) { m[key] = std::to_string(v); });
-  m["run.wall_s"] = num(s.wall_s);
-  m["run.cpu_s"] = num(s.cpu_s);
-  m["run.t"] = num(s.t);
-  m["run.dt"] = num(s.dt);
+  m["run.wall_s"] = csv_number(s.wall_s);
+  m["run.cpu_s"] = csv_number(s.cpu_s);
+  m["run.t"] = csv_number(s.t);
+  m["run.dt"] = csv_number(s.dt);
   m["run.finished"] = finished ? "1" : "0";
 }
 
@@ -181,8 +216,8 @@ class DirectoryObserver : public RunObserver {
         structure_(std::move(structure)), model_(model), progress_(show_progress) {
     // The event log is appended to (it can hold ~1e5 rows); a resumed run first cut it back
     // to the rows its checkpoint counted (done by the caller), a new run starts it.
-    const fs::path log = dir_ / "events.csv";
-    if (!fs::exists(log)) write_text_atomically(log.string(), std::string(kEventHeader) + "\n");
+    const fs::path log = dir_ / run_file::kEvents;
+    if (!fs::exists(log)) write_table(log, EventsCsv::schema(), {});
     errno = 0;
     events_.open(log, std::ios::app);
     if (!events_) throw_write_error(log.string(), errno, "open");
@@ -193,55 +228,37 @@ class DirectoryObserver : public RunObserver {
 
   void row(const SeriesRow& r) override {
     flush_events();
-    rows_.push_back(csv_row(r));
-    std::string text = series_header() + "\n";
-    for (const std::string& line : rows_) text += line + "\n";
-    write_text_atomically((dir_ / "timeseries.csv").string(), text);
+    rows_.push_back(series_row(r));
+    write_table(dir_ / run_file::kSeries, SeriesCsv::schema(), rows_);
     last_row_ = r;
   }
   void row_state(const Froth& f, const Rates& rates) override {
     const RateView view{rates.vx.data(), rates.vy.data(), rates.dkappa.data(), rates.dgas.data()};
     const Structure s = measure_structure(f, view, model_.sigma, model_.D, model_.rc);
-    const std::string head = std::to_string(rows_.size() - 1) + ',' + std::to_string(last_row_.step) +
-                             ',' + num(last_row_.t_tilde) + ',';
-    for (const SideClass& c : s.classes) {
-      std::ostringstream o;
-      o << head << c.n << ',' << c.count << ',' << num(c.p) << ',' << num(c.area_ratio) << ','
-        << num(c.aboav_m) << ',' << num(c.dtheta) << ',' << num(c.dadt) << ',' << num(c.dndt)
-        << ',' << num(c.dndt_von_neumann) << ',' << num(c.dndt_angle) << ',' << c.below_ell
-        << ',' << num(s.ell2);
-      structure_.push_back(o.str());
-    }
-    std::string text = std::string(kStructureHeader) + "\n";
-    for (const std::string& line : structure_) text += line + "\n";
-    write_text_atomically((dir_ / "structure.csv").string(), text);
+    append_structure_rows(structure_, s, rows_.size() - 1, last_row_);
+    write_table(dir_ / run_file::kStructure, StructureCsv::schema(), structure_);
   }
   void snapshot(const Froth& f, int64_t index) override {
     Froth g = f;
     g.meta.insert(meta_.begin(), meta_.end());
-    if (index < 0) {
-      write_snapshot(g, (dir_ / "final.h5").string());
-    } else {
-      char name[32];
-      std::snprintf(name, sizeof name, "s%04lld.h5", static_cast<long long>(index));
-      write_snapshot(g, (dir_ / "snapshots" / name).string());
-    }
+    write_snapshot(g, (index < 0 ? dir_ / run_file::kFinal
+                                 : dir_ / run_file::kSnapshots / snapshot_name(index)).string());
   }
   void checkpoint(const Froth& f, const RunState& s) override {
     // The log holds at least the events the checkpoint counts, on disk, before the checkpoint
     // says so (a resume cuts the log back to that count, and refuses a shorter one).
     flush_events();
-    sync_file((dir_ / "events.csv").string());
+    sync_file((dir_ / run_file::kEvents).string());
     Froth g = f;
     g.meta.insert(meta_.begin(), meta_.end());
     put_state(g.meta, s, finished_next_);
-    write_snapshot(g, (dir_ / "checkpoint.h5").string(), /*verify=*/true);
+    write_snapshot(g, (dir_ / run_file::kCheckpoint).string(), /*verify=*/true);
   }
   void failure(const Froth& f, const std::string& message) override {
     Froth g = f;
     g.meta.insert(meta_.begin(), meta_.end());
     g.meta["failure"] = message;
-    write_snapshot(g, (dir_ / "failure.h5").string());
+    write_snapshot(g, (dir_ / run_file::kFailure).string());
   }
   void progress(const SeriesRow& r, double rate, double eta) override {
     if (!progress_) return;
@@ -268,7 +285,7 @@ class DirectoryObserver : public RunObserver {
   void flush_events() {
     errno = 0;
     events_.flush();
-    if (!events_) throw_write_error((dir_ / "events.csv").string(), errno);
+    if (!events_) throw_write_error((dir_ / run_file::kEvents).string(), errno);
   }
 
   fs::path dir_;
@@ -310,14 +327,14 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
   std::ostringstream o;
   o << "{\n  \"status\": \"" << status << "\",\n  \"reason\": \"" << reason << "\",\n"
     << "  \"resumed\": " << (resumed ? "true" : "false") << ",\n"
-    << "  \"step\": " << r.step << ",\n  \"t\": " << num(r.last.t) << ",\n"
-    << "  \"t_tilde\": " << num(r.last.t_tilde) << ",\n  \"bubbles\": " << r.last.bubbles << ",\n"
-    << "  \"mean_area\": " << num(r.last.mean_area) << ",\n"
-    << "  \"energy_ratio\": " << num(r.last.energy_ratio) << ",\n  \"mu2\": " << num(r.last.mu2)
-    << ",\n  \"gas_total\": " << num(r.last.gas_total) << ",\n"
-    << "  \"area_error\": " << num(r.last.area_error) << ",\n"
-    << "  \"wall_s\": " << num(r.last.wall_s) << ",\n"
-    << "  \"cpu_s\": " << num(r.cpu_s) << ",\n";
+    << "  \"step\": " << r.step << ",\n  \"t\": " << csv_number(r.last.t) << ",\n"
+    << "  \"t_tilde\": " << csv_number(r.last.t_tilde) << ",\n  \"bubbles\": " << r.last.bubbles << ",\n"
+    << "  \"mean_area\": " << csv_number(r.last.mean_area) << ",\n"
+    << "  \"energy_ratio\": " << csv_number(r.last.energy_ratio) << ",\n  \"mu2\": " << csv_number(r.last.mu2)
+    << ",\n  \"gas_total\": " << csv_number(r.last.gas_total) << ",\n"
+    << "  \"area_error\": " << csv_number(r.last.area_error) << ",\n"
+    << "  \"wall_s\": " << csv_number(r.last.wall_s) << ",\n"
+    << "  \"cpu_s\": " << csv_number(r.cpu_s) << ",\n";
   for (size_t i = 0; i < kCounters; ++i)
     o << "  \"" << kCounterNames[i] << "\": " << r.last.counts.n[i] << ",\n";
   o << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"after_processes\": "
@@ -326,11 +343,11 @@ void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, 
     << ", \"steps_taken_back\": " << r.contact_travel_taken_back << "},\n";
   o << "  \"stage_seconds\": {";
   for (int i = 0; i < RunResult::kStages; ++i)
-    o << (i ? ", " : "") << '"' << kStageNames[i] << "\": " << num(r.stage_seconds[i]);
+    o << (i ? ", " : "") << '"' << kStageNames[i] << "\": " << csv_number(r.stage_seconds[i]);
   o << "},\n"
-    << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << num(scene.run.dt)
+    << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << csv_number(scene.run.dt)
     << "\n}\n";
-  write_text_atomically((dir / "summary.json").string(), o.str());
+  write_text_atomically((dir / run_file::kSummary).string(), o.str());
 }
 
 int status_of(RunEnd e) {
@@ -341,29 +358,24 @@ int status_of(RunEnd e) {
   }
 }
 
+// The first `keep` lines of a table of the run directory; InputError if it has fewer.
+std::vector<std::string> first_lines(const fs::path& file, const CsvSchema& schema, const std::string& what,
+                                     int64_t keep, const char* fewer) {
+  std::vector<std::string> lines = read_lines(file, schema, what, /*required=*/true);
+  if (static_cast<int64_t>(lines.size()) < keep) throw InputError(file.string() + ": " + fewer);
+  lines.resize(static_cast<size_t>(keep));
+  return lines;
+}
+
 std::vector<std::string> read_rows(const fs::path& csv, int64_t keep) {
-  std::ifstream in(csv);
-  if (!in) throw InputError(csv.string() + ": cannot read the time series");
-  std::string line;
-  std::getline(in, line);
-  if (line != series_header()) throw InputError(csv.string() + ": not a froth time series");
-  std::vector<std::string> rows;
-  while (static_cast<int64_t>(rows.size()) < keep && std::getline(in, line)) rows.push_back(line);
-  if (static_cast<int64_t>(rows.size()) < keep)
-    throw InputError(csv.string() + ": has fewer rows than the checkpoint expects");
-  return rows;
+  return first_lines(csv, SeriesCsv::schema(), "time series", keep, "has fewer rows than the checkpoint expects");
 }
 
 // The structure lines of the first `keep` rows of the time series. A run directory made
 // before structure.csv existed has none: the file starts at the resumed rows.
 std::vector<std::string> read_structure(const fs::path& csv, int64_t keep) {
   std::vector<std::string> lines;
-  std::ifstream in(csv);
-  if (!in) return lines;
-  std::string line;
-  std::getline(in, line);
-  if (line != kStructureHeader) throw InputError(csv.string() + ": not a froth structure table");
-  while (std::getline(in, line)) {
+  for (const std::string& line : read_lines(csv, StructureCsv::schema(), "structure table", false)) {
     int64_t row = -1;
     const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), row);
     if (ec != std::errc() || end == line.data() + line.size() || *end != ',' || row < 0)
@@ -376,20 +388,8 @@ std::vector<std::string> read_structure(const fs::path& csv, int64_t keep) {
 
 // Keeps the header and the first `keep` rows of the event log (atomically).
 void truncate_events(const fs::path& log, int64_t keep) {
-  std::ifstream in(log);
-  if (!in) throw InputError(log.string() + ": cannot read the event log");
-  std::string line, text;
-  std::getline(in, line);
-  if (line != kEventHeader) throw InputError(log.string() + ": not a froth event log");
-  text = line + "\n";
-  int64_t n = 0;
-  while (n < keep && std::getline(in, line)) {
-    text += line + "\n";
-    ++n;
-  }
-  if (n < keep) throw InputError(log.string() + ": has fewer events than the checkpoint counts");
-  in.close();
-  write_text_atomically(log.string(), text);
+  write_table(log, EventsCsv::schema(),
+              first_lines(log, EventsCsv::schema(), "event log", keep, "has fewer events than the checkpoint counts"));
 }
 
 int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
@@ -423,13 +423,13 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
   write_summary(dir, r, scene, resumed);
   if (r.end == RunEnd::Failed) {
     std::cerr << "froth run: " << dir.string() << ": stopped at " << r.reason << '\n'
-              << "  the froth it stopped on: " << (dir / "failure.h5").string() << '\n';
+              << "  the froth it stopped on: " << (dir / run_file::kFailure).string() << '\n';
   } else {
     std::cout << dir.string() << ": " << r.reason << " at step " << r.step << " (t~ = "
               << r.last.t_tilde << ", " << r.last.bubbles << " bubbles, " << r.last.wall_s
               << " s wall)\n";
   }
-  if ((r.end == RunEnd::Interrupted || r.end == RunEnd::WallBudget) && fs::exists(dir / "checkpoint.h5"))
+  if ((r.end == RunEnd::Interrupted || r.end == RunEnd::WallBudget) && fs::exists(dir / run_file::kCheckpoint))
     std::cout << "  resume with: froth run --resume " << dir.string() << '\n';
   else if (r.end == RunEnd::Interrupted)
     std::cout << "  no checkpoint was written yet: start the run again\n";
@@ -469,31 +469,31 @@ int cmd_run(const std::vector<std::string>& args) {
   if (!resume.empty()) {
     if (!scene_file.empty()) throw InputError("give either a scene or --resume RUNDIR, not both");
     const fs::path dir(resume);
-    if (!fs::exists(dir / "checkpoint.h5") || !fs::exists(dir / "scene.ini"))
+    if (!fs::exists(dir / run_file::kCheckpoint) || !fs::exists(dir / run_file::kScene))
       throw InputError(resume + ": not a run directory with a checkpoint (checkpoint.h5, scene.ini)");
     const RunLock lock(dir);
-    Scene scene = load_scene((dir / "scene.ini").string(), sets, /*check_input=*/false);
-    Froth f = read_snapshot((dir / "checkpoint.h5").string());
+    Scene scene = load_scene((dir / run_file::kScene).string(), sets, /*check_input=*/false);
+    Froth f = read_snapshot((dir / run_file::kCheckpoint).string());
     bool finished = false;
-    RunState state = get_state(f.meta, (dir / "checkpoint.h5").string(), finished);
+    RunState state = get_state(f.meta, (dir / run_file::kCheckpoint).string(), finished);
     // The checkpoint is an input froth like any other: the run never goes on from a damaged
     // one (nothing in the directory has changed yet).
     {
       const ValidationReport v = validate(f);
       if (!v.valid())
-        throw InputError((dir / "checkpoint.h5").string() + ": damaged checkpoint, the froth is not valid: " +
+        throw InputError((dir / run_file::kCheckpoint).string() + ": damaged checkpoint, the froth is not valid: " +
                          v.problems.front().message + " (run froth validate on it)");
     }
     if (finished && sets.empty()) {
       std::cout << resume << ": the run has finished already (use --set to extend it)\n";
       return kOk;
     }
-    std::vector<std::string> rows = read_rows(dir / "timeseries.csv", state.rows);
-    std::vector<std::string> structure = read_structure(dir / "structure.csv", state.rows);
-    truncate_events(dir / "events.csv", state.events);
+    std::vector<std::string> rows = read_rows(dir / run_file::kSeries, state.rows);
+    std::vector<std::string> structure = read_structure(dir / run_file::kStructure, state.rows);
+    truncate_events(dir / run_file::kEvents, state.events);
     for (auto it = f.meta.begin(); it != f.meta.end();)
       it = (it->first.rfind("run.", 0) == 0 || it->first.rfind("scene.", 0) == 0) ? f.meta.erase(it) : std::next(it);
-    if (!sets.empty()) write_text_atomically((dir / "scene.ini").string(), resolved_ini(scene));
+    if (!sets.empty()) write_text_atomically((dir / run_file::kScene).string(), resolved_ini(scene));
     return execute(dir, scene, f, state, std::move(rows), std::move(structure), true);
   }
 
@@ -514,15 +514,13 @@ int cmd_run(const std::vector<std::string>& args) {
   fs::create_directories(dir);
   const RunLock lock(dir);
   if (force && fs::exists(dir)) {
-    for (const char* name : {"scene.ini", "initial.h5", "timeseries.csv", "events.csv", "structure.csv",
-                             "checkpoint.h5", "final.h5", "failure.h5", "summary.json"})
-      fs::remove(dir / name);
-    fs::remove_all(dir / "snapshots");
+    for (const char* name : run_file::kAll) fs::remove(dir / name);
+    fs::remove_all(dir / run_file::kSnapshots);
   }
-  fs::create_directories(dir / "snapshots");
-  write_text_atomically((dir / "scene.ini").string(), resolved_ini(scene));
+  fs::create_directories(dir / run_file::kSnapshots);
+  write_text_atomically((dir / run_file::kScene).string(), resolved_ini(scene));
   f.time = 0.0;
-  write_snapshot(f, (dir / "initial.h5").string());
+  write_snapshot(f, (dir / run_file::kInitial).string());
   RunState state;
   return execute(dir, scene, f, state, {}, {}, false);
 }

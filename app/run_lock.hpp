@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <string>
 
+#include "app/run_dir.hpp"
 #include "geometry/errors.hpp"
 
 namespace froth::cli {
@@ -20,7 +21,7 @@ namespace froth::cli {
 class RunLock {
  public:
   explicit RunLock(const std::filesystem::path& dir, const char* what = "froth run") {
-    const std::string path = (dir / ".lock").string();
+    const std::string path = (dir / run_file::kLock).string();
     fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw InputError("cannot create " + path + ": " + std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {

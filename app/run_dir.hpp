@@ -1,0 +1,119 @@
+// What a run directory (froth run) and an ensemble directory (froth ensemble) hold: the file
+// names and the columns of the CSV tables, declared once for the commands that write them and
+// the commands that read them back (run --resume, ensemble, analyze, bench).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dynamics/run/counters.hpp"
+
+namespace froth::cli {
+
+// The files of a run directory (DESIGN.md "Outputs"; app/cmd_run.cpp says what each holds).
+namespace run_file {
+inline constexpr const char* kScene = "scene.ini";
+inline constexpr const char* kInitial = "initial.h5";
+inline constexpr const char* kSeries = "timeseries.csv";
+inline constexpr const char* kStructure = "structure.csv";
+inline constexpr const char* kEvents = "events.csv";
+inline constexpr const char* kSnapshots = "snapshots";
+inline constexpr const char* kCheckpoint = "checkpoint.h5";
+inline constexpr const char* kFinal = "final.h5";
+inline constexpr const char* kFailure = "failure.h5";
+inline constexpr const char* kSummary = "summary.json";
+inline constexpr const char* kLock = ".lock";  // also of an ensemble directory (run_lock.hpp)
+// Every file froth run writes at the top of a run directory (what --force replaces).
+inline constexpr const char* kAll[] = {kScene, kInitial,  kSeries,   kEvents, kStructure,
+                                       kCheckpoint, kFinal, kFailure, kSummary};
+}  // namespace run_file
+
+// The snapshot at output.snapshot_t_tilde[index]: snapshots/s0000.h5, ...
+std::string snapshot_name(int64_t index);
+
+// An ensemble directory: its record, the scene of every sample (run_file::kScene) and one run
+// directory per sample, sample_NNN, with the sample's output in sample_NNN.log.
+inline constexpr const char* kEnsembleRecord = "ensemble.json";
+inline constexpr const char* kSamplePrefix = "sample_";
+std::string sample_name(int64_t k);
+std::string sample_log(int64_t k);
+
+// The columns of a CSV table, in the order its writer writes them; a reader finds a column by
+// its name (older files may lack later columns) or checks the whole header (a resumed run
+// appends to its own tables).
+struct CsvSchema {
+  std::vector<std::string> columns;
+  std::string header() const;  // the first line of the file, without its newline
+};
+
+// timeseries.csv: one row per output time, the state of the froth, then the event counters
+// (counters.hpp), one column each from SeriesCsv::kCounters on.
+struct SeriesCsv {
+  enum Column : size_t { step, t, t_tilde, bubbles, mean_area, energy_ratio, mu2, gas_total,
+                         area_error, max_speed, wall_s, kCounters };
+  static const CsvSchema& schema();
+};
+
+// events.csv: one row per topological process, in the order they happened.
+struct EventsCsv {
+  enum Column : size_t { step, t, t_tilde, kind, sides, sides_at_ell, bubbles, areas,
+                         macroscopic, repair, kColumns };
+  static const CsvSchema& schema();
+};
+
+// structure.csv: at every row of the time series (its index `row`), one row per side number
+// (analysis/structure.hpp).
+struct StructureCsv {
+  enum Column : size_t { row, step, t_tilde, n, count, p, area_ratio, aboav_m, dtheta, dadt,
+                         dndt, dndt_von_neumann, dndt_angle, below_ell, ell2, kColumns };
+  static const CsvSchema& schema();
+};
+
+// A number in a table of a run directory: %.17g, exact.
+std::string csv_number(double v);
+
+// One row of a table being written: cell c set by name, the cells joined in schema order.
+class CsvRow {
+ public:
+  explicit CsvRow(const CsvSchema& schema) : cells_(schema.columns.size()) {}
+  std::string& operator[](size_t column) { return cells_.at(column); }
+  std::string text() const;
+
+ private:
+  std::vector<std::string> cells_;
+};
+
+// A table read back whole: its header and its rows, split into cells.
+struct CsvTable {
+  std::filesystem::path file;
+  std::vector<std::string> header;  // empty: the file does not exist
+  std::vector<std::vector<std::string>> rows;
+
+  // Reads file; a missing file is an InputError if required, else an empty table.
+  static CsvTable read(const std::filesystem::path& file, bool required);
+  // Where column `column` of `schema` is in this file; InputError if it is not.
+  size_t find(const CsvSchema& schema, size_t column) const;
+  // Cell `at` (from find) of row r as a number; InputError for a short row or text.
+  double number(size_t r, size_t at) const;
+};
+
+// The lines of a table after its header, the header checked against `schema`: InputError
+// "FILE: not a froth WHAT" ("time series", ...) if it differs, "FILE: cannot read the WHAT" if
+// the file cannot be read and is required (else no lines).
+std::vector<std::string> read_lines(const std::filesystem::path& file, const CsvSchema& schema,
+                                    const std::string& what, bool required);
+
+// The whole file (empty if it cannot be read).
+std::string read_text(const std::filesystem::path& p);
+
+// "finished", "failed", "interrupted", ... from a run directory's summary.json; "" if none.
+std::string run_status(const std::filesystem::path& dir);
+
+// The number after "key": in a run directory's summary.json (its top level: the keys froth run
+// writes there are distinct); NaN if there is none.
+double summary_number(const std::filesystem::path& dir, const std::string& key);
+
+}  // namespace froth::cli
