@@ -17,6 +17,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -25,6 +26,7 @@
 #include "analysis/scaling.hpp"
 #include "app/cli.hpp"
 #include "app/run_dir.hpp"
+#include "app/scene.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
 
@@ -32,23 +34,6 @@ namespace froth::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// section.key -> value of a run's resolved scene.ini (empty if there is none).
-std::map<std::string, std::string> scene_values(const fs::path& file) {
-  std::map<std::string, std::string> m;
-  std::ifstream in(file);
-  std::string line, section;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') {
-      section = line.substr(1, line.find(']') - 1);
-      continue;
-    }
-    const size_t eq = line.find(" = ");
-    if (eq != std::string::npos) m[section + "." + line.substr(0, eq)] = line.substr(eq + 3);
-  }
-  return m;
-}
 
 Sample read_sample(const fs::path& dir) {
   Sample s;
@@ -178,12 +163,12 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!vm.count("from")) from = to / 10.0;
   if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
   const ScalingValues v = scaling_values(samples, from, to);
-  // The model of the first sample (the figures scale the angle deviations by gamma / D).
-  const std::map<std::string, std::string> model = scene_values(fs::path(samples.front().name) / run_file::kScene);
-  auto model_value = [&](const char* key) {
-    const auto it = model.find(key);
-    return it == model.end() ? std::string("null") : it->second;
-  };
+  // The model of the first sample (the figures scale the angle deviations by gamma / D); null
+  // where it has no scene.
+  const fs::path scene_file = fs::path(samples.front().name) / run_file::kScene;
+  std::optional<ModelParams> model;
+  if (fs::exists(scene_file)) model = load_scene(scene_file.string(), {}, /*check_input=*/false).model;
+  auto model_value = [&](double ModelParams::*m) { return model ? num((*model).*m) : std::string("null"); };
   const std::vector<Bin> bins = binned_series(samples, per_decade);
 
   const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
@@ -191,9 +176,9 @@ int cmd_analyze(const std::vector<std::string>& args) {
   std::ostringstream j;
   j << "{\n  \"window\": {\"from\": " << num(from) << ", \"to\": " << num(to) << "},\n"
     << "  \"samples\": " << v.samples << ",\n"
-    << "  \"model\": {\"sigma\": " << model_value("model.sigma") << ", \"gamma\": "
-    << model_value("model.gamma") << ", \"D\": " << model_value("model.D") << ", \"rc\": "
-    << model_value("model.rc") << "},\n"
+    << "  \"model\": {\"sigma\": " << model_value(&ModelParams::sigma) << ", \"gamma\": "
+    << model_value(&ModelParams::gamma) << ", \"D\": " << model_value(&ModelParams::D) << ", \"rc\": "
+    << model_value(&ModelParams::rc) << "},\n"
     << "  \"growth_amplitude\": " << json(v.growth_amplitude) << ",\n"
     << "  \"energy_ratio\": " << json(v.energy_ratio) << ",\n"
     << "  \"mu2\": " << json(v.mu2) << ",\n"
