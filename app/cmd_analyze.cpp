@@ -25,6 +25,7 @@
 
 #include "analysis/scaling.hpp"
 #include "app/cli.hpp"
+#include "app/json.hpp"
 #include "app/run_dir.hpp"
 #include "app/scene.hpp"
 #include "geometry/errors.hpp"
@@ -84,7 +85,7 @@ std::vector<fs::path> run_dirs(const fs::path& p) {
     std::vector<fs::path> out;
     for (const auto& entry : fs::directory_iterator(p))
       if (entry.is_directory() && entry.path().filename().string().rfind(kSamplePrefix, 0) == 0 &&
-          run_status(entry.path()) == "finished")
+          run_status(entry.path()) == kFinished)
         out.push_back(entry.path());
     std::sort(out.begin(), out.end());
     if (out.empty()) throw InputError(p.string() + ": an ensemble with no finished sample yet");
@@ -102,19 +103,35 @@ std::string num(double v) {
   return buf;
 }
 
-std::string json(const Estimate& e) {
-  return "{\"value\": " + num(e.value) + ", \"error\": " + num(e.error) + ", \"samples\": " +
-         std::to_string(e.samples) + "}";
+Json estimate_json(const Estimate& e) { return {{"value", e.value}, {"error", e.error}, {"samples", e.samples}}; }
+
+Json estimate_json(const std::map<int, Estimate>& m) {
+  Json j = Json::object();
+  for (const auto& [n, e] : m) j[std::to_string(n)] = estimate_json(e);
+  return j;
 }
 
-std::string json(const std::map<int, Estimate>& m) {
-  std::string s = "{";
-  bool first = true;
-  for (const auto& [n, e] : m) {
-    s += std::string(first ? "" : ", ") + "\"" + std::to_string(n) + "\": " + json(e);
-    first = false;
-  }
-  return s + "}";
+// OUT/analysis.json: the window, the samples, the model of the first sample (null where it has
+// no scene) and every scaling value as {value, error, samples}; null for what is not finite.
+Json analysis_json(const ScalingValues& v, double from, double to, const std::optional<ModelParams>& model) {
+  auto param = [&](double ModelParams::*m) { return model ? (*model).*m : NAN; };
+  return {{"window", {{"from", from}, {"to", to}}},
+          {"samples", v.samples},
+          {"model", {{"sigma", param(&ModelParams::sigma)}, {"gamma", param(&ModelParams::gamma)},
+                     {"D", param(&ModelParams::D)}, {"rc", param(&ModelParams::rc)}}},
+          {"growth_amplitude", estimate_json(v.growth_amplitude)},
+          {"energy_ratio", estimate_json(v.energy_ratio)},
+          {"mu2", estimate_json(v.mu2)},
+          {"p", estimate_json(v.p)},
+          {"dtheta", estimate_json(v.dtheta)},
+          {"dtheta_scaled", estimate_json(v.dtheta_scaled)},
+          {"dtheta5_exponent", estimate_json(v.dtheta5_exponent)},
+          {"aboav_a", estimate_json(v.aboav_a)},
+          {"lewis_slope", estimate_json(v.lewis_slope)},
+          {"t2_fraction", estimate_json(v.t2_fraction)},
+          {"t1_t2_ratio", estimate_json(v.t1_t2_ratio)},
+          {"events", {{"t1_macro", v.t1_macro}, {"t2", v.t2}}},
+          {"notes", v.notes}};
 }
 
 std::string csv_pair(const Estimate& e) { return num(e.value) + "," + num(e.error); }
@@ -168,37 +185,11 @@ int cmd_analyze(const std::vector<std::string>& args) {
   const fs::path scene_file = fs::path(samples.front().name) / run_file::kScene;
   std::optional<ModelParams> model;
   if (fs::exists(scene_file)) model = load_scene(scene_file.string(), {}, /*check_input=*/false).model;
-  auto model_value = [&](double ModelParams::*m) { return model ? num((*model).*m) : std::string("null"); };
   const std::vector<Bin> bins = binned_series(samples, per_decade);
 
   const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
   fs::create_directories(dir);
-  std::ostringstream j;
-  j << "{\n  \"window\": {\"from\": " << num(from) << ", \"to\": " << num(to) << "},\n"
-    << "  \"samples\": " << v.samples << ",\n"
-    << "  \"model\": {\"sigma\": " << model_value(&ModelParams::sigma) << ", \"gamma\": "
-    << model_value(&ModelParams::gamma) << ", \"D\": " << model_value(&ModelParams::D) << ", \"rc\": "
-    << model_value(&ModelParams::rc) << "},\n"
-    << "  \"growth_amplitude\": " << json(v.growth_amplitude) << ",\n"
-    << "  \"energy_ratio\": " << json(v.energy_ratio) << ",\n"
-    << "  \"mu2\": " << json(v.mu2) << ",\n"
-    << "  \"p\": " << json(v.p) << ",\n"
-    << "  \"dtheta\": " << json(v.dtheta) << ",\n"
-    << "  \"dtheta_scaled\": " << json(v.dtheta_scaled) << ",\n"
-    << "  \"dtheta5_exponent\": " << json(v.dtheta5_exponent) << ",\n"
-    << "  \"aboav_a\": " << json(v.aboav_a) << ",\n"
-    << "  \"lewis_slope\": " << json(v.lewis_slope) << ",\n"
-    << "  \"t2_fraction\": " << json(v.t2_fraction) << ",\n"
-    << "  \"t1_t2_ratio\": " << json(v.t1_t2_ratio) << ",\n"
-    << "  \"events\": {\"t1_macro\": " << v.t1_macro << ", \"t2\": " << v.t2 << "},\n"
-    << "  \"notes\": [";
-  for (size_t i = 0; i < v.notes.size(); ++i) {
-    std::string note;
-    for (char c : v.notes[i]) note += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-    j << (i ? ", " : "") << '"' << note << '"';
-  }
-  j << "]\n}\n";
-  write_text_atomically((dir / "analysis.json").string(), j.str());
+  write_json(dir / "analysis.json", analysis_json(v, from, to, model));
   std::ostringstream b;
   b << "t_lo,t_hi,samples,bubbles,bubbles_err,mean_area,mean_area_err,energy_ratio,energy_ratio_err,"
        "mu2,mu2_err,dtheta5,dtheta5_err,t2_3,t2_3_err,t2_4,t2_4_err,t2_5,t2_5_err,t1_t2_ratio,"

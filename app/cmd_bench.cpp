@@ -19,6 +19,8 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -244,20 +246,29 @@ EnsembleCase parse_case(const std::string& spec, const char* option) {
   return c;
 }
 
-// What is compared at the end of each sample: the four observables of the issue, then the
-// share of T2s that were three-sided bubbles, the macroscopic T1s (all four bubbles above
-// ell^2: the paper's R_T1) and all T1s (with those on bubbles below ell^2, a count that
-// depends on the resolution rc).
-constexpr int kObservables = 7;
-constexpr const char* kObservableNames[kObservables] = {"bubbles", "mean_area", "energy_ratio", "mu2",
-                                                        "t2_triangle_share", "t1_macro", "t1_total"};
-
-double sample_observable(const fs::path& sd, int i) {
-  if (i != 4) return summary_number(sd, kObservableNames[i]);
-  double t2 = 0.0;
-  for (const char* k : {"t2_3", "t2_4", "t2_5", "t2_other"}) t2 += summary_number(sd, k);
-  return t2 > 0.0 ? summary_number(sd, "t2_3") / t2 : NAN;
+// What is compared at the end of each sample (its summary.json): the four observables of the
+// issue, then the share of T2s that were three-sided bubbles, the macroscopic T1s (all four
+// bubbles above ell^2: the paper's R_T1) and all T1s (with those on bubbles below ell^2, a count
+// that depends on the resolution rc).
+struct Observable {
+  const char* name;
+  double (*of)(const RunSummary&);
+};
+double t2_triangle_share(const RunSummary& s) {
+  const double t2 = static_cast<double>(s.counts[Counter::T2_3] + s.counts[Counter::T2_4] +
+                                        s.counts[Counter::T2_5] + s.counts[Counter::T2Other]);
+  return t2 > 0.0 ? static_cast<double>(s.counts[Counter::T2_3]) / t2 : NAN;
 }
+const Observable kObservables[] = {
+    {"bubbles", [](const RunSummary& s) { return static_cast<double>(s.bubbles); }},
+    {"mean_area", [](const RunSummary& s) { return s.mean_area; }},
+    {"energy_ratio", [](const RunSummary& s) { return s.energy_ratio; }},
+    {"mu2", [](const RunSummary& s) { return s.mu2; }},
+    {"t2_triangle_share", t2_triangle_share},
+    {"t1_macro", [](const RunSummary& s) { return static_cast<double>(s.counts[Counter::T1Macro]); }},
+    {"t1_total", [](const RunSummary& s) { return static_cast<double>(s.counts[Counter::T1Total]); }},
+};
+constexpr size_t kObservableCount = std::size(kObservables);
 
 // The ensemble mean and its standard error (analysis/estimators.hpp) of the values that are
 // there: a sample that did not finish, or a share with no T2 in it, is NaN and left out.
@@ -321,22 +332,22 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
   const fs::path csv = dir / "ensemble.csv";
   std::ofstream table(csv.string() + ".tmp");
   table << "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio\n";
-  std::vector<std::vector<double>> ref(kObservables);
+  std::vector<std::vector<double>> ref(kObservableCount);
   std::printf("\n%-28s %8s %9s %7s", "case", "finished", "cpu_s", "speedup");
-  for (const char* n : kObservableNames) std::printf(" %9.9s", n);
+  for (const Observable& ob : kObservables) std::printf(" %9.9s", ob.name);
   std::printf("  (error / noise floor)\n");
   double ref_cpu = NAN;
   for (size_t ci = 0; ci < cases.size(); ++ci) {
     const EnsembleCase& c = cases[ci];
-    std::vector<std::vector<double>> x(kObservables, std::vector<double>(static_cast<size_t>(samples), NAN));
+    std::vector<std::vector<double>> x(kObservableCount, std::vector<double>(static_cast<size_t>(samples), NAN));
     std::vector<double> cpu;
     int finished = 0;
     for (int64_t k = 0; k < samples; ++k) {
-      const fs::path sd = dir / c.dir() / sample_name(k);
-      if (run_status(sd) != "finished") continue;
+      const std::optional<RunSummary> sum = read_summary(dir / c.dir() / sample_name(k));
+      if (!sum || sum->status != kFinished) continue;
       ++finished;
-      cpu.push_back(summary_number(sd, "cpu_s"));
-      for (int i = 0; i < kObservables; ++i) x[i][static_cast<size_t>(k)] = sample_observable(sd, i);
+      cpu.push_back(sum->cpu_s);
+      for (size_t i = 0; i < kObservableCount; ++i) x[i][static_cast<size_t>(k)] = kObservables[i].of(*sum);
     }
     if (ci == 0) ref = x;
     const Estimate cs = mean_error_of_finite(cpu);
@@ -344,7 +355,7 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
     std::printf("%-28s %5d/%-2lld %9.1f %7.2f", c.label().c_str(), finished, static_cast<long long>(samples), cs.value,
                 ref_cpu / cs.value);
     std::string outside;
-    for (int i = 0; i < kObservables; ++i) {
+    for (size_t i = 0; i < kObservableCount; ++i) {
       const Estimate m = mean_error_of_finite(x[i]);
       // Paired by seed: a seed that did not finish in either is NaN here and left out.
       std::vector<double> d(static_cast<size_t>(samples));
@@ -352,11 +363,11 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
       const Estimate e = mean_error_of_finite(d);
       const double floor = mean_error_of_finite(ref[i]).error;
       const double ratio = std::fabs(e.value) / floor;
-      if (!(ratio <= 1.0) && ci > 0 && finished == samples) outside += std::string(outside.empty() ? "" : ", ") + kObservableNames[i];
+      if (!(ratio <= 1.0) && ci > 0 && finished == samples) outside += std::string(outside.empty() ? "" : ", ") + kObservables[i].name;
       char line[512];
       std::snprintf(line, sizeof line, "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                     c.label().c_str(), c.method.c_str(), c.level.c_str(), c.setting.c_str(),
-                    static_cast<long long>(samples), finished, cs.value, cs.error, kObservableNames[i], m.value, m.error,
+                    static_cast<long long>(samples), finished, cs.value, cs.error, kObservables[i].name, m.value, m.error,
                     e.value, e.error, floor, ratio);
       table << line;
       std::printf(" %9.2f", ratio);

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "app/cli.hpp"
+#include "app/json.hpp"
 #include "app/run_dir.hpp"
 #include "app/run_lock.hpp"
 #include "app/scene.hpp"
@@ -64,9 +65,10 @@ uint64_t sample_seed(uint64_t base, int64_t k) {
   return z >> 11;
 }
 
+// The wall time of the finished run in dir (0 if its summary did not record it).
 double run_wall(const fs::path& dir) {
-  const double w = summary_number(dir, "wall_s");
-  return std::isnan(w) ? 0.0 : w;
+  const std::optional<RunSummary> s = read_summary(dir);
+  return s && !std::isnan(s->wall_s) ? s->wall_s : 0.0;
 }
 
 struct Child {
@@ -138,7 +140,7 @@ int emit_slurm(const fs::path& dir, int64_t samples, const SlurmOptions& so) {
   std::vector<int64_t> left;
   for (int64_t k = 0; k < samples; ++k) {
     const std::string st = run_status(dir / sample_name(k));
-    if (st != "finished" && st != "failed") left.push_back(k);
+    if (st != kFinished && st != kFailed) left.push_back(k);
   }
   const fs::path abs = fs::absolute(dir).lexically_normal();
   const fs::path script = abs / "ensemble.sbatch";
@@ -261,14 +263,13 @@ int cmd_ensemble(const std::vector<std::string>& args) {
   const uint64_t base = scene.generate.seed;
   if (!task) {
     write_text_atomically((dir / run_file::kScene).string(), resolved);
-    std::ostringstream j;
-    j << "{\n  \"scene\": \"scene.ini\",\n  \"base_seed\": " << base << ",\n  \"samples\": " << samples
-      << ",\n  \"seeds\": [";
-    for (int64_t k = 0; k < samples; ++k) j << (k ? ", " : "") << sample_seed(base, k);
-    j << "],\n  \"dirs\": [";
-    for (int64_t k = 0; k < samples; ++k) j << (k ? ", " : "") << '"' << sample_name(k) << '"';
-    j << "]\n}\n";
-    write_text_atomically((dir / kEnsembleRecord).string(), j.str());
+    Json seeds = Json::array(), dirs = Json::array();
+    for (int64_t k = 0; k < samples; ++k) {
+      seeds.push_back(sample_seed(base, k));
+      dirs.push_back(sample_name(k));
+    }
+    write_json(dir / kEnsembleRecord, {{"scene", run_file::kScene}, {"base_seed", base}, {"samples", samples},
+                                       {"seeds", seeds}, {"dirs", dirs}});
   }
   if (!emit.empty()) {
     SlurmOptions so{slurm_time, partition, mem.empty() ? "1G" : mem, scene.run.threads};
@@ -283,10 +284,10 @@ int cmd_ensemble(const std::vector<std::string>& args) {
   for (int64_t k = first; k < first + count; ++k) {
     const fs::path sd = dir / sample_name(k);
     const std::string st = run_status(sd);
-    if (st == "finished") {
+    if (st == kFinished) {
       ++done;
       walls.push_back(run_wall(sd));
-    } else if (st == "failed") {  // deterministic: running it again fails again
+    } else if (st == kFailed) {  // deterministic: running it again fails again
       ++failed;
       std::cerr << "froth ensemble: " << sample_name(k) << " failed before (see "
                 << (dir / sample_log(k)).string() << "); not run again\n";
@@ -355,7 +356,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       if (running[i].pid != pid) continue;
       const fs::path sd = dir / sample_name(running[i].sample);
       const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-      if (code == kOk && run_status(sd) == "finished") {
+      if (code == kOk && run_status(sd) == kFinished) {
         ++done;
         walls.push_back(run_wall(sd));
       } else if (code == kResumable || (!WIFEXITED(st) && stopping)) {

@@ -18,6 +18,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <cstdlib>
@@ -310,44 +311,35 @@ class RunningObserver : public DirectoryObserver {
   }
 };
 
-void write_summary(const fs::path& dir, const RunResult& r, const Scene& scene, bool resumed) {
-  const char* status = r.end == RunEnd::Finished      ? "finished"
-                       : r.end == RunEnd::Interrupted ? "interrupted"
-                       : r.end == RunEnd::WallBudget  ? "wall_budget"
-                                                      : "failed";
-  std::string reason;
-  for (char c : r.reason) {
-    if (c == '"' || c == '\\') reason += '\\';
-    if (c == '\n') {
-      reason += "\\n";
-      continue;
-    }
-    reason += c;
-  }
-  std::ostringstream o;
-  o << "{\n  \"status\": \"" << status << "\",\n  \"reason\": \"" << reason << "\",\n"
-    << "  \"resumed\": " << (resumed ? "true" : "false") << ",\n"
-    << "  \"step\": " << r.step << ",\n  \"t\": " << csv_number(r.last.t) << ",\n"
-    << "  \"t_tilde\": " << csv_number(r.last.t_tilde) << ",\n  \"bubbles\": " << r.last.bubbles << ",\n"
-    << "  \"mean_area\": " << csv_number(r.last.mean_area) << ",\n"
-    << "  \"energy_ratio\": " << csv_number(r.last.energy_ratio) << ",\n  \"mu2\": " << csv_number(r.last.mu2)
-    << ",\n  \"gas_total\": " << csv_number(r.last.gas_total) << ",\n"
-    << "  \"area_error\": " << csv_number(r.last.area_error) << ",\n"
-    << "  \"wall_s\": " << csv_number(r.last.wall_s) << ",\n"
-    << "  \"cpu_s\": " << csv_number(r.cpu_s) << ",\n";
-  for (size_t i = 0; i < kCounters; ++i)
-    o << "  \"" << kCounterNames[i] << "\": " << r.last.counts.n[i] << ",\n";
-  o << "  \"contact_checks\": {\"full\": " << r.contact_full_checks << ", \"after_processes\": "
-    << r.contact_local_checks << ", \"bubbles\": "
-    << r.contact_bubble_checks << ", \"exact_pairs\": " << r.contact_exact_tests
-    << ", \"steps_taken_back\": " << r.contact_travel_taken_back << "},\n";
-  o << "  \"stage_seconds\": {";
-  for (int i = 0; i < RunResult::kStages; ++i)
-    o << (i ? ", " : "") << '"' << kStageNames[i] << "\": " << csv_number(r.stage_seconds[i]);
-  o << "},\n"
-    << "  \"integrator\": \"" << scene.run.integrator << "\",\n  \"dt\": " << csv_number(scene.run.dt)
-    << "\n}\n";
-  write_text_atomically((dir / run_file::kSummary).string(), o.str());
+RunSummary summary_of(const RunResult& r, const Scene& scene, bool resumed) {
+  RunSummary s;
+  s.status = r.end == RunEnd::Finished      ? kFinished
+             : r.end == RunEnd::Interrupted ? kInterrupted
+             : r.end == RunEnd::WallBudget  ? kWallBudget
+                                            : kFailed;
+  s.reason = r.reason;
+  s.resumed = resumed;
+  s.step = r.step;
+  s.t = r.last.t;
+  s.t_tilde = r.last.t_tilde;
+  s.bubbles = r.last.bubbles;
+  s.mean_area = r.last.mean_area;
+  s.energy_ratio = r.last.energy_ratio;
+  s.mu2 = r.last.mu2;
+  s.gas_total = r.last.gas_total;
+  s.area_error = r.last.area_error;
+  s.wall_s = r.last.wall_s;
+  s.cpu_s = r.cpu_s;
+  s.counts = r.last.counts;
+  s.contact_full = r.contact_full_checks;
+  s.contact_after_processes = r.contact_local_checks;
+  s.contact_bubbles = r.contact_bubble_checks;
+  s.contact_exact_pairs = r.contact_exact_tests;
+  s.contact_steps_taken_back = r.contact_travel_taken_back;
+  std::copy(std::begin(r.stage_seconds), std::end(r.stage_seconds), s.stage_seconds.begin());
+  s.integrator = scene.run.integrator;
+  s.dt = scene.run.dt;
+  return s;
 }
 
 int status_of(RunEnd e) {
@@ -420,7 +412,7 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   obs.end_progress();
-  write_summary(dir, r, scene, resumed);
+  write_summary(dir, summary_of(r, scene, resumed));
   if (r.end == RunEnd::Failed) {
     std::cerr << "froth run: " << dir.string() << ": stopped at " << r.reason << '\n'
               << "  the froth it stopped on: " << (dir / run_file::kFailure).string() << '\n';

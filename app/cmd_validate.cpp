@@ -1,9 +1,7 @@
-#include <cstdio>
-#include <cmath>
 #include <iostream>
-#include <sstream>
 
 #include "app/cli.hpp"
+#include "app/json.hpp"
 #include "geometry/io/snapshot.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
@@ -11,30 +9,29 @@
 namespace froth::cli {
 namespace {
 
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
+// The froth as one JSON object: counts, box and time, the statistics of a valid froth (null
+// where an invalid one has none), and the problems validation found.
+Json report_json(const std::string& file, const Froth& f, const ValidationReport& r, const FrothStats& s) {
+  const bool sound = r.valid();
+  Json j = {{"file", file},  {"valid", sound}, {"bubbles", f.num_bubbles()}, {"vertices", f.num_vertices()},
+            {"films", f.num_films()}, {"time", f.time}, {"Lx", f.box.Lx}, {"Ly", f.box.Ly}};
+  if (sound) {
+    j["mean_sides"] = s.mean_sides;
+    j["mu2"] = s.mu2;
+    j["mean_area"] = s.mean_area;
+    j["area_cv"] = s.area_cv;
+    j["energy"] = s.energy;
+    j["energy_ratio"] = s.energy_ratio;
+    Json& p = j["p"] = Json::object();
+    for (const auto& [n, pn] : s.p) p[std::to_string(n)] = pn;
+  } else {
+    for (const char* key : {"mu2", "mean_area", "area_cv", "energy", "energy_ratio", "p"}) j[key] = nullptr;
   }
-  return o + "\"";
-}
-
-// A JSON number; JSON has no NaN or infinity, so a damaged file's non-finite value is null.
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+  j["problems_total"] = r.problems_total;
+  Json problems = Json::array();
+  for (const Problem& p : r.problems) problems.push_back({{"kind", p.kind}, {"message", p.message}, {"ids", p.ids}});
+  j["problems"] = problems;
+  return j;
 }
 
 }  // namespace
@@ -61,36 +58,7 @@ int cmd_validate(const std::vector<std::string>& args) {
   FrothStats s;
   if (sound) s = froth_stats(f);
   if (vm.count("json")) {
-    std::ostringstream j;
-    j << "{\"file\": " << json_string(file) << ", \"valid\": " << (sound ? "true" : "false")
-      << ", \"bubbles\": " << f.num_bubbles() << ", \"vertices\": " << f.num_vertices()
-      << ", \"films\": " << f.num_films() << ", \"time\": " << number(f.time)
-      << ", \"Lx\": " << number(f.box.Lx) << ", \"Ly\": " << number(f.box.Ly);
-    if (sound) {
-      j << ", \"mean_sides\": " << number(s.mean_sides) << ", \"mu2\": " << number(s.mu2)
-        << ", \"mean_area\": " << number(s.mean_area) << ", \"area_cv\": " << number(s.area_cv)
-        << ", \"energy\": " << number(s.energy) << ", \"energy_ratio\": " << number(s.energy_ratio)
-        << ", \"p\": {";
-      bool first = true;
-      for (const auto& [n, pn] : s.p) {
-        j << (first ? "" : ", ") << "\"" << n << "\": " << number(pn);
-        first = false;
-      }
-      j << "}";
-    } else {
-      j << ", \"mu2\": null, \"mean_area\": null, \"area_cv\": null, \"energy\": null, "
-           "\"energy_ratio\": null, \"p\": null";
-    }
-    j << ", \"problems_total\": " << r.problems_total << ", \"problems\": [";
-    for (size_t i = 0; i < r.problems.size(); ++i) {
-      const Problem& p = r.problems[i];
-      j << (i ? ", " : "") << "{\"kind\": " << json_string(p.kind)
-        << ", \"message\": " << json_string(p.message) << ", \"ids\": [";
-      for (size_t k = 0; k < p.ids.size(); ++k) j << (k ? ", " : "") << p.ids[k];
-      j << "]}";
-    }
-    j << "]}";
-    std::cout << j.str() << '\n';
+    std::cout << json_text(report_json(file, f, r, s), /*indent=*/-1) << '\n';
   } else {
     std::cout << file << ": " << (sound ? "valid" : "INVALID") << "\n"
               << "  bubbles " << f.num_bubbles() << ", vertices " << f.num_vertices() << ", films "

@@ -6,7 +6,10 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <utility>
+#include <variant>
 
+#include "app/json.hpp"
 #include "geometry/errors.hpp"
 
 namespace froth::cli {
@@ -140,23 +143,115 @@ std::string read_text(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-std::string run_status(const fs::path& dir) {
-  const std::string s = read_text(dir / run_file::kSummary);
-  const std::string key = "\"status\": \"";
-  const size_t a = s.find(key);
-  if (a == std::string::npos) return "";
-  const size_t b = s.find('"', a + key.size());
-  return b == std::string::npos ? "" : s.substr(a + key.size(), b - a - key.size());
+namespace {
+
+// The keys of summary.json, in the order it lists them, each with its member: the top-level
+// values before the event counters, the contact screen's counts (an object of their own), and
+// the top-level values after the stage times.
+using SummaryMember = std::variant<std::string RunSummary::*, bool RunSummary::*, int64_t RunSummary::*,
+                                   double RunSummary::*>;
+const std::pair<const char*, SummaryMember> kSummaryHead[] = {
+    {"status", &RunSummary::status},         {"reason", &RunSummary::reason},
+    {"resumed", &RunSummary::resumed},       {"step", &RunSummary::step},
+    {"t", &RunSummary::t},                   {"t_tilde", &RunSummary::t_tilde},
+    {"bubbles", &RunSummary::bubbles},       {"mean_area", &RunSummary::mean_area},
+    {"energy_ratio", &RunSummary::energy_ratio}, {"mu2", &RunSummary::mu2},
+    {"gas_total", &RunSummary::gas_total},   {"area_error", &RunSummary::area_error},
+    {"wall_s", &RunSummary::wall_s},         {"cpu_s", &RunSummary::cpu_s}};
+const std::pair<const char*, int64_t RunSummary::*> kContactChecks[] = {
+    {"full", &RunSummary::contact_full},
+    {"after_processes", &RunSummary::contact_after_processes},
+    {"bubbles", &RunSummary::contact_bubbles},
+    {"exact_pairs", &RunSummary::contact_exact_pairs},
+    {"steps_taken_back", &RunSummary::contact_steps_taken_back}};
+const std::pair<const char*, SummaryMember> kSummaryTail[] = {{"integrator", &RunSummary::integrator},
+                                                              {"dt", &RunSummary::dt}};
+constexpr const char* kContactKey = "contact_checks";
+constexpr const char* kStageKey = "stage_seconds";
+
+// A value of summary.json into its member; a key that is not there leaves the member as it is.
+struct ReadValue {
+  const Json& obj;
+  const char* key;
+  const fs::path& file;
+
+  const Json* value() const {
+    const auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+  void check(bool ok, const char* what) const {
+    if (!ok) throw InputError(file.string() + ": not a froth run summary (" + key + " is not " + what + ")");
+  }
+  void operator()(std::string& m) const {
+    if (const Json* v = value()) {
+      check(v->is_string(), "text");
+      m = v->get<std::string>();
+    }
+  }
+  void operator()(bool& m) const {
+    if (const Json* v = value()) {
+      check(v->is_boolean(), "true or false");
+      m = v->get<bool>();
+    }
+  }
+  void operator()(int64_t& m) const {
+    if (const Json* v = value()) {
+      check(v->is_number_integer(), "a whole number");
+      m = v->get<int64_t>();
+    }
+  }
+  // A number, or null: what a number that is not finite is written as.
+  void operator()(double& m) const {
+    if (const Json* v = value()) {
+      check(v->is_null() || v->is_number(), "a number");
+      m = v->is_null() ? NAN : v->get<double>();
+    }
+  }
+};
+
+const Json& object_at(const Json& parent, const char* key, const fs::path& file) {
+  static const Json empty = Json::object();
+  const auto it = parent.find(key);
+  if (it == parent.end()) return empty;
+  if (!it->is_object()) throw InputError(file.string() + ": not a froth run summary (" + key + " is not an object)");
+  return *it;
 }
 
-double summary_number(const fs::path& dir, const std::string& key) {
-  const std::string s = read_text(dir / run_file::kSummary);
-  const std::string k = "\"" + key + "\": ";
-  const size_t a = s.find(k);
-  if (a == std::string::npos) return NAN;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str() + a + k.size(), &end);
-  return end == s.c_str() + a + k.size() ? NAN : v;
+}  // namespace
+
+void write_summary(const fs::path& dir, const RunSummary& s) {
+  Json j = Json::object();
+  for (const auto& [key, member] : kSummaryHead) std::visit([&, k = key](auto m) { j[k] = s.*m; }, member);
+  for (size_t i = 0; i < kCounters; ++i) j[kCounterNames[i]] = s.counts.n[i];
+  Json contacts = Json::object(), stages = Json::object();
+  for (const auto& [key, member] : kContactChecks) contacts[key] = s.*member;
+  for (int i = 0; i < RunResult::kStages; ++i) stages[kStageNames[i]] = s.stage_seconds[static_cast<size_t>(i)];
+  j[kContactKey] = contacts;
+  j[kStageKey] = stages;
+  for (const auto& [key, member] : kSummaryTail) std::visit([&, k = key](auto m) { j[k] = s.*m; }, member);
+  write_json(dir / run_file::kSummary, j);
+}
+
+std::optional<RunSummary> read_summary(const fs::path& dir) {
+  const fs::path file = dir / run_file::kSummary;
+  if (!fs::exists(file)) return std::nullopt;
+  const Json j = read_json(file);
+  if (!j.is_object() || !j.contains("status"))
+    throw InputError(file.string() + ": not a froth run summary (no status)");
+  RunSummary s;
+  for (const auto& [key, member] : kSummaryHead) std::visit([&, k = key](auto m) { ReadValue{j, k, file}(s.*m); }, member);
+  for (size_t i = 0; i < kCounters; ++i) ReadValue{j, kCounterNames[i], file}(s.counts.n[i]);
+  const Json& contacts = object_at(j, kContactKey, file);
+  for (const auto& [key, member] : kContactChecks) ReadValue{contacts, key, file}(s.*member);
+  const Json& stages = object_at(j, kStageKey, file);
+  for (int i = 0; i < RunResult::kStages; ++i) ReadValue{stages, kStageNames[i], file}(s.stage_seconds[static_cast<size_t>(i)]);
+  for (const auto& [key, member] : kSummaryTail) std::visit([&, k = key](auto m) { ReadValue{j, k, file}(s.*m); }, member);
+  return s;
+}
+
+std::string run_status(const fs::path& dir) {
+  const std::optional<RunSummary> s = read_summary(dir);
+  return s ? s->status : "";
 }
 
 }  // namespace froth::cli

@@ -1,15 +1,19 @@
 // What a run directory (froth run) and an ensemble directory (froth ensemble) hold: the file
-// names and the columns of the CSV tables, declared once for the commands that write them and
+// names, the columns of the CSV tables and the keys of summary.json, declared once for the commands that write them and
 // the commands that read them back (run --resume, ensemble, analyze, bench).
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "dynamics/run/counters.hpp"
+#include "dynamics/run/run.hpp"
 
 namespace froth::cli {
 
@@ -109,11 +113,47 @@ std::vector<std::string> read_lines(const std::filesystem::path& file, const Csv
 // The whole file (empty if it cannot be read).
 std::string read_text(const std::filesystem::path& p);
 
-// "finished", "failed", "interrupted", ... from a run directory's summary.json; "" if none.
-std::string run_status(const std::filesystem::path& dir);
+// summary.json: how a run ended, written by froth run at the end of every invocation and read
+// back by ensemble, analyze and bench. A summary of an older froth may lack the keys that came
+// later: its numbers read as NaN, its counts as 0 (processes it did not know it did not do).
+struct RunSummary {
+  std::string status;  // kFinished, kInterrupted, kWallBudget or kFailed
+  std::string reason;  // what ended the run, for a person
+  bool resumed = false;  // this invocation went on from a checkpoint
+  int64_t step = 0;
+  double t = NAN, t_tilde = NAN;  // the state at the end (SeriesRow's)
+  int64_t bubbles = 0;
+  double mean_area = NAN, energy_ratio = NAN, mu2 = NAN, gas_total = NAN, area_error = NAN;
+  double wall_s = NAN, cpu_s = NAN;  // of the whole run: every invocation (cpu_s: every thread)
+  EventCounts counts;
+  // The contact screen's work in this invocation (RunResult::contact_*).
+  int64_t contact_full = 0, contact_after_processes = 0, contact_bubbles = 0, contact_exact_pairs = 0,
+          contact_steps_taken_back = 0;
+  std::array<double, RunResult::kStages> stage_seconds = nan_stages();  // by kStageNames
+  std::string integrator;
+  double dt = NAN;
 
-// The number after "key": in a run directory's summary.json (its top level: the keys froth run
-// writes there are distinct); NaN if there is none.
-double summary_number(const std::filesystem::path& dir, const std::string& key);
+  static constexpr std::array<double, RunResult::kStages> nan_stages() {
+    std::array<double, RunResult::kStages> a{};
+    for (double& x : a) x = NAN;
+    return a;
+  }
+};
+
+inline constexpr const char* kFinished = "finished";
+inline constexpr const char* kInterrupted = "interrupted";
+inline constexpr const char* kWallBudget = "wall_budget";
+inline constexpr const char* kFailed = "failed";
+
+// Writes DIR/summary.json atomically.
+void write_summary(const std::filesystem::path& dir, const RunSummary& s);
+
+// The summary of the run in dir; none if it has no summary.json (not begun, or not ended
+// yet). InputError naming the file if it is not a summary froth wrote: not JSON, no status, a
+// value of the wrong type.
+std::optional<RunSummary> read_summary(const std::filesystem::path& dir);
+
+// The status of the run in dir (read_summary), "" if it has no summary.
+std::string run_status(const std::filesystem::path& dir);
 
 }  // namespace froth::cli

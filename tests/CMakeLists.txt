@@ -5,8 +5,9 @@ add_executable(froth_tests
   dynamics/test_rates.cpp dynamics/test_film_pass.cpp dynamics/test_physics.cpp dynamics/test_topology.cpp dynamics/test_contact.cpp dynamics/test_determinism.cpp dynamics/test_golden.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
   app/test_run_cli.cpp app/test_run_dir.cpp)
 find_package(hwy REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(froth_tests PRIVATE froth_app froth_geometry froth_dynamics froth_analysis froth_warnings
-  hwy::hwy GTest::gtest_main CGAL::CGAL ${HDF5_C_LIBRARIES})
+  hwy::hwy GTest::gtest_main CGAL::CGAL nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
 target_include_directories(froth_tests PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(froth_tests PRIVATE
   FROTH_EXE="$<TARGET_FILE:froth>" FROTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

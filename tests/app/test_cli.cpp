@@ -4,9 +4,11 @@
 #include <hdf5.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "geometry/io/snapshot.hpp"
 #include "support.hpp"
@@ -57,10 +59,17 @@ TEST(Cli, GenerateValidateExport) {
   EXPECT_EQ(run("generate --bubbles 200 --seed 3 --lloyd 2 -o " + f, dir).status, 0);
   const Result v = run("validate " + f + " --json", dir);
   EXPECT_EQ(v.status, 0) << v.err;
-  for (const char* key : {"\"valid\": true", "\"bubbles\": 200", "\"vertices\": 400", "\"films\": 600",
-                          "\"mu2\":", "\"energy\":", "\"energy_ratio\":", "\"mean_area\":",
-                          "\"area_cv\":", "\"p\": {", "\"problems\": []"})
-    EXPECT_NE(v.out.find(key), std::string::npos) << key << " in " << v.out;
+  EXPECT_EQ(v.out.find('\n'), v.out.size() - 1) << "one line: " << v.out;
+  const nlohmann::json j = nlohmann::json::parse(v.out);
+  EXPECT_EQ(j.at("valid"), true);
+  EXPECT_EQ(j.at("bubbles"), 200);
+  EXPECT_EQ(j.at("vertices"), 400);
+  EXPECT_EQ(j.at("films"), 600);
+  for (const char* key : {"mu2", "energy", "energy_ratio", "mean_area", "area_cv"})
+    EXPECT_TRUE(j.at(key).is_number()) << key << " in " << v.out;
+  EXPECT_TRUE(j.at("p").is_object());
+  EXPECT_TRUE(j.at("p").contains("6"));
+  EXPECT_EQ(j.at("problems"), nlohmann::json::array());
   for (const char* fmt : {"svg", "vtp", "arr", "fe"}) {
     const std::string out = dir.file(std::string("f.") + fmt);
     EXPECT_EQ(run("export " + f + " --format " + fmt + " -o " + out, dir).status, 0) << fmt;
@@ -78,8 +87,14 @@ TEST(Cli, InvalidFrothExitsOneAndListsTheElements) {
   EXPECT_NE(r.out.find("film 42"), std::string::npos) << r.out;
   const Result j = run("validate --json " + dir.file("bad.h5"), dir);
   EXPECT_EQ(j.status, 1);
-  EXPECT_NE(j.out.find("\"valid\": false"), std::string::npos);
-  EXPECT_NE(j.out.find("beyond_semicircle"), std::string::npos);
+  const nlohmann::json report = nlohmann::json::parse(j.out);
+  EXPECT_EQ(report.at("valid"), false);
+  EXPECT_TRUE(report.at("mu2").is_null());
+  bool semicircle = false;
+  for (const auto& p : report.at("problems"))
+    semicircle = semicircle || (p.at("kind") == "beyond_semicircle" &&
+                                std::find(p.at("ids").begin(), p.at("ids").end(), 42) != p.at("ids").end());
+  EXPECT_TRUE(semicircle) << j.out;
 }
 
 TEST(Cli, BadInputsGiveStatusTwoAndAMessage) {
@@ -134,7 +149,7 @@ TEST(Cli, ValidateJsonStaysJsonForNonFiniteValues) {
   f.time = std::nan("");
   froth::write_snapshot(f, dir.file("t.h5"));
   const Result r = run("validate " + dir.file("t.h5") + " --json", dir);
-  EXPECT_NE(r.out.find("\"time\": null"), std::string::npos) << r.out;
+  EXPECT_TRUE(nlohmann::json::parse(r.out).at("time").is_null()) << r.out;
   for (const char* bad : {"nan", "inf"}) EXPECT_EQ(r.out.find(bad), std::string::npos) << r.out;
   EXPECT_EQ(r.out.front(), '{');
 }

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -473,11 +474,13 @@ TEST(Ensemble, RunsEverySampleWithItsOwnRecordedSeed) {
     const std::string cmd = std::string(FROTH_EXE) + " analyze --no-figures " + dir.file("ens") + " -o " +
                             dir.file("ana") + " > " + dir.file("a.txt") + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir.file("a.txt"));
-    const std::string a = slurp(dir.file("ana/analysis.json"));
-    for (const char* key : {"\"growth_amplitude\": {\"value\"", "\"energy_ratio\"", "\"mu2\"", "\"p\"",
-                            "\"t2_fraction\"", "\"t1_t2_ratio\"", "\"dtheta_scaled\"", "\"dtheta5_exponent\"",
-                            "\"aboav_a\"", "\"window\"", "\"samples\": 3"})
-      EXPECT_NE(a.find(key), std::string::npos) << key << " in " << a;
+    const nlohmann::json a = nlohmann::json::parse(slurp(dir.file("ana/analysis.json")));
+    for (const char* key : {"growth_amplitude", "energy_ratio", "mu2", "dtheta5_exponent", "aboav_a"})
+      for (const char* part : {"value", "error", "samples"}) EXPECT_TRUE(a.at(key).contains(part)) << key << " in " << a;
+    for (const char* key : {"p", "t2_fraction", "dtheta_scaled", "window"}) EXPECT_TRUE(a.at(key).is_object()) << key;
+    EXPECT_TRUE(a.contains("t1_t2_ratio"));
+    EXPECT_EQ(a.at("samples"), 3);
+    EXPECT_EQ(a.at("model").at("D"), 1.0);  // the scene's
     EXPECT_TRUE(fs::exists(dir.file("ana/bins.csv")));
     EXPECT_TRUE(fs::exists(dir.file("ana/classes.csv")));
     const std::string bad = std::string(FROTH_EXE) + " analyze " + dir.file("nothing") + " -o " +
@@ -661,7 +664,7 @@ TEST(Integrators, AdaptiveMatchesEulerAtSmallStepsThroughProcesses) {
   std::printf("largest event time difference %.3g\n", worst);
   const std::string summary = slurp(dir.file("adaptive/summary.json"));
   EXPECT_NE(summary.find("\"status\": \"finished\""), std::string::npos);
-  EXPECT_NE(summary.find("\"t_tilde\": 120,"), std::string::npos) << "the last step lands on the end time";
+  EXPECT_EQ(summary_value(summary, "t_tilde"), 120.0) << "the last step lands on the end time";
   const auto steps = [](const std::string& s) {
     const size_t k = s.find("\"step\": ");
     return std::stoll(s.substr(k + 8));
@@ -694,7 +697,7 @@ TEST(Integrators, MultirateMatchesEulerAtSmallStepsThroughProcesses) {
   std::printf("largest event time difference %.3g\n", worst);
   const std::string summary = slurp(dir.file("mr/summary.json"));
   EXPECT_NE(summary.find("\"status\": \"finished\""), std::string::npos);
-  EXPECT_NE(summary.find("\"t_tilde\": 120,"), std::string::npos) << "the last step lands on the end time";
+  EXPECT_EQ(summary_value(summary, "t_tilde"), 120.0) << "the last step lands on the end time";
   const auto steps = [](const std::string& s) { return std::stoll(s.substr(s.find("\"step\": ") + 8)); };
   EXPECT_LT(steps(summary), steps(slurp(dir.file("euler/summary.json"))) / 20);
   // The edge.
@@ -739,9 +742,9 @@ TEST(RunCli, AStepThatEndsARoundOffShortOfTheEndLandsOnIt) {
                                       "[stop]\nt_tilde = 2\n[output]\nseries_per_decade = 1\nseries_first = 2\n";
   const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
   EXPECT_EQ(r.status, 0) << r.err;
-  const std::string summary = slurp(dir.file("out/summary.json"));
-  EXPECT_NE(summary.find("\"step\": 100,"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"t_tilde\": 2,"), std::string::npos) << summary;
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
+  EXPECT_EQ(summary.at("step"), 100) << summary;
+  EXPECT_EQ(summary.at("t_tilde").get<double>(), 2.0) << summary;
 }
 
 TEST(RunCli, AContactThatComesBackEveryTimeItsStepIsTakenAgainStopsTheRun) {

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <bit>
+#include <cmath>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <sstream>
 
 #include "app/run_dir.hpp"
@@ -76,9 +80,8 @@ TEST(RunDir, ColumnNamesAreTheSchemasNames) {
 TEST(RunDir, TheTablesARunWritesAreWhatTheReadersExpect) {
   ScratchDir dir("run_dir_schemas");
   const fs::path run = small_run(dir);
-  for (const char* name : run_file::kAll) {
-    if (std::string(name) != run_file::kFailure) EXPECT_TRUE(fs::exists(run / name)) << name;
-  }
+  for (const char* name : run_file::kAll)
+    EXPECT_TRUE(std::string(name) == run_file::kFailure || fs::exists(run / name)) << name;
   struct Table {
     const char* file;
     const CsvSchema& schema;
@@ -131,4 +134,136 @@ TEST(RunDir, NamesOfSamplesAndSnapshots) {
   EXPECT_EQ(sample_log(3), "sample_003.log");
   EXPECT_EQ(sample_name(0).rfind(kSamplePrefix, 0), 0u);
   EXPECT_EQ(snapshot_name(12), "s0012.h5");
+}
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const froth::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(RunDir, TheSummaryReadsBackAsItWasWritten) {
+  ScratchDir scratch("run_dir_summary");
+  const fs::path dir = scratch.file("run");
+  fs::create_directories(dir);
+  EXPECT_FALSE(read_summary(dir).has_value());
+  EXPECT_EQ(run_status(dir), "");
+  RunSummary s;
+  s.status = kWallBudget;
+  s.reason = "a \"quoted\" reason\nover two lines \\ with a backslash";
+  s.resumed = true;
+  s.step = 123456789012;
+  s.t = 0.1;
+  s.t_tilde = 1.0 / 3.0;
+  s.bubbles = 17;
+  s.mean_area = 1e300;
+  s.energy_ratio = std::nan("");  // written as null
+  s.mu2 = -0.0;
+  s.gas_total = std::numeric_limits<double>::infinity();  // null too
+  s.area_error = 5e-324;
+  s.wall_s = 12.5;
+  s.cpu_s = 0.30000000000000004;
+  for (size_t i = 0; i < froth::kCounters; ++i) s.counts.n[i] = static_cast<int64_t>(10 * i + 1);
+  s.contact_full = 1;
+  s.contact_after_processes = 2;
+  s.contact_bubbles = 3;
+  s.contact_exact_pairs = 4;
+  s.contact_steps_taken_back = 5;
+  for (size_t i = 0; i < s.stage_seconds.size(); ++i) s.stage_seconds[i] = 0.25 * static_cast<double>(i);
+  s.integrator = "multirate";
+  s.dt = 0.2;
+  write_summary(dir, s);
+  const std::string text = read_text(dir / run_file::kSummary);
+  EXPECT_NE(text.find("\"status\": \"wall_budget\""), std::string::npos) << text;  // as scripts grep it
+  EXPECT_NE(text.find("\"energy_ratio\": null"), std::string::npos) << text;
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+  EXPECT_EQ(text.find("inf"), std::string::npos) << text;
+  const std::optional<RunSummary> b = read_summary(dir);
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->status, s.status);
+  EXPECT_EQ(b->reason, s.reason);
+  EXPECT_EQ(b->resumed, s.resumed);
+  EXPECT_EQ(b->step, s.step);
+  // Every number to the bit; the ones that are not finite come back as NaN.
+  for (auto m : {&RunSummary::t, &RunSummary::t_tilde, &RunSummary::mean_area, &RunSummary::mu2,
+                 &RunSummary::area_error, &RunSummary::wall_s, &RunSummary::cpu_s, &RunSummary::dt})
+    EXPECT_EQ(std::bit_cast<uint64_t>((*b).*m), std::bit_cast<uint64_t>(s.*m));
+  EXPECT_TRUE(std::isnan(b->energy_ratio));
+  EXPECT_TRUE(std::isnan(b->gas_total));
+  EXPECT_EQ(b->bubbles, s.bubbles);
+  EXPECT_EQ(b->counts.n, s.counts.n);
+  EXPECT_EQ(b->contact_full, 1);
+  EXPECT_EQ(b->contact_after_processes, 2);
+  EXPECT_EQ(b->contact_bubbles, 3);
+  EXPECT_EQ(b->contact_exact_pairs, 4);
+  EXPECT_EQ(b->contact_steps_taken_back, 5);
+  EXPECT_EQ(b->stage_seconds, s.stage_seconds);
+  EXPECT_EQ(b->integrator, s.integrator);
+  EXPECT_EQ(run_status(dir), kWallBudget);
+}
+
+TEST(RunDir, ASummaryOfAnOlderFrothReadsWithWhatItHas) {
+  ScratchDir scratch("run_dir_old_summary");
+  const fs::path dir = scratch.file("run");
+  fs::create_directories(dir);
+  std::ofstream(dir / run_file::kSummary) << "{\"status\": \"finished\", \"reason\": \"reached stop.t_tilde\", "
+                                                 "\"step\": 10, \"bubbles\": 40, \"wall_s\": 2.5, \"t1_total\": 3}\n";
+  const std::optional<RunSummary> s = read_summary(dir);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->status, kFinished);
+  EXPECT_EQ(s->bubbles, 40);
+  EXPECT_EQ(s->wall_s, 2.5);
+  EXPECT_EQ(s->counts[froth::Counter::T1Total], 3);
+  EXPECT_EQ(s->counts[froth::Counter::Flatten], 0);
+  EXPECT_TRUE(std::isnan(s->cpu_s));
+  EXPECT_TRUE(std::isnan(s->stage_seconds[0]));
+}
+
+TEST(RunDir, ADamagedSummaryIsAMessageNamingTheFile) {
+  ScratchDir scratch("run_dir_bad_summary");
+  const fs::path dir = scratch.file("run");
+  fs::create_directories(dir);
+  const std::string file = (dir / run_file::kSummary).string();
+  struct Case {
+    std::string text, message;
+  };
+  for (const Case& c : {Case{"", "not JSON"}, Case{"{\"status\": \"finished\",", "not JSON"},
+                        Case{"[1, 2]", "no status"}, Case{"{\"reason\": \"x\"}", "no status"},
+                        Case{"{\"status\": 3}", "status is not text"},
+                        Case{"{\"status\": \"finished\", \"cpu_s\": \"fast\"}", "cpu_s is not a number"},
+                        Case{"{\"status\": \"finished\", \"step\": 1.5}", "step is not a whole number"},
+                        Case{"{\"status\": \"finished\", \"contact_checks\": 7}", "contact_checks is not an object"},
+                        Case{"{\"status\": \"finished\", \"resumed\": 1}", "resumed is not true or false"}}) {
+    std::ofstream(file, std::ios::trunc) << c.text;
+    const std::string e = error_of([&] { read_summary(dir); });
+    EXPECT_NE(e.find(file), std::string::npos) << c.text << ": " << e;
+    EXPECT_NE(e.find(c.message), std::string::npos) << c.text << ": " << e;
+  }
+}
+
+TEST(RunDir, ADamagedSampleSummaryStopsAnalyzeAndEnsembleWithStatusTwo) {
+  ScratchDir dir("run_dir_bad_sample");
+  std::ofstream(dir.file("e.ini")) << "[froth]\nbubbles = 60\nseed = 5\n[model]\nD = 1\n[integrator]\nthreads = 1\n"
+                                      "[stop]\nt_tilde = 0\nbubbles = 50\n";
+  const std::string ens = dir.file("ens");
+  const auto froth = [&](const std::string& args) {
+    const std::string cmd = std::string(FROTH_EXE) + " " + args + " > " + dir.file("out.txt") + " 2> " + dir.file("err.txt");
+    const int raw = std::system(cmd.c_str());
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  };
+  ASSERT_EQ(froth("ensemble " + dir.file("e.ini") + " --samples 2 -o " + ens), 0);
+  std::ofstream(ens + "/sample_001/" + run_file::kSummary, std::ios::trunc) << "{\"status\": ";
+  for (const std::string& args : {"ensemble " + dir.file("e.ini") + " --samples 2 -o " + ens,
+                                  "analyze --no-figures " + ens + " -o " + dir.file("ana")}) {
+    EXPECT_EQ(froth(args), 2) << args;
+    const std::string err = read_text(dir.file("err.txt"));
+    EXPECT_NE(err.find("sample_001/summary.json: not JSON"), std::string::npos) << err;
+  }
 }
