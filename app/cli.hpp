@@ -1,6 +1,8 @@
 // Shared pieces of the froth command line: exit statuses, option parsing with clear errors.
 #pragma once
 
+#include <signal.h>
+
 #include <boost/program_options.hpp>
 #include <filesystem>
 #include <string>
@@ -32,6 +34,30 @@ int dispatch(const std::vector<std::string>& argv);
 // A script of froth's scripts folder: $FROTH_SCRIPTS/name, else the first scripts/name found
 // going up from the program's folder (the source tree of a build); empty if none.
 std::filesystem::path script_path(const std::string& name);
+
+// Draws what tables already written show: /usr/bin/python3 scripts/NAME ARGS... (Debian's
+// matplotlib). Says on stdout, as "WHAT: ..." ("figures", "chart"), what came of it: `made` when
+// the script ran (nothing if empty: the script says it), else why not (no script or no python3;
+// no matplotlib, for which the scripts exit 3; or the script failed, its message above). The
+// tables stand without it.
+void draw_with_script(const std::string& what, const std::string& name, const std::vector<std::string>& args,
+                      const std::string& made);
+
+// SIGINT and SIGTERM as a request to stop, for the commands that checkpoint or wind their
+// samples down first (run, ensemble): while a StopSignals lives, either signal only sets a flag
+// (SA_RESTART: reads and writes carry on) that received() reports; the handlers it found are put
+// back when it dies, however the command ends.
+class StopSignals {
+ public:
+  StopSignals();
+  ~StopSignals();
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static int received();  // the signal that came since, or 0
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
 
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);

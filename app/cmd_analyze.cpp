@@ -6,8 +6,6 @@
 //   OUT/classes.csv     per side number in the window: p(n), <Delta_theta_n>, the scaled
 //                       deviation and the T2 fraction, each with its error
 #include <algorithm>
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -136,8 +134,6 @@ Json analysis_json(const ScalingValues& v, double from, double to, const std::op
 
 std::string csv_pair(const Estimate& e) { return num(e.value) + "," + num(e.error); }
 
-// scripts/figures.py of this froth: $FROTH_SCRIPTS, else beside the source tree the binary was
-// built in (build/<preset>/app/froth), else none.
 }  // namespace
 
 int cmd_analyze(const std::vector<std::string>& args) {
@@ -241,22 +237,8 @@ int cmd_analyze(const std::vector<std::string>& args) {
               (dir / "classes.csv").c_str());
   std::fflush(stdout);
   if (vm.count("no-figures")) return kOk;
-  // Figures by scripts/figures.py (matplotlib); without it the tables stand alone.
-  const fs::path script = script_path("figures.py");
-  if (script.empty() || !fs::exists("/usr/bin/python3")) {
-    std::printf("figures: not made (no scripts/figures.py or no /usr/bin/python3; set FROTH_SCRIPTS "
-                "to froth's scripts folder and apt-get install python3-matplotlib)\n");
-    return kOk;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "'";
-  const int status = std::system(cmd.c_str());
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (code == 3)
-    std::printf("figures: not made: they need matplotlib (apt-get install python3-matplotlib); "
-                "the tables are written\n");
-  else if (code != 0)
-    std::printf("figures: %s failed (status %d, its message above); the tables are written\n",
-                script.c_str(), code);
+  // Figures by scripts/figures.py (matplotlib), which lists them; without it the tables stand alone.
+  draw_with_script("figures", "figures.py", {dir.string()}, "");
   return kOk;
 }
 

@@ -10,8 +10,6 @@
 // froth bench stability: each method's largest step against rc on fresh random froths.
 // froth bench ensemble: the error of ensemble observables over a long interval with many
 // processes, against Euler at the paper's step and its noise floor (below).
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -107,17 +105,7 @@ void finish(std::ofstream& table, const fs::path& csv, const char* name, const f
   table.close();
   fs::rename(csv.string() + ".tmp", csv);
   std::printf("table: %s\n", csv.c_str());
-  const fs::path script = script_path(name);
-  if (script.empty() || !fs::exists("/usr/bin/python3")) {
-    std::printf("chart: not made (no scripts/%s or no /usr/bin/python3)\n", name);
-    return;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csv.string() + "' '" + png.string() + "'";
-  const int status = std::system(cmd.c_str());
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (code == 3) std::printf("chart: not made: it needs matplotlib (apt-get install python3-matplotlib)\n");
-  else if (code != 0) std::printf("chart: %s failed (status %d)\n", script.c_str(), code);
-  else std::printf("chart: %s\n", png.c_str());
+  draw_with_script("chart", name, {csv.string(), png.string()}, png.string());
 }
 
 // Runs `method` at `setting` on each froth to t~ = t_tilde; false at the first that fails or

@@ -23,7 +23,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cctype>
 #include <cmath>
@@ -52,9 +52,6 @@ namespace froth::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<int> g_stop{0};
-extern "C" void on_stop(int sig) { g_stop.store(sig); }
 
 // The seed of sample k: splitmix64 of the base seed and k, cut to 53 bits (exact in JSON).
 uint64_t sample_seed(uint64_t base, int64_t k) {
@@ -188,27 +185,196 @@ int emit_slurm(const fs::path& dir, int64_t samples, const SlurmOptions& so) {
   return kOk;
 }
 
+// Where the samples of this invocation stand.
+struct Tally {
+  int64_t count = 0, done = 0, failed = 0;
+  std::vector<int64_t> todo;  // to run: never begun, or interrupted
+  std::vector<double> walls;  // of the finished samples
+  int64_t left() const { return count - done - failed; }
+};
+
+// Samples first .. first + count - 1 of the ensemble in dir: finished, failed before (a run
+// fails deterministically: not run again) or to run.
+Tally survey(const fs::path& dir, int64_t first, int64_t count) {
+  Tally t;
+  t.count = count;
+  for (int64_t k = first; k < first + count; ++k) {
+    const fs::path sd = dir / sample_name(k);
+    const std::string st = run_status(sd);
+    if (st == kFinished) {
+      ++t.done;
+      t.walls.push_back(run_wall(sd));
+    } else if (st == kFailed) {
+      ++t.failed;
+      std::cerr << "froth ensemble: " << sample_name(k) << " failed before (see " << (dir / sample_log(k)).string()
+                << "); not run again\n";
+    } else {
+      t.todo.push_back(k);
+    }
+  }
+  return t;
+}
+
+// The progress line on a terminal: samples done, running, failed and waiting, and the time
+// left at the mean wall time of the finished ones; at most once a second unless forced.
+class Progress {
+ public:
+  explicit Progress(int jobs) : jobs_(jobs), tty_(isatty(STDERR_FILENO) != 0) {}
+  bool tty() const { return tty_; }
+  void show(const Tally& t, size_t running, bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty_ || (!force && now - last_ < std::chrono::seconds(1))) return;
+    last_ = now;
+    std::ostringstream line;
+    line << "\rsamples: " << t.done << " done, " << running << " running, " << t.failed << " failed, "
+         << t.left() - static_cast<int64_t>(running) << " waiting";
+    if (!t.walls.empty() && t.left() > 0) {
+      double mean = 0.0;
+      for (double w : t.walls) mean += w;
+      mean /= static_cast<double>(t.walls.size());
+      const long eta = std::lround(mean * std::ceil(static_cast<double>(t.left()) / jobs_));
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "  ETA %ld:%02ld:%02ld", eta / 3600, (eta / 60) % 60, eta % 60);
+      line << buf;
+    }
+    std::cerr << line.str() << "    " << std::flush;
+  }
+
+ private:
+  int jobs_;
+  bool tty_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+};
+
+// Starts sample k: `froth run` from its checkpoint, or from the ensemble's scene with its seed.
+Child start_sample(const fs::path& dir, uint64_t base, int64_t k) {
+  const fs::path sd = dir / sample_name(k);
+  std::vector<std::string> a;
+  if (fs::exists(sd / run_file::kCheckpoint) && fs::exists(sd / run_file::kScene))
+    a = {"run", "--resume", sd.string()};
+  else
+    a = {"run", (dir / run_file::kScene).string(), "-o", sd.string(), "--force", "--set",
+         "froth.seed=" + std::to_string(sample_seed(base, k))};
+  return {start(a, dir / sample_log(k)), k, std::chrono::steady_clock::now()};
+}
+
+// Counts the sample `c` that ended with wait status `st` into t.
+void sample_ended(const fs::path& dir, const Child& c, int st, bool stopping, bool tty, Tally& t) {
+  const fs::path sd = dir / sample_name(c.sample);
+  const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  if (code == kOk && run_status(sd) == kFinished) {
+    ++t.done;
+    t.walls.push_back(run_wall(sd));
+  } else if (code == kResumable || (!WIFEXITED(st) && stopping)) {
+    // Interrupted, or the machine failed a write: resumes next time.
+  } else {
+    ++t.failed;
+    std::cerr << (tty ? "\n" : "") << "froth ensemble: " << sample_name(c.sample) << " ended with status " << code
+              << " (see " << (dir / sample_log(c.sample)).string() << ")\n";
+  }
+}
+
+// Runs the samples of t.todo, `jobs` at a time. SIGINT or SIGTERM reach the running samples,
+// which checkpoint and stop, and no other one starts.
+void run_samples(const fs::path& dir, uint64_t base, int jobs, Tally& t) {
+  const StopSignals stop;
+  Progress progress(jobs);
+  std::vector<Child> running;
+  size_t next = 0;
+  bool stopping = false;
+  while (!running.empty() || (next < t.todo.size() && !stopping)) {
+    if (StopSignals::received() && !stopping) {
+      stopping = true;
+      for (const Child& c : running) kill(c.pid, SIGTERM);
+    }
+    while (!stopping && next < t.todo.size() && static_cast<int>(running.size()) < jobs)
+      running.push_back(start_sample(dir, base, t.todo[next++]));
+    progress.show(t, running.size(), false);
+    int st = 0;
+    const pid_t pid = waitpid(-1, &st, WNOHANG);
+    if (pid <= 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    const auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
+    if (it == running.end()) continue;
+    sample_ended(dir, *it, st, stopping, progress.tty(), t);
+    running.erase(it);
+  }
+  progress.show(t, 0, true);
+  if (progress.tty()) std::cerr << '\n';
+}
+
+// The ensemble directory for the scene: refused if it holds something else or another scene's
+// ensemble. Unless this is one task of a Slurm array (which shares DIR with the others), its
+// scene.ini and ensemble.json are written, under DIR's lock (held by `lock`).
+void prepare_dir(const fs::path& dir, const Scene& scene, int64_t samples, bool task, std::optional<RunLock>& lock) {
+  const std::string resolved = resolved_ini(scene);
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(dir.string() + " exists and is not a directory");
+  if (fs::exists(dir / kEnsembleRecord)) {
+    if (read_text(dir / run_file::kScene) != resolved)
+      throw InputError(dir.string() + " holds an ensemble of another scene (its scene.ini differs); "
+                       "use another -o, or the same scene and --set values");
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw InputError(dir.string() + " exists and is not an ensemble directory; use another -o");
+  }
+  if (task && !fs::exists(dir / kEnsembleRecord))
+    throw InputError(dir.string() + " holds no ensemble; --sample runs one sample of an ensemble "
+                     "prepared by --emit slurm (or by a local froth ensemble)");
+  fs::create_directories(dir);
+  if (task) return;
+  lock.emplace(dir, "froth ensemble");
+  write_text_atomically((dir / run_file::kScene).string(), resolved);
+  const uint64_t base = scene.generate.seed;
+  Json seeds = Json::array(), dirs = Json::array();
+  for (int64_t k = 0; k < samples; ++k) {
+    seeds.push_back(sample_seed(base, k));
+    dirs.push_back(sample_name(k));
+  }
+  write_json(dir / kEnsembleRecord, {{"scene", run_file::kScene}, {"base_seed", base}, {"samples", samples},
+                                     {"seeds", seeds}, {"dirs", dirs}});
+}
+
+struct EnsembleOptions {
+  std::string scene_file, out;
+  std::vector<std::string> sets;
+  int64_t samples = 0, only = -1;  // only >= 0: that one sample (--sample)
+  int jobs = 1;
+  std::string emit, slurm_time, partition, mem;
+};
+
+// Throws InputError for options that do not go together or are out of range.
+void check_options(const EnsembleOptions& e, bool sample_given) {
+  if (e.scene_file.empty()) throw InputError("no scene file given (see --help)");
+  if (e.samples < 1 || e.samples > 100000) throw InputError("--samples must be between 1 and 100000");
+  if (e.jobs < 1 || e.jobs > 1024) throw InputError("--jobs must be between 1 and 1024");
+  if (!e.emit.empty() && e.emit != "slurm") throw InputError("--emit: unknown batch system '" + e.emit + "' (known: slurm)");
+  if (e.emit.empty() && !(e.slurm_time.empty() && e.partition.empty() && e.mem.empty()))
+    throw InputError("--time, --partition and --mem go with --emit slurm");
+  if (!e.emit.empty() && e.only >= 0) throw InputError("--emit and --sample do not go together");
+  if (sample_given && (e.only < 0 || e.only >= e.samples))
+    throw InputError("--sample must be between 0 and --samples - 1");
+  for (const std::string* v : {&e.slurm_time, &e.partition, &e.mem})
+    if (!sbatch_safe(*v)) throw InputError("--time, --partition and --mem take letters, digits and - _ : . , only");
+}
+
 }  // namespace
 
 int cmd_ensemble(const std::vector<std::string>& args) {
-  std::string scene_file, out;
-  std::vector<std::string> sets;
-  int64_t samples = 0, only = -1;
-  int jobs = 1;
-  std::string emit, slurm_time, partition, mem;
+  EnsembleOptions e;
   po::options_description o("ensemble options");
   o.add_options()
-      ("scene", po::value<std::string>(&scene_file), "scene file (INI)")
-      ("samples", po::value<int64_t>(&samples), "number of samples K (>= 1)")
-      ("jobs,j", po::value<int>(&jobs), "samples run at a time (default 1)")
-      ("output,o", po::value<std::string>(&out), "ensemble directory (default: runs/<scene name>_ensemble)")
-      ("set", po::value<std::vector<std::string>>(&sets)->composing(),
+      ("scene", po::value<std::string>(&e.scene_file), "scene file (INI)")
+      ("samples", po::value<int64_t>(&e.samples), "number of samples K (>= 1)")
+      ("jobs,j", po::value<int>(&e.jobs), "samples run at a time (default 1)")
+      ("output,o", po::value<std::string>(&e.out), "ensemble directory (default: runs/<scene name>_ensemble)")
+      ("set", po::value<std::vector<std::string>>(&e.sets)->composing(),
        "override a scene key for every sample: --set section.key=value (repeatable)")
-      ("emit", po::value<std::string>(&emit), "write a batch script instead of running: slurm")
-      ("time", po::value<std::string>(&slurm_time), "with --emit slurm: time limit of each task (sbatch --time, e.g. 2:00:00)")
-      ("partition", po::value<std::string>(&partition), "with --emit slurm: partition (sbatch --partition)")
-      ("mem", po::value<std::string>(&mem), "with --emit slurm: memory of each task (sbatch --mem, e.g. 2G; default 1G)")
-      ("sample", po::value<int64_t>(&only), "run only sample K (0-based), in the foreground: what each Slurm task runs")
+      ("emit", po::value<std::string>(&e.emit), "write a batch script instead of running: slurm")
+      ("time", po::value<std::string>(&e.slurm_time), "with --emit slurm: time limit of each task (sbatch --time, e.g. 2:00:00)")
+      ("partition", po::value<std::string>(&e.partition), "with --emit slurm: partition (sbatch --partition)")
+      ("mem", po::value<std::string>(&e.mem), "with --emit slurm: memory of each task (sbatch --mem, e.g. 2G; default 1G)")
+      ("sample", po::value<int64_t>(&e.only), "run only sample K (0-based), in the foreground: what each Slurm task runs")
       ("help,h", "this help");
   po::positional_options_description pos;
   pos.add("scene", 1);
@@ -225,165 +391,29 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       "a Slurm job array of the unfinished samples (submit it with sbatch; submit it again after\n"
       "time limits to continue), then froth analyze DIR.\n";
   if (!parse(args, o, pos, vm, usage)) return kOk;
-  if (scene_file.empty()) throw InputError("no scene file given (see --help)");
-  if (samples < 1 || samples > 100000) throw InputError("--samples must be between 1 and 100000");
-  if (jobs < 1 || jobs > 1024) throw InputError("--jobs must be between 1 and 1024");
-  if (!emit.empty() && emit != "slurm") throw InputError("--emit: unknown batch system '" + emit + "' (known: slurm)");
-  if (emit.empty() && !(slurm_time.empty() && partition.empty() && mem.empty()))
-    throw InputError("--time, --partition and --mem go with --emit slurm");
-  if (!emit.empty() && only >= 0) throw InputError("--emit and --sample do not go together");
-  if (vm.count("sample") && (only < 0 || only >= samples))
-    throw InputError("--sample must be between 0 and --samples - 1");
-  for (const std::string* v : {&slurm_time, &partition, &mem})
-    if (!sbatch_safe(*v))
-      throw InputError("--time, --partition and --mem take letters, digits and - _ : . , only");
-  Scene scene = load_scene(scene_file, sets);
+  check_options(e, vm.count("sample") > 0);
+  const Scene scene = load_scene(e.scene_file, e.sets);
   if (!scene.input.empty())
     throw InputError("froth.input is set: every sample would start from the same froth (an "
                      "ensemble generates its samples; leave froth.input empty)");
-  const fs::path dir = out.empty() ? fs::path("runs") / (fs::path(scene_file).stem().string() + "_ensemble")
-                                   : fs::path(out);
-  const std::string resolved = resolved_ini(scene);
-  if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(dir.string() + " exists and is not a directory");
-  if (fs::exists(dir / kEnsembleRecord)) {
-    if (read_text(dir / run_file::kScene) != resolved)
-      throw InputError(dir.string() + " holds an ensemble of another scene (its scene.ini differs); "
-                       "use another -o, or the same scene and --set values");
-  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw InputError(dir.string() + " exists and is not an ensemble directory; use another -o");
-  }
-  const bool task = only >= 0;
-  if (task && !fs::exists(dir / kEnsembleRecord))
-    throw InputError(dir.string() + " holds no ensemble; --sample runs one sample of an ensemble "
-                     "prepared by --emit slurm (or by a local froth ensemble)");
-  fs::create_directories(dir);
-  // The tasks of a Slurm array share DIR; each one's sample lock keeps samples apart.
+  const fs::path dir = e.out.empty() ? fs::path("runs") / (fs::path(e.scene_file).stem().string() + "_ensemble")
+                                     : fs::path(e.out);
+  const bool task = e.only >= 0;
   std::optional<RunLock> lock;
-  if (!task) lock.emplace(dir, "froth ensemble");
-  const uint64_t base = scene.generate.seed;
-  if (!task) {
-    write_text_atomically((dir / run_file::kScene).string(), resolved);
-    Json seeds = Json::array(), dirs = Json::array();
-    for (int64_t k = 0; k < samples; ++k) {
-      seeds.push_back(sample_seed(base, k));
-      dirs.push_back(sample_name(k));
-    }
-    write_json(dir / kEnsembleRecord, {{"scene", run_file::kScene}, {"base_seed", base}, {"samples", samples},
-                                       {"seeds", seeds}, {"dirs", dirs}});
-  }
-  if (!emit.empty()) {
-    SlurmOptions so{slurm_time, partition, mem.empty() ? "1G" : mem, scene.run.threads};
-    return emit_slurm(dir, samples, so);
-  }
+  prepare_dir(dir, scene, e.samples, task, lock);
+  if (!e.emit.empty()) return emit_slurm(dir, e.samples, {e.slurm_time, e.partition, e.mem.empty() ? "1G" : e.mem, scene.run.threads});
 
-  // What each sample needs.
-  std::vector<int64_t> todo;
-  int64_t done = 0, failed = 0;
-  std::vector<double> walls;
-  const int64_t first = task ? only : 0, count = task ? 1 : samples;
-  for (int64_t k = first; k < first + count; ++k) {
-    const fs::path sd = dir / sample_name(k);
-    const std::string st = run_status(sd);
-    if (st == kFinished) {
-      ++done;
-      walls.push_back(run_wall(sd));
-    } else if (st == kFailed) {  // deterministic: running it again fails again
-      ++failed;
-      std::cerr << "froth ensemble: " << sample_name(k) << " failed before (see "
-                << (dir / sample_log(k)).string() << "); not run again\n";
-    } else {
-      todo.push_back(k);
-    }
-  }
-  struct sigaction sa {};
-  sa.sa_handler = on_stop;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;  // a signal only sets a flag: reads and writes carry on
-  struct sigaction old_int {}, old_term {};
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  g_stop.store(0);
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  std::vector<Child> running;
-  size_t next = 0;
-  bool stopping = false;
   const auto t0 = std::chrono::steady_clock::now();
-  auto last_progress = t0 - std::chrono::seconds(10);
-  auto progress = [&](bool force) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!tty || (!force && now - last_progress < std::chrono::seconds(1))) return;
-    last_progress = now;
-    const int64_t left = count - done - failed;
-    std::ostringstream line;
-    line << "\rsamples: " << done << " done, " << running.size() << " running, " << failed
-         << " failed, " << left - static_cast<int64_t>(running.size()) << " waiting";
-    if (!walls.empty() && left > 0) {
-      double mean = 0.0;
-      for (double w : walls) mean += w;
-      mean /= static_cast<double>(walls.size());
-      const long eta = std::lround(mean * std::ceil(static_cast<double>(left) / jobs));
-      char buf[48];
-      std::snprintf(buf, sizeof buf, "  ETA %ld:%02ld:%02ld", eta / 3600, (eta / 60) % 60, eta % 60);
-      line << buf;
-    }
-    std::cerr << line.str() << "    " << std::flush;
-  };
-  while (!running.empty() || (next < todo.size() && !stopping)) {
-    if (g_stop.load() && !stopping) {
-      stopping = true;
-      for (const Child& c : running) kill(c.pid, SIGTERM);
-    }
-    while (!stopping && next < todo.size() && static_cast<int>(running.size()) < jobs) {
-      const int64_t k = todo[next++];
-      const fs::path sd = dir / sample_name(k);
-      std::vector<std::string> a;
-      if (fs::exists(sd / run_file::kCheckpoint) && fs::exists(sd / run_file::kScene)) {
-        a = {"run", "--resume", sd.string()};
-      } else {
-        a = {"run", (dir / run_file::kScene).string(), "-o", sd.string(), "--force", "--set",
-             "froth.seed=" + std::to_string(sample_seed(base, k))};
-      }
-      running.push_back({start(a, dir / (sample_name(k) + ".log")), k, std::chrono::steady_clock::now()});
-    }
-    progress(false);
-    int st = 0;
-    const pid_t pid = waitpid(-1, &st, WNOHANG);
-    if (pid <= 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      continue;
-    }
-    for (size_t i = 0; i < running.size(); ++i) {
-      if (running[i].pid != pid) continue;
-      const fs::path sd = dir / sample_name(running[i].sample);
-      const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-      if (code == kOk && run_status(sd) == kFinished) {
-        ++done;
-        walls.push_back(run_wall(sd));
-      } else if (code == kResumable || (!WIFEXITED(st) && stopping)) {
-        // Interrupted, or the machine failed a write: resumes next time.
-      } else {
-        ++failed;
-        std::cerr << (tty ? "\n" : "") << "froth ensemble: " << sample_name(running[i].sample)
-                  << " ended with status " << code << " (see " << (dir / sample_log(running[i].sample)).string()
-                  << ")\n";
-      }
-      running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-      break;
-    }
-  }
-  progress(true);
-  if (tty) std::cerr << '\n';
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  const int64_t left = count - done - failed;
-  std::cout << (task ? (dir / sample_name(only)).string() : dir.string()) << ": " << done << " of "
-            << count << (count == 1 ? " sample" : " samples") << " finished";
-  if (failed) std::cout << ", " << failed << " failed";
-  if (left) std::cout << ", " << left << " to go (run the same command again to continue)";
+  Tally t = survey(dir, task ? e.only : 0, task ? 1 : e.samples);
+  run_samples(dir, scene.generate.seed, e.jobs, t);
+  std::cout << (task ? (dir / sample_name(e.only)).string() : dir.string()) << ": " << t.done << " of " << t.count
+            << (t.count == 1 ? " sample" : " samples") << " finished";
+  if (t.failed) std::cout << ", " << t.failed << " failed";
+  if (t.left()) std::cout << ", " << t.left() << " to go (run the same command again to continue)";
   std::cout << " (" << std::lround(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())
             << " s)\n";
-  if (failed) return kInvalid;
-  return left ? kResumable : kOk;
+  if (t.failed) return kInvalid;
+  return t.left() ? kResumable : kOk;
 }
 
 }  // namespace froth::cli

@@ -14,12 +14,10 @@
 // log is appended to, synced before each checkpoint that counts its rows, and cut back to that
 // count when the run resumes (--resume).
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <cstdlib>
 #include <cerrno>
@@ -52,10 +50,6 @@ namespace froth::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<int> g_signal{0};
-
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
 
 std::string series_row(const SeriesRow& r) {
@@ -276,7 +270,7 @@ class DirectoryObserver : public RunObserver {
     o << "    ";
     std::cerr << o.str() << std::flush;
   }
-  bool interrupted() override { return g_signal.load() != 0; }
+  bool interrupted() override { return StopSignals::received() != 0; }
   void mark_finished_checkpoints() { finished_next_ = true; }
   void end_progress() {
     if (progress_) std::cerr << '\n';
@@ -393,24 +387,10 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
   for (const auto& [k, v] : scene.values) meta["scene." + k] = v;
   RunningObserver obs(dir, meta, std::move(rows), std::move(structure), scene.model,
                       isatty(STDERR_FILENO) != 0);
-  g_signal.store(0);
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;  // a signal only sets a flag: reads and writes carry on
-  struct sigaction old_int {}, old_term {};
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  RunResult r;
-  try {
-    r = froth::run(f, scene.model, scene.run, state, obs);
-  } catch (...) {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-    throw;
-  }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  const RunResult r = [&] {
+    const StopSignals stop;
+    return froth::run(f, scene.model, scene.run, state, obs);
+  }();
   obs.end_progress();
   write_summary(dir, summary_of(r, scene, resumed));
   if (r.end == RunEnd::Failed) {
