@@ -6,8 +6,6 @@
 //   OUT/classes.csv     per side number in the window: p(n), <Delta_theta_n>, the scaled
 //                       deviation and the T2 fraction, each with its error
 #include <algorithm>
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +15,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -24,7 +23,9 @@
 
 #include "analysis/scaling.hpp"
 #include "app/cli.hpp"
-#include "app/run_files.hpp"
+#include "app/json.hpp"
+#include "app/run_dir.hpp"
+#include "app/scene.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
 
@@ -33,106 +34,43 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, sep)) out.push_back(cell);
-  if (!line.empty() && line.back() == sep) out.emplace_back();
-  return out;
-}
-
-// A CSV file as rows of named columns; the columns asked for must be there.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  size_t column(const std::string& name, const fs::path& file) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw InputError(file.string() + ": no column '" + name + "'");
-  }
-};
-
-Table read_csv(const fs::path& file, bool required) {
-  Table t;
-  std::ifstream in(file);
-  if (!in) {
-    if (required) throw InputError(file.string() + ": cannot read it");
-    return t;
-  }
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(file.string() + ": empty");
-  t.header = split(line, ',');
-  while (std::getline(in, line))
-    if (!line.empty()) t.rows.push_back(split(line, ','));
-  return t;
-}
-
-double number(const std::string& s, const fs::path& file) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0') throw InputError(file.string() + ": '" + s + "' is not a number");
-  return v;
-}
-
-// section.key -> value of a run's resolved scene.ini (empty if there is none).
-std::map<std::string, std::string> scene_values(const fs::path& file) {
-  std::map<std::string, std::string> m;
-  std::ifstream in(file);
-  std::string line, section;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') {
-      section = line.substr(1, line.find(']') - 1);
-      continue;
-    }
-    const size_t eq = line.find(" = ");
-    if (eq != std::string::npos) m[section + "." + line.substr(0, eq)] = line.substr(eq + 3);
-  }
-  return m;
-}
-
 Sample read_sample(const fs::path& dir) {
   Sample s;
   s.name = dir.string();
   {
-    const fs::path file = dir / "timeseries.csv";
-    const Table t = read_csv(file, true);
-    const size_t ct = t.column("t_tilde", file), cb = t.column("bubbles", file),
-                 ca = t.column("mean_area", file), ce = t.column("energy_ratio", file),
-                 cm = t.column("mu2", file);
-    for (const auto& r : t.rows) {
-      if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
-      s.rows.push_back({number(r[ct], file), number(r[cb], file), number(r[ca], file),
-                        number(r[ce], file), number(r[cm], file)});
+    using C = SeriesCsv;
+    const CsvSchema& k = C::schema();
+    const CsvTable t = CsvTable::read(dir / run_file::kSeries, true);
+    const size_t ct = t.find(k, C::t_tilde), cb = t.find(k, C::bubbles), ca = t.find(k, C::mean_area),
+                 ce = t.find(k, C::energy_ratio), cm = t.find(k, C::mu2);
+    for (size_t r = 0; r < t.rows.size(); ++r)
+      s.rows.push_back({t.number(r, ct), t.number(r, cb), t.number(r, ca), t.number(r, ce), t.number(r, cm)});
+  }
+  {
+    using C = StructureCsv;
+    const CsvSchema& k = C::schema();
+    const CsvTable t = CsvTable::read(dir / run_file::kStructure, false);
+    if (!t.header.empty()) {
+      const size_t ct = t.find(k, C::t_tilde), cn = t.find(k, C::n), cp = t.find(k, C::p),
+                   ca = t.find(k, C::area_ratio), cm = t.find(k, C::aboav_m), cd = t.find(k, C::dtheta),
+                   cA = t.find(k, C::dadt), cN = t.find(k, C::dndt), cv = t.find(k, C::dndt_von_neumann),
+                   cg = t.find(k, C::dndt_angle);
+      for (size_t r = 0; r < t.rows.size(); ++r)
+        s.classes.push_back({t.number(r, ct), static_cast<int>(t.number(r, cn)), t.number(r, cp),
+                             t.number(r, ca), t.number(r, cm), t.number(r, cd), t.number(r, cA),
+                             t.number(r, cN), t.number(r, cv), t.number(r, cg)});
     }
   }
   {
-    const fs::path file = dir / "structure.csv";
-    const Table t = read_csv(file, false);
+    using C = EventsCsv;
+    const CsvSchema& k = C::schema();
+    const CsvTable t = CsvTable::read(dir / run_file::kEvents, false);
     if (!t.header.empty()) {
-      const size_t ct = t.column("t_tilde", file), cn = t.column("n", file), cp = t.column("p", file),
-                   ca = t.column("area_ratio", file), cm = t.column("aboav_m", file),
-                   cd = t.column("dtheta", file), cA = t.column("dadt", file), cN = t.column("dndt", file),
-                   cv = t.column("dndt_von_neumann", file), cg = t.column("dndt_angle", file);
-      for (const auto& r : t.rows) {
-        if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
-        s.classes.push_back({number(r[ct], file), static_cast<int>(number(r[cn], file)), number(r[cp], file),
-                             number(r[ca], file), number(r[cm], file), number(r[cd], file),
-                             number(r[cA], file), number(r[cN], file), number(r[cv], file),
-                             number(r[cg], file)});
-      }
-    }
-  }
-  {
-    const fs::path file = dir / "events.csv";
-    const Table t = read_csv(file, false);
-    if (!t.header.empty()) {
-      const size_t ct = t.column("t_tilde", file), ck = t.column("kind", file),
-                   cs = t.column("sides_at_ell", file), cm = t.column("macroscopic", file);
-      for (const auto& r : t.rows) {
-        if (r.size() < t.header.size()) throw InputError(file.string() + ": a short row");
-        s.events.push_back({number(r[ct], file), r[ck], static_cast<int>(number(r[cs], file)), r[cm] == "1"});
+      const size_t ct = t.find(k, C::t_tilde), ck = t.find(k, C::kind), cs = t.find(k, C::sides_at_ell),
+                   cm = t.find(k, C::macroscopic);
+      for (size_t r = 0; r < t.rows.size(); ++r) {
+        const double when = t.number(r, ct);  // checks the row's length before its cells are read
+        s.events.push_back({when, t.rows[r][ck], static_cast<int>(t.number(r, cs)), t.rows[r][cm] == "1"});
       }
     }
   }
@@ -141,18 +79,19 @@ Sample read_sample(const fs::path& dir) {
 
 // The run directories a path stands for: an ensemble's samples, or one run.
 std::vector<fs::path> run_dirs(const fs::path& p) {
-  if (fs::exists(p / "ensemble.json")) {
+  if (fs::exists(p / kEnsembleRecord)) {
     std::vector<fs::path> out;
     for (const auto& entry : fs::directory_iterator(p))
-      if (entry.is_directory() && entry.path().filename().string().rfind("sample_", 0) == 0 &&
-          run_status(entry.path()) == "finished")
+      if (entry.is_directory() && entry.path().filename().string().rfind(kSamplePrefix, 0) == 0 &&
+          run_status(entry.path()) == kFinished)
         out.push_back(entry.path());
     std::sort(out.begin(), out.end());
     if (out.empty()) throw InputError(p.string() + ": an ensemble with no finished sample yet");
     return out;
   }
-  if (fs::exists(p / "timeseries.csv")) return {p};
-  throw InputError(p.string() + ": neither a run directory (timeseries.csv) nor an ensemble (ensemble.json)");
+  if (fs::exists(p / run_file::kSeries)) return {p};
+  throw InputError(p.string() + ": neither a run directory (" + run_file::kSeries + ") nor an ensemble (" +
+                   kEnsembleRecord + ")");
 }
 
 std::string num(double v) {
@@ -162,25 +101,39 @@ std::string num(double v) {
   return buf;
 }
 
-std::string json(const Estimate& e) {
-  return "{\"value\": " + num(e.value) + ", \"error\": " + num(e.error) + ", \"samples\": " +
-         std::to_string(e.samples) + "}";
+Json estimate_json(const Estimate& e) { return {{"value", e.value}, {"error", e.error}, {"samples", e.samples}}; }
+
+Json estimate_json(const std::map<int, Estimate>& m) {
+  Json j = Json::object();
+  for (const auto& [n, e] : m) j[std::to_string(n)] = estimate_json(e);
+  return j;
 }
 
-std::string json(const std::map<int, Estimate>& m) {
-  std::string s = "{";
-  bool first = true;
-  for (const auto& [n, e] : m) {
-    s += std::string(first ? "" : ", ") + "\"" + std::to_string(n) + "\": " + json(e);
-    first = false;
-  }
-  return s + "}";
+// OUT/analysis.json: the window, the samples, the model of the first sample (null where it has
+// no scene) and every scaling value as {value, error, samples}; null for what is not finite.
+Json analysis_json(const ScalingValues& v, double from, double to, const std::optional<ModelParams>& model) {
+  auto param = [&](double ModelParams::*m) { return model ? (*model).*m : NAN; };
+  return {{"window", {{"from", from}, {"to", to}}},
+          {"samples", v.samples},
+          {"model", {{"sigma", param(&ModelParams::sigma)}, {"gamma", param(&ModelParams::gamma)},
+                     {"D", param(&ModelParams::D)}, {"rc", param(&ModelParams::rc)}}},
+          {"growth_amplitude", estimate_json(v.growth_amplitude)},
+          {"energy_ratio", estimate_json(v.energy_ratio)},
+          {"mu2", estimate_json(v.mu2)},
+          {"p", estimate_json(v.p)},
+          {"dtheta", estimate_json(v.dtheta)},
+          {"dtheta_scaled", estimate_json(v.dtheta_scaled)},
+          {"dtheta5_exponent", estimate_json(v.dtheta5_exponent)},
+          {"aboav_a", estimate_json(v.aboav_a)},
+          {"lewis_slope", estimate_json(v.lewis_slope)},
+          {"t2_fraction", estimate_json(v.t2_fraction)},
+          {"t1_t2_ratio", estimate_json(v.t1_t2_ratio)},
+          {"events", {{"t1_macro", v.t1_macro}, {"t2", v.t2}}},
+          {"notes", v.notes}};
 }
 
 std::string csv_pair(const Estimate& e) { return num(e.value) + "," + num(e.error); }
 
-// scripts/figures.py of this froth: $FROTH_SCRIPTS, else beside the source tree the binary was
-// built in (build/<preset>/app/froth), else none.
 }  // namespace
 
 int cmd_analyze(const std::vector<std::string>& args) {
@@ -223,42 +176,16 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!vm.count("from")) from = to / 10.0;
   if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
   const ScalingValues v = scaling_values(samples, from, to);
-  // The model of the first sample (the figures scale the angle deviations by gamma / D).
-  const std::map<std::string, std::string> model = scene_values(fs::path(samples.front().name) / "scene.ini");
-  auto model_value = [&](const char* key) {
-    const auto it = model.find(key);
-    return it == model.end() ? std::string("null") : it->second;
-  };
+  // The model of the first sample (the figures scale the angle deviations by gamma / D); null
+  // where it has no scene.
+  const fs::path scene_file = fs::path(samples.front().name) / run_file::kScene;
+  std::optional<ModelParams> model;
+  if (fs::exists(scene_file)) model = load_scene(scene_file.string(), {}, /*check_input=*/false).model;
   const std::vector<Bin> bins = binned_series(samples, per_decade);
 
   const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
   fs::create_directories(dir);
-  std::ostringstream j;
-  j << "{\n  \"window\": {\"from\": " << num(from) << ", \"to\": " << num(to) << "},\n"
-    << "  \"samples\": " << v.samples << ",\n"
-    << "  \"model\": {\"sigma\": " << model_value("model.sigma") << ", \"gamma\": "
-    << model_value("model.gamma") << ", \"D\": " << model_value("model.D") << ", \"rc\": "
-    << model_value("model.rc") << "},\n"
-    << "  \"growth_amplitude\": " << json(v.growth_amplitude) << ",\n"
-    << "  \"energy_ratio\": " << json(v.energy_ratio) << ",\n"
-    << "  \"mu2\": " << json(v.mu2) << ",\n"
-    << "  \"p\": " << json(v.p) << ",\n"
-    << "  \"dtheta\": " << json(v.dtheta) << ",\n"
-    << "  \"dtheta_scaled\": " << json(v.dtheta_scaled) << ",\n"
-    << "  \"dtheta5_exponent\": " << json(v.dtheta5_exponent) << ",\n"
-    << "  \"aboav_a\": " << json(v.aboav_a) << ",\n"
-    << "  \"lewis_slope\": " << json(v.lewis_slope) << ",\n"
-    << "  \"t2_fraction\": " << json(v.t2_fraction) << ",\n"
-    << "  \"t1_t2_ratio\": " << json(v.t1_t2_ratio) << ",\n"
-    << "  \"events\": {\"t1_macro\": " << v.t1_macro << ", \"t2\": " << v.t2 << "},\n"
-    << "  \"notes\": [";
-  for (size_t i = 0; i < v.notes.size(); ++i) {
-    std::string note;
-    for (char c : v.notes[i]) note += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-    j << (i ? ", " : "") << '"' << note << '"';
-  }
-  j << "]\n}\n";
-  write_text_atomically((dir / "analysis.json").string(), j.str());
+  write_json(dir / "analysis.json", analysis_json(v, from, to, model));
   std::ostringstream b;
   b << "t_lo,t_hi,samples,bubbles,bubbles_err,mean_area,mean_area_err,energy_ratio,energy_ratio_err,"
        "mu2,mu2_err,dtheta5,dtheta5_err,t2_3,t2_3_err,t2_4,t2_4_err,t2_5,t2_5_err,t1_t2_ratio,"
@@ -310,22 +237,8 @@ int cmd_analyze(const std::vector<std::string>& args) {
               (dir / "classes.csv").c_str());
   std::fflush(stdout);
   if (vm.count("no-figures")) return kOk;
-  // Figures by scripts/figures.py (matplotlib); without it the tables stand alone.
-  const fs::path script = script_path("figures.py");
-  if (script.empty() || !fs::exists("/usr/bin/python3")) {
-    std::printf("figures: not made (no scripts/figures.py or no /usr/bin/python3; set FROTH_SCRIPTS "
-                "to froth's scripts folder and apt-get install python3-matplotlib)\n");
-    return kOk;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "'";
-  const int status = std::system(cmd.c_str());
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (code == 3)
-    std::printf("figures: not made: they need matplotlib (apt-get install python3-matplotlib); "
-                "the tables are written\n");
-  else if (code != 0)
-    std::printf("figures: %s failed (status %d, its message above); the tables are written\n",
-                script.c_str(), code);
+  // Figures by scripts/figures.py (matplotlib), which lists them; without it the tables stand alone.
+  draw_with_script("figures", "figures.py", {dir.string()}, "");
   return kOk;
 }
 

@@ -6,10 +6,11 @@ add_executable(froth_tests
   dynamics/test_contact.cpp dynamics/test_determinism.cpp dynamics/test_golden.cpp dynamics/test_schedule.cpp
   dynamics/test_integrator.cpp dynamics/test_euler.cpp dynamics/test_heun.cpp dynamics/test_adaptive.cpp
   dynamics/test_multirate.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
-  app/test_run_cli.cpp)
+  app/test_run_cli.cpp app/test_run_dir.cpp app/test_cli_shared.cpp)
 find_package(hwy REQUIRED)
-target_link_libraries(froth_tests PRIVATE froth_geometry froth_dynamics froth_analysis froth_warnings
-  hwy::hwy GTest::gtest_main CGAL::CGAL ${HDF5_C_LIBRARIES})
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(froth_tests PRIVATE froth_app froth_geometry froth_dynamics froth_analysis froth_warnings
+  hwy::hwy GTest::gtest_main CGAL::CGAL nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
 target_include_directories(froth_tests PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(froth_tests PRIVATE
   FROTH_EXE="$<TARGET_FILE:froth>" FROTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
