@@ -11,6 +11,27 @@ namespace {
 
 bool in(double t, double from, double to) { return t >= from && t <= to; }
 
+// The events of sample s whose t~ passes `keep`: T2s by the side number at ell^2, and
+// macroscopic T1s (contact T1s included).
+struct EventTally {
+  std::map<int, int> t2_by_sides;
+  int t2 = 0, t1_macro = 0;
+};
+template <class Keep>
+EventTally tally_events(const Sample& s, Keep keep) {
+  EventTally t;
+  for (const SampleEvent& ev : s.events) {
+    if (!keep(ev.t_tilde)) continue;
+    if (ev.kind == "T2") {
+      ++t.t2_by_sides[ev.sides_at_ell];
+      ++t.t2;
+    } else if ((ev.kind == "T1" || ev.kind == "contact") && ev.macroscopic) {
+      ++t.t1_macro;
+    }
+  }
+  return t;
+}
+
 // Per n, the sample's mean of `field` over its structure lines in the window.
 std::map<int, double> class_means(const Sample& s, double from, double to, double SampleClass::*field) {
   std::map<int, std::pair<double, int>> acc;
@@ -112,17 +133,9 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
       if (std::isfinite(lw.slope)) lewis.push_back(lw.slope);
     }
     // Events in the window.
-    std::map<int, int> t2n;
-    int t2 = 0, t1 = 0;
-    for (const SampleEvent& ev : s.events) {
-      if (!in(ev.t_tilde, from, to)) continue;
-      if (ev.kind == "T2") {
-        ++t2n[ev.sides_at_ell];
-        ++t2;
-      } else if ((ev.kind == "T1" || ev.kind == "contact") && ev.macroscopic) {
-        ++t1;
-      }
-    }
+    EventTally tally = tally_events(s, [&](double when) { return in(when, from, to); });
+    std::map<int, int>& t2n = tally.t2_by_sides;
+    const int t2 = tally.t2, t1 = tally.t1_macro;
     v.t1_macro += t1;
     v.t2 += t2;
     if (t2 > 0) {
@@ -204,23 +217,12 @@ std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decad
           ++lines;
         }
       if (lines) D5.push_back(d / lines);
-      int t2 = 0, t1 = 0, k3 = 0, k4 = 0, k5 = 0;
-      for (const SampleEvent& ev : s.events) {
-        if (!(ev.t_tilde >= b.lo && ev.t_tilde < b.hi)) continue;
-        if (ev.kind == "T2") {
-          ++t2;
-          k3 += ev.sides_at_ell == 3;
-          k4 += ev.sides_at_ell == 4;
-          k5 += ev.sides_at_ell == 5;
-        } else if ((ev.kind == "T1" || ev.kind == "contact") && ev.macroscopic) {
-          ++t1;
-        }
-      }
-      if (t2 > 0) {
-        f3.push_back(static_cast<double>(k3) / t2);
-        f4.push_back(static_cast<double>(k4) / t2);
-        f5.push_back(static_cast<double>(k5) / t2);
-        R.push_back(static_cast<double>(t1) / t2);
+      EventTally tally = tally_events(s, [&](double when) { return when >= b.lo && when < b.hi; });
+      if (const int t2 = tally.t2; t2 > 0) {
+        f3.push_back(static_cast<double>(tally.t2_by_sides[3]) / t2);
+        f4.push_back(static_cast<double>(tally.t2_by_sides[4]) / t2);
+        f5.push_back(static_cast<double>(tally.t2_by_sides[5]) / t2);
+        R.push_back(static_cast<double>(tally.t1_macro) / t2);
       }
     }
     if (nb.empty()) continue;

@@ -1,6 +1,7 @@
 """matplotlib's pyplot with the Agg backend, for the chart scripts of `froth bench`. Without
 matplotlib for /usr/bin/python3 it says which package to install and exits with status 3,
 which the froth command that ran the script reports as a chart not made."""
+import csv
 import sys
 
 
@@ -26,3 +27,12 @@ def method_style(method, level):
     if level != "dynamic":
         style = style[0] + "--"
     return style, (method if level == "dynamic" else f"{method}, {level}")
+
+
+def table_rows(doc):
+    """The rows of the table a chart script is given, as dicts by column: the script is called
+    as SCRIPT TABLE.csv CHART.png; anything else prints its usage (doc) and exits."""
+    if len(sys.argv) != 3:
+        sys.exit(doc)
+    with open(sys.argv[1]) as f:
+        return list(csv.DictReader(f))

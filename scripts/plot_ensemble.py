@@ -8,11 +8,10 @@ errors of exactly zero sit on the bottom edge.
 
 usage: scripts/plot_ensemble.py ensemble.csv ensemble.png
 Needs Debian's python3-matplotlib for /usr/bin/python3 (exit status 3 without it)."""
-import csv
 import math
 import sys
 
-from froth_pyplot import method_style, pyplot
+from froth_pyplot import method_style, pyplot, table_rows
 
 plt = pyplot("plot_ensemble.py")
 import matplotlib.ticker
@@ -30,9 +29,7 @@ def num(s):
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    rows = list(csv.DictReader(open(sys.argv[1])))
+    rows = table_rows(__doc__)
     if not rows:
         sys.exit("no rows in " + sys.argv[1])
     ref_case = rows[0]["case"]

@@ -5,19 +5,16 @@ topological process are marked on the axis floor.
 
 usage: scripts/plot_precision.py precision.csv precision.png
 Needs Debian's python3-matplotlib for /usr/bin/python3 (exit status 3 without it)."""
-import csv
 import math
 import sys
 
-from froth_pyplot import method_style, pyplot
+from froth_pyplot import method_style, pyplot, table_rows
 
 plt = pyplot("plot_precision.py")
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    rows = list(csv.DictReader(open(sys.argv[1])))
+    rows = table_rows(__doc__)
     ref = [r for r in rows if r["status"] == "reference"]
     rows = [r for r in rows if r["status"] != "reference"]
     series = {}

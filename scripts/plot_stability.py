@@ -5,19 +5,16 @@ edge is the top of the grid is marked with an arrow (no failure found).
 
 usage: scripts/plot_stability.py stability.csv stability.png
 Needs Debian's python3-matplotlib for /usr/bin/python3 (exit status 3 without it)."""
-import csv
 import math
 import sys
 
-from froth_pyplot import STYLES, pyplot
+from froth_pyplot import STYLES, pyplot, table_rows
 
 plt = pyplot("plot_stability.py")
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    rows = list(csv.DictReader(open(sys.argv[1])))
+    rows = table_rows(__doc__)
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), dpi=90)
     for method in ["euler", "heun", "multirate", "adaptive"]:
         rs = [r for r in rows if r["method"] == method]
