@@ -48,6 +48,9 @@ std::map<int, double> class_means(const Sample& s, double from, double to, doubl
 
 }  // namespace
 
+// Long on purpose (~125 lines): one pass over each sample gathers every value of the window
+// (growth, energy, mu2, angles, Aboav-Weaire, Lewis, events), so that a sample is read once and
+// the values share its row and class selections.
 ScalingValues scaling_values(const std::vector<Sample>& samples, double from, double to) {
   // Side numbers of the T2s in the window, over all samples (a sample without one of them
   // has fraction 0 there).

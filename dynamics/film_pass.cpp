@@ -85,6 +85,9 @@ HWY_INLINE void series(D d, V u, V& length, V& area) {
   area = tree(kArcAreaSeries);
 }
 
+// Long on purpose (~110 lines): one vector loop whose every operation mirrors scalar_range's in
+// the same order (test_film_pass.cpp compares the bits on every target); kept in one body so
+// that the lanes' values stay in registers between the chord, the arc and the stores.
 Result RunSimd(const Input& in, int32_t e0, int32_t e1) {
   const hn::ScalableTag<double> d;
   const hn::Rebind<float, decltype(d)> df32;

@@ -24,6 +24,8 @@ bool in_range(int32_t i, int32_t n) { return i >= 0 && i < n; }
 
 }  // namespace
 
+// Long on purpose (~115 lines): a list of independent checks of a few lines each, in the
+// order the report lists its problems (each must run even after others fail).
 void check_structure(const Froth& f, ValidationReport& r) {
   const int32_t V = f.num_vertices(), E = f.num_films(), H = f.num_halfedges(),
                 F = f.num_bubbles();

@@ -100,6 +100,9 @@ int film_region(Vec2 a, Vec2 c, double lo, double hi, Vec2* out) {
   return n;
 }
 
+// Long on purpose (~120 lines): the bound of docs/contact_screen.md in one place, the side
+// table of the bubble built once and read by both kinds of pair (apart, and sharing a vertex)
+// and by their exact fallbacks, so that the argument and the code can be read side by side.
 double ContactScreen::bubble_budget(const Froth& f, int32_t b, Contact& c) {
   const Box& box = f.box;
   hs_.clear();

@@ -30,6 +30,9 @@ using Delaunay = CGAL::Periodic_2_Delaunay_triangulation_2<Gt, Tds>;
 
 }  // namespace
 
+// Long on purpose (~105 lines): CGAL's periodic triangulation, its dual's vertices, the films
+// and the bubble cycles in the one sequence that uses the triangulation's handles; only plain
+// arrays leave it.
 Froth voronoi_froth(double L, const std::vector<Vec2>& points) {
   const int32_t n = static_cast<int32_t>(points.size());
   if (n < 1) throw GeometryError("a Voronoi froth needs at least one point");
