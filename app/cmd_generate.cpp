@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "app/cli.hpp"
+#include "app/scene.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/generate.hpp"
 #include "geometry/io/snapshot.hpp"
@@ -36,9 +37,7 @@ int cmd_generate(const std::vector<std::string>& args) {
              "                      [--lloyd K] [--lattice random|hex] -o FILE\n"
              "Makes a froth with straight films, checks it with validate, writes a snapshot."))
     return kOk;
-  if (lattice == "random") p.lattice = Lattice::Random;
-  else if (lattice == "hex") p.lattice = Lattice::Hex;
-  else throw InputError("--lattice must be random or hex (got '" + lattice + "')");
+  p.lattice = parse_lattice(lattice, "--lattice");
   p.bubbles = bubbles;
   // As in a scene: -1 is refused, not read as 2^64 - 1.
   if (seed < 0) throw InputError("--seed must be >= 0 (got " + std::to_string(seed) + ")");

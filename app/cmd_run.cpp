@@ -434,8 +434,11 @@ int cmd_run(const std::vector<std::string>& args) {
       "3 interrupted or out of wall-clock budget, or the machine failed a write (a full disk, a\n"
       "file size limit) or memory: the last checkpoint is intact, resume it.\n\nscene keys "
       "(section.key = default):\n";
-  for (const SceneKey& k : scene_keys())
-    usage += std::string("  ") + k.name + " = " + k.value + "\n      " + k.help + "\n";
+  for (const SceneKey& k : scene_keys()) {
+    const std::string takes = k.takes();
+    usage += std::string("  ") + k.name + " = " + k.value + (takes.empty() ? "" : "  (" + takes + ")") + "\n      " +
+             k.help + "\n";
+  }
   if (!parse(args, o, pos, vm, usage)) return kOk;
 
   if (!resume.empty()) {

@@ -3,7 +3,7 @@ add_executable(froth_tests
   geometry/test_arc.cpp geometry/test_generate.cpp geometry/test_validate.cpp
   geometry/test_snapshot.cpp geometry/test_export.cpp app/test_cli.cpp
   dynamics/test_rates.cpp dynamics/test_film_pass.cpp dynamics/test_physics.cpp dynamics/test_topology.cpp dynamics/test_contact.cpp dynamics/test_determinism.cpp dynamics/test_golden.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
-  app/test_run_cli.cpp app/test_run_dir.cpp app/test_cli_shared.cpp)
+  app/test_run_cli.cpp app/test_run_dir.cpp app/test_cli_shared.cpp app/test_scene.cpp)
 find_package(hwy REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(froth_tests PRIVATE froth_app froth_geometry froth_dynamics froth_analysis froth_warnings
