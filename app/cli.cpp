@@ -38,9 +38,10 @@ int run_program(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-bool parse(const std::vector<std::string>& args, const po::options_description& opts,
-           const po::positional_options_description& pos, po::variables_map& vm,
-           const std::string& usage) {
+bool parse(const std::vector<std::string>& args, const po::options_description& opts, const Positional& positional,
+           po::variables_map& vm, const std::string& usage) {
+  po::positional_options_description pos;
+  for (const auto& [name, count] : positional) pos.add(name, count);
   for (const std::string& a : args)
     if (a == "--help" || a == "-h") {
       std::cout << usage << "\n\n" << opts << '\n';

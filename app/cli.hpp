@@ -6,6 +6,7 @@
 #include <boost/program_options.hpp>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace froth::cli {
@@ -18,11 +19,14 @@ constexpr int kInvalid = 1;   // the froth is not valid (validate), or a check f
 constexpr int kBadInput = 2;  // unusable input: a file, a flag, a value
 constexpr int kResumable = 3; // a run interrupted or out of budget, with a checkpoint
 
-// Parses args against opts (positional names in pos). Prints help and returns false on
-// --help; throws InputError for unknown or malformed options.
-bool parse(const std::vector<std::string>& args, const po::options_description& opts,
-           const po::positional_options_description& pos, po::variables_map& vm,
-           const std::string& usage);
+// The positional arguments of a command, in order: an option's name and how many of them it
+// takes (-1: all that are left).
+using Positional = std::vector<std::pair<const char*, int>>;
+
+// Parses args against opts, the positional arguments as `positional` says. Prints usage and
+// the options and returns false on --help; throws InputError for unknown or malformed options.
+bool parse(const std::vector<std::string>& args, const po::options_description& opts, const Positional& positional,
+           po::variables_map& vm, const std::string& usage);
 
 // Throws InputError if path exists and force is false.
 void refuse_overwrite(const std::string& path, bool force);

@@ -134,58 +134,32 @@ Json analysis_json(const ScalingValues& v, double from, double to, const std::op
 
 std::string csv_pair(const Estimate& e) { return num(e.value) + "," + num(e.error); }
 
-}  // namespace
+// What froth analyze writes into its output folder.
+constexpr const char* kAnalysisJson = "analysis.json";
+constexpr const char* kBinsCsv = "bins.csv";
+constexpr const char* kClassesCsv = "classes.csv";
 
-int cmd_analyze(const std::vector<std::string>& args) {
-  std::vector<std::string> inputs;
-  std::string out;
-  double from = -1, to = -1;
-  int per_decade = 5;
-  po::options_description o("analyze options");
-  o.add_options()
-      ("dirs", po::value<std::vector<std::string>>(&inputs), "run or ensemble directories")
-      ("from", po::value<double>(&from), "start of the window in t~ (default: a tenth of its end)")
-      ("to", po::value<double>(&to), "end of the window in t~ (default: the earliest end of a sample)")
-      ("bins-per-decade", po::value<int>(&per_decade), "bins of the time series per decade of t~ (default 5)")
-      ("output,o", po::value<std::string>(&out), "output directory (default: analysis)")
-      ("no-figures", "write the tables only")
-      ("help,h", "this help");
-  po::positional_options_description pos;
-  pos.add("dirs", -1);
-  po::variables_map vm;
-  const std::string usage =
-      "usage: froth analyze DIR... [--from T1] [--to T2] [-o OUT]\n"
-      "Reads runs or ensembles (their finished samples) and writes the scaling values over the\n"
-      "window [T1, T2] of t~ with errors from the spread over samples (OUT/analysis.json,\n"
-      "OUT/classes.csv) and the time series in log-spaced bins of t~ (OUT/bins.csv).\n";
-  if (!parse(args, o, pos, vm, usage)) return kOk;
-  if (inputs.empty()) throw InputError("no run or ensemble directory given (see --help)");
-  if (per_decade < 1 || per_decade > 100) throw InputError("--bins-per-decade must be between 1 and 100");
-  if (vm.count("from") && !(from >= 0.0 && std::isfinite(from))) throw InputError("--from must be a time >= 0");
-  if (vm.count("to") && !(to > 0.0 && std::isfinite(to))) throw InputError("--to must be a time > 0");
+// The samples the paths stand for (each run once, however often it is named).
+std::vector<Sample> read_samples(const std::vector<std::string>& inputs) {
   std::vector<Sample> samples;
   std::set<fs::path> seen;
   for (const std::string& in : inputs)
     for (const fs::path& d : run_dirs(in))
       if (seen.insert(fs::weakly_canonical(d)).second) samples.push_back(read_sample(d));
+  return samples;
+}
+
+// The earliest end in t~ of a sample: where the window ends unless --to says otherwise.
+double earliest_end(const std::vector<Sample>& samples) {
   double end = std::numeric_limits<double>::infinity();
   for (const Sample& s : samples)
     if (!s.rows.empty()) end = std::min(end, s.rows.back().t_tilde);
   if (!std::isfinite(end) || !(end > 0)) throw InputError("the runs have no rows after t~ = 0");
-  if (!vm.count("to")) to = end;
-  if (!vm.count("from")) from = to / 10.0;
-  if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
-  const ScalingValues v = scaling_values(samples, from, to);
-  // The model of the first sample (the figures scale the angle deviations by gamma / D); null
-  // where it has no scene.
-  const fs::path scene_file = fs::path(samples.front().name) / run_file::kScene;
-  std::optional<ModelParams> model;
-  if (fs::exists(scene_file)) model = load_scene(scene_file.string(), {}, /*check_input=*/false).model;
-  const std::vector<Bin> bins = binned_series(samples, per_decade);
+  return end;
+}
 
-  const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
-  fs::create_directories(dir);
-  write_json(dir / "analysis.json", analysis_json(v, from, to, model));
+// OUT/bins.csv: per bin of t~, the samples in it and each binned quantity with its error.
+void write_bins(const fs::path& file, const std::vector<Bin>& bins) {
   std::ostringstream b;
   b << "t_lo,t_hi,samples,bubbles,bubbles_err,mean_area,mean_area_err,energy_ratio,energy_ratio_err,"
        "mu2,mu2_err,dtheta5,dtheta5_err,t2_3,t2_3_err,t2_4,t2_4_err,t2_5,t2_5_err,t1_t2_ratio,"
@@ -195,7 +169,12 @@ int cmd_analyze(const std::vector<std::string>& args) {
       << csv_pair(x.mean_area) << ',' << csv_pair(x.energy_ratio) << ',' << csv_pair(x.mu2) << ','
       << csv_pair(x.dtheta5) << ',' << csv_pair(x.t2_3) << ',' << csv_pair(x.t2_4) << ','
       << csv_pair(x.t2_5) << ',' << csv_pair(x.t1_t2_ratio) << '\n';
-  write_text_atomically((dir / "bins.csv").string(), b.str());
+  write_text_atomically(file.string(), b.str());
+}
+
+// OUT/classes.csv: per side number with a p(n) or a T2 fraction, every per-class value with its
+// error (NaN where the class has none).
+void write_classes(const fs::path& file, const ScalingValues& v) {
   std::ostringstream c;
   c << "n,p,p_err,dtheta,dtheta_err,dtheta_scaled,dtheta_scaled_err,t2_fraction,t2_fraction_err,"
        "area_ratio,area_ratio_err,aboav_m,aboav_m_err,dadt,dadt_err,dndt,dndt_err,"
@@ -213,8 +192,11 @@ int cmd_analyze(const std::vector<std::string>& args) {
       << csv_pair(get(v.area_ratio, n)) << ',' << csv_pair(get(v.aboav_m, n)) << ','
       << csv_pair(get(v.dadt, n)) << ',' << csv_pair(get(v.dndt, n)) << ','
       << csv_pair(get(v.dndt_von_neumann, n)) << ',' << csv_pair(get(v.dndt_angle, n)) << '\n';
-  write_text_atomically((dir / "classes.csv").string(), c.str());
+  write_text_atomically(file.string(), c.str());
+}
 
+// The main values with their errors, for a person.
+void print_values(const ScalingValues& v, double from, double to) {
   auto line = [](const char* name, const Estimate& e) {
     std::printf("  %-18s %12.6g +- %-10.3g (%lld samples)\n", name, e.value, e.error,
                 static_cast<long long>(e.samples));
@@ -233,8 +215,56 @@ int cmd_analyze(const std::vector<std::string>& args) {
     line(name.c_str(), e);
   }
   for (const std::string& note : v.notes) std::printf("  note: %s\n", note.c_str());
-  std::printf("tables: %s, %s, %s\n", (dir / "analysis.json").c_str(), (dir / "bins.csv").c_str(),
-              (dir / "classes.csv").c_str());
+}
+
+}  // namespace
+
+int cmd_analyze(const std::vector<std::string>& args) {
+  std::vector<std::string> inputs;
+  std::string out;
+  double from = -1, to = -1;
+  int per_decade = 5;
+  po::options_description o("analyze options");
+  o.add_options()
+      ("dirs", po::value<std::vector<std::string>>(&inputs), "run or ensemble directories")
+      ("from", po::value<double>(&from), "start of the window in t~ (default: a tenth of its end)")
+      ("to", po::value<double>(&to), "end of the window in t~ (default: the earliest end of a sample)")
+      ("bins-per-decade", po::value<int>(&per_decade), "bins of the time series per decade of t~ (default 5)")
+      ("output,o", po::value<std::string>(&out), "output directory (default: analysis)")
+      ("no-figures", "write the tables only")
+      ("help,h", "this help");
+  po::variables_map vm;
+  const std::string usage =
+      "usage: froth analyze DIR... [--from T1] [--to T2] [-o OUT]\n"
+      "Reads runs or ensembles (their finished samples) and writes the scaling values over the\n"
+      "window [T1, T2] of t~ with errors from the spread over samples (OUT/analysis.json,\n"
+      "OUT/classes.csv) and the time series in log-spaced bins of t~ (OUT/bins.csv).\n";
+  if (!parse(args, o, {{"dirs", -1}}, vm, usage)) return kOk;
+  if (inputs.empty()) throw InputError("no run or ensemble directory given (see --help)");
+  if (per_decade < 1 || per_decade > 100) throw InputError("--bins-per-decade must be between 1 and 100");
+  if (vm.count("from") && !(from >= 0.0 && std::isfinite(from))) throw InputError("--from must be a time >= 0");
+  if (vm.count("to") && !(to > 0.0 && std::isfinite(to))) throw InputError("--to must be a time > 0");
+  const std::vector<Sample> samples = read_samples(inputs);
+  const double end = earliest_end(samples);
+  if (!vm.count("to")) to = end;
+  if (!vm.count("from")) from = to / 10.0;
+  if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
+  const ScalingValues v = scaling_values(samples, from, to);
+  // The model of the first sample (the figures scale the angle deviations by gamma / D); null
+  // where it has no scene.
+  const fs::path scene_file = fs::path(samples.front().name) / run_file::kScene;
+  std::optional<ModelParams> model;
+  if (fs::exists(scene_file)) model = load_scene(scene_file.string(), {}, /*check_input=*/false).model;
+  const std::vector<Bin> bins = binned_series(samples, per_decade);
+
+  const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
+  fs::create_directories(dir);
+  write_json(dir / kAnalysisJson, analysis_json(v, from, to, model));
+  write_bins(dir / kBinsCsv, bins);
+  write_classes(dir / kClassesCsv, v);
+  print_values(v, from, to);
+  std::printf("tables: %s, %s, %s\n", (dir / kAnalysisJson).c_str(), (dir / kBinsCsv).c_str(),
+              (dir / kClassesCsv).c_str());
   std::fflush(stdout);
   if (vm.count("no-figures")) return kOk;
   // Figures by scripts/figures.py (matplotlib), which lists them; without it the tables stand alone.

@@ -267,56 +267,10 @@ Estimate mean_error_of_finite(const std::vector<double>& x) {
   return mean_error(v);
 }
 
-int ensemble_bench(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
-                   int64_t samples, int jobs, const std::string& reference, std::vector<std::string> specs,
-                   bool force) {
-  if (scene_path.empty()) throw InputError("bench ensemble: a scene file is required");
-  if (out.empty()) throw InputError("bench ensemble: -o DIR is required");
-  if (samples < 2 || samples > 10000) throw InputError("--samples must be between 2 and 10000 (a noise floor needs two)");
-  if (jobs < 1 || jobs > 1024) throw InputError("--jobs must be between 1 and 1024");
-  if (specs.empty()) specs = {"multirate:0.1", "multirate:0.2", "multirate:0.4", "multirate:0.2:equilibrated"};
-  std::vector<EnsembleCase> cases = {parse_case(reference, "--reference")};
-  for (const std::string& sp : specs) cases.push_back(parse_case(sp, "--case"));
-  // Every case's scene is read before any sample runs: a bad case fails now, not in an hour.
-  for (const EnsembleCase& c : cases) {
-    std::vector<std::string> all = c.sets();
-    all.insert(all.end(), sets.begin(), sets.end());
-    const Scene sc = load_scene(scene_path, all);
-    if (!sc.input.empty())
-      throw InputError("bench ensemble: froth.input is set; an ensemble generates its samples (leave it empty)");
-  }
-  const fs::path dir(out);
-  const fs::path marker = dir / "bench_ensemble.txt";
-  // --force replaces a bench directory only: never a folder of something else.
-  if (fs::exists(dir) && (!fs::is_directory(dir) || (!fs::is_empty(dir) && !fs::exists(marker))))
-    throw InputError(out + " exists and is not a froth bench ensemble directory; use another -o");
-  if (force && fs::exists(marker)) fs::remove_all(dir);
-  fs::create_directories(dir);
-  {
-    std::ofstream m(marker);
-    m << "froth bench ensemble: one froth ensemble directory per case, the table and the chart.\n"
-      << "The same command again continues an interrupted bench.\n";
-  }
-  int failed_cases = 0;
-  for (const EnsembleCase& c : cases) {
-    std::vector<std::string> a = {scene_path, "--samples", std::to_string(samples), "--jobs", std::to_string(jobs),
-                                  "-o", (dir / c.dir()).string()};
-    std::vector<std::string> all = c.sets();
-    all.insert(all.end(), sets.begin(), sets.end());
-    for (const std::string& s : all) a.insert(a.end(), {"--set", s});
-    std::printf("%s: %lld samples in %s\n", c.label().c_str(), static_cast<long long>(samples),
-                (dir / c.dir()).c_str());
-    std::fflush(stdout);
-    const int code = cmd_ensemble(a);
-    if (code == kResumable) {
-      std::printf("interrupted: the same command again continues\n");
-      return kResumable;
-    }
-    if (code != kOk) ++failed_cases;
-  }
-
-  // The table: per case and observable the ensemble mean and its standard error, the paired
-  // error against the reference and the reference's noise floor.
+// The table: per case and observable the ensemble mean and its standard error, the paired
+// error against the reference (cases[0]) and the reference's noise floor; DIR/ensemble.csv and
+// its chart.
+void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64_t samples) {
   const fs::path csv = dir / "ensemble.csv";
   std::ofstream table(csv.string() + ".tmp");
   table << "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio\n";
@@ -367,61 +321,64 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
   }
   std::printf("(error: the mean over seeds of case - reference; noise floor: the standard error of the reference's mean)\n");
   finish(table, csv, "plot_ensemble.py", dir / "ensemble.png");
+}
+
+int ensemble_bench(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
+                   int64_t samples, int jobs, const std::string& reference, std::vector<std::string> specs,
+                   bool force) {
+  if (scene_path.empty()) throw InputError("bench ensemble: a scene file is required");
+  if (out.empty()) throw InputError("bench ensemble: -o DIR is required");
+  if (samples < 2 || samples > 10000) throw InputError("--samples must be between 2 and 10000 (a noise floor needs two)");
+  if (jobs < 1 || jobs > 1024) throw InputError("--jobs must be between 1 and 1024");
+  if (specs.empty()) specs = {"multirate:0.1", "multirate:0.2", "multirate:0.4", "multirate:0.2:equilibrated"};
+  std::vector<EnsembleCase> cases = {parse_case(reference, "--reference")};
+  for (const std::string& sp : specs) cases.push_back(parse_case(sp, "--case"));
+  // Every case's scene is read before any sample runs: a bad case fails now, not in an hour.
+  for (const EnsembleCase& c : cases) {
+    std::vector<std::string> all = c.sets();
+    all.insert(all.end(), sets.begin(), sets.end());
+    const Scene sc = load_scene(scene_path, all);
+    if (!sc.input.empty())
+      throw InputError("bench ensemble: froth.input is set; an ensemble generates its samples (leave it empty)");
+  }
+  const fs::path dir(out);
+  const fs::path marker = dir / "bench_ensemble.txt";
+  // --force replaces a bench directory only: never a folder of something else.
+  if (fs::exists(dir) && (!fs::is_directory(dir) || (!fs::is_empty(dir) && !fs::exists(marker))))
+    throw InputError(out + " exists and is not a froth bench ensemble directory; use another -o");
+  if (force && fs::exists(marker)) fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream m(marker);
+    m << "froth bench ensemble: one froth ensemble directory per case, the table and the chart.\n"
+      << "The same command again continues an interrupted bench.\n";
+  }
+  int failed_cases = 0;
+  for (const EnsembleCase& c : cases) {
+    std::vector<std::string> a = {scene_path, "--samples", std::to_string(samples), "--jobs", std::to_string(jobs),
+                                  "-o", (dir / c.dir()).string()};
+    std::vector<std::string> all = c.sets();
+    all.insert(all.end(), sets.begin(), sets.end());
+    for (const std::string& s : all) a.insert(a.end(), {"--set", s});
+    std::printf("%s: %lld samples in %s\n", c.label().c_str(), static_cast<long long>(samples),
+                (dir / c.dir()).c_str());
+    std::fflush(stdout);
+    const int code = cmd_ensemble(a);
+    if (code == kResumable) {
+      std::printf("interrupted: the same command again continues\n");
+      return kResumable;
+    }
+    if (code != kOk) ++failed_cases;
+  }
+
+  tabulate(dir, cases, samples);
   return failed_cases ? kInvalid : kOk;
 }
 
-}  // namespace
-
-int cmd_bench(const std::vector<std::string>& args) {
-  std::string what, scene_path, out;
-  std::vector<std::string> sets;
-  double t_tilde = 20.0;
-  bool force = false;
-  int64_t samples = 4;
-  int jobs = 2;
-  std::string reference = "euler:0.01";
-  std::vector<std::string> specs;
-  po::options_description o("bench options");
-  o.add_options()
-      ("what", po::value<std::string>(&what), "precision, stability or ensemble")
-      ("scene", po::value<std::string>(&scene_path), "scene file (its froth, model and settings)")
-      ("output,o", po::value<std::string>(&out), "output directory")
-      ("t-tilde", po::value<double>(&t_tilde), "end of the interval, in t~ (default 20); it must hold no topological process")
-      ("samples", po::value<int64_t>(&samples), "ensemble: samples per case (default 4)")
-      ("jobs,j", po::value<int>(&jobs), "ensemble: samples run at a time, one thread each (default 2)")
-      ("reference", po::value<std::string>(&reference), "ensemble: the reference case (default euler:0.01)")
-      ("case", po::value<std::vector<std::string>>(&specs), "ensemble: a case METHOD:STEP[:LEVEL] (repeatable)")
-      ("set", po::value<std::vector<std::string>>(&sets), "override a scene key: section.key=value")
-      ("force", po::bool_switch(&force), "replace an existing output directory");
-  po::positional_options_description pos;
-  pos.add("what", 1).add("scene", 1);
-  po::variables_map vm;
-  if (!parse(args, o, pos, vm,
-             "usage: froth bench precision SCENE -o DIR [--t-tilde T] [--set key=value ...]\n"
-             "       froth bench stability [SCENE] -o DIR [--set key=value ...]\n"
-             "       froth bench ensemble SCENE -o DIR [--samples K] [--jobs J] [--reference M:STEP]\n"
-             "                            [--case METHOD:STEP[:LEVEL] ...] [--set key=value ...]\n"
-             "precision: euler, heun, adaptive and multirate over a range of steps (tolerances), and\n"
-             "the straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
-             "DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125) and\n"
-             "DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib).\n"
-             "stability: for rc = 0.04, 0.02, 0.01, 0.005, the largest step (adaptive: the loosest\n"
-             "tolerance) of each method that runs two fresh random froths (SCENE's, default 200\n"
-             "bubbles of mean area 10 at D = 1) to t~ = 20 without failure; DIR/stability.csv and\n"
-             "DIR/stability.png.\n"
-             "ensemble: K samples of the scene (froth ensemble, the same seeds for every case, one\n"
-             "thread each, J at a time) run by the reference (default euler:0.01) and by each case\n"
-             "(default multirate:0.1, multirate:0.2, multirate:0.4, multirate:0.2:equilibrated;\n"
-             "adaptive:TOL sets its tolerances). At the end of each sample: N, mean area, E/E_hex,\n"
-             "mu2, the share of T2s that were triangles, the macroscopic and all T1s. A case's error\n"
-             "is its mean difference from the reference over the seeds, the noise floor the standard\n"
-             "error of the reference ensemble's mean; CPU seconds per sample. DIR/ensemble.csv and\n"
-"DIR/ensemble.png (scripts/plot_ensemble.py). The same command again continues.\n"))
-    return kOk;
-  if (what == "stability") return stability(scene_path, out, sets, force);
-  if (what == "ensemble") return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, force);
-  if (what != "precision")
-    throw InputError("bench: the benchmarks are 'precision', 'stability' and 'ensemble' (got '" + what + "')");
+// The work-precision table (the file's header comment): every case from the scene's froth to
+// t~ = t_tilde against the reference, Heun at a small step.
+int precision(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
+              double t_tilde, bool force) {
   if (scene_path.empty()) throw InputError("bench precision: a scene file is required");
   if (out.empty()) throw InputError("bench precision: -o DIR is required");
   if (!(t_tilde > 0.0) || !std::isfinite(t_tilde)) throw InputError("--t-tilde must be a positive number");
@@ -481,6 +438,59 @@ int cmd_bench(const std::vector<std::string>& args) {
   }
   finish(table, csv, "plot_precision.py", fs::path(out) / "precision.png");
   return kOk;
+}
+
+}  // namespace
+
+int cmd_bench(const std::vector<std::string>& args) {
+  std::string what, scene_path, out;
+  std::vector<std::string> sets;
+  double t_tilde = 20.0;
+  bool force = false;
+  int64_t samples = 4;
+  int jobs = 2;
+  std::string reference = "euler:0.01";
+  std::vector<std::string> specs;
+  po::options_description o("bench options");
+  o.add_options()
+      ("what", po::value<std::string>(&what), "precision, stability or ensemble")
+      ("scene", po::value<std::string>(&scene_path), "scene file (its froth, model and settings)")
+      ("output,o", po::value<std::string>(&out), "output directory")
+      ("t-tilde", po::value<double>(&t_tilde), "end of the interval, in t~ (default 20); it must hold no topological process")
+      ("samples", po::value<int64_t>(&samples), "ensemble: samples per case (default 4)")
+      ("jobs,j", po::value<int>(&jobs), "ensemble: samples run at a time, one thread each (default 2)")
+      ("reference", po::value<std::string>(&reference), "ensemble: the reference case (default euler:0.01)")
+      ("case", po::value<std::vector<std::string>>(&specs), "ensemble: a case METHOD:STEP[:LEVEL] (repeatable)")
+      ("set", po::value<std::vector<std::string>>(&sets), "override a scene key: section.key=value")
+      ("force", po::bool_switch(&force), "replace an existing output directory");
+  po::variables_map vm;
+  if (!parse(args, o, {{"what", 1}, {"scene", 1}}, vm,
+             "usage: froth bench precision SCENE -o DIR [--t-tilde T] [--set key=value ...]\n"
+             "       froth bench stability [SCENE] -o DIR [--set key=value ...]\n"
+             "       froth bench ensemble SCENE -o DIR [--samples K] [--jobs J] [--reference M:STEP]\n"
+             "                            [--case METHOD:STEP[:LEVEL] ...] [--set key=value ...]\n"
+             "precision: euler, heun, adaptive and multirate over a range of steps (tolerances), and\n"
+             "the straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
+             "DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125) and\n"
+             "DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib).\n"
+             "stability: for rc = 0.04, 0.02, 0.01, 0.005, the largest step (adaptive: the loosest\n"
+             "tolerance) of each method that runs two fresh random froths (SCENE's, default 200\n"
+             "bubbles of mean area 10 at D = 1) to t~ = 20 without failure; DIR/stability.csv and\n"
+             "DIR/stability.png.\n"
+             "ensemble: K samples of the scene (froth ensemble, the same seeds for every case, one\n"
+             "thread each, J at a time) run by the reference (default euler:0.01) and by each case\n"
+             "(default multirate:0.1, multirate:0.2, multirate:0.4, multirate:0.2:equilibrated;\n"
+             "adaptive:TOL sets its tolerances). At the end of each sample: N, mean area, E/E_hex,\n"
+             "mu2, the share of T2s that were triangles, the macroscopic and all T1s. A case's error\n"
+             "is its mean difference from the reference over the seeds, the noise floor the standard\n"
+             "error of the reference ensemble's mean; CPU seconds per sample. DIR/ensemble.csv and\n"
+"DIR/ensemble.png (scripts/plot_ensemble.py). The same command again continues.\n"))
+    return kOk;
+  if (what == "stability") return stability(scene_path, out, sets, force);
+  if (what == "ensemble") return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, force);
+  if (what != "precision")
+    throw InputError("bench: the benchmarks are 'precision', 'stability' and 'ensemble' (got '" + what + "')");
+  return precision(scene_path, out, sets, t_tilde, force);
 }
 
 }  // namespace froth::cli

@@ -376,8 +376,6 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       ("mem", po::value<std::string>(&e.mem), "with --emit slurm: memory of each task (sbatch --mem, e.g. 2G; default 1G)")
       ("sample", po::value<int64_t>(&e.only), "run only sample K (0-based), in the foreground: what each Slurm task runs")
       ("help,h", "this help");
-  po::positional_options_description pos;
-  pos.add("scene", 1);
   po::variables_map vm;
   const std::string usage =
       "usage: froth ensemble SCENE.ini --samples K [--jobs J] [-o DIR] [--set section.key=value ...]\n"
@@ -390,7 +388,7 @@ int cmd_ensemble(const std::vector<std::string>& args) {
       "On a cluster: --emit slurm [--time T] [--partition P] [--mem M] writes DIR/ensemble.sbatch,\n"
       "a Slurm job array of the unfinished samples (submit it with sbatch; submit it again after\n"
       "time limits to continue), then froth analyze DIR.\n";
-  if (!parse(args, o, pos, vm, usage)) return kOk;
+  if (!parse(args, o, {{"scene", 1}}, vm, usage)) return kOk;
   check_options(e, vm.count("sample") > 0);
   const Scene scene = load_scene(e.scene_file, e.sets);
   if (!scene.input.empty())

@@ -24,10 +24,8 @@ int cmd_export(const std::vector<std::string>& args) {
       ("width", po::value<int>(&eo.svg_width)->default_value(900), "svg: pixels across the box")
       ("force", "overwrite the output file if it exists")
       ("help,h", "this help");
-  po::positional_options_description pos;
-  pos.add("file", 1);
   po::variables_map vm;
-  if (!parse(args, o, pos, vm,
+  if (!parse(args, o, {{"file", 1}}, vm,
              "usage: froth export FILE --format svg|vtp|arr|fe -o OUT\n"
              "Writes the froth for inspection in a browser, ParaView, CGAL or Surface Evolver."))
     return kOk;

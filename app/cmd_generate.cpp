@@ -30,9 +30,8 @@ int cmd_generate(const std::vector<std::string>& args) {
       ("output,o", po::value<std::string>(&out)->required(), "output snapshot (HDF5)")
       ("force", "overwrite the output file if it exists")
       ("help,h", "this help");
-  po::positional_options_description pos;
   po::variables_map vm;
-  if (!parse(args, o, pos, vm,
+  if (!parse(args, o, {}, vm,
              "usage: froth generate --bubbles N0 [--mean-area A0] [--seed S] [--pressure P0]\n"
              "                      [--lloyd K] [--lattice random|hex] -o FILE\n"
              "Makes a froth with straight films, checks it with validate, writes a snapshot."))

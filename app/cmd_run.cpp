@@ -54,18 +54,15 @@ namespace fs = std::filesystem;
 
 std::string series_row(const SeriesRow& r) {
   using C = SeriesCsv;
+  using R = SeriesRow;
+  static constexpr std::pair<C::Column, double R::*> kNumbers[] = {
+      {C::t, &R::t}, {C::t_tilde, &R::t_tilde}, {C::mean_area, &R::mean_area}, {C::energy_ratio, &R::energy_ratio},
+      {C::mu2, &R::mu2}, {C::gas_total, &R::gas_total}, {C::area_error, &R::area_error},
+      {C::max_speed, &R::max_speed}, {C::wall_s, &R::wall_s}};
   CsvRow row(C::schema());
   row[C::step] = std::to_string(r.step);
-  row[C::t] = csv_number(r.t);
-  row[C::t_tilde] = csv_number(r.t_tilde);
   row[C::bubbles] = std::to_string(r.bubbles);
-  row[C::mean_area] = csv_number(r.mean_area);
-  row[C::energy_ratio] = csv_number(r.energy_ratio);
-  row[C::mu2] = csv_number(r.mu2);
-  row[C::gas_total] = csv_number(r.gas_total);
-  row[C::area_error] = csv_number(r.area_error);
-  row[C::max_speed] = csv_number(r.max_speed);
-  row[C::wall_s] = csv_number(r.wall_s);
+  for (const auto& [column, member] : kNumbers) row[column] = csv_number(r.*member);
   for (size_t i = 0; i < kCounters; ++i) row[C::kCounters + i] = std::to_string(r.counts.n[i]);
   return row.text();
 }
@@ -99,6 +96,11 @@ std::string event_row(const TopoEvent& e, const SeriesRow& w) {
 void append_structure_rows(std::vector<std::string>& out, const Structure& s, size_t index,
                            const SeriesRow& when) {
   using C = StructureCsv;
+  using K = SideClass;
+  static constexpr std::pair<C::Column, double K::*> kNumbers[] = {
+      {C::p, &K::p}, {C::area_ratio, &K::area_ratio}, {C::aboav_m, &K::aboav_m}, {C::dtheta, &K::dtheta},
+      {C::dadt, &K::dadt}, {C::dndt, &K::dndt}, {C::dndt_von_neumann, &K::dndt_von_neumann},
+      {C::dndt_angle, &K::dndt_angle}};
   for (const SideClass& c : s.classes) {
     CsvRow row(C::schema());
     row[C::row] = std::to_string(index);
@@ -106,14 +108,7 @@ void append_structure_rows(std::vector<std::string>& out, const Structure& s, si
     row[C::t_tilde] = csv_number(when.t_tilde);
     row[C::n] = std::to_string(c.n);
     row[C::count] = std::to_string(c.count);
-    row[C::p] = csv_number(c.p);
-    row[C::area_ratio] = csv_number(c.area_ratio);
-    row[C::aboav_m] = csv_number(c.aboav_m);
-    row[C::dtheta] = csv_number(c.dtheta);
-    row[C::dadt] = csv_number(c.dadt);
-    row[C::dndt] = csv_number(c.dndt);
-    row[C::dndt_von_neumann] = csv_number(c.dndt_von_neumann);
-    row[C::dndt_angle] = csv_number(c.dndt_angle);
+    for (const auto& [column, member] : kNumbers) row[column] = csv_number(c.*member);
     row[C::below_ell] = std::to_string(c.below_ell);
     row[C::ell2] = csv_number(s.ell2);
     out.push_back(row.text());
@@ -423,8 +418,6 @@ int cmd_run(const std::vector<std::string>& args) {
        "last checkpoint (with --set: change keys, e.g. a later stop.t_tilde)")
       ("force", "replace an existing run directory")
       ("help,h", "this help");
-  po::positional_options_description pos;
-  pos.add("scene", 1);
   po::variables_map vm;
   std::string usage =
       "usage: froth run SCENE.ini [-o RUNDIR] [--set section.key=value ...] [--force]\n"
@@ -439,7 +432,7 @@ int cmd_run(const std::vector<std::string>& args) {
     usage += std::string("  ") + k.name + " = " + k.value + (takes.empty() ? "" : "  (" + takes + ")") + "\n      " +
              k.help + "\n";
   }
-  if (!parse(args, o, pos, vm, usage)) return kOk;
+  if (!parse(args, o, {{"scene", 1}}, vm, usage)) return kOk;
 
   if (!resume.empty()) {
     if (!scene_file.empty()) throw InputError("give either a scene or --resume RUNDIR, not both");

@@ -43,10 +43,8 @@ int cmd_validate(const std::vector<std::string>& args) {
       ("file", po::value<std::string>(&file)->required(), "froth snapshot (HDF5)")
       ("json", "print one JSON object instead of text")
       ("help,h", "this help");
-  po::positional_options_description pos;
-  pos.add("file", 1);
   po::variables_map vm;
-  if (!parse(args, o, pos, vm,
+  if (!parse(args, o, {{"file", 1}}, vm,
              "usage: froth validate FILE [--json]\n"
              "Checks every invariant of the froth (structure, areas, arcs, cyclic order at\n"
              "vertices, no crossing films by exact predicates) and prints its statistics.\n"

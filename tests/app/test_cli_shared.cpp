@@ -57,6 +57,7 @@ TEST(StopSignals, ASignalSetsTheFlagAndTheOldHandlersComeBack) {
 // arguments and exit 0, 3 (no matplotlib) or 1, found through FROTH_SCRIPTS, for an output
 // folder whose name a shell would have split.
 TEST(DrawWithScript, WhatCameOfTheScriptIsSaid) {
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 to run the stand-ins";
   ScratchDir dir("draw_with_script");
   const std::string run = dir.file("run");
   const std::string make = std::string(FROTH_EXE) + " run " + FROTH_SOURCE_DIR +
