@@ -51,7 +51,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
+// A row of timeseries.csv.
 std::string series_row(const SeriesRow& r) {
   using C = SeriesCsv;
   using R = SeriesRow;
@@ -92,7 +92,7 @@ std::string event_row(const TopoEvent& e, const SeriesRow& w) {
   return row.text();
 }
 
-// The rows of structure.csv for time-series row `row` at `when`: one per side number.
+// The rows of structure.csv for row `index` of the time series, at `when`: one per side number.
 void append_structure_rows(std::vector<std::string>& out, const Structure& s, size_t index,
                            const SeriesRow& when) {
   using C = StructureCsv;

@@ -1,6 +1,7 @@
 // What a run directory (froth run) and an ensemble directory (froth ensemble) hold: the file
-// names, the columns of the CSV tables and the keys of summary.json, declared once for the commands that write them and
-// the commands that read them back (run --resume, ensemble, analyze, bench).
+// names, the columns of the CSV tables and the keys of summary.json, declared once for the
+// commands that write them and the commands that read them back (run --resume, ensemble,
+// analyze, bench).
 #pragma once
 
 #include <array>
@@ -31,8 +32,8 @@ inline constexpr const char* kFailure = "failure.h5";
 inline constexpr const char* kSummary = "summary.json";
 inline constexpr const char* kLock = ".lock";  // also of an ensemble directory (run_lock.hpp)
 // Every file froth run writes at the top of a run directory (what --force replaces).
-inline constexpr const char* kAll[] = {kScene, kInitial,  kSeries,   kEvents, kStructure,
-                                       kCheckpoint, kFinal, kFailure, kSummary};
+inline constexpr const char* kAll[] = {kScene,      kInitial, kSeries,   kEvents, kStructure,
+                                       kCheckpoint, kFinal,   kFailure, kSummary};
 }  // namespace run_file
 
 // The snapshot at output.snapshot_t_tilde[index]: snapshots/s0000.h5, ...
