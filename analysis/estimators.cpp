@@ -10,6 +10,12 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
+std::map<int, Estimate> mean_errors(const std::map<int, std::vector<double>>& by_n) {
+  std::map<int, Estimate> out;
+  for (const auto& [n, x] : by_n) out[n] = mean_error(x);
+  return out;
+}
+
 Estimate mean_error(const std::vector<double>& v) {
   Estimate e;
   e.samples = static_cast<int64_t>(v.size());

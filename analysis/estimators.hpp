@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <vector>
 
 namespace froth {
@@ -17,6 +18,8 @@ struct Estimate {
 // Mean of independent values and its standard error s / sqrt(k), s the sample standard
 // deviation (k - 1 in the denominator). NaN value for no values.
 Estimate mean_error(const std::vector<double>& v);
+// mean_error of each side number's values.
+std::map<int, Estimate> mean_errors(const std::map<int, std::vector<double>>& by_n);
 
 struct LineFit {
   double slope = 0.0, intercept = 0.0;

@@ -1,6 +1,7 @@
 #include "analysis/scaling.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -153,16 +154,16 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.aboav_a = mean_error(aboav);
   v.lewis_slope = mean_error(lewis);
   v.t1_t2_ratio = mean_error(ratio);
-  for (const auto& [n, x] : p) v.p[n] = mean_error(x);
-  for (const auto& [n, x] : dtheta) v.dtheta[n] = mean_error(x);
-  for (const auto& [n, x] : scaled) v.dtheta_scaled[n] = mean_error(x);
-  for (const auto& [n, x] : t2frac) v.t2_fraction[n] = mean_error(x);
-  for (const auto& [n, x] : byn_area) v.area_ratio[n] = mean_error(x);
-  for (const auto& [n, x] : byn_m) v.aboav_m[n] = mean_error(x);
-  for (const auto& [n, x] : byn_dadt) v.dadt[n] = mean_error(x);
-  for (const auto& [n, x] : byn_dndt) v.dndt[n] = mean_error(x);
-  for (const auto& [n, x] : byn_vn) v.dndt_von_neumann[n] = mean_error(x);
-  for (const auto& [n, x] : byn_angle) v.dndt_angle[n] = mean_error(x);
+  v.p = mean_errors(p);
+  v.dtheta = mean_errors(dtheta);
+  v.dtheta_scaled = mean_errors(scaled);
+  v.t2_fraction = mean_errors(t2frac);
+  v.area_ratio = mean_errors(byn_area);
+  v.aboav_m = mean_errors(byn_m);
+  v.dadt = mean_errors(byn_dadt);
+  v.dndt = mean_errors(byn_dndt);
+  v.dndt_von_neumann = mean_errors(byn_vn);
+  v.dndt_angle = mean_errors(byn_angle);
   if (growth.size() < samples.size())
     v.notes.push_back("growth amplitude: " + std::to_string(samples.size() - growth.size()) +
                       " sample(s) have fewer than 3 rows in the window");
@@ -180,6 +181,15 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   return v;
 }
 
+namespace {
+// A bin's estimates, and their indices into the per-sample values binned_series gathers.
+constexpr std::array kBinValues = {&Bin::bubbles, &Bin::mean_area, &Bin::energy_ratio,
+                                   &Bin::mu2,     &Bin::dtheta5,   &Bin::t2_3,
+                                   &Bin::t2_4,    &Bin::t2_5,      &Bin::t1_t2_ratio};
+enum BinValue { kBubbles, kMeanArea, kEnergyRatio, kMu2, kDtheta5, kT2Of3, kT2Of4, kT2Of5, kT1T2Ratio };
+static_assert(kT1T2Ratio + 1 == kBinValues.size());
+}  // namespace
+
 std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decade) {
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
   for (const Sample& s : samples)
@@ -194,7 +204,8 @@ std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decad
     Bin b;
     b.lo = edges[k];
     b.hi = edges[k + 1];
-    std::vector<double> nb, A, E, M, D5, f3, f4, f5, R;
+    // One value per sample for each of the bin's estimates, in the order of kBinValues.
+    std::array<std::vector<double>, kBinValues.size()> x;
     for (const Sample& s : samples) {
       double n = 0, a = 0, e = 0, m = 0;
       int rows = 0;
@@ -207,10 +218,10 @@ std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decad
           ++rows;
         }
       if (rows) {
-        nb.push_back(n / rows);
-        A.push_back(a / rows);
-        E.push_back(e / rows);
-        M.push_back(m / rows);
+        x[kBubbles].push_back(n / rows);
+        x[kMeanArea].push_back(a / rows);
+        x[kEnergyRatio].push_back(e / rows);
+        x[kMu2].push_back(m / rows);
       }
       double d = 0;
       int lines = 0;
@@ -219,25 +230,16 @@ std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decad
           d += std::fabs(c.dtheta);
           ++lines;
         }
-      if (lines) D5.push_back(d / lines);
+      if (lines) x[kDtheta5].push_back(d / lines);
       EventTally tally = tally_events(s, [&](double when) { return when >= b.lo && when < b.hi; });
       if (const int t2 = tally.t2; t2 > 0) {
-        f3.push_back(static_cast<double>(tally.t2_by_sides[3]) / t2);
-        f4.push_back(static_cast<double>(tally.t2_by_sides[4]) / t2);
-        f5.push_back(static_cast<double>(tally.t2_by_sides[5]) / t2);
-        R.push_back(static_cast<double>(tally.t1_macro) / t2);
+        for (int sides = 3; sides <= 5; ++sides)
+          x[kT2Of3 + sides - 3].push_back(static_cast<double>(tally.t2_by_sides[sides]) / t2);
+        x[kT1T2Ratio].push_back(static_cast<double>(tally.t1_macro) / t2);
       }
     }
-    if (nb.empty()) continue;
-    b.bubbles = mean_error(nb);
-    b.mean_area = mean_error(A);
-    b.energy_ratio = mean_error(E);
-    b.mu2 = mean_error(M);
-    b.dtheta5 = mean_error(D5);
-    b.t2_3 = mean_error(f3);
-    b.t2_4 = mean_error(f4);
-    b.t2_5 = mean_error(f5);
-    b.t1_t2_ratio = mean_error(R);
+    if (x[kBubbles].empty()) continue;
+    for (size_t i = 0; i < kBinValues.size(); ++i) b.*kBinValues[i] = mean_error(x[i]);
     bins.push_back(b);
   }
   return bins;

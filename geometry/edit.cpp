@@ -51,9 +51,18 @@ void FrothEditor::set_vertex(Froth& f, int32_t v, int32_t s0, int32_t s1, int32_
   for (int j = 0; j < 3; ++j) undo_.set(f.he_next, twin(s[j]), s[(j + 2) % 3]);
 }
 
+int32_t FrothEditor::last_id(int32_t id, int32_t count) {
+  FROTH_ASSERT(id >= 0 && id < count, "remove: element id out of range");
+  return count - 1;
+}
+
+int32_t FrothEditor::logged_move(Element kind, int32_t from, int32_t to) {
+  log_.moves.push_back({kind, from, to});
+  return from;
+}
+
 int32_t FrothEditor::remove_vertex(Froth& f, int32_t v) {
-  const int32_t last = f.num_vertices() - 1;
-  FROTH_ASSERT(v >= 0 && v <= last, "remove_vertex: vertex id out of range");
+  const int32_t last = last_id(v, f.num_vertices());
   if (v != last) {
     undo_.copy_each(v, last, f.x, f.y);
     for (int j = 0; j < 3; ++j) {
@@ -66,13 +75,11 @@ int32_t FrothEditor::remove_vertex(Froth& f, int32_t v) {
   undo_.shrink(f.vertex_he, 3 * static_cast<size_t>(last));
   for (int32_t& w : log_.vertices)
     if (w == last) w = v;
-  log_.moves.push_back({Element::Vertex, last, v});
-  return last;
+  return logged_move(Element::Vertex, last, v);
 }
 
 int32_t FrothEditor::remove_film(Froth& f, int32_t e) {
-  const int32_t last = f.num_films() - 1;
-  FROTH_ASSERT(e >= 0 && e <= last, "remove_film: film id out of range");
+  const int32_t last = last_id(e, f.num_films());
   if (e != last) {
     for (int side = 0; side < 2; ++side) {
       const int32_t from = 2 * last + side, to = 2 * e + side;
@@ -95,13 +102,11 @@ int32_t FrothEditor::remove_film(Froth& f, int32_t e) {
   undo_.shrink(f.he_origin, 2 * static_cast<size_t>(last));
   undo_.shrink(f.he_next, 2 * static_cast<size_t>(last));
   undo_.shrink(f.he_bubble, 2 * static_cast<size_t>(last));
-  log_.moves.push_back({Element::Film, last, e});
-  return last;
+  return logged_move(Element::Film, last, e);
 }
 
 int32_t FrothEditor::remove_bubble(Froth& f, int32_t b) {
-  const int32_t last = f.num_bubbles() - 1;
-  FROTH_ASSERT(b >= 0 && b <= last, "remove_bubble: bubble id out of range");
+  const int32_t last = last_id(b, f.num_bubbles());
   if (b != last) {
     int32_t h = f.bubble_he[last];
     do {
@@ -111,8 +116,7 @@ int32_t FrothEditor::remove_bubble(Froth& f, int32_t b) {
     undo_.copy_each(b, last, f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell);
   }
   undo_.pop_each(f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell);
-  log_.moves.push_back({Element::Bubble, last, b});
-  return last;
+  return logged_move(Element::Bubble, last, b);
 }
 
 void FrothEditor::commit(const Froth& f, EditLog::Mark from) {

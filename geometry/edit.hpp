@@ -92,6 +92,11 @@ class FrothEditor {
   void commit(const Froth& f, EditLog::Mark from);
 
  private:
+  // The id of the last of `count` elements, which moves into `id`'s slot (id must be one).
+  static int32_t last_id(int32_t id, int32_t count);
+  // Logs that element `from` of `kind` moved to `to`; returns `from`.
+  int32_t logged_move(Element kind, int32_t from, int32_t to);
+
   UndoLog undo_;
   EditLog log_;
   std::vector<CompactionListener*> listeners_;
