@@ -267,8 +267,8 @@ int cmd_analyze(const std::vector<std::string>& args) {
               (dir / kClassesCsv).c_str());
   std::fflush(stdout);
   if (vm.count("no-figures")) return kOk;
-  // Figures by scripts/figures.py (matplotlib), which lists them; without it the tables stand alone.
-  draw_with_script("figures", "figures.py", {dir.string()}, "");
+  // Figures by scripts/plots/figures.py (matplotlib), which lists them; without it the tables stand alone.
+  draw_with_script("figures", "plots/figures.py", {dir.string()}, "");
   return kOk;
 }
 

@@ -5,7 +5,7 @@
 // step): the largest vertex position error and the largest relative bubble area error. The
 // interval must hold no topological process (the comparison is of one trajectory); a run
 // that has one, or fails, is kept in the table and marked. Writes DIR/precision.csv and, with
-// scripts/plot_precision.py (Debian's matplotlib), DIR/precision.png.
+// scripts/plots/plot_precision.py (Debian's matplotlib), DIR/precision.png.
 //
 // froth bench stability: each method's largest step against rc on fresh random froths.
 // froth bench ensemble: the error of ensemble observables over a long interval with many
@@ -177,7 +177,7 @@ int stability(const std::string& scene_path, const std::string& out, const std::
       std::fflush(stdout);
     }
   }
-  finish(table, csv, "plot_stability.py", fs::path(out) / "stability.png");
+  finish(table, csv, "plots/plot_stability.py", fs::path(out) / "stability.png");
   return kOk;
 }
 
@@ -322,7 +322,7 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
                                                 : ("outside: " + outside).c_str());
   }
   std::printf("(error: the mean over seeds of case - reference; noise floor: the standard error of the reference's mean)\n");
-  finish(table, csv, "plot_ensemble.py", dir / "ensemble.png");
+  finish(table, csv, "plots/plot_ensemble.py", dir / "ensemble.png");
 }
 
 int ensemble_bench(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
@@ -438,7 +438,7 @@ int precision(const std::string& scene_path, const std::string& out, const std::
                 r.cpu_s, static_cast<long long>(r.steps), pos_err, area_err, status.c_str());
     std::fflush(stdout);
   }
-  finish(table, csv, "plot_precision.py", fs::path(out) / "precision.png");
+  finish(table, csv, "plots/plot_precision.py", fs::path(out) / "precision.png");
   return kOk;
 }
 
@@ -474,7 +474,7 @@ int cmd_bench(const std::vector<std::string>& args) {
              "precision: euler, heun, adaptive and multirate over a range of steps (tolerances), and\n"
              "the straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
              "DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125) and\n"
-             "DIR/precision.png (scripts/plot_precision.py, Debian's python3-matplotlib).\n"
+             "DIR/precision.png (scripts/plots/plot_precision.py, Debian's python3-matplotlib).\n"
              "stability: for rc = 0.04, 0.02, 0.01, 0.005, the largest step (adaptive: the loosest\n"
              "tolerance) of each method that runs two fresh random froths (SCENE's, default 200\n"
              "bubbles of mean area 10 at D = 1) to t~ = 20 without failure; DIR/stability.csv and\n"
@@ -486,7 +486,7 @@ int cmd_bench(const std::vector<std::string>& args) {
              "mu2, the share of T2s that were triangles, the macroscopic and all T1s. A case's error\n"
              "is its mean difference from the reference over the seeds, the noise floor the standard\n"
              "error of the reference ensemble's mean; CPU seconds per sample. DIR/ensemble.csv and\n"
-"DIR/ensemble.png (scripts/plot_ensemble.py). The same command again continues.\n"))
+"DIR/ensemble.png (scripts/plots/plot_ensemble.py). The same command again continues.\n"))
     return kOk;
   if (what == "stability") return stability(scene_path, out, sets, force);
   if (what == "ensemble") return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, force);

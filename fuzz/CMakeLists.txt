@@ -1,5 +1,5 @@
 # Fuzz targets (libFuzzer, clang only), built with FROTH_FUZZ=ON and the sanitizers, and their
-# seed corpora, made by the build with the froth program of the same build. scripts/fuzz.sh
+# seed corpora, made by the build with the froth program of the same build. scripts/tests/fuzz.sh
 # configures, builds and runs them.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FROTH_FUZZ needs clang (libFuzzer): CXX=clang++ CC=clang")

@@ -6,7 +6,7 @@
 # validate and draw the final froth of its first sample.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup/setup.sh
 froth=build/release/app/froth
 "$froth" ensemble data/scenes/demo_ensemble.ini --samples 6 --jobs 2 -o runs/demo
 "$froth" analyze runs/demo -o runs/demo/analysis

@@ -53,7 +53,7 @@ TEST(StopSignals, ASignalSetsTheFlagAndTheOldHandlersComeBack) {
   sigaction(SIGTERM, &before_term, nullptr);
 }
 
-// froth analyze draws its figures with scripts/figures.py: here stand-ins that record their
+// froth analyze draws its figures with scripts/plots/figures.py: here stand-ins that record their
 // arguments and exit 0, 3 (no matplotlib) or 1, found through FROTH_SCRIPTS, for an output
 // folder whose name a shell would have split.
 TEST(DrawWithScript, WhatCameOfTheScriptIsSaid) {
@@ -72,8 +72,8 @@ TEST(DrawWithScript, WhatCameOfTheScriptIsSaid) {
   for (const Case& c : {Case{"0", "tables: "}, Case{"3", "figures: not made: matplotlib is missing"},
                         Case{"1", "failed (status 1, its message above)"}}) {
     const std::string scripts = dir.file(std::string("scripts") + c.exit_code);
-    fs::create_directories(scripts);
-    std::ofstream(scripts + "/figures.py") << "import sys\nopen(sys.argv[1] + '/args.txt', 'w').write('|'.join(sys.argv[1:]))\n"
+    fs::create_directories(scripts + "/plots");
+    std::ofstream(scripts + "/plots/figures.py") << "import sys\nopen(sys.argv[1] + '/args.txt', 'w').write('|'.join(sys.argv[1:]))\n"
                                            << "sys.exit(" << c.exit_code << ")\n";
     fs::remove_all(out);
     const std::string cmd = "FROTH_SCRIPTS=" + scripts + " " + FROTH_EXE + " analyze " + run + " -o \"" + out +
@@ -87,6 +87,6 @@ TEST(DrawWithScript, WhatCameOfTheScriptIsSaid) {
   const std::string none = "FROTH_SCRIPTS=" + dir.file("nowhere") + " " + FROTH_EXE + " analyze " + run + " -o " +
                            dir.file("o2") + " > " + dir.file("said.txt") + " 2>&1";
   EXPECT_EQ(std::system(none.c_str()), 0);
-  EXPECT_NE(slurp(dir.file("said.txt")).find("figures: not made (no scripts/figures.py"), std::string::npos)
+  EXPECT_NE(slurp(dir.file("said.txt")).find("figures: not made (no scripts/plots/figures.py"), std::string::npos)
       << slurp(dir.file("said.txt"));
 }

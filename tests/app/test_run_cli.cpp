@@ -387,7 +387,7 @@ TEST(RunCli, DamagedCheckpointStateIsRefusedAndChangesNothing) {
 }
 
 // Issue 12, case 11: a write that the machine refuses (here a file size limit, which fails
-// writes with EFBIG exactly where a full disk fails them with ENOSPC; scripts/full_disk.sh
+// writes with EFBIG exactly where a full disk fails them with ENOSPC; scripts/tests/root/full_disk.sh
 // does the same on a real 600 KiB file system) stops the run with status 3 and a message,
 // the last good checkpoint byte for byte as it was and no temporary left; the run then
 // resumes to the trajectory of a run that never stopped.
@@ -537,7 +537,7 @@ TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRedoingFinishedSamples) {
 
 // --emit slurm: the script is an array of the unfinished samples, each task running
 // `--sample K`, which runs that one sample exactly as the local ensemble does. (The script on a
-// real Slurm, with a requeued task: scripts/test_slurm.sh.)
+// real Slurm, with a requeued task: scripts/tests/root/test_slurm.sh.)
 TEST(Ensemble, TheSlurmScriptRunsTheUnfinishedSamplesOneTaskEach) {
   ScratchDir dir("ensemble_slurm");
   std::ofstream(dir.file("e.ini")) << kEnsembleScene;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Lines and tables of scripts/campaign.sh (Debian's python3; standard library only).
+"""Lines and tables of scripts/studies/campaign.sh (Debian's python3; standard library only).
 
   campaign_report.py --line SEED RUNDIR     one line for a finished (or failed) run
   campaign_report.py RESULTS PARTDIR        the table of a part: endings, events, CPU time

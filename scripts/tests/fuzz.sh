@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Fuzzing (issue 12): builds the libFuzzer targets of fuzz/ with clang, AddressSanitizer and
 # UBSan (preset "fuzz", build/fuzz), makes their seed corpora, and runs each target.
-#   scripts/fuzz.sh SECONDS            each target for SECONDS of wall time, growing the corpus
-#   scripts/fuzz.sh --runs N           each target for N executions from the seed corpus alone,
+#   scripts/tests/fuzz.sh SECONDS            each target for SECONDS of wall time, growing the corpus
+#   scripts/tests/fuzz.sh --runs N           each target for N executions from the seed corpus alone,
 #                                      with a fixed random seed: the same inputs on every machine
 #                                      (what scripts/test.sh runs)
 # Findings (crash-*, leak-*, timeout-*) go to build/fuzz/findings/TARGET/; the corpus grows in
 # build/fuzz/corpus-live/TARGET. Exit status 1 if any target found something.
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 fixed=0
 if [[ ${1:-} == --runs ]]; then limit=(-runs="${2:?}" -seed=1); fixed=1; else limit=(-max_total_time="${1:-60}"); fi
 for p in clang libclang-rt-dev libomp-dev; do

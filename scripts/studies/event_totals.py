@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """Per-run and ensemble totals of a set of froth run directories.
 
-usage: scripts/event_totals.py RUNDIR [RUNDIR ...]
+usage: scripts/studies/event_totals.py RUNDIR [RUNDIR ...]
 
 For each run: how it ended (summary.json), steps, t~ and bubbles at the end, wall time (and
-CPU time, summed over resumed stretches, when scripts/long_runs.sh left a RUNDIR.time beside
+CPU time, summed over resumed stretches, when scripts/studies/long_runs.sh left a RUNDIR.time beside
 it), and the event counts from
 events.csv: T1 (macroscopic ones: every bubble above ell^2), T1_reverted, T2_n with n the
 bubble's sides when its area first fell below ell^2 (MODEL.md §5), repairs (processes that

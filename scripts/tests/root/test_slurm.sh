@@ -11,11 +11,11 @@
 #
 # Needs root (it installs the packages if they are missing and runs the daemons). Takes about
 # two minutes. Not part of .ci/run: it starts system daemons. Run before touching the Slurm
-# path:  scripts/test_slurm.sh [build/release/app/froth]
+# path:  scripts/tests/root/test_slurm.sh [build/release/app/froth]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../../.."
 FROTH=$(realpath "${1:-build/release/app/froth}")
-[ -x "$FROTH" ] || { echo "test_slurm: no froth binary at $FROTH (build it: scripts/setup.sh)" >&2; exit 2; }
+[ -x "$FROTH" ] || { echo "test_slurm: no froth binary at $FROTH (build it: scripts/setup/setup.sh)" >&2; exit 2; }
 [ "$(id -u)" = 0 ] || { echo "test_slurm: must run as root (it starts munged, slurmctld, slurmd)" >&2; exit 2; }
 
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then

@@ -2,7 +2,7 @@
 # Installs the system packages froth needs (Debian), then configures and builds the release
 # preset. Safe to run again: apt-get is only called for packages that are missing.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 
 packages=(build-essential cmake ccache libcgal-dev libboost-program-options-dev libeigen3-dev
   libgmp-dev libmpfr-dev libhdf5-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev

@@ -2,7 +2,7 @@
 """Figures of a froth analysis (the tables `froth analyze` writes), as PNG and SVG in the
 analysis directory. Called by `froth analyze`; by hand:
 
-  scripts/figures.py ANALYSIS_DIR
+  scripts/plots/figures.py ANALYSIS_DIR
 
 Needs Debian's python3-matplotlib for /usr/bin/python3. Every ensemble point carries its
 standard error across samples as an error bar (none where one sample gives it).

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The sanitizer leg of the test suite: the fast tests built with clang, AddressSanitizer,
-# UBSan and FROTH_ASSERT on (the "fuzz" preset's build in build/fuzz, which scripts/fuzz.sh
+# UBSan and FROTH_ASSERT on (the "fuzz" preset's build in build/fuzz, which scripts/tests/fuzz.sh
 # reuses for its targets), without OpenMP (so the tests that compare thread counts skip,
 # saying so). Memory errors, undefined behaviour, leaks and broken invariants fail it.
 # Slow tests (whole runs through the froth program, long trajectories) are left to the
 # release leg: under the sanitizers they take ten times as long and add no code paths.
-#   scripts/sanitized_tests.sh        (called by scripts/test.sh)
+#   scripts/tests/sanitized_tests.sh        (called by scripts/test.sh)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 for p in clang libclang-rt-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && continue
   echo "sanitized tests: installing $p" >&2

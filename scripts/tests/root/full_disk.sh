@@ -3,9 +3,9 @@
 # to leave FREE KiB, for FREE from 0 to 300. Every command must end with status 0 or 3 (never a
 # signal), leave no NAME.tmp, keep any checkpoint valid, and a run must resume to its end once
 # space is freed. Needs root (mount); the suite tests the same paths with a file size limit.
-#   scripts/full_disk.sh [FROTH]        (default build/release/app/froth)
+#   scripts/tests/root/full_disk.sh [FROTH]        (default build/release/app/froth)
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../../.."
 F=$(realpath "${1:-build/release/app/froth}")
 scene=$(realpath data/scenes/demo.ini)
 mnt=$(mktemp -d)

@@ -3,7 +3,7 @@
 # that must not alter any trajectory (a restructuring), run it with the program built before
 # the change and the one built after.
 #
-#   scripts/same_trajectories.sh OLD_FROTH NEW_FROTH [WORKDIR]
+#   scripts/tests/same_trajectories.sh OLD_FROTH NEW_FROTH [WORKDIR]
 #
 # Runs, with each program: one run per integrator and model level (300 random bubbles of
 # area 100, D = 1, rc = 0.3: about 40 T1s and 90 T2s in 8000 steps, full validation every 100
@@ -15,7 +15,7 @@ set -euo pipefail
 old=$(realpath "$1")
 new=$(realpath "$2")
 work=${3:-$(mktemp -d)}
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 mkdir -p "$work"
 
 cases=(euler:dynamic euler:straight euler:equilibrated heun:dynamic heun:straight

@@ -4,8 +4,8 @@ straight line), the number of bubbles, E/E_hex and mu2 (log t~), and the topolog
 counters. Also fits <A> = a (t~ - t0) over the last decades of the run (or --window T1 T2) and
 prints the growth amplitude a with its standard error.
 
-usage: scripts/plot_run.py RUNDIR [RUNDIR ...] [-o out.png] [--window T1 T2]
-Needs Debian's python3-matplotlib (installed by scripts/setup.sh)."""
+usage: scripts/plots/plot_run.py RUNDIR [RUNDIR ...] [-o out.png] [--window T1 T2]
+Needs Debian's python3-matplotlib (installed by scripts/setup/setup.sh)."""
 import argparse
 import csv
 import math

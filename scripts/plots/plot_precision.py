@@ -3,7 +3,7 @@
 against CPU seconds, log-log, one line per method and model level; runs that failed or met a
 topological process are marked on the axis floor.
 
-usage: scripts/plot_precision.py precision.csv precision.png
+usage: scripts/plots/plot_precision.py precision.csv precision.png
 Needs Debian's python3-matplotlib for /usr/bin/python3 (exit status 3 without it)."""
 import math
 import sys

@@ -3,7 +3,7 @@
 loosest tolerance) that ran every hard froth through, against rc, log-log. A method whose
 edge is the top of the grid is marked with an arrow (no failure found).
 
-usage: scripts/plot_stability.py stability.csv stability.png
+usage: scripts/plots/plot_stability.py stability.csv stability.png
 Needs Debian's python3-matplotlib for /usr/bin/python3 (exit status 3 without it)."""
 import math
 import sys

@@ -3,11 +3,11 @@
 # seed, resumable: run it again and it goes on with the seeds that have no line yet (a long run
 # that was stopped resumes from its checkpoint).
 #
-#   scripts/campaign.sh early [FIRST LAST]   N0 = 1e3 to t~ = 100, full validation every 100 steps
+#   scripts/studies/campaign.sh early [FIRST LAST]   N0 = 1e3 to t~ = 100, full validation every 100 steps
 #                                            (seeds 1..1000 by default)
-#   scripts/campaign.sh full  [FIRST LAST]   N0 = 1e3 to 50 bubbles (seeds 1..50)
-#   scripts/campaign.sh big   [FIRST LAST]   N0 = 1e4 to 50 bubbles (seeds 1..3)
-#   scripts/campaign.sh report [PART ...]    the table of each part: how the runs ended, events
+#   scripts/studies/campaign.sh full  [FIRST LAST]   N0 = 1e3 to 50 bubbles (seeds 1..50)
+#   scripts/studies/campaign.sh big   [FIRST LAST]   N0 = 1e4 to 50 bubbles (seeds 1..3)
+#   scripts/studies/campaign.sh report [PART ...]    the table of each part: how the runs ended, events
 #
 # Environment: OUT (default runs/campaign), JOBS (runs at a time, default 2), FROTH (the
 # binary; a copy is used so that a rebuild does not touch running jobs), KEEP=1 keeps the
@@ -18,8 +18,8 @@
 # `repair` names a repair rule of the topological processes (other_split, short_film,
 # triangle_first; not the wall flattening of a contact T1, counted by the report apart).
 set -euo pipefail
-cd "$(dirname "$0")/.."
-part=${1:?usage: scripts/campaign.sh early|full|big|report [FIRST LAST]}
+cd "$(dirname "$0")/../.."
+part=${1:?usage: scripts/studies/campaign.sh early|full|big|report [FIRST LAST]}
 OUT=${OUT:-runs/campaign}
 JOBS=${JOBS:-2}
 PY=/usr/bin/python3
@@ -31,7 +31,7 @@ if [[ $part == report ]]; then
   ((${#parts[@]})) || parts=(early full big)
   for p in "${parts[@]}"; do
     [[ -f $OUT/$p.txt ]] || continue
-    "$PY" scripts/campaign_report.py "$OUT/$p.txt" "$OUT/$p"
+    "$PY" scripts/studies/campaign_report.py "$OUT/$p.txt" "$OUT/$p"
   done
   exit 0
 fi
@@ -71,7 +71,7 @@ one() {  # one seed: run (or resume), then append its line
   fi
   # A run that was interrupted (the campaign stopped by a signal) gets no line: it resumes next time.
   grep -q '"status": "interrupted"' "$dir/summary.json" 2>/dev/null && return 0
-  "$PY" scripts/campaign_report.py --line "$seed" "$dir" >>"$results"
+  "$PY" scripts/studies/campaign_report.py --line "$seed" "$dir" >>"$results"
   if [[ $part == early && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
     rm -f "$dir"/*.h5 "$dir"/snapshots/*.h5
   fi

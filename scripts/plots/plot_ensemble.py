@@ -6,7 +6,7 @@ the dashed line is the noise floor, the standard error of the reference ensemble
 the star the reference's CPU time at its floor. Cases with failed samples are marked x at the top,
 errors of exactly zero sit on the bottom edge.
 
-usage: scripts/plot_ensemble.py ensemble.csv ensemble.png
+usage: scripts/plots/plot_ensemble.py ensemble.csv ensemble.png
 Needs Debian's python3-matplotlib for /usr/bin/python3 (exit status 3 without it)."""
 import math
 import sys

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Runs data/scenes/long.ini for many seeds, JOBS at a time (one thread each), into
 # OUT/N<bubbles>_s<seed>/ (OUT defaults to runs/long), then prints how each run ended.
-# usage: [JOBS=2] [FROTH=path/to/froth] [OUT=dir] scripts/long_runs.sh BUBBLES FIRST_SEED LAST_SEED
+# usage: [JOBS=2] [FROTH=path/to/froth] [OUT=dir] scripts/studies/long_runs.sh BUBBLES FIRST_SEED LAST_SEED
 # (FROTH lets long runs use a copy of the binary, so rebuilding meanwhile does not touch them.)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 n=${1:-1000}; first=${2:-1}; last=${3:-20}
 froth=${FROTH:-build/release/app/froth}
 jobs=${JOBS:-2}
