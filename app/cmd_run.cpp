@@ -58,7 +58,9 @@ std::string series_row(const SeriesRow& r) {
   static constexpr std::pair<C::Column, double R::*> kNumbers[] = {
       {C::t, &R::t}, {C::t_tilde, &R::t_tilde}, {C::mean_area, &R::mean_area}, {C::energy_ratio, &R::energy_ratio},
       {C::mu2, &R::mu2}, {C::gas_total, &R::gas_total}, {C::area_error, &R::area_error},
-      {C::max_speed, &R::max_speed}, {C::wall_s, &R::wall_s}};
+      {C::max_speed, &R::max_speed}, {C::wall_s, &R::wall_s}, {C::strain, &R::strain},
+      {C::stress_xy, &R::stress_xy}, {C::n1, &R::n1}, {C::stress_film_trace, &R::stress_film_trace},
+      {C::pressure_part, &R::pressure_part}};
   CsvRow row(C::schema());
   row[C::step] = std::to_string(r.step);
   row[C::bubbles] = std::to_string(r.bubbles);

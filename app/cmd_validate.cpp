@@ -3,6 +3,7 @@
 #include "app/cli.hpp"
 #include "app/json.hpp"
 #include "geometry/io/snapshot.hpp"
+#include "geometry/shear.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 
@@ -14,7 +15,8 @@ namespace {
 Json report_json(const std::string& file, const Froth& f, const ValidationReport& r, const FrothStats& s) {
   const bool sound = r.valid();
   Json j = {{"file", file},  {"valid", sound}, {"bubbles", f.num_bubbles()}, {"vertices", f.num_vertices()},
-            {"films", f.num_films()}, {"time", f.time}, {"Lx", f.box.Lx}, {"Ly", f.box.Ly}};
+            {"films", f.num_films()}, {"time", f.time}, {"Lx", f.box.Lx}, {"Ly", f.box.Ly},
+            {"tilt", f.box.tilt}, {"strain", f.strain}};
   if (sound) {
     j["mean_sides"] = s.mean_sides;
     j["mu2"] = s.mu2;
@@ -24,8 +26,16 @@ Json report_json(const std::string& file, const Froth& f, const ValidationReport
     j["energy_ratio"] = s.energy_ratio;
     Json& p = j["p"] = Json::object();
     for (const auto& [n, pn] : s.p) p[std::to_string(n)] = pn;
+    // The stress tensor (sigma = 1, like the energy): MODEL.md §8.
+    const Stress st = froth_stress(f);
+    j["stress_xy"] = st.xy();
+    j["n1"] = st.n1();
+    j["stress_film_trace"] = st.film_trace();
+    j["pressure_part"] = st.pressure;
   } else {
-    for (const char* key : {"mu2", "mean_area", "area_cv", "energy", "energy_ratio", "p"}) j[key] = nullptr;
+    for (const char* key : {"mu2", "mean_area", "area_cv", "energy", "energy_ratio", "p", "stress_xy", "n1",
+                            "stress_film_trace", "pressure_part"})
+      j[key] = nullptr;
   }
   j["problems_total"] = r.problems_total;
   Json problems = Json::array();

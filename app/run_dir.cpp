@@ -58,7 +58,8 @@ std::string CsvSchema::header() const {
 const CsvSchema& SeriesCsv::schema() {
   static const CsvSchema s = [] {
     CsvSchema c{{"step", "t", "t_tilde", "bubbles", "mean_area", "energy_ratio", "mu2", "gas_total",
-                 "area_error", "max_speed", "wall_s"}};
+                 "area_error", "max_speed", "wall_s", "strain", "stress_xy", "n1",
+                 "stress_film_trace", "pressure_part"}};
     for (const char* name : kCounterNames) c.columns.emplace_back(name);
     return c;
   }();

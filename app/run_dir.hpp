@@ -58,7 +58,8 @@ struct CsvSchema {
 // (counters.hpp), one column each from SeriesCsv::kCounters on.
 struct SeriesCsv {
   enum Column : size_t { step, t, t_tilde, bubbles, mean_area, energy_ratio, mu2, gas_total,
-                         area_error, max_speed, wall_s, kCounters };
+                         area_error, max_speed, wall_s, strain, stress_xy, n1,
+                         stress_film_trace, pressure_part, kCounters };
   static const CsvSchema& schema();
 };
 

@@ -5,7 +5,7 @@ add_library(froth_dynamics
   integrate/integrator.cpp integrate/euler.cpp integrate/heun.cpp integrate/adaptive.cpp
   integrate/multirate.cpp integrate/laplace.cpp
   processes/contact.cpp processes/events.cpp processes/topology.cpp processes/resolve_contact.cpp
-  run/run.cpp run/context.cpp run/stages.cpp run/schedule.cpp)
+  run/run.cpp run/context.cpp run/stages.cpp run/schedule.cpp run/quasistatic.cpp)
 target_include_directories(froth_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(hwy REQUIRED)
 target_link_libraries(froth_dynamics PUBLIC froth_geometry PRIVATE froth_warnings hwy::hwy)

@@ -18,23 +18,27 @@
 HWY_BEFORE_NAMESPACE();
 namespace froth::HWY_NAMESPACE {
 
-// The periods broadcast once to vectors of tag D's lanes.
+// The periods and the tilt broadcast once to vectors of tag D's lanes.
 template <class D>
 struct BoxLanes {
   using V = hwy::HWY_NAMESPACE::Vec<D>;
-  V Lx, Ly, half_Lx, half_Ly, minus_half_Lx, minus_half_Ly;
+  V Lx, Ly, tilt, half_Lx, half_Ly, minus_half_Lx, minus_half_Ly;
   BoxLanes(D d, const Box& box)
       : Lx(hwy::HWY_NAMESPACE::Set(d, box.Lx)),
         Ly(hwy::HWY_NAMESPACE::Set(d, box.Ly)),
+        tilt(hwy::HWY_NAMESPACE::Set(d, box.tilt)),
         half_Lx(hwy::HWY_NAMESPACE::Set(d, 0.5 * box.Lx)),
         half_Ly(hwy::HWY_NAMESPACE::Set(d, 0.5 * box.Ly)),
         minus_half_Lx(hwy::HWY_NAMESPACE::Neg(half_Lx)),
         minus_half_Ly(hwy::HWY_NAMESPACE::Neg(half_Ly)) {}
-  // Box::min_image_in_box of the displacements (dx, dy) between positions inside the box.
+  // Box::min_image_in_box of the displacements (dx, dy) between positions inside the box:
+  // y first, moving x by the tilt with it, then x.
   HWY_INLINE void min_image_in_box(V& dx, V& dy) const {
     namespace hn = hwy::HWY_NAMESPACE;
+    const auto up = dy > half_Ly, down = dy < minus_half_Ly;
+    dy = hn::IfThenElse(up, dy - Ly, hn::IfThenElse(down, dy + Ly, dy));
+    dx = hn::IfThenElse(up, dx - tilt, hn::IfThenElse(down, dx + tilt, dx));
     dx = hn::IfThenElse(dx > half_Lx, dx - Lx, hn::IfThenElse(dx < minus_half_Lx, dx + Lx, dx));
-    dy = hn::IfThenElse(dy > half_Ly, dy - Ly, hn::IfThenElse(dy < minus_half_Ly, dy + Ly, dy));
   }
 };
 

@@ -46,6 +46,8 @@ struct Froth {
   Box box;
   TopologyStamp topology;  // renew() after editing he_next, he_origin, he_bubble, vertex_he
   double time = 0.0;  // model time t
+  // Shear strain applied so far (MODEL.md §8): box.tilt is strain * Ly, reduced.
+  double strain = 0.0;
 
   std::vector<double> x, y;          // per vertex
   std::vector<int32_t> vertex_he;    // 3 per vertex

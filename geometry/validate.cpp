@@ -152,6 +152,11 @@ void check_geometry(const Froth& f, const ValidateOptions& opt, ValidationReport
     add_problem(r, "box", "the box must have positive finite sides", {});
     return;
   }
+  if (!std::isfinite(box.tilt) || !box.is_reduced()) {
+    add_problem(r, "box", "the box's tilt must be finite and at most Lx/2 in size (a reduced "
+                "lattice)", {});
+    return;
+  }
   const int64_t before = r.problems_total;
   for (int32_t v = 0; v < V; ++v)
     if (!box.contains(f.pos(v)))

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dynamics/run/counters.hpp"
+#include "geometry/shear.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 
@@ -65,6 +66,12 @@ SeriesRow RunContext::make_row(double wall) const {
   r.area_error = std::fabs(evaluator.total_area() - froth.box.area()) / froth.box.area();
   r.max_speed = evaluator.max_speed();
   r.wall_s = wall;
+  const Stress stress = froth_stress(froth, model.sigma);
+  r.strain = froth.strain;
+  r.stress_xy = stress.xy();
+  r.n1 = stress.n1();
+  r.stress_film_trace = stress.film_trace();
+  r.pressure_part = stress.pressure;
   r.counts = state.counts;
   return r;
 }

@@ -25,6 +25,9 @@ struct RunParams {
   int64_t stop_bubbles = 16;  // small periodic froths have their own hazards
   double wall_seconds = 0.0;  // wall-clock budget of this invocation; resumable after
   int64_t max_steps = 0;
+  // Mechanical equilibrium (quasi-static shear's relaxation, MODEL.md §8): end once no vertex
+  // moves faster than this (gamma sigma times the largest net film force per sigma); 0: off.
+  double stop_speed = 0.0;
   // Time series: a row at step 0, then at clock = series_first * 10^(k / series_per_decade),
   // k = 0, 1, ... (log-spaced), or every series_interval of the clock if that is > 0.
   int series_per_decade = 10;
@@ -78,6 +81,10 @@ struct SeriesRow {
   int32_t bubbles = 0;
   double mean_area = 0, energy_ratio = 0, mu2 = 0, gas_total = 0, area_error = 0;
   double max_speed = 0, wall_s = 0;
+  // Shear (MODEL.md §8): the strain applied so far and the stress tensor's parts
+  // (geometry/shear.hpp): sigma_xy, N1 = sigma_xx - sigma_yy, the film part's trace (E / A_box)
+  // and the pressure part -(1/A_box) sum_b P_b A_b.
+  double strain = 0, stress_xy = 0, n1 = 0, stress_film_trace = 0, pressure_part = 0;
   EventCounts counts;
 };
 

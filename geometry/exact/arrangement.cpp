@@ -100,9 +100,10 @@ void build_segment_arrangement(const Froth& f, double tolerance, Segment_arrange
       prev = p;
     }
   }
-  // The box's outline: the corners of period cell (0, 0).
-  const RPoint c00 = exact_point(f, {0, 0}, 0, 0), c10 = exact_point(f, {0, 0}, 1, 0),
-               c11 = exact_point(f, {0, 0}, 1, 1), c01 = exact_point(f, {0, 0}, 0, 1);
+  // The outline of period cell (0, 0): the rectangle [0, Lx) x [0, Ly) where the pieces were
+  // brought (Box::cell), at every tilt.
+  const RPoint c00(Q(0), Q(0)), c10(Q(f.box.Lx), Q(0)), c11(Q(f.box.Lx), Q(f.box.Ly)),
+      c01(Q(0), Q(f.box.Ly));
   segs.emplace_back(c00, c10);
   segs.emplace_back(c10, c11);
   segs.emplace_back(c11, c01);

@@ -302,18 +302,10 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
   for (int32_t e = 0; e < E; ++e) new (&films[e]) FilmInfo(film_info(f, e));
   // Periodic grid, about two films per cell, cells no smaller than the typical film.
   const double target = std::sqrt(box.area() / std::max(1, E) * 2.0);
-  const int nx = std::max(1, static_cast<int>(box.Lx / target));
-  const int ny = std::max(1, static_cast<int>(box.Ly / target));
-  const double wx = box.Lx / nx, wy = box.Ly / ny;
+  const PeriodicGrid grid(box, target);
   const double margin = numerics::kDecisionMargin * box.scale();
-  auto cell_range = [&](double lo, double hi, double w, int n, int& c0, int& c1) {
-    c0 = static_cast<int>(std::floor((lo - margin) / w));
-    c1 = static_cast<int>(std::floor((hi + margin) / w));
-    if (c1 - c0 >= n) c1 = c0 + n - 1;  // the film spans the whole box in this direction
-  };
-  auto wrapc = [](int c, int n) { return ((c % n) + n) % n; };
   // Cells of each film's box (with a margin), in a compressed row layout.
-  const size_t ncells = static_cast<size_t>(nx) * ny;
+  const size_t ncells = grid.cells();
   std::vector<int32_t> start(ncells + 1, 0), members;
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<int32_t> fill;
@@ -323,17 +315,14 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
       fill.assign(start.begin(), start.end() - 1);
     }
     for (int32_t e = 0; e < E; ++e) {
-      int cx0, cx1, cy0, cy1;
-      cell_range(films[e].xmin, films[e].xmax, wx, nx, cx0, cx1);
-      cell_range(films[e].ymin, films[e].ymax, wy, ny, cy0, cy1);
-      for (int cy = cy0; cy <= cy1; ++cy)
-        for (int cx = cx0; cx <= cx1; ++cx) {
-          const size_t cell = static_cast<size_t>(wrapc(cy, ny)) * nx + wrapc(cx, nx);
-          if (pass == 0)
-            ++start[cell + 1];
-          else
-            members[fill[cell]++] = e;
-        }
+      const FilmInfo& a = films[e];
+      grid.for_each_cell(a.xmin - margin, a.xmax + margin, a.ymin - margin, a.ymax + margin,
+                         [&](size_t cell) {
+                           if (pass == 0)
+                             ++start[cell + 1];
+                           else
+                             members[fill[cell]++] = e;
+                         });
     }
   }
   // Each overlapping pair is decided once: in the cell holding the lower-left corner of the
@@ -355,9 +344,7 @@ void check_crossings_exact(const Froth& f, ValidationReport& r) {
           const double x0 = std::max(a.xmin, b.xmin + o.x), x1 = std::min(a.xmax, b.xmax + o.x);
           const double y0 = std::max(a.ymin, b.ymin + o.y), y1 = std::min(a.ymax, b.ymax + o.y);
           if (x0 > x1 + margin || y0 > y1 + margin) continue;
-          const int rx = wrapc(static_cast<int>(std::floor(x0 / wx)), nx);
-          const int ry = wrapc(static_cast<int>(std::floor(y0 / wy)), ny);
-          if (static_cast<int64_t>(ry) * nx + rx != cell) continue;
+          if (static_cast<int64_t>(grid.cell_of(x0, y0)) != cell) continue;
           if (checker.bad(a, b, sx, sy)) mine.emplace_back(members[p], members[q]);
         }
       }
@@ -382,29 +369,17 @@ bool films_meet_exact(const Froth& f, int32_t e1, int32_t e2, int sx, int sy) {
   return checker.bad(film_info(f, e1), film_info(f, e2), sx, sy);
 }
 
-void LocalCheckIndex::cell_range(double lo, double hi, double w, int n, int& k0, int& k1) const {
-  k0 = static_cast<int>(std::floor(lo / w));
-  k1 = static_cast<int>(std::floor(hi / w));
-  if (k1 - k0 >= n) {  // the whole period
-    k0 = 0;
-    k1 = n - 1;
-  }
-}
-
-LocalCheckIndex::CellRange LocalCheckIndex::cells_of(const Froth& f, int32_t e) const {
+LocalCheckIndex::Rect LocalCheckIndex::rect_of(const Froth& f, int32_t e) const {
   const FilmInfo a = film_info(f, e);
-  double x0 = a.xmin, x1 = a.xmax, y0 = a.ymin, y1 = a.ymax;
+  Rect r{a.xmin, a.xmax, a.ymin, a.ymax};
   if (margin_ > 0.0) {
     const Vec2 mid = f.pos(a.tail) + 0.5 * a.c;
-    const double r = 0.5 * norm(a.c) + margin_;
-    x0 = std::min(x0, mid.x - r);
-    x1 = std::max(x1, mid.x + r);
-    y0 = std::min(y0, mid.y - r);
-    y1 = std::max(y1, mid.y + r);
+    const double reach = 0.5 * norm(a.c) + margin_;
+    r.x0 = std::min(r.x0, mid.x - reach);
+    r.x1 = std::max(r.x1, mid.x + reach);
+    r.y0 = std::min(r.y0, mid.y - reach);
+    r.y1 = std::max(r.y1, mid.y + reach);
   }
-  CellRange r;
-  cell_range(x0, x1, wx_, nx_, r.x0, r.x1);
-  cell_range(y0, y1, wy_, ny_, r.y0, r.y1);
   return r;
 }
 
@@ -414,28 +389,19 @@ void LocalCheckIndex::build(const Froth& f, bool persistent) {
   // widens every box by an eighth of a cell.
   const double cell = 2.0 * std::sqrt(f.box.area() / std::max<int32_t>(1, f.num_bubbles()));
   margin_ = persistent ? cell / 8.0 : 0.0;
-  nx_ = std::max(1, std::min(4096, static_cast<int>(f.box.Lx / cell)));
-  ny_ = std::max(1, std::min(4096, static_cast<int>(f.box.Ly / cell)));
-  wx_ = f.box.Lx / nx_;
-  wy_ = f.box.Ly / ny_;
-  const size_t ncells = static_cast<size_t>(nx_) * ny_;
+  grid_ = PeriodicGrid(f.box, cell, 4096);
+  const size_t ncells = grid_.cells();
   start_.assign(ncells + 1, 0);
-  ranges_.resize(E);
-  auto each_cell = [&](const CellRange& r, auto&& fn) {
-    for (int cy = r.y0; cy <= r.y1; ++cy)
-      for (int cx = r.x0; cx <= r.x1; ++cx) {
-        const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
-        fn(static_cast<size_t>(wyc) * nx_ + wxc);
-      }
-  };
+  rects_.resize(E);
+  auto each_cell = [&](const Rect& r, auto&& fn) { grid_.for_each_cell(r.x0, r.x1, r.y0, r.y1, fn); };
   for (int32_t e = 0; e < E; ++e) {
-    ranges_[e] = cells_of(f, e);
-    each_cell(ranges_[e], [&](size_t c) { ++start_[c + 1]; });
+    rects_[e] = rect_of(f, e);
+    each_cell(rects_[e], [&](size_t c) { ++start_[c + 1]; });
   }
   for (size_t c = 0; c < ncells; ++c) start_[c + 1] += start_[c];
   members_.resize(start_[ncells]);
   fill_.assign(start_.begin(), start_.end() - 1);
-  for (int32_t e = 0; e < E; ++e) each_cell(ranges_[e], [&](size_t c) { members_[fill_[c]++] = e; });
+  for (int32_t e = 0; e < E; ++e) each_cell(rects_[e], [&](size_t c) { members_[fill_[c]++] = e; });
   seen_.assign(E, 0);
   query_ = 0;
   extra_.resize(ncells);
@@ -445,12 +411,8 @@ void LocalCheckIndex::build(const Froth& f, bool persistent) {
 
 void LocalCheckIndex::touch(const Froth& f, int32_t e) {
   if (!built_ || e < 0 || e >= f.num_films()) return;
-  const CellRange r = cells_of(f, e);
-  for (int cy = r.y0; cy <= r.y1; ++cy)
-    for (int cx = r.x0; cx <= r.x1; ++cx) {
-      const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
-      extra_[static_cast<size_t>(wyc) * nx_ + wxc].push_back(e);
-    }
+  const Rect r = rect_of(f, e);
+  grid_.for_each_cell(r.x0, r.x1, r.y0, r.y1, [&](size_t c) { extra_[c].push_back(e); });
 }
 
 template <class F>
@@ -465,16 +427,10 @@ void LocalCheckIndex::candidates(double x0, double x1, double y0, double y1, int
     seen_[o] = query_;
     visit(o);
   };
-  int cx0, cx1, cy0, cy1;
-  cell_range(x0, x1, wx_, nx_, cx0, cx1);
-  cell_range(y0, y1, wy_, ny_, cy0, cy1);
-  for (int cy = cy0; cy <= cy1; ++cy)
-    for (int cx = cx0; cx <= cx1; ++cx) {
-      const int wxc = ((cx % nx_) + nx_) % nx_, wyc = ((cy % ny_) + ny_) % ny_;
-      const size_t c = static_cast<size_t>(wyc) * nx_ + wxc;
-      for (int32_t k = start_[c]; k < start_[c + 1]; ++k) offer(members_[k]);
-      for (int32_t o : extra_[c]) offer(o);
-    }
+  grid_.for_each_cell(x0, x1, y0, y1, [&](size_t c) {
+    for (int32_t k = start_[c]; k < start_[c + 1]; ++k) offer(members_[k]);
+    for (int32_t o : extra_[c]) offer(o);
+  });
 }
 
 std::vector<int32_t> LocalCheckIndex::candidate_list(double x0, double x1, double y0, double y1,

@@ -44,19 +44,17 @@ class LocalCheckIndex {
  private:
   bool built_ = false;
   double margin_ = 0.0;
-  int nx_ = 1, ny_ = 1;
-  double wx_ = 1.0, wy_ = 1.0;
-  struct CellRange {
-    int32_t x0, x1, y0, y1;
+  PeriodicGrid grid_;
+  struct Rect {  // a film's box (with the margin), in its tail's frame
+    double x0, x1, y0, y1;
   };
   // Buffers kept from build to build (no fresh memory for each step's index).
-  std::vector<CellRange> ranges_;
+  std::vector<Rect> rects_;
   std::vector<int32_t> start_, members_, fill_;
   std::vector<std::vector<int32_t>> extra_;  // per cell: films entered by touch()
   std::vector<uint32_t> seen_;
   uint32_t query_ = 0;
-  void cell_range(double lo, double hi, double w, int n, int& k0, int& k1) const;
-  CellRange cells_of(const Froth& f, int32_t e) const;
+  Rect rect_of(const Froth& f, int32_t e) const;
 };
 
 // The checks of a topological process's neighbourhood, for use after every

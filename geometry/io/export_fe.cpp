@@ -59,7 +59,7 @@ void export_fe(const Froth& f, const std::string& path, const ExportOptions& opt
       << "// " << f.num_bubbles() << " bubbles, model time " << f.time
       << "; total edge length = film energy E (sigma = 1).\n"
       << "STRING\nSPACE_DIMENSION 2\nTORUS_FILLED\n\nPERIODS\n"
-      << box.Lx << " 0\n0 " << box.Ly << "\n\n"
+      << box.Lx << " 0\n" << box.tilt << ' ' << box.Ly << "\n\n"
       << "define body attribute froth_pressure real\n"
       << "define body attribute froth_id integer\n\n"
       << "VERTICES\n";

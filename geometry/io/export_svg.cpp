@@ -59,13 +59,40 @@ struct Extent {
   }
 };
 
-// Emits the path once for every periodic image that reaches into the box.
+// What is drawn: the periodic cell, the rectangle [0, Lx) x [0, Ly) of an untilted box or
+// the parallelogram spanned by a1 and a2 of a sheared one, and the rectangle around it.
+struct Drawn {
+  double x0, x1;  // the rectangle around the cell is [x0, x1] x [0, Ly]
+  explicit Drawn(const Box& box)
+      : x0(std::min(0.0, box.tilt)), x1(box.Lx + std::max(0.0, box.tilt)) {}
+};
+
+// Emits the path once for every periodic image that reaches into what is drawn.
+// The periodic cell as an SVG element with attributes attrs: the rectangle of an untilted box,
+// the parallelogram (0, 0), a1, a1 + a2, a2 of a sheared one.
+std::string cell_shape(const Box& box, const std::string& attrs) {
+  std::ostringstream o;
+  o.precision(10);
+  if (box.tilt == 0.0) {
+    o << "<rect x=\"0\" y=\"0\" width=\"" << box.Lx
+      << "\" height=\"" << box.Ly << '"';
+  } else {
+    o << "<polygon points=\"0,0 " << box.Lx << ",0 " << box.Lx + box.tilt << ',' << box.Ly << ' '
+      << box.tilt << ',' << box.Ly << '"';
+  }
+  o << attrs << "/>";
+  return o.str();
+}
+
 void emit_images(std::ostream& out, const Box& box, const Extent& ext, const std::string& d,
                  const std::string& attrs) {
+  const Drawn drawn(box);
   for (int sy = -1; sy <= 1; ++sy)
     for (int sx = -1; sx <= 1; ++sx) {
-      if (!box.image_meets_box(ext.x0, ext.x1, ext.y0, ext.y1, sx, sy)) continue;
       const Vec2 o = box.image_offset(sx, sy);
+      if (ext.x1 + o.x < drawn.x0 || ext.x0 + o.x > drawn.x1 || ext.y1 + o.y < 0 ||
+          ext.y0 + o.y > box.Ly)
+        continue;
       out << "<path d=\"" << d << "\" " << attrs;
       if (sx || sy) out << " transform=\"translate(" << o.x << ',' << o.y << ")\"";
       out << "/>\n";
@@ -138,7 +165,8 @@ std::string escape_xml(const std::string& s) {
 void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt,
                 const ValidationReport* problems) {
   const Box& box = f.box;
-  const double W = opt.svg_width, scale = W / box.Lx, H = box.Ly * scale;
+  const Drawn drawn(box);
+  const double W = opt.svg_width, scale = W / (drawn.x1 - drawn.x0), H = box.Ly * scale;
   const double margin = 20.0, legend = 190.0;
   const double mean_area = box.area() / std::max(1, f.num_bubbles());
   const double stroke = std::max(0.02 * std::sqrt(mean_area), 0.6 / scale);
@@ -151,11 +179,10 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
         << H + 2 * margin << "\">\n"
         << "<title>froth: " << f.num_bubbles() << " bubbles, t = " << f.time << "</title>\n"
         << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-        << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << box.Lx << "\" height=\""
-        << box.Ly << "\"/></clipPath></defs>\n"
-        // Froth coordinates, y up, box at the origin.
-        << "<g transform=\"translate(" << margin << ',' << margin + H << ") scale(" << scale << ','
-        << -scale << ")\">\n<g clip-path=\"url(#box)\">\n<g id=\"bubbles\" stroke=\"none\">\n";
+        << "<defs><clipPath id=\"box\">" << cell_shape(box, "") << "</clipPath></defs>\n"
+        // Froth coordinates, y up, the box's origin at (margin - x0 scale, margin + H).
+        << "<g transform=\"translate(" << margin - drawn.x0 * scale << ',' << margin + H << ") scale("
+        << scale << ',' << -scale << ")\">\n<g clip-path=\"url(#box)\">\n<g id=\"bubbles\" stroke=\"none\">\n";
     std::map<int, int> count;
     for (int32_t b = 0; b < f.num_bubbles(); ++b) {
       const int n = f.sides(b);
@@ -201,9 +228,10 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
         }
       }
     }
-    out << "</g>\n</g>\n<rect id=\"periodic-box\" x=\"0\" y=\"0\" width=\"" << box.Lx
-        << "\" height=\"" << box.Ly << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\""
-        << 2 * stroke << "\" stroke-dasharray=\"" << 6 / scale << ',' << 4 / scale << "\"/>\n</g>\n";
+    std::ostringstream outline;
+    outline << " id=\"periodic-box\" fill=\"none\" stroke=\"#000000\" stroke-width=\"" << 2 * stroke
+            << "\" stroke-dasharray=\"" << 6 / scale << ',' << 4 / scale << '"';
+    out << "</g>\n</g>\n" << cell_shape(box, outline.str()) << "\n</g>\n";
     // Legend: side number, colour, share of bubbles.
     const FrothStats s = froth_stats(f);
     const double lx = W + 2 * margin + 10;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -280,7 +281,8 @@ namespace {
 Froth read_direct(const std::string& path);
 
 bool same_froth(const Froth& a, const Froth& b) {
-  return a.box.Lx == b.box.Lx && a.box.Ly == b.box.Ly && a.time == b.time &&
+  return a.box.Lx == b.box.Lx && a.box.Ly == b.box.Ly && a.box.tilt == b.box.tilt &&
+         a.strain == b.strain && a.time == b.time &&
          a.next_bubble_id == b.next_bubble_id && a.x == b.x && a.y == b.y &&
          a.vertex_he == b.vertex_he && a.he_origin == b.he_origin && a.he_bubble == b.he_bubble &&
          a.he_next == b.he_next && a.kappa == b.kappa && a.film_fresh_until == b.film_fresh_until &&
@@ -298,6 +300,8 @@ void write_snapshot(const Froth& f, const std::string& path, bool verify) {
     w.attribute(root, "version", static_cast<int32_t>(kSnapshotVersion));
     w.attribute(root, "Lx", f.box.Lx);
     w.attribute(root, "Ly", f.box.Ly);
+    w.attribute(root, "tilt", f.box.tilt);
+    w.attribute(root, "strain", f.strain);
     w.attribute(root, "time", f.time);
     w.attribute(root, "next_bubble_id", f.next_bubble_id);
     const int32_t E = f.num_films();
@@ -446,13 +450,17 @@ Froth read_direct(const std::string& path) {
     throw InputError(path + ": an HDF5 file but not a froth snapshot (no 'format' attribute "
                      "equal to \"froth-snapshot\")");
   const int32_t version = r.attribute<int32_t>(root, "version");
-  if (version != kSnapshotVersion)
+  if (version != kSnapshotVersion && version != 1)
     throw InputError(path + ": froth snapshot format version " + std::to_string(version) +
-                     " is not supported (this froth reads version " +
+                     " is not supported (this froth reads versions 1 to " +
                      std::to_string(kSnapshotVersion) + ")");
   Froth f;
   f.box.Lx = r.attribute<double>(root, "Lx");
   f.box.Ly = r.attribute<double>(root, "Ly");
+  if (version >= 2) {
+    f.box.tilt = r.attribute<double>(root, "tilt");
+    f.strain = r.attribute<double>(root, "strain");
+  }
   f.time = r.attribute<double>(root, "time");
   f.next_bubble_id = r.attribute<int64_t>(root, "next_bubble_id");
   const size_t V = r.length("vertices/x"), E = r.length("films/kappa"), F = r.length("bubbles/gas");
@@ -495,6 +503,8 @@ Froth read_direct(const std::string& path) {
   check_range(f.he_next, 2 * E, "halfedges/next");
   check_range(f.bubble_he, 2 * E, "bubbles/first_halfedge");
   if (!(f.box.Lx > 0.0 && f.box.Ly > 0.0)) r.damaged("box sides must be positive");
+  if (!std::isfinite(f.box.tilt) || !f.box.is_reduced() || !std::isfinite(f.strain))
+    r.damaged("the box's tilt must be finite and at most Lx/2 in size, the strain finite");
   if (H5Lexists(root, "parameters", H5P_DEFAULT) > 0) {
     Hid gp(H5Gopen2(root, "parameters", H5P_DEFAULT), H5Gclose);
     std::vector<std::string> names;

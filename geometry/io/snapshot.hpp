@@ -8,7 +8,8 @@
 
 namespace froth {
 
-constexpr int kSnapshotVersion = 1;
+// Version 2 added the sheared box (attributes tilt and strain); version 1 reads as untilted.
+constexpr int kSnapshotVersion = 2;
 
 // Writes atomically (PATH.tmp, fsync, rename; atomic_file.hpp): an existing file at path is
 // replaced only by a complete one. With verify, the written file is read back and compared

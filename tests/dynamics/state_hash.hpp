@@ -32,12 +32,19 @@ struct Hash {
 };
 
 // Every array and scalar of the froth (positions, curvatures, gas, the whole network with
-// he_next and vertex_he, the ids, the process bookkeeping, time and box) and the run state's
+// he_next and vertex_he, the ids, the process bookkeeping, time, box and strain) and the run state's
 // step, clock, step size and counters. meta (text about how the froth was made) is left out.
 inline uint64_t state_hash(const Froth& f, const RunState& s) {
   Hash h;
   h.val(f.time);
-  h.val(f.box);
+  // The box's sides, then its shear only when there is one: an untilted froth hashes as it did
+  // before the box had a tilt (the pinned golden hashes stand for untilted runs).
+  h.val(f.box.Lx);
+  h.val(f.box.Ly);
+  if (f.box.tilt != 0.0 || f.strain != 0.0) {
+    h.val(f.box.tilt);
+    h.val(f.strain);
+  }
   h.vec(f.x);
   h.vec(f.y);
   h.vec(f.vertex_he);

@@ -14,6 +14,7 @@
 #include "geometry/exact/arrangement.hpp"
 #include "geometry/exact/arrangement_cgal.hpp"
 #include "geometry/io/export.hpp"
+#include "geometry/shear.hpp"
 #include "geometry/stats.hpp"
 #include "support.hpp"
 
@@ -52,11 +53,21 @@ Froth curved_froth() {
   return f;
 }
 
+// The froth sheared affinely by strain 0.6 in two steps (MODEL.md §8): the tilt passes Lx/2
+// (the box is square) and is reduced to -0.4 Lx.
+Froth sheared(Froth f) {
+  shear_affinely(f, 0.3);
+  shear_affinely(f, 0.3);
+  return f;
+}
+
 }  // namespace
 
 TEST(ExportSvg, ParsesAndDrawsEveryBubbleAndFilm) {
   ScratchDir dir("svg");
-  const Froth f = curved_froth();
+  for (const bool shear : {false, true}) {
+  SCOPED_TRACE(shear ? "sheared" : "untilted");
+  const Froth f = shear ? sheared(curved_froth()) : curved_froth();
   export_svg(f, dir.file("f.svg"));
   const ptree t = parse_xml(dir.file("f.svg"));
   std::vector<const ptree*> paths;
@@ -73,16 +84,20 @@ TEST(ExportSvg, ParsesAndDrawsEveryBubbleAndFilm) {
   EXPECT_EQ(static_cast<int32_t>(bubbles.size()), f.num_bubbles());
   EXPECT_EQ(static_cast<int32_t>(films.size()), f.num_films());
   EXPECT_EQ(static_cast<int32_t>(arcs.size()), f.num_films());  // all films are curved here: drawn as true arcs
-  std::vector<const ptree*> rects;
-  collect(t, "rect", rects);
+  // The periodic cell: a rectangle, or the parallelogram of a sheared box.
+  std::vector<const ptree*> shapes;
+  collect(t, shear ? "polygon" : "rect", shapes);
   bool box = false;
-  for (const ptree* r : rects) box |= r->get("<xmlattr>.id", std::string()) == "periodic-box";
+  for (const ptree* r : shapes) box |= r->get("<xmlattr>.id", std::string()) == "periodic-box";
   EXPECT_TRUE(box);
+  }
 }
 
 TEST(ExportVtp, CountsAndCellDataMatch) {
   ScratchDir dir("vtp");
-  const Froth f = curved_froth();
+  for (const bool shear : {false, true}) {
+  SCOPED_TRACE(shear ? "sheared" : "untilted");
+  const Froth f = shear ? sheared(curved_froth()) : curved_froth();
   export_vtp(f, dir.file("f.vtp"));
   const ptree t = parse_xml(dir.file("f.vtp"));
   const ptree& piece = t.get_child("VTKFile.PolyData.Piece");
@@ -108,6 +123,7 @@ TEST(ExportVtp, CountsAndCellDataMatch) {
     const std::vector<double> conn = numbers(da[0]->data()), off = numbers(da[1]->data());
     EXPECT_EQ(off.back(), static_cast<double>(conn.size()));
     for (double c : conn) EXPECT_LT(c, static_cast<double>(npoints));
+  }
   }
 }
 
@@ -160,8 +176,9 @@ TEST(ExportVtp, BubblePolygonsHaveEveryCornerAndTheBubblesArea) {
 
 TEST(ExportArr, CgalReadsBackAValidArrangementCoveringTheBox) {
   ScratchDir dir("arr");
-  for (bool curved : {false, true}) {
-    const Froth f = curved ? curved_froth() : test::random_froth(150, 4);
+  for (int k = 0; k < 3; ++k) {  // straight, curved, curved and sheared
+    SCOPED_TRACE(k);
+    const Froth f = k == 0 ? test::random_froth(150, 4) : k == 1 ? curved_froth() : sheared(curved_froth());
     export_arr(f, dir.file("f.arr"));
     Segment_arrangement arr;
     std::ifstream in(dir.file("f.arr"));
@@ -204,13 +221,15 @@ TEST(ExportArr, CgalReadsBackAValidArrangementCoveringTheBox) {
 }
 
 TEST(ExportArr, CircleSegmentArrangementIsExactAndClean) {
-  const Froth f = curved_froth();
-  Circle_arrangement arr;
-  build_circle_segment_arrangement(f, arr);
-  EXPECT_TRUE(arr.is_valid());
-  EXPECT_GE(static_cast<int32_t>(arr.number_of_edges()), f.num_films());
-  const ArrangementSummary s = circle_segment_arrangement_summary(f);
-  EXPECT_EQ(s.stray_vertices, 0);
+  for (const bool shear : {false, true}) {
+    const Froth f = shear ? sheared(curved_froth()) : curved_froth();
+    Circle_arrangement arr;
+    build_circle_segment_arrangement(f, arr);
+    EXPECT_TRUE(arr.is_valid());
+    EXPECT_GE(static_cast<int32_t>(arr.number_of_edges()), f.num_films());
+    const ArrangementSummary s = circle_segment_arrangement_summary(f);
+    EXPECT_EQ(s.stray_vertices, 0) << (shear ? "sheared" : "untilted");
+  }
 }
 
 namespace {
@@ -236,8 +255,11 @@ double after(const std::string& text, const std::string& tag) {
 
 TEST(ExportFe, SurfaceEvolverLoadsItWithTheSameEnergyAndAreas) {
   ScratchDir dir("fe");
-  for (bool curved : {false, true}) {
-    const Froth f = curved ? curved_froth() : test::random_froth(120, 6);
+  // Straight, curved, and sheared (Evolver's PERIODS with the tilt in the second row).
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    const bool curved = k == 1;
+    const Froth f = k == 1 ? curved_froth() : k == 0 ? test::random_froth(120, 6) : sheared(test::random_froth(120, 6));
     ExportOptions opt;
     opt.tolerance = 1e-6 * std::sqrt(f.box.area() / f.num_bubbles());
     export_fe(f, dir.file("f.fe"), opt);

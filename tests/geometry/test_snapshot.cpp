@@ -10,6 +10,7 @@
 
 #include "geometry/errors.hpp"
 #include "geometry/io/snapshot.hpp"
+#include "geometry/shear.hpp"
 #include "support.hpp"
 
 using namespace froth;
@@ -134,6 +135,42 @@ TEST(Snapshot, DamagedSnapshotNamesWhatIsWrong) {
 // Issue 12, cases 5 and 10b: h5py rewrites string attributes as variable-length strings and
 // writes Python numbers as numbers. Both layouts read correctly: the format is recognised,
 // parameters come back as their text, not as pointer bytes and not refused.
+TEST(Snapshot, AShearedFrothKeepsItsTiltAndAVersionOneFileReadsUntilted) {
+  ScratchDir dir("snap_tilt");
+  Froth f = test::random_froth(100, 4);
+  shear_affinely(f, 0.7);  // past the reduction of a square box: tilt -0.3 Lx
+  write_snapshot(f, dir.file("s.h5"));
+  const Froth g = read_snapshot(dir.file("s.h5"));
+  EXPECT_EQ(g.box.tilt, f.box.tilt);
+  EXPECT_EQ(g.strain, f.strain);
+  EXPECT_EQ(g.x, f.x);
+  // Version 1 (before the sheared box): no tilt, no strain.
+  Froth u = test::random_froth(100, 4);
+  write_snapshot(u, dir.file("v1.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("v1.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Adelete(file, "tilt");
+    H5Adelete(file, "strain");
+    const int32_t one = 1;
+    const hid_t a = H5Aopen(file, "version", H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_INT32, &one);
+    H5Aclose(a);
+    H5Fclose(file);
+  }
+  const Froth v = read_snapshot(dir.file("v1.h5"));
+  EXPECT_EQ(v.box.tilt, 0.0);
+  EXPECT_EQ(v.strain, 0.0);
+  EXPECT_EQ(v.x, u.x);
+  // A version-2 file without its tilt is damaged, and says so.
+  write_snapshot(u, dir.file("v2.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("v2.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Adelete(file, "tilt");
+    H5Fclose(file);
+  }
+  EXPECT_THROW(read_snapshot(dir.file("v2.h5")), InputError);
+}
+
 TEST(Snapshot, VariableLengthStringsAndNumericParametersRead) {
   ScratchDir dir("snap_vlen");
   Froth f0 = test::random_froth(50, 2);
