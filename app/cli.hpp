@@ -70,5 +70,6 @@ int cmd_run(const std::vector<std::string>& args);
 int cmd_ensemble(const std::vector<std::string>& args);
 int cmd_analyze(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
+int cmd_shear(const std::vector<std::string>& args);
 
 }  // namespace froth::cli

@@ -26,6 +26,7 @@ const char* const kUsage =
     "  ensemble   run many samples of a scene (seeds derived from its seed), J at a time\n"
     "  analyze    scaling values with errors and binned time series of runs or ensembles\n"
     "  bench      precision: error against CPU time of every method and model level\n"
+    "  shear      quasi-static shear of a froth: strain increments, each relaxed, stress and T1s\n"
     "\n"
     "exit status: 0 success (valid froth), 1 invalid froth or failed run, 2 unusable input\n"
     "(nothing was changed), 3 interrupted, or the machine failed (full disk, file size limit,\n"
@@ -50,6 +51,7 @@ int dispatch(const std::vector<std::string>& argv) {
     if (cmd == "ensemble") return cmd_ensemble(args);
     if (cmd == "analyze") return cmd_analyze(args);
     if (cmd == "bench") return cmd_bench(args);
+    if (cmd == "shear") return cmd_shear(args);
     std::cerr << "froth: unknown command '" << cmd << "'\n\n" << kUsage << '\n';
     return kBadInput;
   } catch (const InputError& e) {

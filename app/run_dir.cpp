@@ -66,6 +66,11 @@ const CsvSchema& SeriesCsv::schema() {
   return s;
 }
 
+const CsvSchema& ShearCsv::schema() {
+  static const CsvSchema s{{"strain", "energy", "energy_ratio", "stress_xy", "n1", "t1", "relax_steps"}};
+  return s;
+}
+
 const CsvSchema& EventsCsv::schema() {
   static const CsvSchema s{{"step", "t", "t_tilde", "kind", "sides", "sides_at_ell", "bubbles",
                             "areas", "macroscopic", "repair"}};

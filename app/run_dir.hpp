@@ -81,6 +81,14 @@ struct StructureCsv {
 // A number in a table of a run directory: %.17g, exact.
 std::string csv_number(double v);
 
+// shear.csv of froth shear: one row per increment, the froth at mechanical equilibrium
+// (dynamics/run/quasistatic.hpp: strain, film energy, E/E_0, sigma_xy, N1, T1s so far, the
+// steps its relaxation took).
+struct ShearCsv {
+  enum Column : size_t { strain, energy, energy_ratio, stress_xy, n1, t1, relax_steps, kColumns };
+  static const CsvSchema& schema();
+};
+
 // One row of a table being written: cell c set by name, the cells joined in schema order.
 class CsvRow {
  public:

@@ -3,9 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #ifdef _OPENMP
@@ -84,6 +88,26 @@ class ScratchDir {
  private:
   std::filesystem::path path_;
 };
+
+// A whole file as a string (empty if it cannot be read).
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+#ifdef FROTH_EXE
+// `froth ARGS` with its exit status and what it printed (the suite's froth program).
+struct CommandResult {
+  int status;
+  std::string out, err;
+};
+inline CommandResult froth_command(const std::string& args, const ScratchDir& dir) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string(FROTH_EXE) + " " + args + " > " + out + " 2> " + err;
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+#endif
 
 }  // namespace froth::test
 

@@ -67,7 +67,7 @@ void quasi_static_shear(Froth& f, const ModelParams& model, const RunParams& run
   for (int64_t k = 0; k <= increments; ++k) {
     if (k > 0) {
       // Each increment's strain from the start, so that rounding does not add up.
-      const double target = k == increments ? q.to : start + std::copysign(q.increment * k, span);
+      const double target = k == increments ? q.to : start + std::copysign(q.increment * static_cast<double>(k), span);
       shear_affinely(f, target - f.strain);
     }
     RunState state;

@@ -38,7 +38,10 @@ const char* side_colour(int n) {
 Vec2 append_edge(std::ostringstream& d, const Froth& f, int32_t h, Vec2 p) {
   const Vec2 q = p + f.chord(h);
   const double k = f.kappa_of(h);
-  if (k == 0.0) {
+  // A film whose sagitta is below 1e-9 of its chord is drawn straight: no picture shows the
+  // difference, and renderers mistrace arcs of radii 1e9 times their chord (a relaxed froth's
+  // films have curvatures of round-off).
+  if (std::fabs(k) * norm(q - p) < 8e-9) {
     d << " L" << q.x << ',' << q.y;
   } else {
     // In the froth's own (y-up) frame, sweep-flag 1 turns counter-clockwise: the film turns

@@ -17,22 +17,10 @@ using froth::test::ScratchDir;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = froth::test::CommandResult;
+using froth::test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-Result run(const std::string& args, const ScratchDir& dir) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string(FROTH_EXE) + " " + args + " > " + out + " 2> " + err;
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-}
+Result run(const std::string& args, const ScratchDir& dir) { return froth::test::froth_command(args, dir); }
 
 }  // namespace
 

@@ -19,10 +19,7 @@ namespace {
 int g_old_handler_calls = 0;
 extern "C" void count_signal(int) { ++g_old_handler_calls; }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using froth::test::slurp;
 
 }  // namespace
 

@@ -29,22 +29,12 @@ using froth::test::ScratchDir;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = froth::test::CommandResult;
+using froth::test::slurp;
 
 // `froth SUB ARGS` with its exit status and output.
 Result command(const char* sub, const std::string& args, const ScratchDir& dir) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string(FROTH_EXE) + " " + sub + " " + args + " > " + out + " 2> " + err;
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  return froth::test::froth_command(std::string(sub) + " " + args, dir);
 }
 
 Result run(const std::string& args, const ScratchDir& dir) { return command("run", args, dir); }
