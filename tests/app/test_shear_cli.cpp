@@ -57,6 +57,13 @@ TEST(ShearCli, WritesTheTableTheSnapshotsAndAValidFinalFroth) {
   EXPECT_NEAR(f.strain, 0.3, 1e-12);
   EXPECT_NEAR(f.box.tilt, 0.3 * f.box.Ly, 1e-12);
   EXPECT_TRUE(froth::validate(f).valid());
+  // The chart of the table (scripts/plots/plot_shear.py), where Debian's matplotlib is.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2> /dev/null") == 0) {
+    const std::string chart = std::string("/usr/bin/python3 ") + FROTH_SOURCE_DIR + "/scripts/plots/plot_shear.py " +
+                              dir.file("out/shear.csv") + " " + dir.file("shear.png") + " --hexagonal 1";
+    EXPECT_EQ(std::system(chart.c_str()), 0);
+    EXPECT_GT(fs::file_size(dir.file("shear.png")), 1000u);
+  }
   // Again into the same directory: refused without --force, the table untouched.
   const auto again = froth_command("shear " + dir.file("hex.h5") + " --to 0.1 --increment 0.1 -o " + dir.file("out"), dir);
   EXPECT_EQ(again.status, 2);
