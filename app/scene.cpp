@@ -100,6 +100,16 @@ const std::vector<SceneKey>& scene_keys() {
        "to study what it prevents)"},
       {"output.validate_processes", "0", scene_member<&S::run, &R::validate_processes>(),
        "1: full validation after every step with a topological process (slow; for testing)"},
+      {"shear.rate", "0", scene_member<&S::model, &M::shear, &ShearFlow::rate>(),
+       "simple shear rate (1/time, MODEL.md §8): the strain grows by rate t, the box tilts with it "
+       "and the vertices move with the affine flow rate y along x; 0: none"},
+      {"shear.amplitude", "0", scene_member<&S::model, &M::shear, &ShearFlow::amplitude>(),
+       "oscillatory shear: the strain's amplitude (added to rate t: amplitude sin(2 pi t / period)); 0: none"},
+      {"shear.period", "0", scene_member<&S::model, &M::shear, &ShearFlow::period>(),
+       "oscillatory shear: the period (model time; needed with an amplitude)"},
+      {"shear.max_strain_step", "0.001", scene_member<&S::model, &M::shear, &ShearFlow::max_strain_step>(),
+       "adaptive: the largest strain the affine flow adds in one step (the flow is applied after "
+       "each step; the method's error control does not see that splitting)"},
   };
   return keys;
 }

@@ -21,9 +21,33 @@ void check_model_params(const ModelParams& p) {
   non_negative(p.Gamma, "Gamma");  // 0 freezes the curvatures
   non_negative(p.D, "D");
   positive(p.fresh_time, "fresh_time");  // 0: a new film of length rc flips back at once
+  if (!std::isfinite(p.shear.rate) || !std::isfinite(p.shear.amplitude) || !std::isfinite(p.shear.period))
+    throw InputError("shear.rate, shear.amplitude and shear.period must be finite");
+  if (!(p.shear.max_strain_step > 0.0) || !std::isfinite(p.shear.max_strain_step))
+    throw InputError("shear.max_strain_step must be positive and finite");
+  if (p.shear.amplitude != 0.0 && !(p.shear.period > 0.0))
+    throw InputError("shear.amplitude needs shear.period > 0 (the oscillation's period)");
   if (p.curvature == CurvatureLevel::Equilibrated && p.Gamma == 0.0)
     throw InputError("model.curvature = equilibrated contradicts model.Gamma = 0 (frozen curvatures): "
                      "set Gamma > 0 or choose model.curvature = dynamic");
+}
+
+double ShearFlow::strain_between(double t0, double t1) const {
+  double d = rate * (t1 - t0);
+  if (amplitude != 0.0) {
+    const double w = 2.0 * M_PI / period;
+    d += amplitude * (std::sin(w * t1) - std::sin(w * t0));
+  }
+  return d;
+}
+
+double ShearFlow::rate_at(double t) const {
+  double r = rate;
+  if (amplitude != 0.0) {
+    const double w = 2.0 * M_PI / period;
+    r += amplitude * w * std::cos(w * t);
+  }
+  return r;
 }
 
 const char* curvature_level_name(CurvatureLevel c) {

@@ -3,6 +3,7 @@
 // of the topological processes (processes/triggers.hpp).
 #pragma once
 
+#include <cmath>
 #include <string>
 
 namespace froth {
@@ -19,6 +20,26 @@ enum class CurvatureLevel {
   Equilibrated,
 };
 
+// Imposed shear (MODEL.md §8): the strain grows as rate t + amplitude sin(2 pi t / period), the
+// box's tilt with it, and the vertices move with the affine flow x -> x + d_strain y on top of
+// their friction-limited motion (vertex friction is relative to the affine flow).
+struct ShearFlow {
+  double rate = 0.0;       // simple shear rate (1/time); 0: none
+  double amplitude = 0.0;  // oscillatory strain amplitude; 0: none
+  double period = 0.0;     // of the oscillation (model time)
+  // The flow is applied after each step of the relaxation (a splitting, first order in dt):
+  // an adaptive step adds at most this much strain, so that the splitting's error, which its
+  // error control does not see, stays below the method's own.
+  double max_strain_step = 1e-3;
+  bool active() const { return rate != 0.0 || amplitude != 0.0; }
+  // The largest |d strain / dt| of the flow.
+  double max_rate() const { return std::fabs(rate) + (amplitude != 0.0 ? std::fabs(amplitude) * 2.0 * M_PI / period : 0.0); }
+  // The strain the flow adds from model time t0 to t1.
+  double strain_between(double t0, double t1) const;
+  // d strain / dt at model time t.
+  double rate_at(double t) const;
+};
+
 struct ModelParams {
   double sigma = 1.0;   // film tension
   double gamma = 1.0;   // vertex mobility
@@ -29,6 +50,7 @@ struct ModelParams {
   // time, > 0) unless they shrink below rc / 4 (processes/triggers.hpp).
   double fresh_time = 0.1;
   CurvatureLevel curvature = CurvatureLevel::Dynamic;
+  ShearFlow shear;
 };
 
 // "dynamic", "straight", "equilibrated"; parse_curvature_level throws InputError naming

@@ -58,6 +58,7 @@ struct RunContext {
   std::vector<double> back_x, back_y;  // step_back(): the positions it leaves (kept buffers)
   double last_dt = 0.0, t_before = 0.0;  // the last step: its size, the time before it
   double last_reach = 0.0;               // and how far its vertices went at most
+  double last_strain_step = 0.0;         // the strain its affine flow added (MODEL.md §8)
 
   // The clocks.
   const Clock::time_point started;

@@ -50,6 +50,7 @@ void quasi_static_shear(Froth& f, const ModelParams& model, const RunParams& run
   check_quasi_static_params(q);
   ModelParams fixed_gas = model;
   fixed_gas.D = 0.0;
+  fixed_gas.shear = {};  // the strain is the driver's increments
   RunParams relax = run;
   relax.t_tilde_end = 0.0;
   relax.stop_bubbles = 0;

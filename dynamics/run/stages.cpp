@@ -5,8 +5,11 @@
 #include <limits>
 #include <sstream>
 
+#include "dynamics/motion.hpp"
+#include "dynamics/parallel.hpp"
 #include "dynamics/processes/resolve_contact.hpp"
 #include "dynamics/run/schedule.hpp"
+#include "geometry/numerics.hpp"
 
 namespace froth::stage {
 namespace {
@@ -18,6 +21,53 @@ std::string list(const std::vector<T>& ids, const char* what) {
   for (size_t i = 0; i < ids.size() && i < 10; ++i) s << (i ? ", " : " ") << ids[i];
   if (ids.size() > 10) s << " and " << ids.size() - 10 << " more";
   return s.str();
+}
+
+// The affine flow of an imposed shear (MODEL.md §8) by strain d: every vertex x -> x + d y
+// (y in [0, Ly): no period crossed along y) and the box's tilt with the froth's strain. The
+// relaxation's step already moved the vertices by their friction-limited velocities, so this
+// is the flow relative to which their friction acts, integrated exactly (a splitting of the
+// step, first order in dt for the coupling of the two). For the contact screen each vertex's
+// path gains |d| |y - Ly/2| (rounded up): relative to the common translation d Ly/2 no vertex
+// moves further, and the screen's bound is on how the films of one bubble move relative to
+// each other (docs/contact_screen.md); a bubble across y = 0 has its vertices at both ends,
+// whose paths together exceed its films' relative motion. The local-check index is told that
+// vertices moved by up to |d| Ly.
+void shear_flow(RunContext& ctx, double d) {
+  Froth& f = ctx.froth;
+  const int32_t V = f.num_vertices();
+  const Box box = f.box;
+  VertexMotion* m = ctx.params.contacts ? &ctx.screen.motion() : nullptr;
+  if (m && (m->path.size() != static_cast<size_t>(V) || m->block_over.size() != VertexMotion::blocks(V)))
+    m = nullptr;  // the screen checks the whole froth next (a new topology or size)
+  const double half = 0.5 * box.Ly, ad = std::fabs(d) * (1.0 + numerics::kBoundRounding);
+  const double rounding = VertexMotion::rounding(box);
+  const int32_t K = VertexMotion::kBlock, blocks = static_cast<int32_t>(VertexMotion::blocks(V));
+  int64_t over = 0;
+#pragma omp parallel for schedule(static) reduction(+ : over) if (f.num_bubbles() > kParallelBubbles)
+  for (int32_t blk = 0; blk < blocks; ++blk) {
+    const int32_t end = std::min(V, (blk + 1) * K);
+    int64_t local = 0;
+    for (int32_t v = blk * K; v < end; ++v) {
+      const double y = f.y[v];
+      f.x[v] = box.wrap({f.x[v] + d * y, y}).x;
+      if (m) {
+        const double p = m->path[v] + ad * std::fabs(y - half) + rounding;
+        m->path[v] = p;
+        local += p > static_cast<double>(m->limit[v]);
+      }
+    }
+    if (local) {
+      m->block_over[blk] = 1;
+      over += local;
+    }
+  }
+  if (m) m->over += over;
+  f.strain += d;
+  f.box.set_strain(f.strain);
+  const double reach = std::fabs(d) * box.Ly * (1.0 + numerics::kReachMargin) + rounding;
+  ctx.last_reach += reach;
+  ctx.topology.moved(reach);
 }
 
 // RunParams::audit_local_rates: the local re-evaluation against a full one.
@@ -155,6 +205,10 @@ void evaluate(RunContext& ctx) {
 
 void step_back(RunContext& ctx) {
   Froth& f = ctx.froth;
+  if (ctx.last_strain_step != 0.0) {  // the affine flow first: it came after the relaxation's step
+    shear_flow(ctx, -ctx.last_strain_step);
+    ctx.last_strain_step = 0.0;
+  }
   ctx.topology.moved(ctx.last_reach);  // back where the step started: as far again
   ctx.back_x = f.x;  // kept buffers: no allocation once sized
   ctx.back_y = f.y;
@@ -334,6 +388,7 @@ void advance(RunContext& ctx) {
   double h = ctx.params.dt, target = std::numeric_limits<double>::infinity();
   if (adaptive) {
     h = s.dt;
+    if (ctx.model.shear.active()) h = std::min(h, ctx.model.shear.max_strain_step / ctx.model.shear.max_rate());
     target = landing(ctx.params, ctx.model, s, h);
     if (std::isfinite(target)) h = target - s.t;
   }
@@ -359,6 +414,11 @@ void advance(RunContext& ctx) {
     s.t = f.time;
   }
   s.dt = r.dt_next;
+  ctx.last_strain_step = 0.0;
+  if (ctx.model.shear.active()) {
+    ctx.last_strain_step = ctx.model.shear.strain_between(ctx.t_before, s.t);
+    shear_flow(ctx, ctx.last_strain_step);
+  }
 }
 
 }  // namespace froth::stage

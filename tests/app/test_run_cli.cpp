@@ -758,6 +758,23 @@ TEST(RunCli, AContactThatComesBackEveryTimeItsStepIsTakenAgainStopsTheRun) {
   EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/failure.h5"))).valid());
 }
 
+TEST(RunCli, AShearedRunResumesBitIdentically) {
+  // Coarsening under steady shear (MODEL.md §8), with T1s and T2s and the contact screen: the
+  // strain and the box's tilt are in the checkpoint, so a run killed after a checkpoint and
+  // resumed gives the same series (strain and stress included), events and final froth.
+  ScratchDir dir("shear_resume");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 3\n[model]\nD = 1\n"
+                                      "[integrator]\nthreads = 1\n[shear]\nrate = 0.003\n"
+                                      "[stop]\nt_tilde = 0\nbubbles = 60\n"
+                                      "[output]\ncheckpoint_steps = 5000\ncheckpoint_seconds = 0\n";
+  const std::string log = kill_resume_and_compare(dir);
+  EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 40);
+  const froth::Froth f = froth::read_snapshot(dir.file("whole/final.h5"));
+  EXPECT_GT(f.strain, 0.0);
+  EXPECT_NEAR(f.strain, 0.003 * f.time, 1e-9);
+  EXPECT_TRUE(f.box.is_reduced());
+}
+
 TEST(RunCli, AMultirateRunResumesBitIdentically) {
   // Its time is in the checkpoint (run.t) and its step is the scene's: a run killed after a
   // checkpoint and resumed gives the same series, events and final froth.

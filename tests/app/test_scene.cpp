@@ -99,10 +99,15 @@ TEST(Scene, TheDefaultsAreTheEnginesDefaults) {
 }
 
 TEST(Scene, EveryKeyReachesItsMemberAndNoOther) {
-  Scene defaults = froth::load_scene("", {});
   for (const SceneKey& k : scene_keys()) {
+    // A key that is only physical with another set too (an oscillation's amplitude needs its
+    // period) is changed on top of that one.
+    std::vector<std::string> with;
+    if (k.name == std::string("shear.amplitude")) with.push_back("shear.period=1");
+    Scene defaults = froth::load_scene("", with);
     const std::string v = other_value(k);
-    Scene s = froth::load_scene("", {std::string(k.name) + "=" + v}, /*check_input=*/false);
+    with.push_back(std::string(k.name) + "=" + v);
+    Scene s = froth::load_scene("", with, /*check_input=*/false);
     Scene direct = defaults;
     k.assign(direct, v);
     for (const SceneKey& other : scene_keys()) {

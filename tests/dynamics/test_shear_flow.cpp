@@ -1,0 +1,204 @@
+// Imposed shear in runs (MODEL.md §8: the affine flow, vertex friction relative to it, the box
+// tilting with the strain): the linear response of a hexagonal froth to a step strain and to
+// an oscillation against the standard linear solid it is, steady shear of a random froth, and
+// every integrator on one sheared trajectory.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "dynamics/processes/topology.hpp"
+#include "dynamics/run/run.hpp"
+#include "geometry/generate.hpp"
+#include "geometry/shear.hpp"
+#include "geometry/validate.hpp"
+#include "support.hpp"
+
+namespace froth {
+namespace {
+
+// The rows of a run (t, strain, stress) and its T1s.
+class Rows : public RunObserver {
+ public:
+  std::vector<SeriesRow> rows;
+  int64_t t1 = 0;
+  std::string failed;
+  void row(const SeriesRow& r) override { rows.push_back(r); }
+  void snapshot(const Froth&, int64_t) override {}
+  void checkpoint(const Froth&, const RunState&) override {}
+  void failure(const Froth&, const std::string& m) override { failed = m; }
+  void event(const TopoEvent& e, const SeriesRow&) override {
+    t1 += e.kind == EventKind::T1 || e.kind == EventKind::Contact;
+  }
+};
+
+// A hexagonal froth of 12 bubbles of area 1: edge L = sqrt(2 / (3 sqrt 3)), G0 = sigma /
+// (2 sqrt(3) L) (MODEL.md §8), and the relaxation time of its non-affine mode tau = L / (3
+// gamma sigma): displaced by delta against each other, the two vertices of a film feel
+// -(3 / (2 L)) sigma (2 delta) each, so their separation relaxes at 3 gamma sigma / L.
+struct Hexagons {
+  Froth froth;
+  double L, G0, tau;
+  Hexagons() {
+    GenerateParams g;
+    g.bubbles = 12;
+    g.mean_area = 1.0;
+    g.lattice = Lattice::Hex;
+    froth = generate_froth(g);
+    L = std::sqrt(2.0 / (3.0 * std::sqrt(3.0)));
+    G0 = 1.0 / (2.0 * std::sqrt(3.0) * L);
+    tau = L / 3.0;
+  }
+};
+
+// No gas diffusion (the clock is t), rows every `interval`, until t_end.
+RunParams rows_every(double interval, double t_end, double dt) {
+  RunParams p;
+  p.dt = dt;
+  p.threads = 1;
+  p.t_tilde_end = t_end;
+  p.stop_bubbles = 0;
+  p.series_interval = interval;
+  p.checkpoint_steps = 0;
+  p.checkpoint_seconds = 0;
+  p.validate_steps = 2000;
+  return p;
+}
+
+TEST(ShearFlow, AStepStrainRelaxesAsTheStandardLinearSolid) {
+  // An affine step strain g0 = 1e-4 of the hexagonal froth, then no flow: the stress relaxes
+  // as G(t) = G0 (1 + exp(-t / tau) / 2) g0, from the affine 3/2 G0 to G0. Tolerance 2e-3 G0
+  // g0: the nonlinear part is of order g0 = 1e-4 of it, forward Euler's error of order
+  // dt / tau = 2.4e-3 of the decaying part (half of the stress).
+  Hexagons hex;
+  ModelParams m;
+  m.D = 0.0;
+  const double g0 = 1e-4;
+  shear_affinely(hex.froth, g0);
+  Rows obs;
+  RunState s;
+  const RunResult r = run(hex.froth, m, rows_every(0.02, 6 * hex.tau, 0.0005), s, obs);
+  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+  ASSERT_GT(obs.rows.size(), 50u);
+  double worst = 0;
+  for (const SeriesRow& row : obs.rows) {
+    const double law = hex.G0 * (1.0 + 0.5 * std::exp(-row.t / hex.tau)) * g0;
+    worst = std::max(worst, std::fabs(row.stress_xy - law) / (hex.G0 * g0));
+    EXPECT_NEAR(row.stress_xy, law, 2e-3 * hex.G0 * g0) << "t " << row.t;
+  }
+  std::printf("step strain: worst |stress - G(t) g0| = %.3g G0 g0 over %zu rows\n", worst, obs.rows.size());
+}
+
+TEST(ShearFlow, AnOscillationLagsByTheSolidsPhase) {
+  // Strain g0 sin(w t) at w tau = 1: the standard linear solid G(t) = G0 (1 + exp(-t/tau)/2)
+  // has G' = G0 (1 + (w tau)^2 / (2 (1 + (w tau)^2))) = 1.25 G0 and G'' = G0 w tau / (2 (1 +
+  // (w tau)^2)) = 0.25 G0: the stress leads the strain by atan(0.2) = 0.1974. Fitted over the
+  // last four of eight periods (the transient has decayed by exp(-8 pi)); phase within 0.005
+  // and moduli within 1% (forward Euler at dt = tau / 400, and the splitting of flow and
+  // relaxation, each of order dt / tau).
+  Hexagons hex;
+  ModelParams m;
+  m.D = 0.0;
+  const double g0 = 1e-4, period = 2.0 * M_PI * hex.tau, w = 2.0 * M_PI / period;
+  m.shear.amplitude = g0;
+  m.shear.period = period;
+  Rows obs;
+  RunState s;
+  const RunResult r = run(hex.froth, m, rows_every(period / 50, 8 * period, hex.tau / 400), s, obs);
+  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+  // Least squares of stress = a sin(w t) + b cos(w t) over the last four periods.
+  double ss = 0, sc = 0, cc = 0, ys = 0, yc = 0;
+  for (const SeriesRow& row : obs.rows) {
+    if (row.t < 4 * period) continue;
+    const double sn = std::sin(w * row.t), cs = std::cos(w * row.t);
+    ss += sn * sn;
+    sc += sn * cs;
+    cc += cs * cs;
+    ys += row.stress_xy * sn;
+    yc += row.stress_xy * cs;
+    EXPECT_NEAR(row.strain, g0 * sn, 1e-12) << "t " << row.t;
+  }
+  const double det = ss * cc - sc * sc, a = (ys * cc - yc * sc) / det, b = (yc * ss - ys * sc) / det;
+  const double storage = a / g0, loss = b / g0, phase = std::atan2(b, a);
+  std::printf("oscillation at w tau = 1: G' = %.5f G0, G'' = %.5f G0, phase %.5f (solid: 1.25, 0.25, %.5f)\n",
+              storage / hex.G0, loss / hex.G0, phase, std::atan(0.2));
+  EXPECT_NEAR(phase, std::atan(0.2), 0.005);
+  EXPECT_NEAR(storage, 1.25 * hex.G0, 0.0125 * hex.G0);
+  EXPECT_NEAR(loss, 0.25 * hex.G0, 0.0125 * hex.G0);
+}
+
+TEST(ShearFlow, SteadyShearOfARandomFrothHasAPositiveStressAndT1s) {
+  // A random froth of 300 bubbles (<A> = 1000, L = sqrt(<A>)) sheared at Ca = rate L /
+  // (gamma sigma) = 0.1 and 0.03 without coarsening, to strain 1: the shear stress is positive
+  // over the second half, the films yield by T1s, and the froth is valid throughout
+  // (validation every 2000 steps and at the end).
+  for (double ca : {0.1, 0.03}) {
+    Froth f = test::random_froth(300, 3, 4);
+    const double L = std::sqrt(f.box.area() / f.num_bubbles());
+    ModelParams m;
+    m.D = 0.0;
+    m.shear.rate = ca / L;
+    Rows obs;
+    RunState s;
+    const RunResult r = run(f, m, rows_every(10.0, 1.0 / m.shear.rate, 0.01), s, obs);
+    ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+    // The run ends at the first step past the end time: the strain is the flow's at its time.
+    EXPECT_NEAR(f.strain, m.shear.rate * f.time, 1e-9);
+    EXPECT_GE(f.strain, 1.0);
+    EXPECT_TRUE(validate(f).valid());
+    double sum = 0;
+    int n = 0;
+    for (const SeriesRow& row : obs.rows)
+      if (row.strain >= 0.5) {
+        sum += row.stress_xy;
+        ++n;
+      }
+    ASSERT_GT(n, 5);
+    const double mean = sum / n;
+    std::printf("steady shear at Ca %.2f: mean stress_xy over strain 0.5-1 = %.5f sigma / L, %lld T1s, "
+                "%.4f per bubble per unit strain\n",
+                ca, mean * L, static_cast<long long>(obs.t1), static_cast<double>(obs.t1) / f.num_bubbles());
+    EXPECT_GT(mean, 0.0);
+    EXPECT_GT(obs.t1, 0);
+  }
+}
+
+TEST(ShearFlow, EveryIntegratorFollowsTheSameShearedTrajectory) {
+  // The hexagonal froth at Ca = 0.05 to strain 0.5 (no T1 before 2/sqrt(3)), at every model
+  // level (its films stay straight: the levels agree): the stress at the end from each method
+  // against forward Euler at a ten times smaller step, within 2e-3 of it. The bound is the
+  // splitting's lag of the flow behind the relaxation, (G0 / 2) rate dt over the stress, 1e-3
+  // for adaptive's largest step (shear.max_strain_step / rate); measured: 6e-4 at most.
+  auto sheared = [](const std::string& method, double dt, CurvatureLevel level = CurvatureLevel::Dynamic) {
+    Hexagons hex;
+    ModelParams m;
+    m.D = 0.0;
+    m.curvature = level;
+    m.shear.rate = 0.05 / hex.L;
+    RunParams p = rows_every(1.0, 0.5 / m.shear.rate, dt);
+    p.integrator = method;
+    Rows obs;
+    RunState s;
+    const RunResult r = run(hex.froth, m, p, s, obs);
+    EXPECT_EQ(r.end, RunEnd::Finished) << method << ": " << r.reason << obs.failed;
+    EXPECT_NEAR(hex.froth.strain, m.shear.rate * hex.froth.time, 1e-9) << method;
+    // At strain 0.5: the stress less its slope G0 times the overshoot of the last step.
+    return froth_stress(hex.froth).xy() - hex.G0 * (hex.froth.strain - 0.5);
+  };
+  const double reference = sheared("euler", 0.0002);
+  for (const auto& [method, dt] : std::vector<std::pair<std::string, double>>{
+           {"euler", 0.002}, {"heun", 0.005}, {"adaptive", 0.005}, {"multirate", 0.05}}) {
+    const double s = sheared(method, dt);
+    std::printf("%s: stress_xy %.8f (reference %.8f)\n", method.c_str(), s, reference);
+    EXPECT_NEAR(s, reference, 2e-3 * std::fabs(reference)) << method;
+  }
+  for (const CurvatureLevel level : {CurvatureLevel::Straight, CurvatureLevel::Equilibrated})
+    for (const char* method : {"euler", "multirate"}) {
+      const double s = sheared(method, std::string(method) == "euler" ? 0.002 : 0.05, level);
+      EXPECT_NEAR(s, reference, 2e-3 * std::fabs(reference)) << method << " " << curvature_level_name(level);
+    }
+}
+
+}  // namespace
+}  // namespace froth
