@@ -200,5 +200,30 @@ TEST(ShearFlow, EveryIntegratorFollowsTheSameShearedTrajectory) {
     }
 }
 
+TEST(ShearFlow, TheContactScreenMissesNothingUnderShear) {
+  // A coarsening froth (D = 1, 100 bubbles) under fast shear (Ca = 0.3) for 12000 steps (strain 1.14), with
+  // the audit of the contact screen on: after every step a fresh screen checks the whole
+  // froth, and the run stops if it finds a contact the running one did not (the running one's
+  // paths include the affine flow's, stages.cpp). Every process is followed by full validation.
+  Froth f = test::random_froth(100, 2);
+  const double L = std::sqrt(f.box.area() / f.num_bubbles());
+  ModelParams m;
+  m.D = 1.0;
+  m.shear.rate = 0.3 / L;
+  RunParams p = rows_every(1.0, 0.0, 0.01);
+  p.max_steps = 12000;
+  p.audit_contacts = true;
+  p.validate_processes = true;
+  Rows obs;
+  RunState s;
+  const RunResult r = run(f, m, p, s, obs);
+  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+  EXPECT_TRUE(validate(f).valid());
+  EXPECT_GT(obs.t1, 10);
+  std::printf("under shear: strain %.3f, %lld T1s, %lld of them on contacts, none missed\n", f.strain,
+              static_cast<long long>(obs.t1),
+              static_cast<long long>(s.counts.n[static_cast<size_t>(Counter::T1Contact)]));
+}
+
 }  // namespace
 }  // namespace froth
