@@ -44,13 +44,23 @@ void shear_flow(RunContext& ctx, double d) {
   const double rounding = VertexMotion::rounding(box);
   const int32_t K = VertexMotion::kBlock, blocks = static_cast<int32_t>(VertexMotion::blocks(V));
   int64_t over = 0;
+  // At most one period along x when |d| Ly < Lx (0 <= y < Ly), else the full wrap.
+  const bool small = std::fabs(d) * box.Ly < box.Lx;
 #pragma omp parallel for schedule(static) reduction(+ : over) if (f.num_bubbles() > kParallelBubbles)
   for (int32_t blk = 0; blk < blocks; ++blk) {
     const int32_t end = std::min(V, (blk + 1) * K);
     int64_t local = 0;
     for (int32_t v = blk * K; v < end; ++v) {
       const double y = f.y[v];
-      f.x[v] = box.wrap({f.x[v] + d * y, y}).x;
+      double x = f.x[v] + d * y;
+      if (small) {
+        if (x >= box.Lx) x -= box.Lx;
+        else if (x < 0.0) x += box.Lx;
+        if (!(x >= 0.0 && x < box.Lx)) x = box.wrap({x, y}).x;  // rounding at an edge
+      } else {
+        x = box.wrap({x, y}).x;
+      }
+      f.x[v] = x;
       if (m) {
         const double p = m->path[v] + ad * std::fabs(y - half) + rounding;
         m->path[v] = p;
