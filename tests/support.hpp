@@ -89,6 +89,15 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+// The length of the shortest periodic image of displacement d, by brute force over the images
+// (kx, ky) with |kx|, |ky| <= reach.
+inline double shortest_image(const Box& box, Vec2 d, int reach) {
+  double best = INFINITY;
+  for (int ky = -reach; ky <= reach; ++ky)
+    for (int kx = -reach; kx <= reach; ++kx) best = std::min(best, norm(d + box.image_offset(kx, ky)));
+  return best;
+}
+
 // A whole file as a string (empty if it cannot be read).
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

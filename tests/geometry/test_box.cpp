@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/box.hpp"
+#include "support.hpp"
 
 namespace froth {
 namespace {
@@ -26,14 +27,6 @@ std::vector<Box> boxes() {
   return out;
 }
 
-// The shortest image of d by brute force over (kx, ky) in [-5, 5]^2.
-double shortest_image(const Box& box, Vec2 d) {
-  double best = INFINITY;
-  for (int ky = -5; ky <= 5; ++ky)
-    for (int kx = -5; kx <= 5; ++kx) best = std::min(best, norm(d + box.image_offset(kx, ky)));
-  return best;
-}
-
 TEST(Box, MinImageIsTheShortestOfTheNeighbouringImages) {
   // Brute force over the images: min_image is the shortest of them (to round-off of the
   // subtraction: 1e-12 of the box), at every reduced tilt; untilted, its components are
@@ -43,7 +36,7 @@ TEST(Box, MinImageIsTheShortestOfTheNeighbouringImages) {
     for (int i = 0; i < 2000; ++i) {
       const Vec2 d{uniform(rng, -3 * box.Lx, 3 * box.Lx), uniform(rng, -3 * box.Ly, 3 * box.Ly)};
       const Vec2 m = box.min_image(d);
-      EXPECT_NEAR(norm(m), shortest_image(box, d), 1e-12 * box.scale()) << box.tilt;
+      EXPECT_NEAR(norm(m), test::shortest_image(box, d, 5), 1e-12 * box.scale()) << box.tilt;
       // m is an image of d: their difference is a lattice vector.
       int kx, ky;
       box.image_shift(d, kx, ky);
@@ -70,7 +63,7 @@ TEST(Box, LatticeReductionKeepsTheLatticeAndEveryImage) {
   for (int i = 0; i < 1000; ++i) {
     const Vec2 d{uniform(rng, -2 * box.Lx, 2 * box.Lx), uniform(rng, -2 * box.Ly, 2 * box.Ly)};
     const Vec2 m = box.min_image(d);
-    EXPECT_NEAR(norm(m), shortest_image(unreduced, d), 1e-12 * box.scale());
+    EXPECT_NEAR(norm(m), test::shortest_image(unreduced, d, 5), 1e-12 * box.scale());
   }
   for (double strain : {0.0, 0.25, 1.0, 2.0 / std::sqrt(3.0), 5.0, -3.3}) {
     box.set_strain(strain);

@@ -14,14 +14,6 @@
 namespace froth {
 namespace {
 
-// The shortest image of d by brute force over (kx, ky) in [-3, 3]^2.
-double shortest_image(const Box& box, Vec2 d) {
-  double best = INFINITY;
-  for (int ky = -3; ky <= 3; ++ky)
-    for (int kx = -3; kx <= 3; ++kx) best = std::min(best, norm(d + box.image_offset(kx, ky)));
-  return best;
-}
-
 TEST(Shear, EveryFilmIsItsNearestImageAtHalfABoxOfTilt) {
   // Random froths sheared affinely in ten steps to tilt Lx/2 (the largest a reduced box has):
   // each film's chord is the shortest of its images (to round-off, 1e-12 of the box), the
@@ -34,7 +26,7 @@ TEST(Shear, EveryFilmIsItsNearestImageAtHalfABoxOfTilt) {
     EXPECT_NEAR(f.box.tilt, 0.5 * f.box.Lx, 1e-12 * f.box.Lx);
     for (int32_t e = 0; e < f.num_films(); ++e) {
       const Vec2 raw = f.pos(f.he_origin[2 * e + 1]) - f.pos(f.he_origin[2 * e]);
-      EXPECT_NEAR(norm(f.chord(2 * e)), shortest_image(f.box, raw), 1e-12 * f.box.scale()) << e;
+      EXPECT_NEAR(norm(f.chord(2 * e)), test::shortest_image(f.box, raw, 3), 1e-12 * f.box.scale()) << e;
     }
     const ValidationReport r = validate(f);
     EXPECT_TRUE(r.valid()) << (r.problems.empty() ? "" : r.problems[0].message);
