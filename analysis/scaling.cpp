@@ -64,6 +64,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.to = to;
   v.samples = static_cast<int64_t>(samples.size());
   std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
+  std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy;
   std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
   std::map<int, std::vector<double>> byn_area, byn_m, byn_dadt, byn_dndt, byn_vn, byn_angle;
   for (const Sample& s : samples) {
@@ -136,6 +137,33 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
       if (std::isfinite(aw.slope)) aboav.push_back(6.0 - aw.slope);
       if (std::isfinite(lw.slope)) lewis.push_back(lw.slope);
     }
+    // Under shear: the window's stress, its fluctuations, T1s per unit strain, the texture.
+    {
+      std::vector<double> sxy, sn1;
+      double first = NAN, last = NAN, bubbles = 0, a = 0;
+      for (const SampleRow& r : s.rows)
+        if (in(r.t_tilde, from, to)) {
+          if (std::isnan(first)) first = r.strain;
+          last = r.strain;
+          sxy.push_back(r.stress_xy);
+          sn1.push_back(r.n1);
+          bubbles += r.bubbles;
+          a += r.texture_anisotropy;
+        }
+      if (sxy.size() >= 2 && last > first) {
+        const Estimate es = mean_error(sxy), en = mean_error(sn1);
+        const double k = static_cast<double>(sxy.size());
+        stress.push_back(es.value);
+        n1.push_back(en.value);
+        stress_sd.push_back(es.error * std::sqrt(k));  // the rows' standard deviation
+        n1_sd.push_back(en.error * std::sqrt(k));
+        anisotropy.push_back(a / k);
+        int64_t t1 = 0;
+        for (const SampleEvent& ev : s.events)
+          if (in(ev.t_tilde, from, to) && (ev.kind == "T1" || ev.kind == "contact")) ++t1;
+        t1_rate.push_back(static_cast<double>(t1) / ((bubbles / k) * (last - first)));
+      }
+    }
     // Events in the window.
     EventTally tally = tally_events(s, [&](double when) { return in(when, from, to); });
     std::map<int, int>& t2n = tally.t2_by_sides;
@@ -154,6 +182,15 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.aboav_a = mean_error(aboav);
   v.lewis_slope = mean_error(lewis);
   v.t1_t2_ratio = mean_error(ratio);
+  v.sheared = !stress.empty();
+  if (v.sheared) {
+    v.stress_xy = mean_error(stress);
+    v.stress_xy_fluctuation = mean_error(stress_sd);
+    v.n1 = mean_error(n1);
+    v.n1_fluctuation = mean_error(n1_sd);
+    v.t1_per_bubble_strain = mean_error(t1_rate);
+    v.texture_anisotropy = mean_error(anisotropy);
+  }
   v.p = mean_errors(p);
   v.dtheta = mean_errors(dtheta);
   v.dtheta_scaled = mean_errors(scaled);

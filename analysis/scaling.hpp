@@ -26,6 +26,9 @@ namespace froth {
 
 struct SampleRow {
   double t_tilde = 0, bubbles = 0, mean_area = 0, energy_ratio = 0, mu2 = 0;
+  // Shear (0 in runs made before froth wrote them): the strain, sigma_xy, N1 and the films'
+  // texture anisotropy (geometry/shear.hpp).
+  double strain = 0, stress_xy = 0, n1 = 0, texture_anisotropy = 0;
 };
 struct SampleClass {  // one line of structure.csv
   double t_tilde = 0;
@@ -54,6 +57,11 @@ struct ScalingValues {
   // By n, the sample's means over the window (for Lewis, Aboav-Weaire and von Neumann plots).
   std::map<int, Estimate> area_ratio, aboav_m, dadt, dndt, dndt_von_neumann, dndt_angle;
   int64_t t1_macro = 0, t2 = 0;  // events in the window, all samples
+  // Under shear (samples whose strain grows over the window; MODEL.md §8): per sample the mean
+  // and the standard deviation over its rows of sigma_xy and N1, its T1s (on short films and
+  // on contacts) per bubble per unit strain, and the mean texture anisotropy.
+  bool sheared = false;
+  Estimate stress_xy, stress_xy_fluctuation, n1, n1_fluctuation, t1_per_bubble_strain, texture_anisotropy;
   std::vector<std::string> notes;  // what could not be estimated, and why
 };
 

@@ -28,6 +28,7 @@
 #include "app/scene.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
+#include "geometry/shear.hpp"
 
 namespace froth::cli {
 namespace {
@@ -43,8 +44,16 @@ Sample read_sample(const fs::path& dir) {
     const CsvTable t = CsvTable::read(dir / run_file::kSeries, true);
     const size_t ct = t.find(k, C::t_tilde), cb = t.find(k, C::bubbles), ca = t.find(k, C::mean_area),
                  ce = t.find(k, C::energy_ratio), cm = t.find(k, C::mu2);
-    for (size_t r = 0; r < t.rows.size(); ++r)
-      s.rows.push_back({t.number(r, ct), t.number(r, cb), t.number(r, ca), t.number(r, ce), t.number(r, cm)});
+    // The shear columns, where the run wrote them (0 otherwise: an unsheared run's values).
+    const size_t shear[] = {t.find_if_there(k, C::strain), t.find_if_there(k, C::stress_xy),
+                            t.find_if_there(k, C::n1), t.find_if_there(k, C::texture_xx),
+                            t.find_if_there(k, C::texture_xy), t.find_if_there(k, C::texture_yy)};
+    for (size_t r = 0; r < t.rows.size(); ++r) {
+      double x[6];
+      for (int i = 0; i < 6; ++i) x[i] = shear[i] == CsvTable::kNone ? 0.0 : t.number(r, shear[i]);
+      s.rows.push_back({t.number(r, ct), t.number(r, cb), t.number(r, ca), t.number(r, ce), t.number(r, cm), x[0],
+                        x[1], x[2], Texture::anisotropy_of(x[3], x[4], x[5])});
+    }
   }
   {
     using C = StructureCsv;
@@ -129,6 +138,13 @@ Json analysis_json(const ScalingValues& v, double from, double to, const std::op
           {"t2_fraction", estimate_json(v.t2_fraction)},
           {"t1_t2_ratio", estimate_json(v.t1_t2_ratio)},
           {"events", {{"t1_macro", v.t1_macro}, {"t2", v.t2}}},
+          {"shear", v.sheared ? Json{{"stress_xy", estimate_json(v.stress_xy)},
+                                     {"stress_xy_fluctuation", estimate_json(v.stress_xy_fluctuation)},
+                                     {"n1", estimate_json(v.n1)},
+                                     {"n1_fluctuation", estimate_json(v.n1_fluctuation)},
+                                     {"t1_per_bubble_strain", estimate_json(v.t1_per_bubble_strain)},
+                                     {"texture_anisotropy", estimate_json(v.texture_anisotropy)}}
+                              : Json(nullptr)},
           {"notes", v.notes}};
 }
 
@@ -213,6 +229,14 @@ void print_values(const ScalingValues& v, double from, double to) {
   for (const auto& [n, e] : v.t2_fraction) {
     const std::string name = "T2_" + std::to_string(n) + " fraction";
     line(name.c_str(), e);
+  }
+  if (v.sheared) {
+    line("stress_xy", v.stress_xy);
+    line("  its fluctuation", v.stress_xy_fluctuation);
+    line("N1", v.n1);
+    line("  its fluctuation", v.n1_fluctuation);
+    line("T1/bubble/strain", v.t1_per_bubble_strain);
+    line("texture anisotropy", v.texture_anisotropy);
   }
   for (const std::string& note : v.notes) std::printf("  note: %s\n", note.c_str());
 }

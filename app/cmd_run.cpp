@@ -60,7 +60,8 @@ std::string series_row(const SeriesRow& r) {
       {C::mu2, &R::mu2}, {C::gas_total, &R::gas_total}, {C::area_error, &R::area_error},
       {C::max_speed, &R::max_speed}, {C::wall_s, &R::wall_s}, {C::strain, &R::strain},
       {C::stress_xy, &R::stress_xy}, {C::n1, &R::n1}, {C::stress_film_trace, &R::stress_film_trace},
-      {C::pressure_part, &R::pressure_part}};
+      {C::pressure_part, &R::pressure_part}, {C::texture_xx, &R::texture_xx},
+      {C::texture_xy, &R::texture_xy}, {C::texture_yy, &R::texture_yy}};
   CsvRow row(C::schema());
   row[C::step] = std::to_string(r.step);
   row[C::bubbles] = std::to_string(r.bubbles);

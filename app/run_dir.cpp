@@ -59,7 +59,7 @@ const CsvSchema& SeriesCsv::schema() {
   static const CsvSchema s = [] {
     CsvSchema c{{"step", "t", "t_tilde", "bubbles", "mean_area", "energy_ratio", "mu2", "gas_total",
                  "area_error", "max_speed", "wall_s", "strain", "stress_xy", "n1",
-                 "stress_film_trace", "pressure_part"}};
+                 "stress_film_trace", "pressure_part", "texture_xx", "texture_xy", "texture_yy"}};
     for (const char* name : kCounterNames) c.columns.emplace_back(name);
     return c;
   }();
@@ -113,6 +113,13 @@ CsvTable CsvTable::read(const fs::path& file, bool required) {
   for (const std::string& line : lines)
     if (!line.empty()) t.rows.push_back(split(line, ','));
   return t;
+}
+
+size_t CsvTable::find_if_there(const CsvSchema& schema, size_t column) const {
+  const std::string& name = schema.columns.at(column);
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return i;
+  return kNone;
 }
 
 size_t CsvTable::find(const CsvSchema& schema, size_t column) const {

@@ -59,7 +59,8 @@ struct CsvSchema {
 struct SeriesCsv {
   enum Column : size_t { step, t, t_tilde, bubbles, mean_area, energy_ratio, mu2, gas_total,
                          area_error, max_speed, wall_s, strain, stress_xy, n1,
-                         stress_film_trace, pressure_part, kCounters };
+                         stress_film_trace, pressure_part, texture_xx, texture_xy, texture_yy,
+                         kCounters };
   static const CsvSchema& schema();
 };
 
@@ -110,6 +111,9 @@ struct CsvTable {
   static CsvTable read(const std::filesystem::path& file, bool required);
   // Where column `column` of `schema` is in this file; InputError if it is not.
   size_t find(const CsvSchema& schema, size_t column) const;
+  // The same, or kNone for a column the file does not have (one added after it was written).
+  static constexpr size_t kNone = static_cast<size_t>(-1);
+  size_t find_if_there(const CsvSchema& schema, size_t column) const;
   // Cell `at` (from find) of row r as a number; InputError for a short row or text.
   double number(size_t r, size_t at) const;
 };

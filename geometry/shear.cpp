@@ -56,6 +56,23 @@ Stress froth_stress(const Froth& f, double sigma) {
   return st;
 }
 
+Texture film_texture(const Froth& f) {
+  Texture t;
+  const int32_t E = f.num_films();
+  for (int32_t e = 0; e < E; ++e) {
+    const Vec2 c = f.chord(2 * e);
+    t.xx += c.x * c.x;
+    t.xy += c.x * c.y;
+    t.yy += c.y * c.y;
+  }
+  if (E > 0) {
+    t.xx /= E;
+    t.xy /= E;
+    t.yy /= E;
+  }
+  return t;
+}
+
 void shear_affinely(Froth& f, double d_strain) {
   for (int32_t v = 0; v < f.num_vertices(); ++v) {
     const Vec2 p = f.box.wrap({f.x[v] + d_strain * f.y[v], f.y[v]});

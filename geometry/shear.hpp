@@ -2,6 +2,8 @@
 // tensor with its film part exact for circular arcs.
 #pragma once
 
+#include <cmath>
+
 #include "geometry/froth.hpp"
 
 namespace froth {
@@ -17,6 +19,20 @@ struct Stress {
 };
 
 Stress froth_stress(const Froth& f, double sigma = 1.0);
+
+// The texture tensor M = <l l^T> of the films' chords l (the mean over films), and its
+// anisotropy (lambda_1 - lambda_2) / (lambda_1 + lambda_2) from its eigenvalues: 0 for an
+// isotropic froth, toward 1 as the films line up.
+struct Texture {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  double anisotropy() const { return anisotropy_of(xx, xy, yy); }
+  static double anisotropy_of(double xx, double xy, double yy) {
+    const double trace = xx + yy;
+    return trace > 0.0 ? std::sqrt((xx - yy) * (xx - yy) + 4.0 * xy * xy) / trace : 0.0;
+  }
+};
+
+Texture film_texture(const Froth& f);
 
 // int t t^T ds over one film of chord c and curvature kappa, as (xx, xy, yy): in the chord's
 // frame (u along it, n normal) R [[alpha + sin(alpha) cos(alpha), 0], [0, alpha - sin(alpha)

@@ -72,6 +72,10 @@ SeriesRow RunContext::make_row(double wall) const {
   r.n1 = stress.n1();
   r.stress_film_trace = stress.film_trace();
   r.pressure_part = stress.pressure;
+  const Texture texture = film_texture(froth);
+  r.texture_xx = texture.xx;
+  r.texture_xy = texture.xy;
+  r.texture_yy = texture.yy;
   r.counts = state.counts;
   return r;
 }

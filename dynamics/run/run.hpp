@@ -85,6 +85,8 @@ struct SeriesRow {
   // (geometry/shear.hpp): sigma_xy, N1 = sigma_xx - sigma_yy, the film part's trace (E / A_box)
   // and the pressure part -(1/A_box) sum_b P_b A_b.
   double strain = 0, stress_xy = 0, n1 = 0, stress_film_trace = 0, pressure_part = 0;
+  // The films' texture tensor <l l^T> (geometry/shear.hpp).
+  double texture_xx = 0, texture_xy = 0, texture_yy = 0;
   EventCounts counts;
 };
 

@@ -1,10 +1,12 @@
 #!/usr/bin/python3
-"""The stress-strain chart of `froth shear`: shear stress sigma_xy, the first normal-stress
-difference N1 and the energy E/E_0 against the strain, each at mechanical equilibrium, with
-the increments that had T1s marked. With --hexagonal, the exact laws of a hexagonal froth
-(MODEL.md §8) over it, period by period.
+"""The stress chart of a sheared froth. Of `froth shear`'s shear.csv: shear stress sigma_xy, the
+first normal-stress difference N1 and the energy E/E_0 against the strain, each at mechanical
+equilibrium, with the increments that had T1s marked; with --hexagonal, the exact laws of a
+hexagonal froth (MODEL.md §8) over it, period by period. Of a sheared run's timeseries.csv
+(steady or oscillatory shear): sigma_xy and N1 against time, with the strain, and the rows
+after which T1s came marked.
 
-usage: plot_shear.py SHEAR.csv CHART.png [--hexagonal MEAN_AREA] [--title TEXT]"""
+usage: plot_shear.py SHEAR.csv|timeseries.csv CHART.png [--hexagonal MEAN_AREA] [--title TEXT]"""
 import csv
 import math
 import sys
@@ -30,6 +32,9 @@ def main():
     if not rows:
         sys.exit(f"{args[0]}: no rows")
     plt = pyplot("plot_shear.py")
+    if "t_tilde" in rows[0]:
+        run_chart(plt, rows, args[1], title)
+        return
     strain = [float(r["strain"]) for r in rows]
     sxy = [float(r["stress_xy"]) for r in rows]
     n1 = [float(r["n1"]) for r in rows]
@@ -66,6 +71,34 @@ def main():
     top.set_title(title or "quasi-static shear")
     fig.tight_layout()
     fig.savefig(args[1], dpi=120)
+
+
+
+def run_chart(plt, rows, out, title):
+    """A run's rows: stress against time, the strain on a second axis, T1s marked."""
+    t = [float(r["t"]) for r in rows]
+    sxy = [float(r["stress_xy"]) for r in rows]
+    n1 = [float(r["n1"]) for r in rows]
+    strain = [float(r["strain"]) for r in rows]
+    t1 = [int(r["t1_total"]) for r in rows]
+    marks = [k for k in range(1, len(rows)) if t1[k] > t1[k - 1]]
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    ax.plot(t, sxy, "-", color="C0", label="sigma_xy")
+    ax.plot(t, n1, "-", color="C1", label="N1")
+    ax.plot([t[k] for k in marks], [sxy[k] for k in marks], "v", color="C3", ms=4,
+            label="rows after T1s")
+    ax.axhline(0, color="0.7", lw=0.8)
+    ax.set_xlabel("model time t")
+    ax.set_ylabel("stress (sigma = 1)")
+    other = ax.twinx()
+    other.plot(t, strain, ":", color="k", lw=1, label="strain")
+    other.set_ylabel("strain")
+    lines = ax.get_legend_handles_labels()
+    more = other.get_legend_handles_labels()
+    ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=8)
+    ax.set_title(title or "sheared run")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
 
 
 main()

@@ -6,6 +6,7 @@
 
 #include "analysis/estimators.hpp"
 #include "analysis/scaling.hpp"
+#include "geometry/shear.hpp"
 
 namespace froth {
 namespace {
@@ -118,6 +119,49 @@ TEST(Scaling, ProportionsAndRatiosFromAConstructedEventLog) {
   EXPECT_NEAR(v.t1_t2_ratio.value, 0.625, 1e-15);
   EXPECT_NEAR(v.t1_t2_ratio.error, 0.125, 1e-15);
   EXPECT_FALSE(v.notes.empty());  // six T2s: too few to mean much, and it says so
+}
+
+TEST(Scaling, ShearValuesFromConstructedSamples) {
+  // Two sheared samples, rows at t~ = 10, 20, ..., 100, strain 0.01 t~, 100 bubbles, in the
+  // window [10, 100] (strain 0.1 to 1): sample a has stress_xy alternating 1, 3 (mean 2,
+  // standard deviation sqrt(10/9) over its ten rows), N1 = 0.5, anisotropy 0.2 and nine T1s
+  // (six on films, three contacts; a T2 and a reverted T1 do not count); sample b has stress
+  // 4 throughout (deviation 0), N1 = 1.5, anisotropy 0.4 and 18 T1s. T1s per bubble per unit
+  // strain: 9 / (100 * 0.9) = 0.1 and 0.2. Ensemble: the means, SE = |x1 - x2| / 2.
+  Sample a, b;
+  for (int k = 1; k <= 10; ++k) {
+    const double t = 10.0 * k;
+    a.rows.push_back({t, 100, 1000, 1, 1, 0.01 * t, k % 2 ? 1.0 : 3.0, 0.5, 0.2});
+    b.rows.push_back({t, 100, 1000, 1, 1, 0.01 * t, 4.0, 1.5, 0.4});
+  }
+  for (int k = 0; k < 6; ++k) a.events.push_back({15.0 + k, "T1", 0, true});
+  for (int k = 0; k < 3; ++k) a.events.push_back({30.0 + k, "contact", 0, true});
+  a.events.push_back({40, "T2", 4, false});
+  a.events.push_back({41, "T1_reverted", 0, false});
+  for (int k = 0; k < 18; ++k) b.events.push_back({15.0 + k, "T1", 0, false});
+  const ScalingValues v = scaling_values({a, b}, 10.0, 100.0);
+  ASSERT_TRUE(v.sheared);
+  EXPECT_NEAR(v.stress_xy.value, 3.0, 1e-14);
+  EXPECT_NEAR(v.stress_xy.error, 1.0, 1e-14);
+  EXPECT_NEAR(v.stress_xy_fluctuation.value, 0.5 * std::sqrt(10.0 / 9.0), 1e-14);
+  EXPECT_NEAR(v.n1.value, 1.0, 1e-14);
+  EXPECT_NEAR(v.n1_fluctuation.value, 0.0, 1e-14);
+  EXPECT_NEAR(v.t1_per_bubble_strain.value, 0.15, 1e-14);
+  EXPECT_NEAR(v.t1_per_bubble_strain.error, 0.05, 1e-14);
+  EXPECT_NEAR(v.texture_anisotropy.value, 0.3, 1e-14);
+  // Unsheared samples (strain 0 throughout) report no shear values.
+  for (SampleRow& r : a.rows) r.strain = 0;
+  EXPECT_FALSE(scaling_values({a}, 10.0, 100.0).sheared);
+}
+
+TEST(Scaling, TextureAnisotropyOfAlignedAndIsotropicFilms) {
+  // Films all along x: M = diag(l^2, 0), anisotropy 1; a square lattice's films (half along
+  // x, half along y): M = l^2 / 2 I, anisotropy 0; and rotation invariance for a tensor turned
+  // by 45 degrees (xx = yy = 1/2, xy = 1/2: eigenvalues 1 and 0).
+  EXPECT_EQ(Texture::anisotropy_of(4.0, 0.0, 0.0), 1.0);
+  EXPECT_EQ(Texture::anisotropy_of(2.0, 0.0, 2.0), 0.0);
+  EXPECT_NEAR(Texture::anisotropy_of(0.5, 0.5, 0.5), 1.0, 1e-15);
+  EXPECT_EQ(Texture::anisotropy_of(0.0, 0.0, 0.0), 0.0);
 }
 
 }  // namespace
