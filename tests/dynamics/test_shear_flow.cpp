@@ -91,41 +91,45 @@ TEST(ShearFlow, AStepStrainRelaxesAsTheStandardLinearSolid) {
 }
 
 TEST(ShearFlow, AnOscillationLagsByTheSolidsPhase) {
-  // Strain g0 sin(w t) at w tau = 1: the standard linear solid G(t) = G0 (1 + exp(-t/tau)/2)
-  // has G' = G0 (1 + (w tau)^2 / (2 (1 + (w tau)^2))) = 1.25 G0 and G'' = G0 w tau / (2 (1 +
-  // (w tau)^2)) = 0.25 G0: the stress leads the strain by atan(0.2) = 0.1974. Fitted over the
-  // last four of eight periods (the transient has decayed by exp(-8 pi)); phase within 0.005
-  // and moduli within 1% (forward Euler at dt = tau / 400, and the splitting of flow and
+  // Strain g0 sin(w t) at w tau = 0.3, 1 and 3: the standard linear solid G(t) = G0 (1 +
+  // exp(-t/tau)/2) has G' = G0 (1 + (w tau)^2 / (2 (1 + (w tau)^2))) and G'' = G0 w tau / (2 (1 +
+  // (w tau)^2)), the stress leading the strain by atan(G'' / G'). Fitted over the last four of
+  // eight periods (the transient has decayed by at least exp(-8 pi / 3)); phase within 0.005
+  // and moduli within 1% of G0 (forward Euler at dt = tau / 400, and the splitting of flow and
   // relaxation, each of order dt / tau).
-  Hexagons hex;
-  ModelParams m;
-  m.D = 0.0;
-  const double g0 = 1e-4, period = 2.0 * M_PI * hex.tau, w = 2.0 * M_PI / period;
-  m.shear.amplitude = g0;
-  m.shear.period = period;
-  Rows obs;
-  RunState s;
-  const RunResult r = run(hex.froth, m, rows_every(period / 50, 8 * period, hex.tau / 400), s, obs);
-  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
-  // Least squares of stress = a sin(w t) + b cos(w t) over the last four periods.
-  double ss = 0, sc = 0, cc = 0, ys = 0, yc = 0;
-  for (const SeriesRow& row : obs.rows) {
-    if (row.t < 4 * period) continue;
-    const double sn = std::sin(w * row.t), cs = std::cos(w * row.t);
-    ss += sn * sn;
-    sc += sn * cs;
-    cc += cs * cs;
-    ys += row.stress_xy * sn;
-    yc += row.stress_xy * cs;
-    EXPECT_NEAR(row.strain, g0 * sn, 1e-12) << "t " << row.t;
+  for (const double wtau : {0.3, 1.0, 3.0}) {
+    Hexagons hex;
+    ModelParams m;
+    m.D = 0.0;
+    const double g0 = 1e-4, w = wtau / hex.tau, period = 2.0 * M_PI / w;
+    m.shear.amplitude = g0;
+    m.shear.period = period;
+    Rows obs;
+    RunState s;
+    const RunResult r = run(hex.froth, m, rows_every(period / 50, 8 * period, hex.tau / 400), s, obs);
+    ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+    // Least squares of stress = a sin(w t) + b cos(w t) over the last four periods.
+    double ss = 0, sc = 0, cc = 0, ys = 0, yc = 0;
+    for (const SeriesRow& row : obs.rows) {
+      if (row.t < 4 * period) continue;
+      const double sn = std::sin(w * row.t), cs = std::cos(w * row.t);
+      ss += sn * sn;
+      sc += sn * cs;
+      cc += cs * cs;
+      ys += row.stress_xy * sn;
+      yc += row.stress_xy * cs;
+      EXPECT_NEAR(row.strain, g0 * sn, 1e-12) << "t " << row.t;
+    }
+    const double det = ss * cc - sc * sc, a = (ys * cc - yc * sc) / det, b = (yc * ss - ys * sc) / det;
+    const double storage = a / g0, loss = b / g0, phase = std::atan2(b, a);
+    const double x2 = wtau * wtau, want_storage = 1.0 + x2 / (2.0 * (1.0 + x2)), want_loss = wtau / (2.0 * (1.0 + x2));
+    std::printf("oscillation at w tau = %.1f: G' = %.5f G0, G'' = %.5f G0, phase %.5f (solid: %.5f, %.5f, %.5f)\n",
+                wtau, storage / hex.G0, loss / hex.G0, phase, want_storage, want_loss,
+                std::atan(want_loss / want_storage));
+    EXPECT_NEAR(phase, std::atan(want_loss / want_storage), 0.005) << wtau;
+    EXPECT_NEAR(storage, want_storage * hex.G0, 0.01 * hex.G0) << wtau;
+    EXPECT_NEAR(loss, want_loss * hex.G0, 0.01 * hex.G0) << wtau;
   }
-  const double det = ss * cc - sc * sc, a = (ys * cc - yc * sc) / det, b = (yc * ss - ys * sc) / det;
-  const double storage = a / g0, loss = b / g0, phase = std::atan2(b, a);
-  std::printf("oscillation at w tau = 1: G' = %.5f G0, G'' = %.5f G0, phase %.5f (solid: 1.25, 0.25, %.5f)\n",
-              storage / hex.G0, loss / hex.G0, phase, std::atan(0.2));
-  EXPECT_NEAR(phase, std::atan(0.2), 0.005);
-  EXPECT_NEAR(storage, 1.25 * hex.G0, 0.0125 * hex.G0);
-  EXPECT_NEAR(loss, 0.25 * hex.G0, 0.0125 * hex.G0);
 }
 
 TEST(ShearFlow, SteadyShearOfARandomFrothHasAPositiveStressAndT1s) {
