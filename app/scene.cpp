@@ -107,6 +107,9 @@ const std::vector<SceneKey>& scene_keys() {
        "oscillatory shear: the strain's amplitude (added to rate t: amplitude sin(2 pi t / period)); 0: none"},
       {"shear.period", "0", scene_member<&S::model, &M::shear, &ShearFlow::period>(),
        "oscillatory shear: the period (model time; needed with an amplitude)"},
+      {"shear.pe", "0", scene_member<&S::model, &M::shear, &ShearFlow::pe>(),
+       "shear at a fixed Peclet number Pe = rate <A> / (D sigma): the rate follows the coarsening "
+       "(rate = Pe D sigma / <A> each step; needs model.D > 0 and shear.rate = 0); 0: off"},
       {"shear.max_strain_step", "0.001", scene_member<&S::model, &M::shear, &ShearFlow::max_strain_step>(),
        "adaptive: the largest strain the affine flow adds in one step (the flow is applied after "
        "each step; the method's error control does not see that splitting)"},

@@ -23,6 +23,10 @@ void check_model_params(const ModelParams& p) {
   positive(p.fresh_time, "fresh_time");  // 0: a new film of length rc flips back at once
   if (!std::isfinite(p.shear.rate) || !std::isfinite(p.shear.amplitude) || !std::isfinite(p.shear.period))
     throw InputError("shear.rate, shear.amplitude and shear.period must be finite");
+  if (!(p.shear.pe >= 0.0) || !std::isfinite(p.shear.pe))
+    throw InputError("shear.pe must be >= 0 and finite");
+  if (p.shear.pe > 0.0 && (p.shear.rate != 0.0 || p.D == 0.0))
+    throw InputError("shear.pe sets the rate from the coarsening: it needs model.D > 0 and shear.rate = 0");
   if (!(p.shear.max_strain_step > 0.0) || !std::isfinite(p.shear.max_strain_step))
     throw InputError("shear.max_strain_step must be positive and finite");
   if (p.shear.amplitude != 0.0 && !(p.shear.period > 0.0))

@@ -31,7 +31,11 @@ struct ShearFlow {
   // an adaptive step adds at most this much strain, so that the splitting's error, which its
   // error control does not see, stays below the method's own.
   double max_strain_step = 1e-3;
-  bool active() const { return rate != 0.0 || amplitude != 0.0; }
+  // Shear at a fixed Peclet number Pe = rate <A> / (D sigma) (MODEL.md §8): the rate follows
+  // the froth's coarsening, rate = Pe D sigma / <A> with <A> = A_box / N at each step; 0: off
+  // (then `rate` is the rate).
+  double pe = 0.0;
+  bool active() const { return rate != 0.0 || amplitude != 0.0 || pe != 0.0; }
   // The largest |d strain / dt| of the flow.
   double max_rate() const { return std::fabs(rate) + (amplitude != 0.0 ? std::fabs(amplitude) * 2.0 * M_PI / period : 0.0); }
   // The strain the flow adds from model time t0 to t1.

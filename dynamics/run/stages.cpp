@@ -80,6 +80,17 @@ void shear_flow(RunContext& ctx, double d) {
   ctx.topology.moved(reach);
 }
 
+// The shear rate at a fixed Peclet number now: Pe D sigma / <A>, <A> = A_box / N.
+double fixed_pe_rate(const RunContext& ctx) {
+  const ModelParams& m = ctx.model;
+  return m.shear.pe * m.D * m.sigma * ctx.froth.num_bubbles() / ctx.froth.box.area();
+}
+
+// The largest |d strain / dt| of the flow over the next step.
+double shear_rate_bound(const RunContext& ctx) {
+  return ctx.model.shear.pe > 0.0 ? fixed_pe_rate(ctx) : ctx.model.shear.max_rate();
+}
+
 // RunParams::audit_local_rates: the local re-evaluation against a full one.
 bool audit_rates(RunContext& ctx) {
   ctx.audit_evaluator.set_ell2(ctx.ell2_now());
@@ -398,7 +409,7 @@ void advance(RunContext& ctx) {
   double h = ctx.params.dt, target = std::numeric_limits<double>::infinity();
   if (adaptive) {
     h = s.dt;
-    if (ctx.model.shear.active()) h = std::min(h, ctx.model.shear.max_strain_step / ctx.model.shear.max_rate());
+    if (ctx.model.shear.active()) h = std::min(h, ctx.model.shear.max_strain_step / shear_rate_bound(ctx));
     target = landing(ctx.params, ctx.model, s, h);
     if (std::isfinite(target)) h = target - s.t;
   }
@@ -426,7 +437,9 @@ void advance(RunContext& ctx) {
   s.dt = r.dt_next;
   ctx.last_strain_step = 0.0;
   if (ctx.model.shear.active()) {
-    ctx.last_strain_step = ctx.model.shear.strain_between(ctx.t_before, s.t);
+    const ShearFlow& flow = ctx.model.shear;
+    ctx.last_strain_step = flow.pe > 0.0 ? fixed_pe_rate(ctx) * (s.t - ctx.t_before)
+                                         : flow.strain_between(ctx.t_before, s.t);
     shear_flow(ctx, ctx.last_strain_step);
   }
 }

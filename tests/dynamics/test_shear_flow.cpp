@@ -10,6 +10,7 @@
 
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"
+#include "geometry/errors.hpp"
 #include "geometry/generate.hpp"
 #include "geometry/shear.hpp"
 #include "geometry/validate.hpp"
@@ -202,6 +203,32 @@ TEST(ShearFlow, EveryIntegratorFollowsTheSameShearedTrajectory) {
       const double s = sheared(method, std::string(method) == "euler" ? 0.002 : 0.05, level);
       EXPECT_NEAR(s, reference, 2e-3 * std::fabs(reference)) << method << " " << curvature_level_name(level);
     }
+}
+
+TEST(ShearFlow, AFixedPecletNumberSetsTheRateFromTheMeanArea) {
+  // shear.pe: the rate is Pe D sigma / <A> at each step. Over steps without a T2 (N fixed) the
+  // strain is Pe D sigma N t / A_box, to the rounding of its sum over the steps (1e-12 of it).
+  Froth f = test::random_froth(300, 6, 8);
+  ModelParams m;
+  m.shear.pe = 0.5;
+  RunParams p = rows_every(0.5, 0.0, 0.01);
+  p.max_steps = 500;
+  Rows obs;
+  RunState s;
+  const int32_t N = f.num_bubbles();
+  const RunResult r = run(f, m, p, s, obs);
+  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+  ASSERT_EQ(f.num_bubbles(), N) << "a T2 in the window: choose a calmer froth";
+  const double want = m.shear.pe * m.D * m.sigma * N / f.box.area() * f.time;
+  EXPECT_NEAR(f.strain, want, 1e-12 * want);
+  EXPECT_GT(f.strain, 0.0);
+  // Refused where it has no meaning.
+  ModelParams bad = m;
+  bad.D = 0.0;
+  EXPECT_THROW(check_model_params(bad), InputError);
+  bad = m;
+  bad.shear.rate = 1e-3;
+  EXPECT_THROW(check_model_params(bad), InputError);
 }
 
 TEST(ShearFlow, TheContactScreenMissesNothingUnderShear) {
