@@ -31,6 +31,8 @@ void check_model_params(const ModelParams& p) {
     throw InputError("shear.max_strain_step must be positive and finite");
   if (p.shear.amplitude != 0.0 && !(p.shear.period > 0.0))
     throw InputError("shear.amplitude needs shear.period > 0 (the oscillation's period)");
+  if (!std::isfinite(p.shear.max_rate()))
+    throw InputError("shear.amplitude / shear.period is too large: the strain rate overflows");
   if (p.curvature == CurvatureLevel::Equilibrated && p.Gamma == 0.0)
     throw InputError("model.curvature = equilibrated contradicts model.Gamma = 0 (frozen curvatures): "
                      "set Gamma > 0 or choose model.curvature = dynamic");
