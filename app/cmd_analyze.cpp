@@ -211,8 +211,17 @@ void write_classes(const fs::path& file, const ScalingValues& v) {
   write_text_atomically(file.string(), c.str());
 }
 
-// The main values with their errors, for a person.
+// The main values with their errors, for a person: the scaling values, the T2 fractions, and
+// under shear the shear values.
 void print_values(const ScalingValues& v, double from, double to) {
+  using V = ScalingValues;
+  static constexpr std::pair<const char*, Estimate V::*> kScaling[] = {
+      {"growth amplitude", &V::growth_amplitude}, {"E/E_hex", &V::energy_ratio}, {"mu2", &V::mu2},
+      {"R_T1/R_T2", &V::t1_t2_ratio}, {"Aboav-Weaire a", &V::aboav_a}, {"dtheta5 exponent", &V::dtheta5_exponent}};
+  static constexpr std::pair<const char*, Estimate V::*> kShear[] = {
+      {"stress_xy", &V::stress_xy}, {"  its fluctuation", &V::stress_xy_fluctuation}, {"N1", &V::n1},
+      {"  its fluctuation", &V::n1_fluctuation}, {"T1/bubble/strain", &V::t1_per_bubble_strain},
+      {"texture anisotropy", &V::texture_anisotropy}};
   auto line = [](const char* name, const Estimate& e) {
     std::printf("  %-18s %12.6g +- %-10.3g (%lld samples)\n", name, e.value, e.error,
                 static_cast<long long>(e.samples));
@@ -220,24 +229,13 @@ void print_values(const ScalingValues& v, double from, double to) {
   std::printf("%lld samples, window t~ in [%g, %g]; %lld macroscopic T1s and %lld T2s in it\n",
               static_cast<long long>(v.samples), from, to, static_cast<long long>(v.t1_macro),
               static_cast<long long>(v.t2));
-  line("growth amplitude", v.growth_amplitude);
-  line("E/E_hex", v.energy_ratio);
-  line("mu2", v.mu2);
-  line("R_T1/R_T2", v.t1_t2_ratio);
-  line("Aboav-Weaire a", v.aboav_a);
-  line("dtheta5 exponent", v.dtheta5_exponent);
+  for (const auto& [name, member] : kScaling) line(name, v.*member);
   for (const auto& [n, e] : v.t2_fraction) {
     const std::string name = "T2_" + std::to_string(n) + " fraction";
     line(name.c_str(), e);
   }
-  if (v.sheared) {
-    line("stress_xy", v.stress_xy);
-    line("  its fluctuation", v.stress_xy_fluctuation);
-    line("N1", v.n1);
-    line("  its fluctuation", v.n1_fluctuation);
-    line("T1/bubble/strain", v.t1_per_bubble_strain);
-    line("texture anisotropy", v.texture_anisotropy);
-  }
+  if (v.sheared)
+    for (const auto& [name, member] : kShear) line(name, v.*member);
   for (const std::string& note : v.notes) std::printf("  note: %s\n", note.c_str());
 }
 

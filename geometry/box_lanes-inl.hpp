@@ -22,9 +22,11 @@ namespace froth::HWY_NAMESPACE {
 template <class D>
 struct BoxLanes {
   using V = hwy::HWY_NAMESPACE::Vec<D>;
+  bool tilted;  // an untilted box skips the tilt's two operations (the same bits either way)
   V Lx, Ly, tilt, half_Lx, half_Ly, minus_half_Lx, minus_half_Ly;
   BoxLanes(D d, const Box& box)
-      : Lx(hwy::HWY_NAMESPACE::Set(d, box.Lx)),
+      : tilted(box.tilt != 0.0),
+        Lx(hwy::HWY_NAMESPACE::Set(d, box.Lx)),
         Ly(hwy::HWY_NAMESPACE::Set(d, box.Ly)),
         tilt(hwy::HWY_NAMESPACE::Set(d, box.tilt)),
         half_Lx(hwy::HWY_NAMESPACE::Set(d, 0.5 * box.Lx)),
@@ -37,7 +39,7 @@ struct BoxLanes {
     namespace hn = hwy::HWY_NAMESPACE;
     const auto up = dy > half_Ly, down = dy < minus_half_Ly;
     dy = hn::IfThenElse(up, dy - Ly, hn::IfThenElse(down, dy + Ly, dy));
-    dx = hn::IfThenElse(up, dx - tilt, hn::IfThenElse(down, dx + tilt, dx));
+    if (tilted) dx = hn::IfThenElse(up, dx - tilt, hn::IfThenElse(down, dx + tilt, dx));
     dx = hn::IfThenElse(dx > half_Lx, dx - Lx, hn::IfThenElse(dx < minus_half_Lx, dx + Lx, dx));
   }
 };

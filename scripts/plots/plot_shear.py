@@ -14,6 +14,10 @@ import sys
 from froth_pyplot import pyplot
 
 
+def column(rows, name, cast=float):
+    return [cast(r[name]) for r in rows]
+
+
 def main():
     args = sys.argv[1:]
     hexagonal, title = None, None
@@ -35,11 +39,8 @@ def main():
     if "t_tilde" in rows[0]:
         run_chart(plt, rows, args[1], title)
         return
-    strain = [float(r["strain"]) for r in rows]
-    sxy = [float(r["stress_xy"]) for r in rows]
-    n1 = [float(r["n1"]) for r in rows]
-    ratio = [float(r["energy_ratio"]) for r in rows]
-    t1 = [int(r["t1"]) for r in rows]
+    strain, sxy, n1, ratio = (column(rows, k) for k in ("strain", "stress_xy", "n1", "energy_ratio"))
+    t1 = column(rows, "t1", int)
     marks = [k for k in range(1, len(rows)) if t1[k] > t1[k - 1]]
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True)
     top.plot(strain, sxy, "-", color="C0", label="sigma_xy")
@@ -76,11 +77,8 @@ def main():
 
 def run_chart(plt, rows, out, title):
     """A run's rows: stress against time, the strain on a second axis, T1s marked."""
-    t = [float(r["t"]) for r in rows]
-    sxy = [float(r["stress_xy"]) for r in rows]
-    n1 = [float(r["n1"]) for r in rows]
-    strain = [float(r["strain"]) for r in rows]
-    t1 = [int(r["t1_total"]) for r in rows]
+    t, sxy, n1, strain = (column(rows, k) for k in ("t", "stress_xy", "n1", "strain"))
+    t1 = column(rows, "t1_total", int)
     marks = [k for k in range(1, len(rows)) if t1[k] > t1[k - 1]]
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     ax.plot(t, sxy, "-", color="C0", label="sigma_xy")
