@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 class ShearFiles : public ShearObserver {
  public:
   ShearFiles(const fs::path& dir, std::vector<std::pair<double, std::string>> at) : dir_(dir), at_(std::move(at)) {
-    csv_.open(dir / kTable, std::ios::trunc);
-    if (!csv_) throw_write_error((dir / kTable).string(), errno, "create");
+    csv_.open(dir / run_file::kShear, std::ios::trunc);
+    if (!csv_) throw_write_error((dir / run_file::kShear).string(), errno, "create");
     csv_ << ShearCsv::schema().header() << '\n';
   }
   void row(const ShearRow& r, const Froth& f) override {
@@ -39,7 +39,7 @@ class ShearFiles : public ShearObserver {
     row[C::t1] = std::to_string(r.t1);
     row[C::relax_steps] = std::to_string(r.relax_steps);
     csv_ << row.text() << '\n' << std::flush;
-    if (!csv_) throw_write_error((dir_ / kTable).string(), errno);
+    if (!csv_) throw_write_error((dir_ / run_file::kShear).string(), errno);
     // The first row at or past each requested strain (one increment's rounding allowed).
     while (next_ < at_.size() && r.strain >= at_[next_].first - 1e-12) {
       write_snapshot(f, (dir_ / ("strain_" + at_[next_].second + ".h5")).string());
@@ -51,7 +51,6 @@ class ShearFiles : public ShearObserver {
     std::fflush(stdout);
   }
   int64_t rows() const { return rows_; }
-  static constexpr const char* kTable = "shear.csv";
 
  private:
   fs::path dir_;
@@ -120,7 +119,7 @@ int cmd_shear(const std::vector<std::string>& args) {
   const std::vector<std::pair<double, std::string>> at = parse_strains(snapshots);
   const Scene scene = load_scene(scene_file, sets, /*check_input=*/false);
   const fs::path dir(out);
-  refuse_overwrite((dir / ShearFiles::kTable).string(), vm.count("force") > 0);
+  refuse_overwrite((dir / run_file::kShear).string(), vm.count("force") > 0);
   Froth f = read_snapshot(file);
   const ValidationReport r = validate(f);
   if (!r.valid())
@@ -136,7 +135,7 @@ int cmd_shear(const std::vector<std::string>& args) {
     throw;
   }
   write_snapshot(f, (dir / run_file::kFinal).string());
-  std::cout << "wrote " << (dir / ShearFiles::kTable).string() << " (" << files.rows() << " rows) and "
+  std::cout << "wrote " << (dir / run_file::kShear).string() << " (" << files.rows() << " rows) and "
             << (dir / run_file::kFinal).string() << '\n';
   return kOk;
 }

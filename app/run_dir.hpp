@@ -30,6 +30,7 @@ inline constexpr const char* kCheckpoint = "checkpoint.h5";
 inline constexpr const char* kFinal = "final.h5";
 inline constexpr const char* kFailure = "failure.h5";
 inline constexpr const char* kSummary = "summary.json";
+inline constexpr const char* kShear = "shear.csv";  // of a froth shear directory (ShearCsv)
 inline constexpr const char* kLock = ".lock";  // also of an ensemble directory (run_lock.hpp)
 // Every file froth run writes at the top of a run directory (what --force replaces).
 inline constexpr const char* kAll[] = {kScene,      kInitial, kSeries,   kEvents, kStructure,

@@ -47,15 +47,6 @@ double ShearFlow::strain_between(double t0, double t1) const {
   return d;
 }
 
-double ShearFlow::rate_at(double t) const {
-  double r = rate;
-  if (amplitude != 0.0) {
-    const double w = 2.0 * M_PI / period;
-    r += amplitude * w * std::cos(w * t);
-  }
-  return r;
-}
-
 const char* curvature_level_name(CurvatureLevel c) {
   switch (c) {
     case CurvatureLevel::Dynamic: return "dynamic";

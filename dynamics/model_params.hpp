@@ -40,8 +40,6 @@ struct ShearFlow {
   double max_rate() const { return std::fabs(rate) + (amplitude != 0.0 ? std::fabs(amplitude) * 2.0 * M_PI / period : 0.0); }
   // The strain the flow adds from model time t0 to t1.
   double strain_between(double t0, double t1) const;
-  // d strain / dt at model time t.
-  double rate_at(double t) const;
 };
 
 struct ModelParams {

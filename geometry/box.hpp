@@ -57,9 +57,6 @@ struct Box {
   double area() const { return Lx * Ly; }
   // The largest period: box-relative tolerances (numerics.hpp) are multiples of it.
   double scale() const { return std::max(Lx, Ly); }
-  // The lattice vectors of the periodic images: image (kx, ky) is kx a1 + ky a2 away.
-  Vec2 a1() const { return {Lx, 0.0}; }
-  Vec2 a2() const { return {tilt, Ly}; }
   // Whether the tilt is reduced, |tilt| <= Lx/2, where min_image() is the nearest image.
   bool is_reduced() const { return std::fabs(tilt) <= 0.5 * Lx; }
   // Lattice reduction (a2 -> a2 -/+ a1): the same lattice, so the same froth, its positions

@@ -77,7 +77,7 @@ void quasi_static_shear(Froth& f, const ModelParams& model, const RunParams& run
     if (r.end != RunEnd::Finished)
       throw GeometryError("quasi-static shear at strain " + std::to_string(f.strain) + ": the relaxation " +
                           (watch.failure_message().empty() ? r.reason : watch.failure_message()));
-    if (r.reason != "reached mechanical equilibrium")
+    if (r.reason != kReachedEquilibrium)
       throw GeometryError("quasi-static shear at strain " + std::to_string(f.strain) +
                           ": no mechanical equilibrium within " + std::to_string(q.max_relax_steps) +
                           " steps (the largest vertex speed is still " + std::to_string(r.last.max_speed) +

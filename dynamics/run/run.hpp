@@ -94,6 +94,8 @@ struct TopoEvent;
 struct Rates;
 
 enum class RunEnd { Finished, Interrupted, WallBudget, Failed };
+// RunResult::reason of a run that ended on RunParams::stop_speed.
+inline constexpr const char* kReachedEquilibrium = "reached mechanical equilibrium";
 
 // The stages of a step, as RunResult::stage_seconds and kStageNames order them
 // (run/stages.hpp).

@@ -342,7 +342,7 @@ bool end(RunContext& ctx, bool row_done) {
   if (p.t_tilde_end > 0.0 && clock >= p.t_tilde_end) reached = "reached the end time";
   if (p.stop_bubbles > 0 && ctx.froth.num_bubbles() <= p.stop_bubbles) reached = "reached stop.bubbles";
   if (p.max_steps > 0 && s.step >= p.max_steps) reached = "reached stop.steps";
-  if (p.stop_speed > 0.0 && ctx.evaluator.max_speed() < p.stop_speed) reached = "reached mechanical equilibrium";
+  if (p.stop_speed > 0.0 && ctx.evaluator.max_speed() < p.stop_speed) reached = kReachedEquilibrium;
   if (reached.empty()) return false;
   if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
     ctx.observer.row(ctx.make_row(ctx.wall_now()));

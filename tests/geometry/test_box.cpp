@@ -103,7 +103,9 @@ TEST(Box, TheInBoxFormAndTheIntegerShiftGiveTheSameImage) {
       EXPECT_TRUE(box.is_unambiguous_image(m));
     }
     EXPECT_FALSE(box.is_unambiguous_image({0.5 * box.Lx, 0.0}));
-    if (box.tilt == 0.0) EXPECT_FALSE(box.is_unambiguous_image({0.0, -0.5 * box.Ly}));
+    if (box.tilt == 0.0) {
+      EXPECT_FALSE(box.is_unambiguous_image({0.0, -0.5 * box.Ly}));
+    }
   }
 }
 
