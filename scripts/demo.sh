@@ -8,7 +8,18 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup/setup.sh
 froth=build/release/app/froth
-"$froth" ensemble data/scenes/demo_ensemble.ini --samples 6 --jobs 2 -o runs/demo
+# An ensemble of the demo is resumed; one made by an older froth (whose scene.ini lists other
+# keys) is kept aside in runs/demo.previous and the demo starts afresh.
+status=0
+"$froth" ensemble data/scenes/demo_ensemble.ini --samples 6 --jobs 2 -o runs/demo || status=$?
+if [ "$status" -ne 0 ]; then
+  # Status 2 with a scene.ini there: the directory holds another scene's ensemble.
+  [ "$status" -eq 2 ] && [ -f runs/demo/scene.ini ] || exit "$status"
+  rm -rf runs/demo.previous
+  mv runs/demo runs/demo.previous
+  echo "demo: runs/demo was made by another froth or scene; kept as runs/demo.previous, starting afresh"
+  "$froth" ensemble data/scenes/demo_ensemble.ini --samples 6 --jobs 2 -o runs/demo
+fi
 "$froth" analyze runs/demo -o runs/demo/analysis
 "$froth" validate runs/demo/sample_000/final.h5
 "$froth" export runs/demo/sample_000/final.h5 --format svg -o runs/demo/final.svg --force
