@@ -80,6 +80,8 @@ const std::vector<SceneKey>& scene_keys() {
       {"stop.wall_seconds", "0", scene_member<&S::run, &R::wall_seconds>(),
        "checkpoint and stop after this much wall time; 0: off"},
       {"stop.steps", "0", scene_member<&S::run, &R::max_steps>(), "end after this many steps; 0: off"},
+      {"stop.strain", "0", scene_member<&S::run, &R::strain_end>(),
+       "a sheared run: end at the first step where |strain| reaches this; 0: off"},
       {"output.series_per_decade", "10", scene_member<&S::run, &R::series_per_decade>(),
        "time-series rows per decade of t~ (log-spaced)", {1, 1000000}},
       {"output.series_first", "0.01", scene_member<&S::run, &R::series_first>(),

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dynamics/flow_pass.hpp"
 #include "dynamics/parallel.hpp"
 #include "geometry/box.hpp"
 #include "geometry/numerics.hpp"
@@ -34,6 +35,48 @@ struct VertexMotion {
     return (std::fabs(dx) + std::fabs(dy)) * (1.0 + numerics::kBoundRounding);
   }
   static double rounding(const Box& box) { return numerics::kCoordinateRounding * box.scale(); }
+};
+
+// The affine flow of an imposed shear over one step (MODEL.md §8): a vertex at height y in
+// [0, Ly) goes to x + d y, wrapped back into the box along x (y unchanged: no period crossed
+// along y), and its path gains |d| |y - Ly/2|, rounded up (why that bounds the screen's
+// relative motion: shear_flow in dynamics/run/stages.cpp); the vertex pass itself is
+// flow_pass.hpp (vectorised).
+struct AffineFlow {
+  double d = 0.0;
+  Box box;
+  AffineFlow(double strain_step, const Box& b)
+      : d(strain_step), box(b), half_(0.5 * b.Ly), ad_(std::fabs(strain_step) * (1.0 + numerics::kBoundRounding)),
+        rounding_(VertexMotion::rounding(b)), small_(std::fabs(strain_step) * b.Ly < b.Lx) {}
+  // Vertices [begin, end) of the coordinate arrays moved by the flow; with `path`, their paths
+  // gain the flow's share, and the count of those then past `limit` is returned.
+  int64_t apply(double* x, const double* y, double* path, const float* limit, int32_t begin, int32_t end) const {
+    flow_pass::Block b;
+    b.x = x;
+    b.y = y;
+    b.path = path;
+    b.limit = limit;
+    b.begin = begin;
+    b.end = end;
+    b.d = d;
+    b.Lx = box.Lx;
+    b.ad = ad_;
+    b.half = half_;
+    b.rounding = rounding_;
+    if (!small_) {  // more than a period along x (a strain step of order 1): the full wrap
+      for (int32_t v = begin; v < end; ++v) x[v] = box.wrap({x[v] + d * y[v], y[v]}).x;
+      b.move = false;
+    }
+    const flow_pass::Result r = flow_pass::run(b);
+    if (r.edge)  // rounding left a vertex on the box's edge
+      for (int32_t v = begin; v < end; ++v)
+        if (!(x[v] >= 0.0 && x[v] < box.Lx)) x[v] = box.wrap({x[v], y[v]}).x;
+    return r.over;
+  }
+
+ private:
+  double half_, ad_, rounding_;
+  bool small_;
 };
 
 }  // namespace froth

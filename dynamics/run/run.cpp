@@ -25,10 +25,12 @@ void check_run_params(const RunParams& p) {
   need(p.stop_bubbles >= 0, "stop.bubbles must be >= 0");
   need(p.wall_seconds >= 0.0, "stop.wall_seconds must be >= 0");
   need(p.max_steps >= 0, "stop.steps must be >= 0");
+  need(p.strain_end >= 0.0 && std::isfinite(p.strain_end), "stop.strain must be >= 0");
   need(p.stop_speed >= 0.0 && std::isfinite(p.stop_speed), "the equilibrium speed must be >= 0");
   need(p.t_tilde_end > 0.0 || p.max_steps > 0 || p.wall_seconds > 0.0 || p.stop_bubbles > 0 ||
-           p.stop_speed > 0.0,
-       "the run has no end: set stop.t_tilde, stop.steps, stop.wall_seconds or stop.bubbles");
+           p.stop_speed > 0.0 || p.strain_end > 0.0,
+       "the run has no end: set stop.t_tilde, stop.steps, stop.wall_seconds, stop.bubbles or "
+       "stop.strain");
   need(p.series_per_decade >= 1, "output.series_per_decade must be >= 1");
   need(p.series_first > 0.0 && std::isfinite(p.series_first), "output.series_first must be > 0");
   need(p.series_interval >= 0.0, "output.series_interval must be >= 0");

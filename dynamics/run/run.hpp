@@ -25,6 +25,7 @@ struct RunParams {
   int64_t stop_bubbles = 16;  // small periodic froths have their own hazards
   double wall_seconds = 0.0;  // wall-clock budget of this invocation; resumable after
   int64_t max_steps = 0;
+  double strain_end = 0.0;  // a sheared run: end once |strain| reaches this
   // Mechanical equilibrium (quasi-static shear's relaxation, MODEL.md §8): end once no vertex
   // moves faster than this (gamma sigma times the largest net film force per sigma); 0: off.
   double stop_speed = 0.0;

@@ -32,7 +32,10 @@ std::string list(const std::vector<T>& ids, const char* what) {
 // moves further, and the screen's bound is on how the films of one bubble move relative to
 // each other (docs/contact_screen.md); a bubble across y = 0 has its vertices at both ends,
 // whose paths together exceed its films' relative motion. The local-check index is told that
-// vertices moved by up to |d| Ly.
+// vertices moved by up to |d| Ly. The pass is its own (flow_pass.hpp, vectorised), not folded
+// into the integrators' update passes: calling the vector code block by block from inside
+// forward Euler's scalar update loop cost ten times the separate pass (measured: 110 against
+// 11 us per step at 1e4 bubbles).
 void shear_flow(RunContext& ctx, double d) {
   Froth& f = ctx.froth;
   const int32_t V = f.num_vertices();
@@ -40,39 +43,21 @@ void shear_flow(RunContext& ctx, double d) {
   VertexMotion* m = ctx.params.contacts ? &ctx.screen.motion() : nullptr;
   if (m && (m->path.size() != static_cast<size_t>(V) || m->block_over.size() != VertexMotion::blocks(V)))
     m = nullptr;  // the screen checks the whole froth next (a new topology or size)
-  const double half = 0.5 * box.Ly, ad = std::fabs(d) * (1.0 + numerics::kBoundRounding);
-  const double rounding = VertexMotion::rounding(box);
+  const AffineFlow flow(d, box);
   const int32_t K = VertexMotion::kBlock, blocks = static_cast<int32_t>(VertexMotion::blocks(V));
   int64_t over = 0;
-  // At most one period along x when |d| Ly < Lx (0 <= y < Ly), else the full wrap.
-  const bool small = std::fabs(d) * box.Ly < box.Lx;
 #pragma omp parallel for schedule(static) reduction(+ : over) if (f.num_bubbles() > kParallelBubbles)
   for (int32_t blk = 0; blk < blocks; ++blk) {
     const int32_t end = std::min(V, (blk + 1) * K);
-    int64_t local = 0;
-    for (int32_t v = blk * K; v < end; ++v) {
-      const double y = f.y[v];
-      double x = f.x[v] + d * y;
-      if (small) {
-        if (x >= box.Lx) x -= box.Lx;
-        else if (x < 0.0) x += box.Lx;
-        if (!(x >= 0.0 && x < box.Lx)) x = box.wrap({x, y}).x;  // rounding at an edge
-      } else {
-        x = box.wrap({x, y}).x;
-      }
-      f.x[v] = x;
-      if (m) {
-        const double p = m->path[v] + ad * std::fabs(y - half) + rounding;
-        m->path[v] = p;
-        local += p > static_cast<double>(m->limit[v]);
-      }
-    }
+    const int64_t local = flow.apply(f.x.data(), f.y.data(), m ? m->path.data() : nullptr,
+                                     m ? m->limit.data() : nullptr, blk * K, end);
     if (local) {
       m->block_over[blk] = 1;
       over += local;
     }
   }
   if (m) m->over += over;
+  const double rounding = VertexMotion::rounding(box);
   f.strain += d;
   f.box.set_strain(f.strain);
   const double reach = std::fabs(d) * box.Ly * (1.0 + numerics::kReachMargin) + rounding;
@@ -342,6 +327,7 @@ bool end(RunContext& ctx, bool row_done) {
   if (p.t_tilde_end > 0.0 && clock >= p.t_tilde_end) reached = "reached the end time";
   if (p.stop_bubbles > 0 && ctx.froth.num_bubbles() <= p.stop_bubbles) reached = "reached stop.bubbles";
   if (p.max_steps > 0 && s.step >= p.max_steps) reached = "reached stop.steps";
+  if (p.strain_end > 0.0 && std::abs(ctx.froth.strain) >= p.strain_end) reached = "reached stop.strain";
   if (p.stop_speed > 0.0 && ctx.evaluator.max_speed() < p.stop_speed) reached = kReachedEquilibrium;
   if (reached.empty()) return false;
   if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
@@ -437,9 +423,9 @@ void advance(RunContext& ctx) {
   s.dt = r.dt_next;
   ctx.last_strain_step = 0.0;
   if (ctx.model.shear.active()) {
-    const ShearFlow& flow = ctx.model.shear;
-    ctx.last_strain_step = flow.pe > 0.0 ? fixed_pe_rate(ctx) * (s.t - ctx.t_before)
-                                         : flow.strain_between(ctx.t_before, s.t);
+    const ShearFlow& shear = ctx.model.shear;
+    ctx.last_strain_step = shear.pe > 0.0 ? fixed_pe_rate(ctx) * (s.t - ctx.t_before)
+                                          : shear.strain_between(ctx.t_before, s.t);
     shear_flow(ctx, ctx.last_strain_step);
   }
 }

@@ -7,6 +7,10 @@
 #                                            (seeds 1..1000 by default)
 #   scripts/studies/campaign.sh full  [FIRST LAST]   N0 = 1e3 to 50 bubbles (seeds 1..50)
 #   scripts/studies/campaign.sh big   [FIRST LAST]   N0 = 1e4 to 50 bubbles (seeds 1..3)
+#   scripts/studies/campaign.sh shear_0.001 [FIRST LAST]   sheared (MODEL.md §8): N0 = 1e3, simple shear at
+#   scripts/studies/campaign.sh shear_0.01  [FIRST LAST]   Ca = rate sqrt(A0) / (gamma sigma) = 0.001, 0.01,
+#   scripts/studies/campaign.sh shear_0.1   [FIRST LAST]   0.1, to strain 5 or t~ = 1000, whichever comes
+#                                            first, full validation every 100 steps (seeds 5001..5200)
 #   scripts/studies/campaign.sh report [PART ...]    the table of each part: how the runs ended, events
 #
 # Environment: OUT (default runs/campaign), JOBS (runs at a time, default 2), FROTH (the
@@ -28,7 +32,7 @@ mkdir -p "$OUT"
 if [[ $part == report ]]; then
   shift
   parts=("$@")
-  ((${#parts[@]})) || parts=(early full big)
+  ((${#parts[@]})) || parts=(early full big shear_0.001 shear_0.01 shear_0.1)
   for p in "${parts[@]}"; do
     [[ -f $OUT/$p.txt ]] || continue
     "$PY" scripts/studies/campaign_report.py "$OUT/$p.txt" "$OUT/$p"
@@ -40,6 +44,12 @@ case $part in
   early) first=1 last=1000 sets=(--set froth.bubbles=1000 --set stop.t_tilde=100 --set output.validate_steps=100) ;;
   full) first=1 last=50 sets=(--set froth.bubbles=1000) ;;
   big) first=1 last=3 sets=(--set froth.bubbles=10000) ;;
+  shear_0.001 | shear_0.01 | shear_0.1)
+    # rate = Ca gamma sigma / sqrt(A0), A0 = 1000
+    rate=$("$PY" -c "import math; print(float('${part#shear_}') / math.sqrt(1000.0))")
+    first=5001 last=5200
+    sets=(--set froth.bubbles=1000 --set shear.rate="$rate" --set stop.strain=5 --set stop.t_tilde=1000
+      --set stop.bubbles=16 --set output.validate_steps=100) ;;
   *) echo "campaign: unknown part '$part'" >&2; exit 2 ;;
 esac
 first=${2:-$first}
@@ -72,7 +82,7 @@ one() {  # one seed: run (or resume), then append its line
   # A run that was interrupted (the campaign stopped by a signal) gets no line: it resumes next time.
   grep -q '"status": "interrupted"' "$dir/summary.json" 2>/dev/null && return 0
   "$PY" scripts/studies/campaign_report.py --line "$seed" "$dir" >>"$results"
-  if [[ $part == early && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
+  if [[ ($part == early || $part == shear_*) && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
     rm -f "$dir"/*.h5 "$dir"/snapshots/*.h5
   fi
 }

@@ -7,13 +7,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "dynamics/film_pass.hpp"
 #include "dynamics/integrate/euler.hpp"
 #include "dynamics/processes/contact.hpp"
 #include "dynamics/rates.hpp"
+#include "dynamics/run/run.hpp"
 #include "geometry/generate.hpp"
 #include "geometry/io/snapshot.hpp"
 #include "geometry/validate.hpp"
@@ -177,6 +180,77 @@ void BM_ContactOverhead(benchmark::State& state) {
   state.counters["overhead_percent"] = 100.0 * (t[1] / t[0] - 1.0);
 }
 
+// What imposed shear costs a run (MODEL.md §8; issue: within 10% of the unsheared run): two
+// froths prepared alike, one run unsheared and one at Ca = rate sqrt(A0) / (gamma sigma) =
+// 0.01, the reference model (gas diffusion on), forward Euler at 0.01 on one thread with the
+// contact screen, the whole run loop (froth::run: the flow, the screen's rechecks of the
+// paths it lengthens, T1s and T2s as they come), advanced in alternating blocks of 500 steps
+// within each iteration so that both see the same machine. Each block ends with the run's
+// end-of-run validation, outside the stages counted in step_us (evaluate, contacts,
+// processes, step); total_us counts it too. Counters per step: plain_step_us, sheared_step_us,
+// step_overhead_percent, and the same for the totals.
+class NoOutputs : public froth::RunObserver {
+ public:
+  void row(const froth::SeriesRow&) override {}
+  void snapshot(const froth::Froth&, int64_t) override {}
+  void checkpoint(const froth::Froth&, const froth::RunState&) override {}
+  void event(const froth::TopoEvent&, const froth::SeriesRow&) override {}
+  void failure(const froth::Froth&, const std::string& m) override { failed = m; }
+  std::string failed;
+};
+void BM_ShearOverhead(benchmark::State& state) {
+  const int64_t n = state.range(0);
+  constexpr int64_t kBlock = 500;
+  froth::Froth f[2] = {prepared(n), prepared(n)};
+  froth::ModelParams m[2];
+  m[1].shear.rate = 0.01 * m[1].gamma * m[1].sigma / std::sqrt(f[1].box.area() / static_cast<double>(n));
+  froth::RunParams p;
+  p.threads = 1;
+  p.t_tilde_end = 0.0;
+  p.stop_bubbles = 0;
+  p.series_interval = 1e9;  // a row at the start only
+  p.checkpoint_steps = 0;
+  p.checkpoint_seconds = 0.0;
+  p.validate_steps = 0;
+  froth::RunState s[2];
+  NoOutputs obs[2];
+  double step_s[2] = {0.0, 0.0}, total_s[2] = {0.0, 0.0}, stage_s[2][froth::RunResult::kStages] = {};
+  int64_t checks[2] = {0, 0};
+  int64_t steps = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < 2; ++i) {
+      p.max_steps = s[i].step + kBlock;
+      const auto a = std::chrono::steady_clock::now();
+      const froth::RunResult r = froth::run(f[i], m[i], p, s[i], obs[i]);
+      total_s[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+      if (r.end != froth::RunEnd::Finished) {
+        state.SkipWithError((r.reason + " " + obs[i].failed).c_str());
+        return;
+      }
+      for (int k = 0; k < froth::RunResult::kStages; ++k) {
+        if (k != static_cast<int>(froth::Stage::Outputs)) step_s[i] += r.stage_seconds[k];
+        stage_s[i][k] += r.stage_seconds[k];
+      }
+      checks[i] += r.contact_bubble_checks;
+    }
+    steps += kBlock;
+  }
+  const double per = 1e6 / static_cast<double>(std::max<int64_t>(1, steps));
+  state.counters["plain_step_us"] = step_s[0] * per;
+  state.counters["sheared_step_us"] = step_s[1] * per;
+  state.counters["step_overhead_percent"] = 100.0 * (step_s[1] / step_s[0] - 1.0);
+  state.counters["plain_total_us"] = total_s[0] * per;
+  state.counters["sheared_total_us"] = total_s[1] * per;
+  state.counters["total_overhead_percent"] = 100.0 * (total_s[1] / total_s[0] - 1.0);
+  state.counters["strain"] = f[1].strain;
+  // Where the difference goes: each stage's microseconds per step more under shear, and the
+  // bubbles the contact screen checked again per step.
+  for (int k = 0; k < froth::RunResult::kStages; ++k)
+    state.counters[std::string("extra_us_") + froth::kStageNames[k]] = (stage_s[1][k] - stage_s[0][k]) * per;
+  state.counters["plain_rechecks"] = static_cast<double>(checks[0]) / static_cast<double>(std::max<int64_t>(1, steps));
+  state.counters["sheared_rechecks"] = static_cast<double>(checks[1]) / static_cast<double>(std::max<int64_t>(1, steps));
+}
+
 // The froth with its vertices and films numbered again in the order a walk of the bubble
 // boundaries (bubbles in index order) first meets them, as generated froths are numbered;
 // films keep their orientation, bubbles their order. Every per-element rate is the same bits
@@ -338,6 +412,7 @@ BENCHMARK(BM_EulerStepOnSnapshot)
     ->ArgNames({"threads", "renumbered"})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ShearOverhead)->Arg(1'000)->Arg(10'000)->ArgName("bubbles")->UseRealTime()->MinTime(20.0)->Unit(benchmark::kSecond);
 BENCHMARK(BM_ContactOverhead)->Arg(1'000)->Arg(10'000)->Arg(100'000)->ArgName("bubbles")->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_EulerStepWithContacts)
     ->ArgsProduct({{1'000, 10'000, 100'000, 1'000'000}, {1, 0}, {7}})

@@ -4,10 +4,13 @@
 // every integrator on one sheared trajectory.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "dynamics/flow_pass.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"
 #include "geometry/errors.hpp"
@@ -229,6 +232,80 @@ TEST(ShearFlow, AFixedPecletNumberSetsTheRateFromTheMeanArea) {
   bad = m;
   bad.shear.rate = 1e-3;
   EXPECT_THROW(check_model_params(bad), InputError);
+}
+
+TEST(ShearFlow, TheVectorFlowPassIsTheScalarOneBitForBit) {
+  // flow_pass::run against run_scalar on 1001 vertices (a vector tail), positions anywhere in
+  // the box and on its edges, strain steps of both signs up to the largest one pass allows:
+  // the same coordinates, paths and count past the limits, bit for bit; and the count is
+  // that of the paths past their limits.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double Lx = 37.5, Ly = 41.0;
+  for (const double d : {3e-6, -3e-6, 0.4, -0.9 * Lx / Ly}) {
+    const int32_t V = 1001;
+    std::vector<double> x(V), y(V), path(V);
+    std::vector<float> limit(V);
+    for (int32_t v = 0; v < V; ++v) {
+      x[v] = v % 50 == 0 ? std::nextafter(Lx, 0.0) : v % 50 == 1 ? 0.0 : Lx * u(rng);
+      y[v] = v % 7 == 0 ? 0.0 : Ly * u(rng);
+      path[v] = u(rng);
+      limit[v] = static_cast<float>(u(rng) + 0.5 * std::fabs(d) * Ly * u(rng));
+    }
+    std::vector<double> x2 = x, path2 = path;
+    flow_pass::Block a;
+    a.x = x.data();
+    a.y = y.data();
+    a.path = path.data();
+    a.limit = limit.data();
+    a.begin = 3;
+    a.end = V;
+    a.d = d;
+    a.Lx = Lx;
+    a.ad = std::fabs(d) * (1 + 1e-15);
+    a.half = 0.5 * Ly;
+    a.rounding = 1e-13;
+    flow_pass::Block b = a;
+    b.x = x2.data();
+    b.path = path2.data();
+    const flow_pass::Result ra = flow_pass::run(a), rb = flow_pass::run_scalar(b);
+    EXPECT_EQ(ra.over, rb.over) << d;
+    EXPECT_EQ(ra.edge, rb.edge) << d;
+    int64_t past = 0;
+    for (int32_t v = 0; v < V; ++v) {
+      ASSERT_EQ(std::bit_cast<uint64_t>(x[v]), std::bit_cast<uint64_t>(x2[v])) << d << " vertex " << v;
+      ASSERT_EQ(std::bit_cast<uint64_t>(path[v]), std::bit_cast<uint64_t>(path2[v])) << d << " vertex " << v;
+      past += v >= 3 && path[v] > static_cast<double>(limit[v]);
+      if (!rb.edge) EXPECT_TRUE(x[v] >= 0.0 && x[v] < Lx) << v;
+    }
+    EXPECT_EQ(ra.over, past);
+    EXPECT_GT(past, 0);
+  }
+}
+
+TEST(ShearFlow, AStrainStopEndsTheRunAtTheFirstStepPastIt) {
+  // stop.strain: the run ends on the first step whose |strain| reaches it, before its time
+  // limit, with that reason; a negative rate counts its strain's size.
+  for (const double rate : {2e-3, -2e-3}) {
+    Hexagons hex;
+    ModelParams m;
+    m.D = 0.0;
+    m.shear.rate = rate;
+    RunParams p = rows_every(1.0, 1000.0, 0.01);
+    p.strain_end = 0.05;
+    Rows obs;
+    RunState s;
+    const RunResult r = run(hex.froth, m, p, s, obs);
+    ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+    EXPECT_EQ(r.reason, "reached stop.strain");
+    // 25 s of flow at |rate| 2e-3; the step before fell short of it.
+    EXPECT_GE(std::abs(hex.froth.strain), p.strain_end);
+    EXPECT_LT(std::abs(hex.froth.strain), p.strain_end + std::abs(rate) * p.dt * (1 + 1e-9));
+    EXPECT_NEAR(hex.froth.time, 25.0, 0.011);
+  }
+  RunParams bad = rows_every(1.0, 10.0, 0.01);
+  bad.strain_end = -1.0;
+  EXPECT_THROW(check_run_params(bad), InputError);
 }
 
 TEST(ShearFlow, TheContactScreenMissesNothingUnderShear) {
