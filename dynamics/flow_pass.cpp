@@ -25,7 +25,7 @@ void scalar_range(const Block& b, int32_t v0, int32_t p0, Result& r) {
   }
   if (!b.path) return;
   for (int32_t v = p0; v < b.end; ++v) {
-    const double p = b.path[v] + (b.ad * std::fabs(b.y[v] - b.half) + b.rounding);
+    const double p = b.path[v] + b.gain;
     b.path[v] = p;
     r.over += p > static_cast<double>(b.limit[v]);
   }
@@ -59,11 +59,10 @@ Result RunSimd(const Block& b) {
   }
   int32_t w = b.begin;
   if (b.path) {
-    const auto ad = hn::Set(d, b.ad), half = hn::Set(d, b.half), rounding = hn::Set(d, b.rounding);
+    const auto gain = hn::Set(d, b.gain);
     double* HWY_RESTRICT P = b.path;
     const float* HWY_RESTRICT L = b.limit;
     for (; w + N <= b.end; w += N) {
-      const auto gain = hn::Add(hn::Mul(ad, hn::Abs(hn::Sub(hn::LoadU(d, Y + w), half))), rounding);
       const auto p = hn::Add(hn::LoadU(d, P + w), gain);
       hn::StoreU(p, d, P + w);
       r.over += static_cast<int64_t>(hn::CountTrue(d, hn::Gt(p, hn::PromoteTo(d, hn::LoadU(df, L + w)))));

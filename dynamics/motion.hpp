@@ -39,15 +39,18 @@ struct VertexMotion {
 
 // The affine flow of an imposed shear over one step (MODEL.md §8): a vertex at height y in
 // [0, Ly) goes to x + d y, wrapped back into the box along x (y unchanged: no period crossed
-// along y), and its path gains |d| |y - Ly/2|, rounded up (why that bounds the screen's
-// relative motion: shear_flow in dynamics/run/stages.cpp); the vertex pass itself is
-// flow_pass.hpp (vectorised).
+// along y), and its path for the contact screen gains |d| times `reach`, a bound on how far
+// along y any vertex is from a point of each of its bubbles (the same for every bubble
+// during the step), rounded up: relative to that point's own flow, a translation of the
+// whole bubble, no vertex of it moves further (why this is the bound the screen needs:
+// shear_flow in dynamics/run/stages.cpp). The vertex pass itself is flow_pass.hpp (vectorised).
 struct AffineFlow {
   double d = 0.0;
   Box box;
-  AffineFlow(double strain_step, const Box& b)
-      : d(strain_step), box(b), half_(0.5 * b.Ly), ad_(std::fabs(strain_step) * (1.0 + numerics::kBoundRounding)),
-        rounding_(VertexMotion::rounding(b)), small_(std::fabs(strain_step) * b.Ly < b.Lx) {}
+  AffineFlow(double strain_step, const Box& b, double reach)
+      : d(strain_step), box(b),
+        gain_(std::fabs(strain_step) * reach * (1.0 + numerics::kBoundRounding) + VertexMotion::rounding(b)),
+        small_(std::fabs(strain_step) * b.Ly < b.Lx) {}
   // Vertices [begin, end) of the coordinate arrays moved by the flow; with `path`, their paths
   // gain the flow's share, and the count of those then past `limit` is returned.
   int64_t apply(double* x, const double* y, double* path, const float* limit, int32_t begin, int32_t end) const {
@@ -60,9 +63,7 @@ struct AffineFlow {
     b.end = end;
     b.d = d;
     b.Lx = box.Lx;
-    b.ad = ad_;
-    b.half = half_;
-    b.rounding = rounding_;
+    b.gain = gain_;
     if (!small_) {  // more than a period along x (a strain step of order 1): the full wrap
       for (int32_t v = begin; v < end; ++v) x[v] = box.wrap({x[v] + d * y[v], y[v]}).x;
       b.move = false;
@@ -75,7 +76,7 @@ struct AffineFlow {
   }
 
  private:
-  double half_, ad_, rounding_;
+  double gain_;
   bool small_;
 };
 

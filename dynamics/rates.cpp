@@ -50,6 +50,7 @@ void RateEvaluator::resize(const Froth& f) {
   block_length_.resize(film_blocks);
   film_counts_.resize(film_blocks);
   block_area_.resize(bubble_blocks);
+  block_height_.resize(track_heights_ ? bubble_blocks : 0);
   block_gas_.resize(bubble_blocks);
   bubble_counts_.resize(bubble_blocks);
   block_vmax2_.resize(vertex_blocks);
@@ -96,18 +97,25 @@ film_pass::Input RateEvaluator::film_input(const Froth& f) {
 // Pass 2 on one block of bubbles: area by walking the boundary (polygon of chords +
 // segments), pressure, side number, flags, and the block's sums.
 void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
+  if (track_heights_) bubble_block_walk<true>(f, blk);
+  else bubble_block_walk<false>(f, blk);
+}
+
+template <bool kHeights>
+void RateEvaluator::bubble_block_walk(const Froth& f, int32_t blk) {
   const Thresholds th(p_);
   const double small_area = th.t2_area, ell2 = ell2_;
   const int32_t* recorded = f.bubble_sides_at_ell.data();
   const int32_t* pos_he = pos_he_.data();
   const double* chord = chord_.data();
   const int32_t b_end = std::min(f.num_bubbles(), (blk + 1) * kSumBlock);
-  double total_area = 0.0, total_gas = 0.0;
+  double total_area = 0.0, total_gas = 0.0, height = 0.0;
   BubbleCounts c;
   c.unrecorded_min = std::numeric_limits<double>::infinity();
   for (int32_t bub = blk * kSumBlock; bub < b_end; ++bub) {
     const int32_t lo = offset_[bub], n = len_[bub], hi = lo + n;
     double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
+    [[maybe_unused]] double ylo = 0.0, yhi = 0.0;
     for (int32_t k = lo; k < hi; ++k) {
       // The film's chord and segment as this bubble goes round it: the even half-edge's, or
       // their exact negatives.
@@ -119,7 +127,12 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
       seg += sign * ch[2];
       px = qx;
       py = qy;
+      if constexpr (kHeights) {
+        ylo = std::min(ylo, qy);
+        yhi = std::max(yhi, qy);
+      }
     }
+    if constexpr (kHeights) height = std::max(height, yhi - ylo);
     const double A = 0.5 * poly + seg;
     const double N = f.gas[bub];
     uint8_t flag = 0;
@@ -141,6 +154,7 @@ void RateEvaluator::bubble_block(const Froth& f, int32_t blk) {
   }
   block_area_[blk] = total_area;
   block_gas_[blk] = total_gas;
+  if constexpr (kHeights) block_height_[blk] = height;
   bubble_counts_[blk] = c;
 }
 

@@ -116,6 +116,19 @@ class RateEvaluator final : public CompactionListener {
   double total_gas() const { return sums().total_gas_; }
   double total_length() const { return sums().total_length_; }
   double max_speed() const { return sums().max_speed_; }
+  // With set_track_heights(true) (sheared runs: the contact screen's bound on the affine
+  // flow, dynamics/run/stages.cpp): the largest extent along y of any bubble's vertices, each
+  // bubble drawn in its own frame (its boundary walked by its films' chords), rounded up.
+  // (Known after the next evaluate().)
+  void set_track_heights(bool on) {
+    track_heights_ = on;
+    block_height_.assign(on ? block_area_.size() : 0, 0.0);
+  }
+  double max_bubble_height() const {
+    double h = 0.0;
+    for (double b : block_height_) h = std::max(h, b);
+    return h * (1.0 + 1e-12);
+  }
   // Tests and audits: "" if this evaluation (rates `mine`) gives what `other` (rates
   // `theirs`) gives, bit for bit, in everything update() promises; else what differs.
   std::string compare(const RateEvaluator& other, const Rates& mine, const Rates& theirs) const;
@@ -142,6 +155,8 @@ class RateEvaluator final : public CompactionListener {
   // they no longer fit its range), and the vertex slots of its vertices.
   void place_bubble(const Froth& f, int32_t b);
   void bubble_block(const Froth& f, int32_t blk);
+  template <bool kHeights>
+  void bubble_block_walk(const Froth& f, int32_t blk);
   void vertex_block(const Froth& f, Rates& r, int32_t blk);
   // The froth-wide sums and largest speed from the blocks, in block order.
   void add_up() const;
@@ -193,6 +208,8 @@ class RateEvaluator final : public CompactionListener {
   // re-evaluates blocks and adds up.
   static constexpr int32_t kSumBlock = kElementBlock;
   std::vector<double> block_length_, block_area_, block_gas_, block_vmax2_;
+  bool track_heights_ = false;
+  std::vector<double> block_height_;  // per bubble block, with track_heights_ (else empty)
   struct FilmCounts {
     int64_t short_films = 0, beyond = 0, not_finite = 0, envelope = 0;
   };

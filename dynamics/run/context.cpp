@@ -49,6 +49,8 @@ RunContext::RunContext(Froth& f, const ModelParams& m, const RunParams& p, RunSt
   if (p.contacts) {
     evaluator.set_envelope(&screen.envelope_center(), screen.envelope_width());
     integrator->set_motion(&screen.motion());
+    // The screen's bound on the affine flow needs the bubbles' heights (stages.cpp, shear_flow).
+    if (m.shear.active()) evaluator.set_track_heights(true);
   }
 }
 

@@ -59,6 +59,7 @@ struct RunContext {
   double last_dt = 0.0, t_before = 0.0;  // the last step: its size, the time before it
   double last_reach = 0.0;               // and how far its vertices went at most
   double last_strain_step = 0.0;         // the strain its affine flow added (MODEL.md §8)
+  double last_flow_reach = 0.0;          // and the flow's reach bound for the screen (motion.hpp)
 
   // The clocks.
   const Clock::time_point started;

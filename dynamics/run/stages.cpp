@@ -27,23 +27,31 @@ std::string list(const std::vector<T>& ids, const char* what) {
 // (y in [0, Ly): no period crossed along y) and the box's tilt with the froth's strain. The
 // relaxation's step already moved the vertices by their friction-limited velocities, so this
 // is the flow relative to which their friction acts, integrated exactly (a splitting of the
-// step, first order in dt for the coupling of the two). For the contact screen each vertex's
-// path gains |d| |y - Ly/2| (rounded up): relative to the common translation d Ly/2 no vertex
-// moves further, and the screen's bound is on how the films of one bubble move relative to
-// each other (docs/contact_screen.md); a bubble across y = 0 has its vertices at both ends,
-// whose paths together exceed its films' relative motion. The local-check index is told that
-// vertices moved by up to |d| Ly. The pass is its own (flow_pass.hpp, vectorised), not folded
-// into the integrators' update passes: calling the vector code block by block from inside
-// forward Euler's scalar update loop cost ten times the separate pass (measured: 110 against
-// 11 us per step at 1e4 bubbles).
-void shear_flow(RunContext& ctx, double d) {
+// step, first order in dt for the coupling of the two).
+// For the contact screen each vertex's path gains |d| `flow_reach` (rounded up; motion.hpp). The
+// screen's bound is on how the films of one bubble move relative to each other, whatever
+// translation the bubble as a whole makes (docs/contact_screen.md): drawn in its own frame
+// (a bubble never wraps round the torus), the flow moves each vertex of a bubble by d y' for
+// its height y' there, which is d y_c, a translation of the whole bubble, plus d (y' - y_c),
+// so with y_c the middle of the bubble's extent along y each vertex moves at most |d| h / 2
+// relative to it, h that extent. flow_reach = H / 2 + the step's reach, H the largest extent at
+// the step's start (RateEvaluator::max_bubble_height) and the relaxation's step having moved
+// each vertex by at most its reach: one bound for every vertex and every bubble. (Against
+// |d| |y - Ly/2|, the flow's own displacement about the box's middle, this is Ly / H times
+// smaller on average: rechecks of bubbles all over a large froth at every step of a multirate
+// run are what it spares.)
+// The local-check index is told that vertices moved by up to |d| Ly. The pass is its own
+// (flow_pass.hpp, vectorised), not folded into the integrators' update passes: calling the
+// vector code block by block from inside forward Euler's scalar update loop cost ten times
+// the separate pass (measured: 110 against 11 us per step at 1e4 bubbles).
+void shear_flow(RunContext& ctx, double d, double flow_reach) {
   Froth& f = ctx.froth;
   const int32_t V = f.num_vertices();
   const Box box = f.box;
   VertexMotion* m = ctx.params.contacts ? &ctx.screen.motion() : nullptr;
   if (m && (m->path.size() != static_cast<size_t>(V) || m->block_over.size() != VertexMotion::blocks(V)))
     m = nullptr;  // the screen checks the whole froth next (a new topology or size)
-  const AffineFlow flow(d, box);
+  const AffineFlow flow(d, box, flow_reach);
   const int32_t K = VertexMotion::kBlock, blocks = static_cast<int32_t>(VertexMotion::blocks(V));
   int64_t over = 0;
 #pragma omp parallel for schedule(static) reduction(+ : over) if (f.num_bubbles() > kParallelBubbles)
@@ -212,7 +220,7 @@ void evaluate(RunContext& ctx) {
 void step_back(RunContext& ctx) {
   Froth& f = ctx.froth;
   if (ctx.last_strain_step != 0.0) {  // the affine flow first: it came after the relaxation's step
-    shear_flow(ctx, -ctx.last_strain_step);
+    shear_flow(ctx, -ctx.last_strain_step, ctx.last_flow_reach);
     ctx.last_strain_step = 0.0;
   }
   ctx.topology.moved(ctx.last_reach);  // back where the step started: as far again
@@ -399,6 +407,8 @@ void advance(RunContext& ctx) {
     target = landing(ctx.params, ctx.model, s, h);
     if (std::isfinite(target)) h = target - s.t;
   }
+  // The bubbles' largest height at the step's start, for the flow's bound (shear_flow).
+  const double height = ctx.model.shear.active() && ctx.params.contacts ? ctx.evaluator.max_bubble_height() : 0.0;
   const StepResult r = ctx.integrator->advance(f, ctx.rates, ctx.evaluator, h);
   ctx.last_dt = r.dt;
   // How far the vertices went, for the kept index of the local checks: the method's bound if
@@ -426,7 +436,8 @@ void advance(RunContext& ctx) {
     const ShearFlow& shear = ctx.model.shear;
     ctx.last_strain_step = shear.pe > 0.0 ? fixed_pe_rate(ctx) * (s.t - ctx.t_before)
                                           : shear.strain_between(ctx.t_before, s.t);
-    shear_flow(ctx, ctx.last_strain_step);
+    ctx.last_flow_reach = 0.5 * height + ctx.last_reach;
+    shear_flow(ctx, ctx.last_strain_step, ctx.last_flow_reach);
   }
 }
 

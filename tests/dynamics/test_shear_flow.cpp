@@ -250,7 +250,7 @@ TEST(ShearFlow, TheVectorFlowPassIsTheScalarOneBitForBit) {
       x[v] = v % 50 == 0 ? std::nextafter(Lx, 0.0) : v % 50 == 1 ? 0.0 : Lx * u(rng);
       y[v] = v % 7 == 0 ? 0.0 : Ly * u(rng);
       path[v] = u(rng);
-      limit[v] = static_cast<float>(u(rng) + 0.5 * std::fabs(d) * Ly * u(rng));
+      limit[v] = static_cast<float>(u(rng) + 0.25 * std::fabs(d) * Ly * u(rng));
     }
     std::vector<double> x2 = x, path2 = path;
     flow_pass::Block a;
@@ -262,9 +262,7 @@ TEST(ShearFlow, TheVectorFlowPassIsTheScalarOneBitForBit) {
     a.end = V;
     a.d = d;
     a.Lx = Lx;
-    a.ad = std::fabs(d) * (1 + 1e-15);
-    a.half = 0.5 * Ly;
-    a.rounding = 1e-13;
+    a.gain = 0.5 * std::fabs(d) * Ly * u(rng);
     flow_pass::Block b = a;
     b.x = x2.data();
     b.path = path2.data();
@@ -276,7 +274,9 @@ TEST(ShearFlow, TheVectorFlowPassIsTheScalarOneBitForBit) {
       ASSERT_EQ(std::bit_cast<uint64_t>(x[v]), std::bit_cast<uint64_t>(x2[v])) << d << " vertex " << v;
       ASSERT_EQ(std::bit_cast<uint64_t>(path[v]), std::bit_cast<uint64_t>(path2[v])) << d << " vertex " << v;
       past += v >= 3 && path[v] > static_cast<double>(limit[v]);
-      if (!rb.edge) EXPECT_TRUE(x[v] >= 0.0 && x[v] < Lx) << v;
+      if (!rb.edge) {
+        EXPECT_TRUE(x[v] >= 0.0 && x[v] < Lx) << v;
+      }
     }
     EXPECT_EQ(ra.over, past);
     EXPECT_GT(past, 0);
