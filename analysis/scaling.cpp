@@ -66,7 +66,8 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
   std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy;
   std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
-  std::map<int, std::vector<double>> byn_area, byn_m, byn_dadt, byn_dndt, byn_vn, byn_angle;
+  std::map<int, std::vector<double>> byn_area, byn_m, byn_dadt, byn_dndt, byn_vn, byn_angle, byn_vn_rms,
+      byn_angle_rms;
   for (const Sample& s : samples) {
     std::vector<double> t, A;
     double e = 0, m = 0;
@@ -108,6 +109,10 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
     for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt)) byn_dndt[n].push_back(x);
     for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt_von_neumann)) byn_vn[n].push_back(x);
     for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt_angle)) byn_angle[n].push_back(x);
+    for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt_von_neumann_rms))
+      if (std::isfinite(x)) byn_vn_rms[n].push_back(x);
+    for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt_angle_rms))
+      if (std::isfinite(x)) byn_angle_rms[n].push_back(x);
     for (const auto& [n, x] : dn) dtheta[n].push_back(x);
     const auto five = dn.find(5);
     if (five != dn.end() && five->second != 0.0)
@@ -201,6 +206,8 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.dndt = mean_errors(byn_dndt);
   v.dndt_von_neumann = mean_errors(byn_vn);
   v.dndt_angle = mean_errors(byn_angle);
+  v.dndt_von_neumann_rms = mean_errors(byn_vn_rms);
+  v.dndt_angle_rms = mean_errors(byn_angle_rms);
   if (growth.size() < samples.size())
     v.notes.push_back("growth amplitude: " + std::to_string(samples.size() - growth.size()) +
                       " sample(s) have fewer than 3 rows in the window");

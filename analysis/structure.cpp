@@ -102,7 +102,7 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
   }
   struct Sum {
     int64_t count = 0, corners = 0, below = 0;
-    double area = 0, m = 0, dtheta = 0, dadt = 0, dndt = 0;
+    double area = 0, m = 0, dtheta = 0, dadt = 0, dndt = 0, vn2 = 0, angle2 = 0;
   };
   std::map<int, Sum> by_n;
   for (int32_t b = 0; b < F; ++b) {
@@ -110,7 +110,15 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
     ++s.count;
     s.area += area[b];
     s.below += area[b] < out.ell2;
-    for (int32_t k = first[b]; k < first[b + 1]; ++k) s.dtheta += dtheta[k];
+    double dev = 0.0;  // the bubble's own (the class's sum goes on in corner order)
+    for (int32_t k = first[b]; k < first[b + 1]; ++k) {
+      s.dtheta += dtheta[k];
+      dev += dtheta[k];
+    }
+    const double vn = D * sigma * (std::numbers::pi / 3.0) * (sides[b] - 6);
+    const double angle = D * sigma * ((std::numbers::pi / 3.0) * (sides[b] - 6) - dev);
+    s.vn2 += (r.dgas[b] - vn) * (r.dgas[b] - vn);
+    s.angle2 += (r.dgas[b] - angle) * (r.dgas[b] - angle);
     s.corners += sides[b];
     s.m += m[b];
     s.dadt += dadt[b];
@@ -129,6 +137,8 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
     c.dndt = s.dndt / k;
     c.dndt_von_neumann = D * sigma * (std::numbers::pi / 3.0) * (n - 6);
     c.dndt_angle = D * sigma * ((std::numbers::pi / 3.0) * (n - 6) - n * c.dtheta);
+    c.dndt_von_neumann_rms = std::sqrt(s.vn2 / k);
+    c.dndt_angle_rms = std::sqrt(s.angle2 / k);
     c.below_ell = s.below;
     out.classes.push_back(c);
   }

@@ -11,6 +11,10 @@
 //   the pressure jump): then dN_b/dt = -D sigma (total turning of the films of b), and the
 //   turning-angle theorem gives the bracket. With finite vertex mobility the corners are not
 //   at 120 degrees and the measured rates leave von Neumann's law by the angle term.
+//   Bubble by bubble too: the root mean square over the class's bubbles of dN_b/dt less each
+//   law for that bubble (von Neumann's, and D sigma [(pi / 3)(n - 6) - its own sum of corner
+//   deviations]); the second is 0 when the films are at their Laplace curvatures, and what
+//   it is otherwise measures how far they lag (under shear, for instance).
 // Also ell^2 = rc L(t), L = sqrt(<A>), and the number of n-sided bubbles below it.
 // Plain types only: the rates come in as the arrays of a rate evaluation (dynamics/rates.hpp).
 #pragma once
@@ -27,6 +31,7 @@ struct SideClass {
   int64_t count = 0;
   double p = 0, area_ratio = 0, aboav_m = 0, dtheta = 0;
   double dadt = 0, dndt = 0, dndt_von_neumann = 0, dndt_angle = 0;
+  double dndt_von_neumann_rms = 0, dndt_angle_rms = 0;  // bubble by bubble
   int64_t below_ell = 0;
 };
 

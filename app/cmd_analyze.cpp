@@ -63,11 +63,13 @@ Sample read_sample(const fs::path& dir) {
       const size_t ct = t.find(k, C::t_tilde), cn = t.find(k, C::n), cp = t.find(k, C::p),
                    ca = t.find(k, C::area_ratio), cm = t.find(k, C::aboav_m), cd = t.find(k, C::dtheta),
                    cA = t.find(k, C::dadt), cN = t.find(k, C::dndt), cv = t.find(k, C::dndt_von_neumann),
-                   cg = t.find(k, C::dndt_angle);
+                   cg = t.find(k, C::dndt_angle), cvr = t.find_if_there(k, C::dndt_von_neumann_rms),
+                   cgr = t.find_if_there(k, C::dndt_angle_rms);
+      const auto maybe = [&](size_t r, size_t at) { return at == CsvTable::kNone ? std::nan("") : t.number(r, at); };
       for (size_t r = 0; r < t.rows.size(); ++r)
         s.classes.push_back({t.number(r, ct), static_cast<int>(t.number(r, cn)), t.number(r, cp),
                              t.number(r, ca), t.number(r, cm), t.number(r, cd), t.number(r, cA),
-                             t.number(r, cN), t.number(r, cv), t.number(r, cg)});
+                             t.number(r, cN), t.number(r, cv), t.number(r, cg), maybe(r, cvr), maybe(r, cgr)});
     }
   }
   {
@@ -194,7 +196,8 @@ void write_classes(const fs::path& file, const ScalingValues& v) {
   std::ostringstream c;
   c << "n,p,p_err,dtheta,dtheta_err,dtheta_scaled,dtheta_scaled_err,t2_fraction,t2_fraction_err,"
        "area_ratio,area_ratio_err,aboav_m,aboav_m_err,dadt,dadt_err,dndt,dndt_err,"
-       "dndt_von_neumann,dndt_von_neumann_err,dndt_angle,dndt_angle_err\n";
+       "dndt_von_neumann,dndt_von_neumann_err,dndt_angle,dndt_angle_err,"
+       "dndt_von_neumann_rms,dndt_von_neumann_rms_err,dndt_angle_rms,dndt_angle_rms_err\n";
   std::set<int> ns;
   for (const auto& [n, e] : v.p) ns.insert(n);
   for (const auto& [n, e] : v.t2_fraction) ns.insert(n);
@@ -207,7 +210,8 @@ void write_classes(const fs::path& file, const ScalingValues& v) {
       << csv_pair(get(v.dtheta_scaled, n)) << ',' << csv_pair(get(v.t2_fraction, n)) << ','
       << csv_pair(get(v.area_ratio, n)) << ',' << csv_pair(get(v.aboav_m, n)) << ','
       << csv_pair(get(v.dadt, n)) << ',' << csv_pair(get(v.dndt, n)) << ','
-      << csv_pair(get(v.dndt_von_neumann, n)) << ',' << csv_pair(get(v.dndt_angle, n)) << '\n';
+      << csv_pair(get(v.dndt_von_neumann, n)) << ',' << csv_pair(get(v.dndt_angle, n)) << ','
+      << csv_pair(get(v.dndt_von_neumann_rms, n)) << ',' << csv_pair(get(v.dndt_angle_rms, n)) << '\n';
   write_text_atomically(file.string(), c.str());
 }
 

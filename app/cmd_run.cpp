@@ -103,7 +103,8 @@ void append_structure_rows(std::vector<std::string>& out, const Structure& s, si
   static constexpr std::pair<C::Column, double K::*> kNumbers[] = {
       {C::p, &K::p}, {C::area_ratio, &K::area_ratio}, {C::aboav_m, &K::aboav_m}, {C::dtheta, &K::dtheta},
       {C::dadt, &K::dadt}, {C::dndt, &K::dndt}, {C::dndt_von_neumann, &K::dndt_von_neumann},
-      {C::dndt_angle, &K::dndt_angle}};
+      {C::dndt_angle, &K::dndt_angle}, {C::dndt_von_neumann_rms, &K::dndt_von_neumann_rms},
+      {C::dndt_angle_rms, &K::dndt_angle_rms}};
   for (const SideClass& c : s.classes) {
     CsvRow row(C::schema());
     row[C::row] = std::to_string(index);

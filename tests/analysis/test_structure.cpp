@@ -167,6 +167,10 @@ TEST(Structure, GasRatesObeyTheTurningAngleIdentityAtLaplaceCurvatures) {
   for (const SideClass& c : s.classes) {
     EXPECT_NEAR(c.dndt, c.dndt_angle, 1e-9) << c.n;
     EXPECT_DOUBLE_EQ(c.dndt_von_neumann, m.D * m.sigma * (kPi / 3.0) * (c.n - 6));
+    // Bubble by bubble: the angle-corrected law holds for each (the same 1e-9), von Neumann's
+    // misses each by its angle term.
+    EXPECT_LT(c.dndt_angle_rms, 1e-9) << c.n;
+    EXPECT_GT(c.dndt_von_neumann_rms, 1e-4) << c.n;
   }
 }
 

@@ -283,6 +283,32 @@ TEST(ShearFlow, TheVectorFlowPassIsTheScalarOneBitForBit) {
   }
 }
 
+TEST(ShearFlow, TheContactScreenMissesNothingAtLargeStrainSteps) {
+  // The screen's bound on the flow, |d| (H/2 + r) per vertex (stages.cpp, shear_flow), at the
+  // largest strain steps runs take: multirate at a slow step of 0.2 under shear at Pe = 10
+  // (a strain of 4e-3 per step at the start), a coarsening froth of 150 bubbles, 3000 steps
+  // with the screen's audit (a fresh screen checks the whole froth after every step) and full
+  // validation after every process.
+  Froth f = test::random_froth(150, 9);
+  ModelParams m;
+  m.shear.pe = 10.0;
+  RunParams p = rows_every(1.0, 0.0, 0.2);
+  p.integrator = "multirate";
+  p.max_steps = 3000;
+  p.audit_contacts = true;
+  p.validate_processes = true;
+  Rows obs;
+  RunState s;
+  const RunResult r = run(f, m, p, s, obs);
+  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+  EXPECT_TRUE(validate(f).valid());
+  EXPECT_GT(f.strain, 1.0);
+  EXPECT_GT(obs.t1, 10);
+  std::printf("multirate at Pe = 10: strain %.3f, %lld T1s, %lld of them on contacts, none missed\n", f.strain,
+              static_cast<long long>(obs.t1),
+              static_cast<long long>(s.counts.n[static_cast<size_t>(Counter::T1Contact)]));
+}
+
 TEST(ShearFlow, AStrainStopEndsTheRunAtTheFirstStepPastIt) {
   // stop.strain: the run ends on the first step whose |strain| reaches it, before its time
   // limit, with that reason; a negative rate counts its strain's size.
