@@ -1,5 +1,5 @@
-// froth bench precision: the work-precision chart of issue "speed against accuracy" (README,
-// "Integrators"). Every method over a range of steps (or tolerances), and every model level,
+// froth bench precision: the work-precision chart of issue "speed against accuracy"
+// (docs/methods.md). Every method over a range of steps (or tolerances), and every model level,
 // from the same initial froth over an interval of the scene, each run's CPU time against its
 // error at the end of the interval, measured against a converged reference (Heun at a small
 // step): the largest vertex position error and the largest relative bubble area error. The

@@ -50,7 +50,7 @@ const std::vector<SceneKey>& scene_keys() {
        "evaluations a step), adaptive (Heun with its Euler step as error estimate: steps chosen to "
        "meet the tolerances below), multirate (Euler at dt, with substeps only for the vertices of "
        "short films; at dt = 0.2 about 5x cheaper than euler at 0.01 for the same ensemble N, "
-       "areas, energy and mu2 at N0 = 1e4, but more of the vanishing bubbles are triangles: README)"},
+       "areas, energy and mu2 at N0 = 1e4, but more of the vanishing bubbles are triangles: docs/methods.md)"},
       {"integrator.dt", "0.01", scene_member<&S::run, &R::dt>(),
        "time step (adaptive: the first step; multirate: the slow step)"},
       {"integrator.rtol", "1e-3", scene_member<&S::run, &R::adaptive, &A::rtol>(),

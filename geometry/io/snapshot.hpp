@@ -1,4 +1,4 @@
-// Froth snapshots in HDF5 (format "froth-snapshot", version 1; layout in docs/snapshot.md).
+// Froth snapshots in HDF5 (format "froth-snapshot", version 2; layout in docs/formats.md).
 // Lossless: reading a snapshot and writing it again gives a byte-identical file.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The README promises the same trajectory for any number of threads. A random froth with
+// docs/methods.md promises the same trajectory for any number of threads. A random froth with
 // many topological processes is run for the same steps on one thread and on two, and the
 // whole state (positions, curvatures, gas, the network, the film and bubble ids, time, event
 // counters and the event log) is hashed and compared: bit for bit, not within a tolerance,

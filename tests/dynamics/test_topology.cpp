@@ -415,7 +415,8 @@ TEST(Topology, FreshTimeIsTheModelsAndSwitchesTheExemption) {
 }
 
 TEST(Topology, EventKindsAndRepairsAreWrittenAsTheLogNamesThem) {
-  // The kind and repair columns of events.csv (README, scripts/studies/campaign_report.py read them).
+  // The kind and repair columns of events.csv (docs/outputs.md; scripts/studies/campaign_report.py
+  // reads them).
   EXPECT_STREQ(event_kind_name(EventKind::T1), "T1");
   EXPECT_STREQ(event_kind_name(EventKind::T1Reverted), "T1_reverted");
   EXPECT_STREQ(event_kind_name(EventKind::Contact), "contact");
