@@ -115,7 +115,7 @@ void RateEvaluator::bubble_block_walk(const Froth& f, int32_t blk) {
   for (int32_t bub = blk * kSumBlock; bub < b_end; ++bub) {
     const int32_t lo = offset_[bub], n = len_[bub], hi = lo + n;
     double px = 0.0, py = 0.0, poly = 0.0, seg = 0.0;
-    [[maybe_unused]] double ylo = 0.0, yhi = 0.0;
+    [[maybe_unused]] double climb = 0.0;  // sum of |chord_y|: twice the height of a convex bubble, more otherwise
     for (int32_t k = lo; k < hi; ++k) {
       // The film's chord and segment as this bubble goes round it: the even half-edge's, or
       // their exact negatives.
@@ -127,12 +127,9 @@ void RateEvaluator::bubble_block_walk(const Froth& f, int32_t blk) {
       seg += sign * ch[2];
       px = qx;
       py = qy;
-      if constexpr (kHeights) {
-        ylo = std::min(ylo, qy);
-        yhi = std::max(yhi, qy);
-      }
+      if constexpr (kHeights) climb += std::fabs(ch[1]);
     }
-    if constexpr (kHeights) height = std::max(height, yhi - ylo);
+    if constexpr (kHeights) height = std::max(height, 0.5 * climb);
     const double A = 0.5 * poly + seg;
     const double N = f.gas[bub];
     uint8_t flag = 0;

@@ -117,8 +117,10 @@ class RateEvaluator final : public CompactionListener {
   double total_length() const { return sums().total_length_; }
   double max_speed() const { return sums().max_speed_; }
   // With set_track_heights(true) (sheared runs: the contact screen's bound on the affine
-  // flow, dynamics/run/stages.cpp): the largest extent along y of any bubble's vertices, each
-  // bubble drawn in its own frame (its boundary walked by its films' chords), rounded up.
+  // flow, dynamics/run/stages.cpp): a bound on the largest extent along y of any bubble's
+  // vertices, each bubble drawn in its own frame: half the sum of |y| of its films' chords
+  // (which a closed walk round the bubble climbs at least twice its height; exactly twice for a
+  // convex bubble), rounded up.
   // (Known after the next evaluate().)
   void set_track_heights(bool on) {
     track_heights_ = on;
