@@ -258,10 +258,11 @@ int cmd_analyze(const std::vector<std::string>& args) {
       ("bins-per-decade", po::value<int>(&per_decade), "bins of the time series per decade of t~ (default 5)")
       ("output,o", po::value<std::string>(&out), "output directory (default: analysis)")
       ("no-figures", "write the tables only")
+      ("force", "write over an earlier analysis in OUT")
       ("help,h", "this help");
   po::variables_map vm;
   const std::string usage =
-      "usage: froth analyze DIR... [--from T1] [--to T2] [-o OUT]\n"
+      "usage: froth analyze DIR... [--from T1] [--to T2] [-o OUT] [--force]\n"
       "Reads runs or ensembles (their finished samples) and writes the scaling values over the\n"
       "window [T1, T2] of t~ with errors from the spread over samples (OUT/analysis.json,\n"
       "OUT/classes.csv) and the time series in log-spaced bins of t~ (OUT/bins.csv).\n";
@@ -275,6 +276,27 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!vm.count("to")) to = end;
   if (!vm.count("from")) from = to / 10.0;
   if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
+  // A window with no row of any sample in it has nothing to estimate: say where the rows are.
+  {
+    int64_t in_window = 0;
+    double last = 0.0;
+    for (const Sample& s : samples)
+      for (const SampleRow& r : s.rows) {
+        in_window += r.t_tilde >= from && r.t_tilde <= to;
+        last = std::max(last, r.t_tilde);
+      }
+    if (in_window == 0) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg,
+                    "no row of any sample lies in the window t~ in [%g, %g]: the rows span t~ 0 to %g "
+                    "(the earliest sample ends at %g)",
+                    from, to, last, end);
+      throw InputError(msg);
+    }
+  }
+  const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
+  if (!vm.count("force") && fs::exists(dir / kAnalysisJson))
+    throw InputError((dir / kAnalysisJson).string() + " exists: an earlier analysis; --force writes over it");
   const ScalingValues v = scaling_values(samples, from, to);
   // The model of the first sample (the figures scale the angle deviations by gamma / D); null
   // where it has no scene.
@@ -283,7 +305,6 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (fs::exists(scene_file)) model = load_scene(scene_file.string(), {}, /*check_input=*/false).model;
   const std::vector<Bin> bins = binned_series(samples, per_decade);
 
-  const fs::path dir = out.empty() ? fs::path("analysis") : fs::path(out);
   fs::create_directories(dir);
   write_json(dir / kAnalysisJson, analysis_json(v, from, to, model));
   write_bins(dir / kBinsCsv, bins);

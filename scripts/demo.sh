@@ -20,7 +20,7 @@ if [ "$status" -ne 0 ]; then
   echo "demo: runs/demo was made by another froth or scene; kept as runs/demo.previous, starting afresh"
   "$froth" ensemble data/scenes/demo_ensemble.ini --samples 6 --jobs 2 -o runs/demo
 fi
-"$froth" analyze runs/demo -o runs/demo/analysis
+"$froth" analyze runs/demo -o runs/demo/analysis --force
 "$froth" validate runs/demo/sample_000/final.h5
 "$froth" export runs/demo/sample_000/final.h5 --format svg -o runs/demo/final.svg --force
 if command -v rsvg-convert >/dev/null; then

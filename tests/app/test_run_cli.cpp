@@ -480,6 +480,21 @@ TEST(Ensemble, RunsEverySampleWithItsOwnRecordedSeed) {
     const int raw = std::system(bad.c_str());
     EXPECT_EQ(WEXITSTATUS(raw), 2);
     EXPECT_FALSE(fs::exists(dir.file("ana2")));
+    // An earlier analysis is not written over without --force; with it, it is.
+    const std::string first = slurp(dir.file("ana/analysis.json"));
+    const std::string again = std::string(FROTH_EXE) + " analyze --no-figures " + dir.file("ens") + " -o " +
+                              dir.file("ana") + " --from 0.5 > " + dir.file("b.txt") + " 2>&1";
+    EXPECT_EQ(WEXITSTATUS(std::system(again.c_str())), 2);
+    EXPECT_NE(slurp(dir.file("b.txt")).find("--force"), std::string::npos) << slurp(dir.file("b.txt"));
+    EXPECT_EQ(slurp(dir.file("ana/analysis.json")), first);
+    EXPECT_EQ(WEXITSTATUS(std::system((again + " --force").c_str())), 0) << slurp(dir.file("b.txt"));
+    EXPECT_NE(slurp(dir.file("ana/analysis.json")), first);
+    // A window outside the data is refused, saying where the rows are.
+    const std::string outside = std::string(FROTH_EXE) + " analyze --no-figures " + dir.file("ens") + " -o " +
+                                dir.file("ana3") + " --from 1e6 --to 1e7 > " + dir.file("c.txt") + " 2>&1";
+    EXPECT_EQ(WEXITSTATUS(std::system(outside.c_str())), 2);
+    EXPECT_NE(slurp(dir.file("c.txt")).find("the rows span t~ 0 to"), std::string::npos) << slurp(dir.file("c.txt"));
+    EXPECT_FALSE(fs::exists(dir.file("ana3")));
   }
   // Bad requests change nothing.
   EXPECT_EQ(ensemble(dir.file("e.ini") + " --samples 0 -o " + dir.file("x"), dir).status, 2);
