@@ -70,6 +70,23 @@ RunParams rows_every(double interval, double t_end, double dt) {
   return p;
 }
 
+// A run with the contact screen's audit on (after every step a fresh screen checks the whole
+// froth, and the run stops if it finds a contact the running one did not) and full validation
+// after every process: it must end on its planned stop, valid, with more than ten T1s.
+void audited_run(Froth& f, const ModelParams& m, RunParams p, const char* what) {
+  p.audit_contacts = true;
+  p.validate_processes = true;
+  Rows obs;
+  RunState s;
+  const RunResult r = run(f, m, p, s, obs);
+  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
+  EXPECT_TRUE(validate(f).valid());
+  EXPECT_GT(obs.t1, 10);
+  std::printf("%s: strain %.3f, %lld T1s, %lld of them on contacts, none missed\n", what, f.strain,
+              static_cast<long long>(obs.t1),
+              static_cast<long long>(s.counts.n[static_cast<size_t>(Counter::T1Contact)]));
+}
+
 TEST(ShearFlow, AStepStrainRelaxesAsTheStandardLinearSolid) {
   // An affine step strain g0 = 1e-4 of the hexagonal froth, then no flow: the stress relaxes
   // as G(t) = G0 (1 + exp(-t / tau) / 2) g0, from the affine 3/2 G0 to G0. Tolerance 2e-3 G0
@@ -295,18 +312,8 @@ TEST(ShearFlow, TheContactScreenMissesNothingAtLargeStrainSteps) {
   RunParams p = rows_every(1.0, 0.0, 0.2);
   p.integrator = "multirate";
   p.max_steps = 3000;
-  p.audit_contacts = true;
-  p.validate_processes = true;
-  Rows obs;
-  RunState s;
-  const RunResult r = run(f, m, p, s, obs);
-  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
-  EXPECT_TRUE(validate(f).valid());
+  audited_run(f, m, p, "multirate at Pe = 10");
   EXPECT_GT(f.strain, 1.0);
-  EXPECT_GT(obs.t1, 10);
-  std::printf("multirate at Pe = 10: strain %.3f, %lld T1s, %lld of them on contacts, none missed\n", f.strain,
-              static_cast<long long>(obs.t1),
-              static_cast<long long>(s.counts.n[static_cast<size_t>(Counter::T1Contact)]));
 }
 
 TEST(ShearFlow, AStrainStopEndsTheRunAtTheFirstStepPastIt) {
@@ -346,17 +353,7 @@ TEST(ShearFlow, TheContactScreenMissesNothingUnderShear) {
   m.shear.rate = 0.3 / L;
   RunParams p = rows_every(1.0, 0.0, 0.01);
   p.max_steps = 12000;
-  p.audit_contacts = true;
-  p.validate_processes = true;
-  Rows obs;
-  RunState s;
-  const RunResult r = run(f, m, p, s, obs);
-  ASSERT_EQ(r.end, RunEnd::Finished) << r.reason << obs.failed;
-  EXPECT_TRUE(validate(f).valid());
-  EXPECT_GT(obs.t1, 10);
-  std::printf("under shear: strain %.3f, %lld T1s, %lld of them on contacts, none missed\n", f.strain,
-              static_cast<long long>(obs.t1),
-              static_cast<long long>(s.counts.n[static_cast<size_t>(Counter::T1Contact)]));
+  audited_run(f, m, p, "under shear");
 }
 
 }  // namespace
