@@ -1,4 +1,5 @@
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
 #include "app/cli.hpp"
@@ -17,7 +18,7 @@ int cmd_export(const std::vector<std::string>& args) {
       ("file", po::value<std::string>(&file)->required(), "froth snapshot (HDF5)")
       ("format,f", po::value<std::string>(&format)->required(),
        "svg (picture), vtp (ParaView), arr (CGAL Arrangement_2 text), fe (Surface Evolver)")
-      ("output,o", po::value<std::string>(&out)->required(), "output file")
+      ("output,o", po::value<std::string>(&out), "output file (default: FILE with its extension replaced by the format's)")
       ("tolerance", po::value<double>(&eo.tolerance)->default_value(0.0),
        "chordal tolerance for arcs subdivided into segments (vtp, arr, fe); 0 means "
        "1e-4 * sqrt(mean area)")
@@ -26,7 +27,7 @@ int cmd_export(const std::vector<std::string>& args) {
       ("help,h", "this help");
   po::variables_map vm;
   if (!parse(args, o, {{"file", 1}}, vm,
-             "usage: froth export FILE --format svg|vtp|arr|fe -o OUT\n"
+             "usage: froth export FILE --format svg|vtp|arr|fe [-o OUT]\n"
              "Writes the froth for inspection in a browser, ParaView, CGAL or Surface Evolver."))
     return kOk;
   if (format != "svg" && format != "vtp" && format != "arr" && format != "fe")
@@ -34,6 +35,7 @@ int cmd_export(const std::vector<std::string>& args) {
   if (!(eo.tolerance >= 0.0) || !std::isfinite(eo.tolerance))
     throw InputError("--tolerance must be a finite number >= 0 (0: the default)");
   if (eo.svg_width < 16) throw InputError("--width must be at least 16 pixels");
+  if (out.empty()) out = std::filesystem::path(file).replace_extension(format).string();
   refuse_overwrite(out, vm.count("force") > 0);
   const Froth f = read_snapshot(file);
   // The full validation, exact predicates included. An invalid froth is exported only as a

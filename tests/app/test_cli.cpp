@@ -62,6 +62,15 @@ TEST(Cli, GenerateValidateExport) {
     const std::string out = dir.file(std::string("f.") + fmt);
     EXPECT_EQ(run("export " + f + " --format " + fmt + " -o " + out, dir).status, 0) << fmt;
     EXPECT_GT(std::filesystem::file_size(out), 1000u) << fmt;
+    // Without -o: the snapshot's name with the format's extension, beside it; not over an
+    // existing file without --force.
+    const std::string beside = dir.file(std::string("g.") + fmt);
+    std::filesystem::copy_file(f, dir.file("g.h5"), std::filesystem::copy_options::overwrite_existing);
+    const Result e = run("export " + dir.file("g.h5") + " --format " + fmt, dir);
+    EXPECT_EQ(e.status, 0) << fmt << e.err;
+    EXPECT_NE(e.out.find(beside), std::string::npos) << e.out;
+    EXPECT_GT(std::filesystem::file_size(beside), 1000u) << fmt;
+    EXPECT_EQ(run("export " + dir.file("g.h5") + " --format " + fmt, dir).status, 2) << fmt;
   }
 }
 
