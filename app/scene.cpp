@@ -1,12 +1,14 @@
 #include "app/scene.hpp"
 
 #include <boost/program_options.hpp>
+#include <algorithm>
 #include <cctype>
 #include <concepts>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "geometry/errors.hpp"
 
@@ -215,7 +217,49 @@ std::string read_scene_file(const std::string& path) {
   std::ostringstream text;
   text << file.rdbuf();
   if (file.bad()) throw InputError(path + ": cannot read the scene file");
+  // A snapshot given where a scene goes: say how a run starts from one.
+  if (text.str().rfind("\x89HDF\r\n\x1a\n", 0) == 0)
+    throw InputError(path + ": is a froth snapshot (HDF5), not a scene; a run starts from a snapshot with "
+                     "froth.input, e.g. froth run data/scenes/demo.ini --set froth.input=" +
+                     std::filesystem::absolute(path).lexically_normal().string() + " -o DIR");
   return text.str();
+}
+
+// Levenshtein distance of two short strings.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'KEY'?)" for an unknown key: the key of that name in another section, else
+// the nearest key within two edits; "" if none.
+std::string did_you_mean(const std::string& unknown) {
+  const auto dot = unknown.rfind('.');
+  const std::string name = dot == std::string::npos ? unknown : unknown.substr(dot + 1);
+  for (const SceneKey& k : scene_keys()) {
+    const std::string key = k.name;
+    if (key.substr(key.rfind('.') + 1) == name) return " (did you mean '" + key + "'?)";
+  }
+  std::string best;
+  size_t best_d = 3;
+  for (const SceneKey& k : scene_keys()) {
+    const size_t d = edit_distance(unknown, k.name);
+    if (d < best_d) {
+      best_d = d;
+      best = k.name;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
 // The text of every key: the overrides, then the scene file, then the defaults.
@@ -233,6 +277,8 @@ po::variables_map scene_text(const std::string& path, const std::vector<std::str
     if (!path.empty()) store_ini(read_scene_file(path), path, desc, vm);
     po::store(po::parsed_options(&desc), vm);  // the defaults, also with no file and no override
     po::notify(vm);
+  } catch (const po::unknown_option& e) {
+    throw InputError(path + ": " + e.what() + did_you_mean(e.get_option_name()));
   } catch (const po::error& e) {
     throw InputError(path + ": " + e.what());
   }

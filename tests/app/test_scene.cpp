@@ -6,12 +6,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
 
 #include "app/scene.hpp"
 #include "geometry/errors.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "support.hpp"
 
 using froth::Scene;
@@ -74,6 +76,28 @@ std::string error_of(const std::vector<std::string>& sets) {
 }
 
 }  // namespace
+
+TEST(Scene, AnUnknownKeySuggestsTheKeyMeant) {
+  // The same name in another section, else the nearest key within two edits.
+  EXPECT_NE(error_of({"model.dt=0.1"}).find("did you mean 'integrator.dt'?"), std::string::npos)
+      << error_of({"model.dt=0.1"});
+  EXPECT_NE(error_of({"model.gama=2"}).find("did you mean 'model.gamma'?"), std::string::npos)
+      << error_of({"model.gama=2"});
+  EXPECT_EQ(error_of({"model.zzzzzz=1"}).find("did you mean"), std::string::npos) << error_of({"model.zzzzzz=1"});
+}
+
+TEST(Scene, ASnapshotGivenAsTheSceneSaysHowToStartFromIt) {
+  const std::string path = ::testing::TempDir() + "/froth_scene_snapshot.h5";
+  froth::write_snapshot(froth::test::random_froth(30, 1), path);
+  try {
+    froth::load_scene(path, {});
+    ADD_FAILURE() << "a snapshot was read as a scene";
+  } catch (const froth::InputError& e) {
+    const std::string absolute = std::filesystem::absolute(path).lexically_normal().string();
+    EXPECT_NE(std::string(e.what()).find("--set froth.input=" + absolute), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
 
 TEST(Scene, EveryKeysDefaultPassesItsOwnCheck) {
   const Scene defaults = froth::load_scene("", {});
