@@ -104,6 +104,12 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
     int64_t count = 0, corners = 0, below = 0;
     double area = 0, m = 0, dtheta = 0, dadt = 0, dndt = 0, vn2 = 0, angle2 = 0;
   };
+  // Von Neumann's law for an n-sided bubble, and the angle-corrected one for a bubble whose
+  // corners deviate from 120 degrees by `dev` in all.
+  const auto von_neumann = [&](int n) { return D * sigma * (std::numbers::pi / 3.0) * (n - 6); };
+  const auto angle_corrected = [&](int n, double dev) {
+    return D * sigma * ((std::numbers::pi / 3.0) * (n - 6) - dev);
+  };
   std::map<int, Sum> by_n;
   for (int32_t b = 0; b < F; ++b) {
     Sum& s = by_n[sides[b]];
@@ -115,8 +121,7 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
       s.dtheta += dtheta[k];
       dev += dtheta[k];
     }
-    const double vn = D * sigma * (std::numbers::pi / 3.0) * (sides[b] - 6);
-    const double angle = D * sigma * ((std::numbers::pi / 3.0) * (sides[b] - 6) - dev);
+    const double vn = von_neumann(sides[b]), angle = angle_corrected(sides[b], dev);
     s.vn2 += (r.dgas[b] - vn) * (r.dgas[b] - vn);
     s.angle2 += (r.dgas[b] - angle) * (r.dgas[b] - angle);
     s.corners += sides[b];
@@ -135,8 +140,8 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
     c.dtheta = s.dtheta / static_cast<double>(s.corners);
     c.dadt = s.dadt / k;
     c.dndt = s.dndt / k;
-    c.dndt_von_neumann = D * sigma * (std::numbers::pi / 3.0) * (n - 6);
-    c.dndt_angle = D * sigma * ((std::numbers::pi / 3.0) * (n - 6) - n * c.dtheta);
+    c.dndt_von_neumann = von_neumann(n);
+    c.dndt_angle = angle_corrected(n, n * c.dtheta);
     c.dndt_von_neumann_rms = std::sqrt(s.vn2 / k);
     c.dndt_angle_rms = std::sqrt(s.angle2 / k);
     c.below_ell = s.below;
