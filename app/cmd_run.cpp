@@ -491,7 +491,7 @@ int cmd_run(const std::vector<std::string>& args) {
   }
   fs::create_directories(dir / run_file::kSnapshots);
   write_text_atomically((dir / run_file::kScene).string(), resolved_ini(scene));
-  f.time = 0.0;
+  restart_clock(f);
   write_snapshot(f, (dir / run_file::kInitial).string());
   RunState state;
   return execute(dir, scene, f, state, {}, {}, false);

@@ -179,4 +179,9 @@ void fill_gas(Froth& f, double P0) {
   for (int32_t b = 0; b < f.num_bubbles(); ++b) f.gas[b] = P0 * bubble_area(f, b);
 }
 
+void restart_clock(Froth& f) {
+  for (double& t : f.film_fresh_until) t = t > f.time ? t - f.time : 0.0;
+  f.time = 0.0;
+}
+
 }  // namespace froth

@@ -117,4 +117,8 @@ Froth build_froth(const Box& box, std::vector<double> x, std::vector<double> y,
 // Sets every bubble's gas to P0 * A_b.
 void fill_gas(Froth& f, double P0);
 
+// Model time back to 0 for a run that starts from a snapshot: every film keeps what is left
+// of its T1 exemption (film_fresh_until is an absolute time; one that has passed becomes 0).
+void restart_clock(Froth& f);
+
 }  // namespace froth

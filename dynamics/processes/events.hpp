@@ -21,14 +21,16 @@ const char* event_kind_name(EventKind k);
 
 // The repair rules of a resolution (topology.hpp), in the order the log writes them:
 // short_film, other_split, walls_xS (the films next to the T1 with their curvature scaled by
-// S), triangle_first (once for every neighbouring triangle that vanished first). A flatten
-// event has only its scale, written xS.
+// S), triangle_first (once for every neighbouring triangle that vanished first),
+// triangle_pair (a triangle that vanished with the triangle beside it). A flatten event has
+// only its scale, written xS.
 struct Repair {
   bool short_film = false;
   bool other_split = false;
   double scale = 1.0;  // 1: curvatures untouched
   int triangle_first = 0;
-  bool any() const { return short_film || other_split || scale != 1.0 || triangle_first > 0; }
+  bool triangle_pair = false;  // T2: one of two adjacent triangles that vanished together
+  bool any() const { return short_film || other_split || scale != 1.0 || triangle_first > 0 || triangle_pair; }
 };
 
 // The log's repair column: empty for no repair.

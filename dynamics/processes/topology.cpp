@@ -336,24 +336,118 @@ bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>
   return process(f, [&] { return t2_impl(f, b, ell2, events, why, 0); });
 }
 
-bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
-                             std::string& why, int depth) {
+namespace {
+
+// The event of bubble b's T2, its bubbles and areas taken before the process.
+TopoEvent t2_event(const Froth& f, int32_t b) {
   TopoEvent ev;
   ev.kind = EventKind::T2;
   ev.sides = f.sides(b);
   ev.sides_at_ell = f.bubble_sides_at_ell[b] > 0 ? f.bubble_sides_at_ell[b] : ev.sides;
   ev.bubbles.push_back(f.bubble_id[b]);
   ev.areas.push_back(bubble_area(f, b));
-  {
+  H h = f.bubble_he[b];
+  do {
+    const int32_t nb = f.he_bubble[h ^ 1];
+    ev.bubbles.push_back(f.bubble_id[nb]);
+    ev.areas.push_back(bubble_area(f, nb));
+    h = f.he_next[h];
+  } while (h != f.bubble_he[b]);
+  return ev;
+}
+
+}  // namespace
+
+bool TopologyEngine::t2_pair(Froth& f, H hT, std::vector<TopoEvent>& events, std::string& why) {
+  // hT: u -> w on the film s that triangle T shares with triangle S. T is a -> w -> u, S is
+  // w -> u -> b; P borders both along a - u - b, Q along a - w - b; the third films at a and
+  // b (oa: a -> A', ob: b -> B') lie between P and Q.
+  const int32_t T = f.he_bubble[hT], S = f.he_bubble[twin(hT)];
+  const H h1 = f.he_next[hT], h2 = f.he_next[h1];                         // w -> a, a -> u
+  const H g1 = f.he_next[twin(hT)], g2 = f.he_next[g1];                   // u -> b, b -> w
+  const int32_t u = f.he_origin[hT], w = f.he_origin[twin(hT)];
+  const int32_t a = f.he_origin[h2], b = f.he_origin[g2];
+  const int32_t P = f.he_bubble[twin(h2)], Q = f.he_bubble[twin(h1)];
+  H oa = -1, ob = -1;
+  for (int j = 0; j < 3; ++j) {
+    const H x = f.vertex_he[3 * a + j], y = f.vertex_he[3 * b + j];
+    if (x != h2 && x != twin(h1)) oa = x;
+    if (y != g2 && y != twin(g1)) ob = y;
+  }
+  const int32_t A2 = f.head(oa), B2 = f.head(ob);
+  const std::string pair = "triangles " + std::to_string(T) + " and " + std::to_string(S);
+  if (f.he_next[h2] != hT || f.he_next[g2] != twin(hT) || P == Q || f.he_bubble[twin(g1)] != P ||
+      f.he_bubble[twin(g2)] != Q || oa < 0 || ob < 0 || twin(oa) == ob || A2 == B2) {
+    why = pair + " do not form a lens between two bubbles joined at both ends";
+    return false;
+  }
+  if (f.sides(P) < 6 || f.sides(Q) < 6) {
+    why = pair + ": bubble " + std::to_string(f.sides(P) < 6 ? P : Q) +
+          " would be left with fewer than three sides";
+    return false;
+  }
+  // oa becomes the film B' -> A': its left bubble must be the one on the left of B' -> b.
+  if (f.he_bubble[oa] != f.he_bubble[twin(ob)] || f.he_bubble[twin(oa)] != f.he_bubble[ob]) {
+    why = pair + ": the films at their ends do not continue one another";
+    return false;
+  }
+  TopoEvent et = t2_event(f, T), es = t2_event(f, S);
+  et.repair.triangle_pair = es.repair.triangle_pair = true;
+  const int64_t id = f.bubble_id[T];
+  const size_t entry = undo().mark();
+  const EditLog::Mark log = edit_.log().mark();
+  const int32_t e = oa >> 1;
+  // The joined film: the mean of the two curvatures it replaces (as seen along B' -> A'),
+  // else straight.
+  const double k_mean = 0.5 * (f.kappa_of(oa) + f.kappa_of(twin(ob)));
+  for (double k : {k_mean, 0.0}) {
+    edit_.log().truncate(log);
+    int32_t s0 = -1, s1 = -1;
+    others_ccw(f, twin(ob), s0, s1);
+    edit_.set_vertex(f, B2, oa, s0, s1);
+    undo().set(f.kappa, e, (oa & 1) ? -k : k);
+    undo().set(f.film_fresh_until, e, f.time + p_.fresh_time);
+    undo().set(f.bubble_he, f.he_bubble[oa], oa);
+    undo().set(f.bubble_he, f.he_bubble[twin(oa)], twin(oa));
+    std::vector<int32_t> touched = {A2, B2};
+    auto renumber = [&](int32_t from, int32_t to) {
+      for (int32_t& v : touched)
+        if (v == from) v = to;
+    };
+    std::vector<int32_t> dead_v = {a, b, u, w}, dead_e = {hT >> 1, h1 >> 1, h2 >> 1, g1 >> 1, g2 >> 1, ob >> 1};
+    std::sort(dead_v.rbegin(), dead_v.rend());
+    for (int32_t v : dead_v) renumber(edit_.remove_vertex(f, v), v);
+    std::sort(dead_e.rbegin(), dead_e.rend());
+    for (int32_t d : dead_e) edit_.remove_film(f, d);
+    edit_.remove_bubble(f, std::max(T, S));
+    edit_.remove_bubble(f, std::min(T, S));
+    std::string fail;
+    if (finish_try(f, touched, EventKind::T2, id, fail)) {
+      events.push_back(et);
+      events.push_back(es);
+      return true;
+    }
+    undo().rollback(f, entry);
+    if (k == k_mean) why = pair + " vanishing together give no valid froth: " + fail;
+  }
+  edit_.log().truncate(log);
+  return false;
+}
+
+bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
+                             std::string& why, int depth) {
+  TopoEvent ev = t2_event(f, b);
+  (void)ell2;
+  if (ev.sides == 3) {
+    // A triangle beside another triangle: the T2 of either leaves the other with two sides
+    // between the same two bubbles, a lens whose two vertices the three tensions pull
+    // together. Both vanish at once (T2_pair in topology.hpp).
     H h = f.bubble_he[b];
     do {
-      const int32_t nb = f.he_bubble[h ^ 1];
-      ev.bubbles.push_back(f.bubble_id[nb]);
-      ev.areas.push_back(bubble_area(f, nb));
+      if (f.sides(f.he_bubble[h ^ 1]) == 3) return t2_pair(f, h, events, why);
       h = f.he_next[h];
     } while (h != f.bubble_he[b]);
   }
-  (void)ell2;
   const int64_t id = f.bubble_id[b];
   const size_t entry = undo().mark(), events_at = events.size();
   const std::array<Split, 4> rules = repair_rules();

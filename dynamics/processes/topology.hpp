@@ -10,6 +10,12 @@
 //   2. "short_film"   : new films of rc/4 instead of rc (best, then next best pair);
 //   3. "triangle_first": for a T2 that would leave a neighbouring triangle with two sides,
 //      that triangle vanishes first (its own T2, logged), then the process is retried.
+//   4. "triangle_pair": a triangle beside another triangle cannot vanish alone (the other
+//      would be left a two-sided lens between the same two bubbles P and Q, whose vertices
+//      the tensions pull together). Both vanish at once: their four vertices and six films
+//      go, the two films between P and Q at the lens's ends become one (their mean
+//      curvature, else straight), P and Q lose three sides each. Both T2s are logged, the
+//      second triangle's gas lost with it like any vanishing bubble's.
 // If nothing works the froth is left exactly as it was and the process reports why; the run
 // driver then stops with a diagnostic snapshot.
 //
@@ -140,6 +146,11 @@ class TopologyEngine {
                const std::array<int32_t, 2>* contact_walls);
   bool t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events, std::string& why,
                int depth);
+  // Triangle T (the bubble of hT) and the triangle S across hT's film vanish together;
+  // appends both events (T's first). False, with f unchanged and `why` set, if the two do not
+  // form a lens between two bubbles P and Q, P or Q would be left with fewer than three sides,
+  // or neither curvature of the joined film gives a valid froth.
+  bool t2_pair(Froth& f, int32_t hT, std::vector<TopoEvent>& events, std::string& why);
 
   ModelParams p_;
   // Every edit of the process under way goes through edit_ (edit.hpp), and so through its undo

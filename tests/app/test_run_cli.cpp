@@ -125,6 +125,32 @@ TEST(RunCli, WritesARunDirectory) {
   EXPECT_EQ(slurp(dir.file("out/timeseries.csv")), before);
 }
 
+TEST(RunCli, AStartFromASnapshotRestartsTheClockAndKeepsTheFilmsExemptions) {
+  // A run from a snapshot (froth.input) starts at t = 0. The films' T1 exemptions are absolute
+  // times: kept as they were, every film a resolution had made would stay exempt for as long
+  // as the snapshot's run had lasted (before, a continuation from t = 8107 ran its first 8107
+  // time units with those films out of the T1 trigger).
+  ScratchDir dir("run_from_snapshot");
+  froth::Froth f = froth::test::random_froth(300, 3);
+  froth::fill_gas(f, 1.0);
+  f.time = 500.0;
+  f.film_fresh_until[0] = 500.0625;  // 0.0625 of exemption left
+  f.film_fresh_until[1] = 499.0;     // over
+  f.film_fresh_until[2] = 0.0;       // never made by a resolution
+  froth::write_snapshot(f, dir.file("start.h5"));
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\nthreads = 1\n";
+  const Result r = run(dir.file("s.ini") + " --set froth.input=" + dir.file("start.h5") +
+                           " --set stop.steps=1 -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const froth::Froth g = froth::read_snapshot(dir.file("out/initial.h5"));
+  EXPECT_EQ(g.time, 0.0);
+  EXPECT_EQ(g.film_fresh_until[0], 0.0625);
+  EXPECT_EQ(g.film_fresh_until[1], 0.0);
+  EXPECT_EQ(g.film_fresh_until[2], 0.0);
+  for (int32_t e = 3; e < g.num_films(); ++e) EXPECT_EQ(g.film_fresh_until[e], 0.0) << e;
+  EXPECT_EQ(g.x, f.x);
+}
+
 TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {
   ScratchDir dir("run_resume");
   std::ofstream(dir.file("s.ini")) << kScene;

@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <tuple>
 
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"
@@ -610,6 +611,132 @@ TEST(Topology, AFailedRetryAfterItsTriangleBringsTheTriangleBack) {
     EXPECT_EQ(f.num_bubbles(), 398);
     EXPECT_TRUE(validate(f).valid()) << problems(validate(f));
   }
+}
+
+namespace {
+
+// Film e of f (P on the left of its half-edge 2e, from X to Y; Q on the right) with a lens of
+// two triangles inserted at its midpoint: T = a, w, u and S = u, w, b, where a lies `lt`
+// before the midpoint along the film, b `ls` after it, u and w `h` to P's and Q's side. The
+// films X - a and b - Y stay on the old film's line; T and S are the last two bubbles. Gas at
+// P = 1. (Hexagonal froths of mean area 1e3 have films about 20 long. The lens of the Pe = 10 study's failure: triangle areas 0.0037 and 74, between
+// bubbles of 11 and 9 sides.)
+Froth with_triangle_pair(const Froth& f, int32_t e, double lt, double ls, double h) {
+  const int32_t X = f.he_origin[2 * e], Y = f.he_origin[2 * e + 1];
+  const int32_t P = f.he_bubble[2 * e], Q = f.he_bubble[2 * e + 1];
+  const Vec2 c = f.chord(2 * e), t = (1.0 / norm(c)) * c, n{-t.y, t.x}, mid = f.pos(X) + 0.5 * c;
+  std::vector<double> x = f.x, y = f.y;
+  const int32_t a = f.num_vertices(), u = a + 1, w = a + 2, b = a + 3;
+  for (Vec2 p : {mid - lt * t, mid + h * n, mid - h * n, mid + ls * t}) {
+    const Vec2 q = f.box.wrap(p);
+    x.push_back(q.x);
+    y.push_back(q.y);
+  }
+  std::vector<int32_t> offsets, cycles;
+  test::bubble_cycles(f, offsets, cycles);
+  std::vector<std::vector<int32_t>> cyc;
+  for (size_t k = 0; k + 1 < offsets.size(); ++k)
+    cyc.emplace_back(cycles.begin() + offsets[k], cycles.begin() + offsets[k + 1]);
+  auto insert = [&](std::vector<int32_t>& cy, int32_t from, int32_t to, std::vector<int32_t> in) {
+    for (size_t i = 0; i < cy.size(); ++i)
+      if (cy[i] == from && cy[(i + 1) % cy.size()] == to) {
+        cy.insert(cy.begin() + static_cast<std::ptrdiff_t>(i + 1), in.begin(), in.end());
+        return;
+      }
+    FAIL() << "no edge " << from << " -> " << to;
+  };
+  insert(cyc[P], X, Y, {a, u, b});
+  insert(cyc[Q], Y, X, {b, w, a});
+  cyc.push_back({a, w, u});
+  cyc.push_back({u, w, b});
+  offsets.assign(1, 0);
+  cycles.clear();
+  for (const auto& cy : cyc) {
+    cycles.insert(cycles.end(), cy.begin(), cy.end());
+    offsets.push_back(static_cast<int32_t>(cycles.size()));
+  }
+  Froth g = build_froth(f.box, x, y, offsets, cycles);
+  fill_gas(g, 1.0);
+  return g;
+}
+
+// The film with ends v0 and v1 (-1 if none).
+int32_t film_between(const Froth& f, int32_t v0, int32_t v1) {
+  for (int32_t e = 0; e < f.num_films(); ++e) {
+    const int32_t p = f.he_origin[2 * e], q = f.he_origin[2 * e + 1];
+    if ((p == v0 && q == v1) || (p == v1 && q == v0)) return e;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(Topology, TwoAdjacentTrianglesVanishTogether) {
+  // A triangle beside another triangle: the T2 of either would leave the other two-sided
+  // (between the same two bubbles P and Q), and vanishing the other first leaves the first
+  // two-sided in turn, so the process used to fail ("bubble S would have 2 sides") and stop
+  // the run (a Pe = 10 sheared run of the study, t~ = 1621). Both now vanish at once: the
+  // froth is the hexagonal one it was made from (the same ids, sides and neighbours), with
+  // the two films at the lens's ends joined into one of their mean curvature.
+  const Froth base = hex(64);
+  const int32_t e = 10, X = base.he_origin[2 * e], Y = base.he_origin[2 * e + 1];
+  for (bool small_first : {true, false}) {
+    Froth f = with_triangle_pair(base, e, 0.3, 4.0, 0.5);
+    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    const int32_t T = f.num_bubbles() - 2, S = T + 1;
+    ASSERT_EQ(f.sides(T), 3);
+    ASSERT_EQ(f.sides(S), 3);
+    ASSERT_EQ(f.sides(f.he_bubble[2 * e]), 9);  // P and Q: three films more each
+    const int64_t tid = f.bubble_id[T], sid = f.bubble_id[S];
+    // Curved end films (kappa seen from X towards Y: 0.015 and 0.005, films about 10 long):
+    // the joined film has their mean.
+    const int32_t a = base.num_vertices(), b = a + 3;
+    for (auto [v0, v1, k] : {std::tuple{X, a, 0.015}, std::tuple{b, Y, 0.005}}) {
+      const int32_t film = film_between(f, v0, v1);
+      ASSERT_GE(film, 0);
+      f.kappa[film] = f.he_origin[2 * film] == v0 ? k : -k;
+    }
+    fill_gas(f, 1.0);
+    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    std::vector<TopoEvent> ev;
+    ASSERT_NO_FATAL_FAILURE(process(f, Process::T2, small_first ? T : S, ev));
+    ASSERT_EQ(ev.size(), 2u);
+    EXPECT_EQ(ev[0].bubbles[0], small_first ? tid : sid);
+    EXPECT_EQ(ev[1].bubbles[0], small_first ? sid : tid);
+    for (const TopoEvent& x : ev) {
+      EXPECT_EQ(x.kind, EventKind::T2);
+      EXPECT_EQ(x.sides, 3);
+      EXPECT_TRUE(x.repair.triangle_pair);
+      EXPECT_EQ(repair_text(x.kind, x.repair), "triangle_pair");
+      ASSERT_EQ(x.bubbles.size(), 4u);  // itself, then its three neighbours
+    }
+    EXPECT_NEAR(ev[0].areas[0], small_first ? 0.3 * 0.5 : 4.0 * 0.5, 1e-9);
+    EXPECT_EQ(f.num_bubbles(), base.num_bubbles());
+    EXPECT_EQ(f.num_vertices(), base.num_vertices());
+    EXPECT_EQ(f.num_films(), base.num_films());
+    EXPECT_EQ(sides_by_id(f), sides_by_id(base));
+    EXPECT_EQ(adjacency(f), adjacency(base));
+    const int32_t joined = film_between(f, X, Y);
+    ASSERT_GE(joined, 0);
+    EXPECT_DOUBLE_EQ(f.he_origin[2 * joined] == X ? f.kappa[joined] : -f.kappa[joined], 0.01);
+    for (int32_t v : {X, Y}) {  // the ends of the joined film do not move
+      EXPECT_EQ(f.x[v], base.x[v]);
+      EXPECT_EQ(f.y[v], base.y[v]);
+    }
+  }
+  // Neither curvature of the joined film valid (a veto on the local check): the lens is left
+  // exactly as it was, and the T2 reports why.
+  Froth f = with_triangle_pair(base, e, 0.3, 4.0, 0.5);
+  const std::string before = image(f);
+  const int32_t T = f.num_bubbles() - 2;
+  TopologyEngine topo(ModelParams{});
+  topo.set_veto_for_tests([](EventKind, int64_t) { return true; });
+  std::vector<TopoEvent> ev;
+  std::string why;
+  EXPECT_FALSE(topo.t2(f, T, 0.1, ev, why));
+  EXPECT_TRUE(ev.empty());
+  EXPECT_NE(why.find("vanishing together"), std::string::npos) << why;
+  EXPECT_EQ(image(f), before);
 }
 
 TEST(Topology, ManySmallRandomFrothsStayValidThroughEveryProcess) {
