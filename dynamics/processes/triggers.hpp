@@ -16,6 +16,11 @@ namespace froth {
 // counts are far below them) mean the resolution loops, and the run stops loudly.
 inline constexpr int64_t kMaxProcessesPerStep = 10000;
 inline constexpr int64_t kMaxContactsPerStep = 1000;
+// A method whose steps may vary (multirate, adaptive) retakes a step that met contacts this
+// many times in a row at a quarter of its length, and again a quarter at every further such
+// run of contacts (stages.cpp, handle_contact): a step too long for the films' curvature
+// relaxation bulges flattened films back into the same contact each time it is retaken.
+inline constexpr int64_t kContactsBeforeShorterStep = 8;
 
 // The curvature ladder: the factors by which films in the way are flattened, in turn, when
 // their curvatures are what keeps a process or a contact from a valid froth (the walls of a

@@ -78,7 +78,10 @@ void step_until_end(RunContext& ctx) {
     // without an accepted step start again. (Reset after every clean screen, it let a step
     // that met the same contact every time it was taken again, its films flattened by the
     // contact and bulged again by the step, loop forever: a tiny high-pressure bubble.)
-    if (ctx.stepped) ctx.contacts_without_step = 0;
+    if (ctx.stepped) {
+      ctx.contacts_without_step = 0;
+      ctx.contact_step_cap = 0.0;
+    }
     const bool processed_ok = stage::processes(ctx) && stage::settle(ctx);
     timer.lap(Stage::Processes);
     if (!processed_ok) break;

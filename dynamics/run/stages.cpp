@@ -137,9 +137,17 @@ bool handle_contact(RunContext& ctx, const Contact& c) {
     step_back(ctx);
     ctx.fail("contact: " + c.describe() + "; more than " + std::to_string(kMaxContactsPerStep) +
              " contacts without a step (the films are "
-             "flattened and the step bulges them back; the froth before the step is kept)");
+             "flattened and the step bulges them back; the froth before the step is kept" +
+             (ctx.integrator->adaptive() ? std::string(", the step was shortened to ") + std::to_string(ctx.last_dt)
+                                         : std::string("; a method with variable steps, multirate or adaptive, "
+                                                       "would retake the step shorter")) + ")");
     return false;
   }
+  // The same step has met contacts again and again: a method that can shortens it (a step
+  // longer than the films' curvature relaxation bulges flattened films back each time).
+  if (ctx.integrator->adaptive() && ctx.contacts_without_step % kContactsBeforeShorterStep == 0 &&
+      ctx.last_dt > 1e-9 * ctx.params.dt)
+    ctx.contact_step_cap = 0.25 * ctx.last_dt;
   step_back(ctx);
   ctx.events.clear();
   std::string why;
@@ -404,6 +412,7 @@ void advance(RunContext& ctx) {
   if (adaptive) {
     h = s.dt;
     if (ctx.model.shear.active()) h = std::min(h, ctx.model.shear.max_strain_step / shear_rate_bound(ctx));
+    if (ctx.contact_step_cap > 0.0) h = std::min(h, ctx.contact_step_cap);
     target = landing(ctx.params, ctx.model, s, h);
     if (std::isfinite(target)) h = target - s.t;
   }

@@ -794,9 +794,37 @@ TEST(RunCli, AContactThatComesBackEveryTimeItsStepIsTakenAgainStopsTheRun) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("more than 1000 contacts without a step"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("stopped at step 1932 "), std::string::npos) << r.err;  // the step before
+  // Forward Euler's steps are all dt: it cannot retake this one shorter, and says which can.
+  EXPECT_NE(r.err.find("a method with variable steps, multirate or adaptive, would retake the step shorter"),
+            std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(dir.file("out/failure.h5")));
   EXPECT_FALSE(fs::exists(dir.file("out/final.h5")));
   EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/failure.h5"))).valid());
+}
+
+TEST(RunCli, AContactThatComesBackUnderALongStepIsSteppedPastShorter) {
+  // tests/data/contact_loop_pe10.h5: the froth a sheared run of the Pe = 10 study stopped on
+  // (821 bubbles, multirate at 0.2, t~ = 1728): two long films at a 34-degree corner of a
+  // stretched bubble, beside a film just made by a T1, leave their vertex out of order after
+  // every slow step of 0.2, however often they are flattened (their curvatures are 1e-303 in
+  // the file: 1000 flattenings). A method with variable steps now retakes such a step at a
+  // quarter of its length after 8 contacts in a row (and a quarter again after 8 more);
+  // forward Euler at 0.01 and multirate at 0.05 run through this state too. Before, the run
+  // stopped there after 1000 contacts.
+  ScratchDir dir("contact_loop_pe10");
+  const std::string start = std::string(FROTH_SOURCE_DIR) + "/tests/data/contact_loop_pe10.h5";
+  std::ofstream(dir.file("s.ini"))
+      << "[froth]\ninput = " << start << "\n[model]\nD = 0.2\n"
+      << "[integrator]\nthreads = 1\nmethod = multirate\ndt = 0.2\n"
+      << "[shear]\npe = 10\n[stop]\nt_tilde = 4\nbubbles = 0\n"
+      << "[output]\nseries_first = 100\nvalidate_steps = 1\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string events = slurp(dir.file("out/events.csv"));
+  EXPECT_NE(events.find("flatten"), std::string::npos);  // the contact is met, and stepped past
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
+  EXPECT_EQ(summary.at("t_tilde").get<double>(), 4.0) << summary;
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
 }
 
 TEST(RunCli, AShearedRunResumesBitIdentically) {
