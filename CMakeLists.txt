@@ -35,6 +35,23 @@ if(FROTH_ASSERTS OR FROTH_SANITIZE OR FROTH_FUZZ OR CMAKE_BUILD_TYPE STREQUAL "D
   add_compile_definitions(FROTH_ASSERTS)
 endif()
 
+option(FROTH_PYTHON "Build the Python module (import froth; pybind11-dev, python3-dev)" ON)
+if(FROTH_PYTHON)
+  # The static libraries go into the module too: position-independent code, without
+  # interposition of froth's own functions (calls stay direct, as in the program).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is for (Debian's)")
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "pybind11 not found: install pybind11-dev and python3-dev (scripts/setup/setup.sh "
+      "does), or configure with -DFROTH_PYTHON=OFF")
+  endif()
+endif()
+
 find_package(CGAL 5.5 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -50,6 +67,9 @@ add_subdirectory(geometry)
 add_subdirectory(dynamics)
 add_subdirectory(analysis)
 add_subdirectory(app)
+if(FROTH_PYTHON)
+  add_subdirectory(python)
+endif()
 if(FROTH_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -2,16 +2,14 @@
 
 #include "app/cli.hpp"
 #include "app/json.hpp"
+#include "app/report.hpp"
 #include "geometry/io/snapshot.hpp"
 #include "geometry/shear.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth::cli {
-namespace {
 
-// The froth as one JSON object: counts, box and time, the statistics of a valid froth (null
-// where an invalid one has none), and the problems validation found.
 Json report_json(const std::string& file, const Froth& f, const ValidationReport& r, const FrothStats& s) {
   const bool sound = r.valid();
   Json j = {{"file", file},  {"valid", sound}, {"bubbles", f.num_bubbles()}, {"vertices", f.num_vertices()},
@@ -43,8 +41,6 @@ Json report_json(const std::string& file, const Froth& f, const ValidationReport
   j["problems"] = problems;
   return j;
 }
-
-}  // namespace
 
 int cmd_validate(const std::vector<std::string>& args) {
   std::string file;

@@ -30,3 +30,13 @@ if(FROTH_BUILD_BENCH)
   add_executable(froth_bench_process bench/bench_process.cpp)
   target_link_libraries(froth_bench_process PRIVATE froth_dynamics benchmark::benchmark)
 endif()
+
+# The Python module's suite (tests/python, pytest from Debian's python3-pytest), as a user runs
+# it: Debian's python3 with PYTHONPATH at the built package.
+if(FROTH_PYTHON)
+  add_test(NAME Python.pytest
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(Python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FROTH_EXE=$<TARGET_FILE:froth>;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 900)
+endif()

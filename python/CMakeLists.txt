@@ -1,0 +1,9 @@
+# import froth: the pybind11 module _froth and the package around it, in
+# <build>/python/froth (PYTHONPATH=<build>/python). Debian's pybind11-dev and python3-dev, for
+# Debian's /usr/bin/python3 (numpy, pytest and matplotlib are its packages).
+find_package(nlohmann_json 3 REQUIRED)
+pybind11_add_module(froth_python froth_module.cpp)
+set_target_properties(froth_python PROPERTIES OUTPUT_NAME _froth
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/froth)
+target_link_libraries(froth_python PRIVATE froth_app nlohmann_json::nlohmann_json)
+configure_file(froth/__init__.py.in ${CMAKE_BINARY_DIR}/python/froth/__init__.py @ONLY)
