@@ -23,6 +23,7 @@
 
 #include "analysis/scaling.hpp"
 #include "app/cli.hpp"
+#include "geometry/version.hpp"
 #include "app/json.hpp"
 #include "app/run_dir.hpp"
 #include "app/scene.hpp"
@@ -124,7 +125,8 @@ Json estimate_json(const std::map<int, Estimate>& m) {
 // no scene) and every scaling value as {value, error, samples}; null for what is not finite.
 Json analysis_json(const ScalingValues& v, double from, double to, const std::optional<ModelParams>& model) {
   auto param = [&](double ModelParams::*m) { return model ? (*model).*m : NAN; };
-  return {{"window", {{"from", from}, {"to", to}}},
+  return {{"froth", version_text()},
+          {"window", {{"from", from}, {"to", to}}},
           {"samples", v.samples},
           {"model", {{"sigma", param(&ModelParams::sigma)}, {"gamma", param(&ModelParams::gamma)},
                      {"D", param(&ModelParams::D)}, {"rc", param(&ModelParams::rc)}}},

@@ -44,6 +44,7 @@
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
 #include "geometry/io/snapshot.hpp"
+#include "geometry/version.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth::cli {
@@ -377,6 +378,27 @@ void truncate_events(const fs::path& log, int64_t keep) {
               first_lines(log, EventsCsv::schema(), "event log", keep, "has fewer events than the checkpoint counts"));
 }
 
+// A resume may change what is recorded and when the run stops (stop.*, output.*) and the
+// thread count (the same bits for any), nothing else: any other key would change the physics
+// from the resume on while scene.ini claimed it for the whole run.
+bool resume_may_change(const std::string& key) {
+  return key.rfind("stop.", 0) == 0 || key.rfind("output.", 0) == 0 || key == "integrator.threads";
+}
+
+void refuse_physics_change(const Scene& before, const Scene& after, const std::string& dir) {
+  for (size_t i = 0; i < before.values.size() && i < after.values.size(); ++i) {
+    const auto& [key, value] = before.values[i];
+    if (resume_may_change(key) || after.values[i].second == value) continue;
+    throw InputError("--resume " + dir + " --set " + key + "=" + after.values[i].second + ": " + key +
+                     " would change the run's physics from here on, while " + dir +
+                     "/scene.ini says " + key + " = " + value +
+                     " for the whole run; a resume takes only stop.*, output.* and integrator.threads. "
+                     "To go on with other physics, start a new run from this one's last state: froth run " +
+                     dir + "/scene.ini -o NEW --set froth.input=" + dir + "/checkpoint.h5 --set " + key + "=" +
+                     after.values[i].second);
+  }
+}
+
 int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
             std::vector<std::string> rows, std::vector<std::string> structure, bool resumed) {
 #ifdef _OPENMP
@@ -384,6 +406,7 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
 #endif
   std::map<std::string, std::string> meta;
   for (const auto& [k, v] : scene.values) meta["scene." + k] = v;
+  f.meta["froth_version"] = version_text();  // which froth wrote the run's snapshots (a resume: this one)
   RunningObserver obs(dir, meta, std::move(rows), std::move(structure), scene.model,
                       isatty(STDERR_FILENO) != 0);
   const RunResult r = [&] {
@@ -445,6 +468,7 @@ int cmd_run(const std::vector<std::string>& args) {
       throw InputError(resume + ": not a run directory with a checkpoint (checkpoint.h5, scene.ini)");
     const RunLock lock(dir);
     Scene scene = load_scene((dir / run_file::kScene).string(), sets, /*check_input=*/false);
+    refuse_physics_change(load_scene((dir / run_file::kScene).string(), {}, /*check_input=*/false), scene, resume);
     Froth f = read_snapshot((dir / run_file::kCheckpoint).string());
     bool finished = false;
     RunState state = get_state(f.meta, (dir / run_file::kCheckpoint).string(), finished);

@@ -10,13 +10,15 @@
 
 #include "app/cli.hpp"
 #include "geometry/errors.hpp"
+#include "geometry/version.hpp"
 
 namespace froth::cli {
 
 const char* const kUsage =
     "froth: two-dimensional dry soap froths\n"
     "\n"
-    "usage: froth <command> [options]    (froth <command> --help for its options)\n"
+    "usage: froth <command> [options]    (froth <command> --help for its options;\n"
+    "       froth --version)\n"
     "\n"
     "commands:\n"
     "  generate   make a random periodic Voronoi froth or a hexagonal froth (HDF5 snapshot)\n"
@@ -40,6 +42,10 @@ int dispatch(const std::vector<std::string>& argv) {
   const std::string& cmd = argv[0];
   const std::vector<std::string> args(argv.begin() + 1, argv.end());
   try {
+    if (cmd == "--version" || cmd == "version") {
+      std::cout << version_text() << '\n';
+      return kOk;
+    }
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::cout << kUsage << '\n';
       return kOk;

@@ -1,5 +1,7 @@
 #include "app/run_dir.hpp"
 
+#include "geometry/version.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -242,6 +244,7 @@ void write_summary(const fs::path& dir, const RunSummary& s) {
   j[kContactKey] = contacts;
   j[kStageKey] = stages;
   for (const auto& [key, member] : kSummaryTail) std::visit([&, k = key](auto m) { j[k] = s.*m; }, member);
+  j["froth"] = version_text();  // which froth wrote it
   write_json(dir / run_file::kSummary, j);
 }
 

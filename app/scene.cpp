@@ -285,11 +285,16 @@ po::variables_map scene_text(const std::string& path, const std::vector<std::str
   return vm;
 }
 
-// froth.input as an absolute path, relative ones taken from the scene file's folder.
-void resolve_input(Scene& s, const std::string& path, bool check_input) {
+// froth.input as an absolute path: a relative one given with --set taken from the current
+// directory (where the user typed it), the scene file's own from the scene file's folder.
+void resolve_input(Scene& s, const std::string& path, const std::vector<std::string>& overrides,
+                   bool check_input) {
   if (s.input.empty()) return;
+  bool from_set = false;
+  for (const std::string& o : overrides) from_set = from_set || trim(o.substr(0, o.find('='))) == "froth.input";
   std::filesystem::path p(s.input);
-  if (p.is_relative()) p = std::filesystem::absolute(std::filesystem::path(path).parent_path() / p);
+  if (p.is_relative())
+    p = std::filesystem::absolute(from_set ? p : std::filesystem::path(path).parent_path() / p);
   s.input = p.lexically_normal().string();
   for (auto& [key, value] : s.values)
     if (key == "froth.input") value = s.input;
@@ -349,7 +354,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     s.values.emplace_back(k.name, v);
     k.assign(s, v);
   }
-  resolve_input(s, path, check_input);
+  resolve_input(s, path, overrides, check_input);
   check_scene(s);
   return s;
 }

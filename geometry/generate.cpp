@@ -1,5 +1,7 @@
 #include "geometry/generate.hpp"
 
+#include "geometry/version.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -160,6 +162,7 @@ Froth generate_froth(const GenerateParams& p) {
   }
   fill_gas(f, p.pressure);
   f.meta["generator"] = "froth generate";
+  f.meta["froth_version"] = version_text();
   f.meta["bubbles"] = text(p.bubbles);
   f.meta["mean_area"] = text(p.mean_area);
   f.meta["seed"] = text(p.seed);

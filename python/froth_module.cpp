@@ -24,6 +24,7 @@
 #include "geometry/io/snapshot.hpp"
 #include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
+#include "geometry/version.hpp"
 
 namespace py = pybind11;
 using froth::Froth;
@@ -161,6 +162,8 @@ int command(const std::vector<std::string>& args) {
 
 PYBIND11_MODULE(_froth, m) {
   m.doc() = "froth: two-dimensional dry soap froths (the C++ engine)";
+  m.attr("__version__") = froth::version();
+  m.attr("version") = froth::version_text();
   static py::exception<froth::InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<froth::ResourceError> resource_error(m, "ResourceError", PyExc_OSError);
   static py::exception<froth::Error> froth_error(m, "FrothError", PyExc_RuntimeError);

@@ -151,6 +151,51 @@ TEST(RunCli, AStartFromASnapshotRestartsTheClockAndKeepsTheFilmsExemptions) {
   EXPECT_EQ(g.x, f.x);
 }
 
+TEST(RunCli, AResumeRefusesKeysThatChangeThePhysics) {
+  // --resume DIR --set model.D=1 changed the physics mid-run (t~ jumped, rows repeated a
+  // step, scene.ini claimed the new D for the whole run). A resume takes stop.*, output.* and
+  // integrator.threads; any other changed key is refused, nothing in DIR changes, and the
+  // message gives the command that branches a new run from the checkpoint.
+  ScratchDir dir("resume_physics");
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\nthreads = 1\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " --set stop.t_tilde=2 -o " + dir.file("out"), dir).status, 0);
+  const std::string scene = slurp(dir.file("out/scene.ini")), series = slurp(dir.file("out/timeseries.csv"));
+  for (const char* key : {"model.D=1", "integrator.dt=0.005", "integrator.method=heun", "shear.rate=0.01",
+                          "froth.bubbles=50", "model.curvature=equilibrated"}) {
+    const Result r = run("--resume " + dir.file("out") + " --set stop.t_tilde=3 --set " + key, dir);
+    EXPECT_EQ(r.status, 2) << key;
+    const std::string name = std::string(key).substr(0, std::string(key).find('='));
+    EXPECT_NE(r.err.find(name + " would change the run's physics"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--set froth.input=" + dir.file("out") + "/checkpoint.h5 --set " + key), std::string::npos)
+        << r.err;
+    EXPECT_EQ(slurp(dir.file("out/scene.ini")), scene) << key;
+    EXPECT_EQ(slurp(dir.file("out/timeseries.csv")), series) << key;
+  }
+  // The same value again is no change; stop.*, output.* and the thread count go through.
+  const Result ok = run("--resume " + dir.file("out") + " --set model.D=0.2 --set stop.t_tilde=3 --set "
+                        "output.validate_steps=10 --set integrator.threads=2", dir);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_NE(slurp(dir.file("out/scene.ini")).find("validate_steps = 10"), std::string::npos);
+}
+
+TEST(RunCli, EveryOutputSaysWhichFrothWroteIt) {
+  // froth --version; the same text in summary.json, in the run's snapshots and checkpoint,
+  // in a generated froth and in analysis.json.
+  ScratchDir dir("version");
+  const Result v = froth::test::froth_command("--version", dir);
+  ASSERT_EQ(v.status, 0);
+  const std::string text = v.out.substr(0, v.out.find('\n'));
+  EXPECT_EQ(text.rfind("froth 0.", 0), 0u) << text;
+  EXPECT_NE(text.find("(commit "), std::string::npos) << text;
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\nthreads = 1\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " --set stop.t_tilde=2 -o " + dir.file("out"), dir).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("out/summary.json"))).at("froth"), text);
+  for (const char* snap : {"out/final.h5", "out/checkpoint.h5", "out/initial.h5"})
+    EXPECT_EQ(froth::read_snapshot(dir.file(snap)).meta.at("froth_version"), text) << snap;
+  ASSERT_EQ(command("analyze", dir.file("out") + " --from 0.5 --to 2 -o " + dir.file("an"), dir).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("an/analysis.json"))).at("froth"), text);
+}
+
 TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {
   ScratchDir dir("run_resume");
   std::ofstream(dir.file("s.ini")) << kScene;

@@ -86,6 +86,25 @@ TEST(Scene, AnUnknownKeySuggestsTheKeyMeant) {
   EXPECT_EQ(error_of({"model.zzzzzz=1"}).find("did you mean"), std::string::npos) << error_of({"model.zzzzzz=1"});
 }
 
+TEST(Scene, ARelativeInputIsTakenFromWhereItWasWritten) {
+  // In the scene file: from the scene file's folder. With --set: from the current directory
+  // (it was taken from the scene file's folder too, so --set froth.input=runs/a/final.h5 typed
+  // in the project found nothing next to data/scenes/x.ini).
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "froth_scene_input";
+  fs::create_directories(dir / "scenes");
+  std::ofstream(dir / "scenes" / "x.ini") << "[froth]\ninput = start.h5\n";
+  const Scene in_file = froth::load_scene((dir / "scenes" / "x.ini").string(), {}, /*check_input=*/false);
+  EXPECT_EQ(in_file.input, (dir / "scenes" / "start.h5").lexically_normal().string());
+  const Scene by_set = froth::load_scene((dir / "scenes" / "x.ini").string(), {"froth.input=runs/a/final.h5"},
+                                         /*check_input=*/false);
+  EXPECT_EQ(by_set.input, (fs::current_path() / "runs/a/final.h5").lexically_normal().string());
+  const Scene spaced = froth::load_scene((dir / "scenes" / "x.ini").string(), {" froth.input = b.h5"},
+                                         /*check_input=*/false);
+  EXPECT_EQ(spaced.input, (fs::current_path() / "b.h5").lexically_normal().string());
+  fs::remove_all(dir);
+}
+
 TEST(Scene, ASnapshotGivenAsTheSceneSaysHowToStartFromIt) {
   const std::string path = ::testing::TempDir() + "/froth_scene_snapshot.h5";
   froth::write_snapshot(froth::test::random_froth(30, 1), path);

@@ -33,6 +33,11 @@ def test_generate_matches_the_command(small, tmp_path):
     assert g.num_bubbles == 200 and g.num_films == 600 and g.num_vertices == 400  # V - E + F = 0
 
 
+def test_version_is_the_programs():
+    out = subprocess.run([EXE, "--version"], capture_output=True, text=True, check=True).stdout.strip()
+    assert froth.version == out and out.startswith("froth " + froth.__version__ + " (commit ")
+
+
 def test_views_are_the_froths_own_arrays_and_read_only(small):
     x = small.x
     assert x.base is not None  # a view, not a copy
