@@ -66,6 +66,12 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
   std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy;
   std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
+  // p(n) of each sample with structure rows in the window: a side number absent from a
+  // sample is p(n) = 0 there (averaged over only the samples where n occurs, p(3) and p(10)
+  // came out biased up and p(n) summed to more than 1). The other values by side number
+  // (angle deviations, Lewis, Aboav, rates) are undefined where n is absent: they are means
+  // over the samples where it occurs, and their sample counts say over how many.
+  std::vector<std::map<int, double>> per_sample_p;
   std::map<int, std::vector<double>> byn_area, byn_m, byn_dadt, byn_dndt, byn_vn, byn_angle, byn_vn_rms,
       byn_angle_rms;
   for (const Sample& s : samples) {
@@ -102,7 +108,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
     const std::map<int, double> dn = class_means(s, from, to, &SampleClass::dtheta);
     const std::map<int, double> an = class_means(s, from, to, &SampleClass::area_ratio);
     const std::map<int, double> mn = class_means(s, from, to, &SampleClass::aboav_m);
-    for (const auto& [n, x] : pn) p[n].push_back(x);
+    per_sample_p.push_back(pn);
     for (const auto& [n, x] : an) byn_area[n].push_back(x);
     for (const auto& [n, x] : mn) byn_m[n].push_back(x);
     for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dadt)) byn_dadt[n].push_back(x);
@@ -195,6 +201,18 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
     v.n1_fluctuation = mean_error(n1_sd);
     v.t1_per_bubble_strain = mean_error(t1_rate);
     v.texture_anisotropy = mean_error(anisotropy);
+  }
+  {
+    std::set<int> sides;
+    for (const auto& pn : per_sample_p)
+      for (const auto& [n, x] : pn) sides.insert(n);
+    for (const auto& pn : per_sample_p) {
+      if (pn.empty()) continue;  // no structure rows in the window
+      for (int n : sides) {
+        const auto it = pn.find(n);
+        p[n].push_back(it == pn.end() ? 0.0 : it->second);
+      }
+    }
   }
   v.p = mean_errors(p);
   v.dtheta = mean_errors(dtheta);

@@ -98,6 +98,30 @@ TEST(Scaling, RecoversTheLawsItWasGiven) {
   EXPECT_NEAR(v.dtheta_scaled.at(4).value, -1.0, 1e-12);
 }
 
+TEST(Scaling, ASideNumberAbsentFromASampleIsPnZeroThere) {
+  // Sample a has no triangles (p(5, 6, 7) = 0.3, 0.4, 0.3), sample b has them (p(3, 5, 6, 7) =
+  // 0.1, 0.2, 0.4, 0.3), each at two structure rows in the window. p(3) is (0 + 0.1) / 2 with
+  // SE 0.05 and the p(n) sum to 1 (averaged over only the samples with triangles, p(3) was 0.1
+  // and the sum 1.05). The angle deviation of triangles is undefined in a: b's alone, from
+  // one sample.
+  Sample a, b;
+  for (double t : {20.0, 40.0}) {
+    for (auto [n, pn] : {std::pair{5, 0.3}, {6, 0.4}, {7, 0.3}}) a.classes.push_back({t, n, pn, 1, 6, -0.01 * (6 - n)});
+    for (auto [n, pn] : {std::pair{3, 0.1}, {5, 0.2}, {6, 0.4}, {7, 0.3}})
+      b.classes.push_back({t, n, pn, 1, 6, -0.01 * (6 - n)});
+  }
+  const ScalingValues v = scaling_values({a, b}, 10.0, 100.0);
+  EXPECT_NEAR(v.p.at(3).value, 0.05, 1e-15);
+  EXPECT_NEAR(v.p.at(3).error, 0.05, 1e-15);
+  EXPECT_EQ(v.p.at(3).samples, 2);
+  EXPECT_NEAR(v.p.at(5).value, 0.25, 1e-15);
+  double sum = 0.0;
+  for (const auto& [n, e] : v.p) sum += e.value;
+  EXPECT_NEAR(sum, 1.0, 1e-15);
+  EXPECT_EQ(v.dtheta.at(3).samples, 1);
+  EXPECT_NEAR(v.dtheta.at(3).value, -0.03, 1e-15);
+}
+
 TEST(Scaling, ProportionsAndRatiosFromAConstructedEventLog) {
   // Sample 1, in the window: T2s with sides at ell^2 3, 3, 4, 5; T1s: two macroscopic, one
   // not, one macroscopic contact T1; outside the window: a T2 of 3 and a macroscopic T1.
