@@ -36,6 +36,7 @@ if(FROTH_ASSERTS OR FROTH_SANITIZE OR FROTH_FUZZ OR CMAKE_BUILD_TYPE STREQUAL "D
 endif()
 
 option(FROTH_PYTHON "Build the Python module (import froth; pybind11-dev, python3-dev)" ON)
+option(FROTH_PARAVIEW_TESTS "Test the ParaView export in Debian's ParaView (python3-paraview, xvfb)" ON)
 if(FROTH_PYTHON)
   # The static libraries go into the module too: position-independent code, without
   # interposition of froth's own functions (calls stay direct, as in the program).

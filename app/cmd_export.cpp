@@ -1,14 +1,90 @@
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "app/cli.hpp"
+#include "app/scene.hpp"
 #include "geometry/errors.hpp"
+#include "geometry/io/atomic_file.hpp"
 #include "geometry/io/export.hpp"
 #include "geometry/io/snapshot.hpp"
 #include "geometry/validate.hpp"
 
 namespace froth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+
+// A run directory as a ParaView time series in OUT: per snapshot (initial.h5, snapshots/,
+// final.h5, in time order) one vtp of its bubbles and one of its films, and OUT/run.pvd
+// listing them with their times (t~) as two parts.
+int export_pvd(const fs::path& run, const fs::path& out, const ExportOptions& eo, bool force) {
+  std::vector<fs::path> files;
+  if (fs::exists(run / "initial.h5")) files.push_back(run / "initial.h5");
+  if (fs::is_directory(run / "snapshots")) {
+    std::vector<fs::path> snaps;
+    for (const auto& e : fs::directory_iterator(run / "snapshots"))
+      if (e.path().extension() == ".h5") snaps.push_back(e.path());
+    std::sort(snaps.begin(), snaps.end());
+    files.insert(files.end(), snaps.begin(), snaps.end());
+  }
+  if (fs::exists(run / "final.h5")) files.push_back(run / "final.h5");
+  if (files.empty())
+    throw InputError(run.string() + ": no snapshots (initial.h5, snapshots/*.h5, final.h5): --format pvd takes a run directory");
+  if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !force)
+    throw InputError(out.string() + " exists; use --force to replace it, or -o another directory");
+  // Every snapshot read and validated before anything is written.
+  struct Frame {
+    fs::path file;
+    Froth froth;
+    double time;
+  };
+  std::vector<Frame> frames;
+  // Times in t~ = t D sigma with the run's scene.ini, else in model time t.
+  const bool scaled = fs::exists(run / "scene.ini");
+  const double clock = scaled ? [&] {
+    const Scene sc = load_scene((run / "scene.ini").string(), {}, /*check_input=*/false);
+    return sc.model.D * sc.model.sigma;
+  }() : 1.0;
+  for (const fs::path& p : files) {
+    Froth f = read_snapshot(p.string());
+    const ValidationReport r = validate(f);
+    if (!r.valid()) throw InputError(p.string() + " is not a valid froth: " + r.problems.front().message);
+    const double t = f.time * clock;
+    frames.push_back({p, std::move(f), t});
+  }
+  std::stable_sort(frames.begin(), frames.end(), [](const Frame& a, const Frame& b) { return a.time < b.time; });
+  // The final froth is often the last snapshot again: one frame per time.
+  frames.erase(std::unique(frames.begin(), frames.end(), [](const Frame& a, const Frame& b) { return a.time == b.time; }),
+               frames.end());
+  if (force && fs::exists(out)) fs::remove_all(out);
+  fs::create_directories(out);
+  std::ostringstream pvd;
+  pvd.precision(17);
+  pvd << "<?xml version=\"1.0\"?>\n<!-- " << run.string() << ": one frame per snapshot, time "
+      << (scaled ? "t~ = t D sigma" : "t (model time)") << "; part 0 the bubbles, part 1 the films -->\n"
+      << "<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (size_t k = 0; k < frames.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%05zu", k);
+    const std::string bubbles = std::string(name) + "_bubbles.vtp", films = std::string(name) + "_films.vtp";
+    export_vtp_bubbles(frames[k].froth, (out / bubbles).string(), frames[k].time, eo);
+    export_vtp_films(frames[k].froth, (out / films).string(), frames[k].time, eo);
+    pvd << "<DataSet timestep=\"" << frames[k].time << "\" part=\"0\" file=\"" << bubbles << "\"/>\n"
+        << "<DataSet timestep=\"" << frames[k].time << "\" part=\"1\" file=\"" << films << "\"/>\n";
+  }
+  pvd << "</Collection>\n</VTKFile>\n";
+  write_text_atomically((out / "run.pvd").string(), pvd.str());
+  std::cout << "wrote " << (out / "run.pvd").string() << ": " << frames.size() << " frames ("
+            << (scaled ? "t~ " : "t ") << frames.front().time << " to " << frames.back().time << ")\n";
+  return kOk;
+}
+
+}  // namespace
 
 int cmd_export(const std::vector<std::string>& args) {
   std::string file, format, out;
@@ -17,7 +93,8 @@ int cmd_export(const std::vector<std::string>& args) {
   o.add_options()
       ("file", po::value<std::string>(&file)->required(), "froth snapshot (HDF5)")
       ("format,f", po::value<std::string>(&format)->required(),
-       "svg (picture), vtp (ParaView), arr (CGAL Arrangement_2 text), fe (Surface Evolver)")
+       "svg (picture), vtp (ParaView), arr (CGAL Arrangement_2 text), fe (Surface Evolver); "
+       "pvd (a run directory as a ParaView time series)")
       ("output,o", po::value<std::string>(&out), "output file (default: FILE with its extension replaced by the format's)")
       ("tolerance", po::value<double>(&eo.tolerance)->default_value(0.0),
        "chordal tolerance for arcs subdivided into segments (vtp, arr, fe); 0 means "
@@ -28,13 +105,21 @@ int cmd_export(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse(args, o, {{"file", 1}}, vm,
              "usage: froth export FILE --format svg|vtp|arr|fe [-o OUT]\n"
-             "Writes the froth for inspection in a browser, ParaView, CGAL or Surface Evolver."))
+             "       froth export RUNDIR --format pvd [-o OUTDIR]\n"
+             "Writes the froth for inspection in a browser, ParaView, CGAL or Surface Evolver;\n"
+             "pvd: every snapshot of a run, one frame each (bubbles and films), and OUTDIR/run.pvd\n"
+             "(default RUNDIR/paraview) that ParaView opens as one time series in t~."))
     return kOk;
-  if (format != "svg" && format != "vtp" && format != "arr" && format != "fe")
-    throw InputError("unknown --format '" + format + "' (choose svg, vtp, arr or fe)");
+  if (format != "svg" && format != "vtp" && format != "arr" && format != "fe" && format != "pvd")
+    throw InputError("unknown --format '" + format + "' (choose svg, vtp, arr, fe, or pvd for a run directory)");
   if (!(eo.tolerance >= 0.0) || !std::isfinite(eo.tolerance))
     throw InputError("--tolerance must be a finite number >= 0 (0: the default)");
   if (eo.svg_width < 16) throw InputError("--width must be at least 16 pixels");
+  if (format == "pvd" || std::filesystem::is_directory(file)) {
+    if (format != "pvd") throw InputError(file + " is a directory: --format pvd exports a run directory");
+    if (!(eo.tolerance >= 0.0)) throw InputError("--tolerance must be a finite number >= 0");
+    return export_pvd(file, out.empty() ? fs::path(file) / "paraview" : fs::path(out), eo, vm.count("force") > 0);
+  }
   if (out.empty()) out = std::filesystem::path(file).replace_extension(format).string();
   refuse_overwrite(out, vm.count("force") > 0);
   const Froth f = read_snapshot(file);

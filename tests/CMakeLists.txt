@@ -40,3 +40,17 @@ if(FROTH_PYTHON)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FROTH_EXE=$<TARGET_FILE:froth>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 900)
 endif()
+
+# A run's snapshots as a ParaView time series, loaded in Debian's ParaView offscreen
+# (tests/paraview; python3-paraview and xvfb, which scripts/setup/setup.sh installs).
+if(FROTH_PARAVIEW_TESTS)
+  find_program(PVPYTHON pvpython)
+  find_program(XVFB_RUN xvfb-run)
+  if(NOT PVPYTHON OR NOT XVFB_RUN)
+    message(FATAL_ERROR "pvpython or xvfb-run not found: install python3-paraview, xvfb and xauth "
+      "(scripts/setup/setup.sh does), or configure with -DFROTH_PARAVIEW_TESTS=OFF")
+  endif()
+  add_test(NAME ParaView.series
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/paraview/test_series.sh $<TARGET_FILE:froth> ${CMAKE_CURRENT_BINARY_DIR}/paraview_series)
+  set_tests_properties(ParaView.series PROPERTIES TIMEOUT 300)
+endif()

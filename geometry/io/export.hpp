@@ -29,6 +29,14 @@ struct ValidationReport;
 void export_svg(const Froth& f, const std::string& path, const ExportOptions& opt = {},
                 const ValidationReport* problems = nullptr);
 void export_vtp(const Froth& f, const std::string& path, const ExportOptions& opt = {});
+// One frame of a ParaView time series (export_pvd in app/): the bubbles alone, as polygons
+// each shifted by a period so that its centroid lies in the box (cell data sides, area,
+// pressure, bubble_id, crosses_edge: 1 for a polygon that reaches out of the box), or the
+// films alone, as polylines from their tails in the box (film, curvature, length, and the
+// stable ids of the bubbles on their left and right). Both carry `time` as field data
+// TimeValue.
+void export_vtp_bubbles(const Froth& f, const std::string& path, double time, const ExportOptions& opt = {});
+void export_vtp_films(const Froth& f, const std::string& path, double time, const ExportOptions& opt = {});
 void export_fe(const Froth& f, const std::string& path, const ExportOptions& opt = {});
 void export_arr(const Froth& f, const std::string& path, const ExportOptions& opt = {});
 

@@ -7,6 +7,7 @@
 // Written as a stream, point by point: a froth of 1e6 bubbles gives about 6 GB of text, and
 // holding it (or its points) in memory took 14.6 GB. Each cell's points are consecutive, so
 // the connectivity is 0, 1, 2, ... and only the offsets need counting, in a first walk.
+#include <cmath>
 #include <ostream>
 #include <vector>
 
@@ -47,7 +48,124 @@ void walk_cells(const Froth& f, double tol, Point point, EndCell end_cell) {
   }
 }
 
+// The header of a PolyData file with `lines` polylines and `polys` polygons over `points`
+// points, with field data TimeValue when time is finite.
+void polydata_head(std::ostream& o, int64_t points, int64_t lines, int64_t polys, double time) {
+  o << "<?xml version=\"1.0\"?>\n"
+    << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+       "header_type=\"UInt64\">\n<PolyData>\n";
+  if (std::isfinite(time))
+    o << "<FieldData>\n<DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+         "format=\"ascii\">\n"
+      << time << "\n</DataArray>\n</FieldData>\n";
+  o << "<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << lines
+    << "\" NumberOfStrips=\"0\" NumberOfPolys=\"" << polys << "\">\n";
+}
+
+// Values 16 (integers) or 8 (reals) to a line.
+template <class Value>
+void data_array(std::ostream& o, const char* type, const char* name, int64_t n, Value value) {
+  const int per_line = type[0] == 'F' ? 8 : 16;
+  o << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" format=\"ascii\">\n";
+  for (int64_t i = 0; i < n; ++i) o << value(i) << ((i % per_line == per_line - 1) ? '\n' : ' ');
+  o << "\n</DataArray>\n";
+}
+
 }  // namespace
+
+void export_vtp_bubbles(const Froth& f, const std::string& path, double time, const ExportOptions& opt) {
+  const double tol = chordal_tolerance(f, opt);
+  const int32_t F = f.num_bubbles();
+  // Each polygon from its first vertex, unwrapped, then shifted by the period that brings
+  // its centroid into the box.
+  std::vector<Vec2> shift(F);
+  std::vector<double> area(F);
+  std::vector<int32_t> crosses(F, 0);
+  for (int32_t b = 0; b < F; ++b) {
+    area[b] = bubble_area(f, b);
+    const Vec2 first = f.pos(f.he_origin[f.bubble_he[b]]);
+    const Vec2 c = bubble_centroid(f, b);
+    // The centroid as seen from the first vertex (the polygon's own frame), then wrapped.
+    const Vec2 local = first + f.box.min_image(c - first);
+    shift[b] = f.box.wrap(local) - local;
+  }
+  auto walk = [&](auto point, auto end_cell) {
+    for (int32_t b = 0; b < F; ++b) {
+      Vec2 p = f.pos(f.he_origin[f.bubble_he[b]]);
+      int32_t h = f.bubble_he[b];
+      do {
+        const ArcGeometry g = f.arc(h);
+        const int m = arc_pieces(g, tol);
+        for (int k = 1; k <= m; ++k) point(b, (k == m ? p + f.chord(h) : p + arc_point(g, g.s * k / m)) + shift[b]);
+        p = p + f.chord(h);
+        h = f.he_next[h];
+      } while (h != f.bubble_he[b]);
+      end_cell();
+    }
+  };
+  std::vector<int64_t> offsets;
+  offsets.reserve(static_cast<size_t>(F));
+  int64_t points = 0;
+  const double Lx = f.box.Lx, Ly = f.box.Ly;
+  walk(
+      [&](int32_t b, Vec2 q) {
+        ++points;
+        // Outside the box [0, Lx) x [0, Ly) that wrap() maps into.
+        if (q.y < 0.0 || q.y > Ly || q.x < 0.0 || q.x > Lx) crosses[b] = 1;
+      },
+      [&] { offsets.push_back(points); });
+  write_stream_atomically(path, [&](std::ostream& o) {
+    o.precision(17);
+    polydata_head(o, points, 0, F, time);
+    o << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    walk([&](int32_t, Vec2 p) { o << p.x << ' ' << p.y << " 0\n"; }, [] {});
+    o << "</DataArray>\n</Points>\n<Polys>\n";
+    data_array(o, "Int64", "connectivity", points, [](int64_t i) { return i; });
+    data_array(o, "Int64", "offsets", F, [&](int64_t i) { return offsets[i]; });
+    o << "</Polys>\n<CellData Scalars=\"sides\">\n";
+    data_array(o, "Int32", "sides", F, [&](int64_t i) { return f.sides(static_cast<int32_t>(i)); });
+    data_array(o, "Float64", "area", F, [&](int64_t i) { return area[i]; });
+    data_array(o, "Float64", "pressure", F, [&](int64_t i) { return f.gas[i] / area[i]; });
+    data_array(o, "Int64", "bubble_id", F, [&](int64_t i) { return f.bubble_id[i]; });
+    data_array(o, "Int32", "crosses_edge", F, [&](int64_t i) { return crosses[i]; });
+    o << "</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  });
+}
+
+void export_vtp_films(const Froth& f, const std::string& path, double time, const ExportOptions& opt) {
+  const double tol = chordal_tolerance(f, opt);
+  const int32_t E = f.num_films();
+  auto walk = [&](auto point, auto end_cell) {
+    for (int32_t e = 0; e < E; ++e) {
+      const Vec2 a = f.pos(f.he_origin[2 * e]);
+      const ArcGeometry g = f.arc(2 * e);
+      const int m = arc_pieces(g, tol);
+      point(a);
+      for (int k = 1; k <= m; ++k) point(k == m ? a + f.chord(2 * e) : a + arc_point(g, g.s * k / m));
+      end_cell();
+    }
+  };
+  std::vector<int64_t> offsets;
+  offsets.reserve(static_cast<size_t>(E));
+  int64_t points = 0;
+  walk([&](Vec2) { ++points; }, [&] { offsets.push_back(points); });
+  write_stream_atomically(path, [&](std::ostream& o) {
+    o.precision(17);
+    polydata_head(o, points, E, 0, time);
+    o << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    walk([&](Vec2 p) { o << p.x << ' ' << p.y << " 0\n"; }, [] {});
+    o << "</DataArray>\n</Points>\n<Lines>\n";
+    data_array(o, "Int64", "connectivity", points, [](int64_t i) { return i; });
+    data_array(o, "Int64", "offsets", E, [&](int64_t i) { return offsets[i]; });
+    o << "</Lines>\n<CellData Scalars=\"curvature\">\n";
+    data_array(o, "Int32", "film", E, [](int64_t i) { return i; });
+    data_array(o, "Float64", "curvature", E, [&](int64_t i) { return f.kappa[i]; });
+    data_array(o, "Float64", "length", E, [&](int64_t i) { return f.arc(2 * static_cast<int32_t>(i)).s; });
+    data_array(o, "Int64", "left_bubble_id", E, [&](int64_t i) { return f.bubble_id[f.he_bubble[2 * i]]; });
+    data_array(o, "Int64", "right_bubble_id", E, [&](int64_t i) { return f.bubble_id[f.he_bubble[2 * i + 1]]; });
+    o << "</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  });
+}
 
 void export_vtp(const Froth& f, const std::string& path, const ExportOptions& opt) {
   const double tol = chordal_tolerance(f, opt);
