@@ -20,8 +20,8 @@ namespace {
 std::atomic<int> g_stop{0};
 extern "C" void on_stop(int sig) { g_stop.store(sig); }
 
-// Runs program ARGV (argv[0] is the program) and waits for it: its exit status, -1 if it could
-// not start or did not exit.
+}  // namespace
+
 int run_program(const std::vector<std::string>& argv) {
   std::vector<std::string> words = argv;
   std::vector<char*> ptrs;
@@ -35,8 +35,6 @@ int run_program(const std::vector<std::string>& argv) {
     if (errno != EINTR) return -1;
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
-
-}  // namespace
 
 bool parse(const std::vector<std::string>& args, const po::options_description& opts, const Positional& positional,
            po::variables_map& vm, const std::string& usage) {

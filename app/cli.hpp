@@ -35,6 +35,10 @@ void refuse_overwrite(const std::string& path, bool force);
 // becomes a message on stderr (dispatch.cpp).
 int dispatch(const std::vector<std::string>& argv);
 
+// Runs program ARGV (argv[0] is the program, a full path) and waits for it: its exit status,
+// -1 if it could not start or did not exit.
+int run_program(const std::vector<std::string>& argv);
+
 // A script of froth's scripts folder: $FROTH_SCRIPTS/name, else the first scripts/name found
 // going up from the program's folder (the source tree of a build); empty if none.
 std::filesystem::path script_path(const std::string& name);
@@ -71,5 +75,6 @@ int cmd_ensemble(const std::vector<std::string>& args);
 int cmd_analyze(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_shear(const std::vector<std::string>& args);
+int cmd_movie(const std::vector<std::string>& args);
 
 }  // namespace froth::cli

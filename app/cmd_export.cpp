@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/cli.hpp"
+#include "app/run_dir.hpp"
 #include "app/scene.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
@@ -23,16 +24,7 @@ namespace fs = std::filesystem;
 // final.h5, in time order) one vtp of its bubbles and one of its films, and OUT/run.pvd
 // listing them with their times (t~) as two parts.
 int export_pvd(const fs::path& run, const fs::path& out, const ExportOptions& eo, bool force) {
-  std::vector<fs::path> files;
-  if (fs::exists(run / "initial.h5")) files.push_back(run / "initial.h5");
-  if (fs::is_directory(run / "snapshots")) {
-    std::vector<fs::path> snaps;
-    for (const auto& e : fs::directory_iterator(run / "snapshots"))
-      if (e.path().extension() == ".h5") snaps.push_back(e.path());
-    std::sort(snaps.begin(), snaps.end());
-    files.insert(files.end(), snaps.begin(), snaps.end());
-  }
-  if (fs::exists(run / "final.h5")) files.push_back(run / "final.h5");
+  const std::vector<fs::path> files = run_snapshot_files(run);
   if (files.empty())
     throw InputError(run.string() + ": no snapshots (initial.h5, snapshots/*.h5, final.h5): --format pvd takes a run directory");
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !force)

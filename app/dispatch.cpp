@@ -29,6 +29,7 @@ const char* const kUsage =
     "  analyze    scaling values with errors and binned time series of runs or ensembles\n"
     "  bench      precision: error against CPU time of every method and model level\n"
     "  shear      quasi-static shear of a froth: strain increments, each relaxed, stress and T1s\n"
+    "  movie      a video (mp4 or gif) of a run from its snapshots, t~ and N in every frame\n"
     "\n"
     "exit status: 0 success (valid froth), 1 invalid froth or failed run, 2 unusable input\n"
     "(nothing was changed), 3 interrupted, or the machine failed (full disk, file size limit,\n"
@@ -58,6 +59,7 @@ int dispatch(const std::vector<std::string>& argv) {
     if (cmd == "analyze") return cmd_analyze(args);
     if (cmd == "bench") return cmd_bench(args);
     if (cmd == "shear") return cmd_shear(args);
+    if (cmd == "movie") return cmd_movie(args);
     std::cerr << "froth: unknown command '" << cmd << "'\n\n" << kUsage << '\n';
     return kBadInput;
   } catch (const InputError& e) {

@@ -2,6 +2,8 @@
 
 #include "geometry/version.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -268,6 +270,20 @@ std::optional<RunSummary> read_summary(const fs::path& dir) {
 std::string run_status(const fs::path& dir) {
   const std::optional<RunSummary> s = read_summary(dir);
   return s ? s->status : "";
+}
+
+std::vector<fs::path> run_snapshot_files(const fs::path& run) {
+  std::vector<fs::path> files;
+  if (fs::exists(run / run_file::kInitial)) files.push_back(run / run_file::kInitial);
+  if (fs::is_directory(run / run_file::kSnapshots)) {
+    std::vector<fs::path> snaps;
+    for (const auto& e : fs::directory_iterator(run / run_file::kSnapshots))
+      if (e.path().extension() == ".h5") snaps.push_back(e.path());
+    std::sort(snaps.begin(), snaps.end());
+    files.insert(files.end(), snaps.begin(), snaps.end());
+  }
+  if (fs::exists(run / run_file::kFinal)) files.push_back(run / run_file::kFinal);
+  return files;
 }
 
 }  // namespace froth::cli

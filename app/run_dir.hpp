@@ -40,6 +40,10 @@ inline constexpr const char* kAll[] = {kScene,      kInitial, kSeries,   kEvents
 // The snapshot at output.snapshot_t_tilde[index]: snapshots/s0000.h5, ...
 std::string snapshot_name(int64_t index);
 
+// The froths a run directory holds over time: initial.h5, snapshots/*.h5 (by name) and
+// final.h5, those that exist, in that order (froth export --format pvd, froth movie).
+std::vector<std::filesystem::path> run_snapshot_files(const std::filesystem::path& run);
+
 // An ensemble directory: its record, the scene of every sample (run_file::kScene) and one run
 // directory per sample, sample_NNN, with the sample's output in sample_NNN.log.
 inline constexpr const char* kEnsembleRecord = "ensemble.json";

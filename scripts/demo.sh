@@ -3,7 +3,8 @@
 # that coarsens through T1s and T2s (data/scenes/demo_ensemble.ini: 6 samples of 300 random
 # bubbles down to 30 with the reference model, 2 at a time, about 2 minutes here) into
 # runs/demo/, analyse it (scaling values with errors, figures in runs/demo/analysis/), and
-# validate and draw the final froth of its first sample.
+# validate and draw the final froth of its first sample, and make a video of that sample's
+# coarsening (runs/demo/coarsening.mp4, froth movie).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup/setup.sh
@@ -23,6 +24,7 @@ fi
 "$froth" analyze runs/demo -o runs/demo/analysis --force
 "$froth" validate runs/demo/sample_000/final.h5
 "$froth" export runs/demo/sample_000/final.h5 --format svg -o runs/demo/final.svg --force
+"$froth" movie runs/demo/sample_000 -o runs/demo/coarsening.mp4 --force
 if command -v rsvg-convert >/dev/null; then
   rsvg-convert runs/demo/final.svg -o runs/demo/final.png
   echo "picture of a coarsened froth: runs/demo/final.png"

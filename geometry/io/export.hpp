@@ -15,6 +15,7 @@ namespace froth {
 struct ExportOptions {
   double tolerance = 0.0;  // chordal tolerance for subdividing arcs; 0 = 1e-4 sqrt(<A>)
   int svg_width = 900;     // pixels across the box
+  std::string svg_caption;  // svg: a bold line above the legend (froth movie: "t~ = ...")
 };
 
 // Resolves tolerance = 0 to its default for this froth.

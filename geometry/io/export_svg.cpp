@@ -238,9 +238,14 @@ void export_svg(const Froth& f, const std::string& path, const ExportOptions& op
     // Legend: side number, colour, share of bubbles.
     const FrothStats s = froth_stats(f);
     const double lx = W + 2 * margin + 10;
-    out << "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"13\">\n"
-        << "<text x=\"" << lx << "\" y=\"" << margin + 12 << "\" font-weight=\"bold\">sides n</text>\n";
+    out << "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"13\">\n";
     double ly = margin + 24;
+    if (!opt.svg_caption.empty()) {
+      out << "<text x=\"" << lx << "\" y=\"" << margin + 12 << "\" font-size=\"16\" font-weight=\"bold\">"
+          << escape_xml(opt.svg_caption) << "</text>\n";
+      ly += 30;
+    }
+    out << "<text x=\"" << lx << "\" y=\"" << ly - 12 << "\" font-weight=\"bold\">sides n</text>\n";
     for (const auto& [n, c] : count) {
       out << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"16\" height=\"16\" fill=\""
           << side_colour(n) << "\" stroke=\"#202020\" stroke-width=\"0.5\"/>"

@@ -196,6 +196,47 @@ TEST(RunCli, EveryOutputSaysWhichFrothWroteIt) {
   EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("an/analysis.json"))).at("froth"), text);
 }
 
+TEST(MovieCli, AVideoOfARunHasOneFramePerSnapshot) {
+  // A coarsening run with five snapshots: froth movie makes an mp4 (H.264) and a gif of seven
+  // frames (initial, five snapshots, final), of even size, that ffprobe reads; bad outputs are
+  // refused with exit 2 and nothing written.
+  ScratchDir dir("movie");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nmean-area = 10\nseed = 2\n"
+                                      "[integrator]\nthreads = 1\nmethod = multirate\ndt = 0.2\n"
+                                      "[stop]\nt_tilde = 20\nbubbles = 0\n"
+                                      "[output]\nsnapshot_t_tilde = 2, 4, 8, 12, 16\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("run"), dir).status, 0);
+  for (const char* name : {"m.mp4", "m.gif"}) {
+    const Result r = command("movie", dir.file("run") + " -o " + dir.file(name), dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("7 frames, t~ 0 to 20"), std::string::npos) << r.out;
+    const std::string probe = dir.file(std::string(name) + ".txt");
+    ASSERT_EQ(std::system(("/usr/bin/ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                           "stream=nb_read_frames,width,height,codec_name -of csv=p=0 " + dir.file(name) + " > " + probe)
+                              .c_str()),
+              0);
+    const std::string info = slurp(probe);
+    EXPECT_NE(info.find(std::string(name) == "m.mp4" ? "h264" : "gif"), std::string::npos) << info;
+    EXPECT_NE(info.find(",7"), std::string::npos) << info;  // nb_read_frames
+    int w = 0, h = 0;
+    ASSERT_EQ(std::sscanf(info.substr(info.find(',') + 1).c_str(), "%d,%d", &w, &h), 2) << info;
+    EXPECT_GT(w, 900);
+    EXPECT_EQ(w % 2, 0);
+    EXPECT_EQ(h % 2, 0);
+    EXPECT_FALSE(fs::exists(dir.file(std::string(name) + ".frames")));  // the frames are cleaned up
+  }
+  const std::string before = slurp(dir.file("m.mp4"));
+  for (const std::string& bad : {dir.file("run") + " -o " + dir.file("m.mp4"),  // exists
+                                 dir.file("run") + " -o " + dir.file("m.avi"),
+                                 dir.file("run") + " -o " + dir.file("n.mp4") + " --fps 0",
+                                 dir.file("nothing") + " -o " + dir.file("n.mp4")}) {
+    const Result r = command("movie", bad, dir);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("n.mp4")));
+  }
+  EXPECT_EQ(slurp(dir.file("m.mp4")), before);
+}
+
 TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {
   ScratchDir dir("run_resume");
   std::ofstream(dir.file("s.ini")) << kScene;
