@@ -24,35 +24,10 @@ namespace fs = std::filesystem;
 // final.h5, in time order) one vtp of its bubbles and one of its films, and OUT/run.pvd
 // listing them with their times (t~) as two parts.
 int export_pvd(const fs::path& run, const fs::path& out, const ExportOptions& eo, bool force) {
-  const std::vector<fs::path> files = run_snapshot_files(run);
-  if (files.empty())
-    throw InputError(run.string() + ": no snapshots (initial.h5, snapshots/*.h5, final.h5): --format pvd takes a run directory");
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !force)
     throw InputError(out.string() + " exists; use --force to replace it, or -o another directory");
-  // Every snapshot read and validated before anything is written.
-  struct Frame {
-    fs::path file;
-    Froth froth;
-    double time;
-  };
-  std::vector<Frame> frames;
-  // Times in t~ = t D sigma with the run's scene.ini, else in model time t.
-  const bool scaled = fs::exists(run / "scene.ini");
-  const double clock = scaled ? [&] {
-    const Scene sc = load_scene((run / "scene.ini").string(), {}, /*check_input=*/false);
-    return sc.model.D * sc.model.sigma;
-  }() : 1.0;
-  for (const fs::path& p : files) {
-    Froth f = read_snapshot(p.string());
-    const ValidationReport r = validate(f);
-    if (!r.valid()) throw InputError(p.string() + " is not a valid froth: " + r.problems.front().message);
-    const double t = f.time * clock;
-    frames.push_back({p, std::move(f), t});
-  }
-  std::stable_sort(frames.begin(), frames.end(), [](const Frame& a, const Frame& b) { return a.time < b.time; });
-  // The final froth is often the last snapshot again: one frame per time.
-  frames.erase(std::unique(frames.begin(), frames.end(), [](const Frame& a, const Frame& b) { return a.time == b.time; }),
-               frames.end());
+  bool scaled = false;
+  const std::vector<RunFrame> frames = run_frames(run, scaled);  // all read and valid before any write
   if (force && fs::exists(out)) fs::remove_all(out);
   fs::create_directories(out);
   std::ostringstream pvd;
@@ -64,8 +39,9 @@ int export_pvd(const fs::path& run, const fs::path& out, const ExportOptions& eo
     char name[32];
     std::snprintf(name, sizeof name, "f%05zu", k);
     const std::string bubbles = std::string(name) + "_bubbles.vtp", films = std::string(name) + "_films.vtp";
-    export_vtp_bubbles(frames[k].froth, (out / bubbles).string(), frames[k].time, eo);
-    export_vtp_films(frames[k].froth, (out / films).string(), frames[k].time, eo);
+    const Froth f = read_snapshot(frames[k].file.string());
+    export_vtp_bubbles(f, (out / bubbles).string(), frames[k].time, eo);
+    export_vtp_films(f, (out / films).string(), frames[k].time, eo);
     pvd << "<DataSet timestep=\"" << frames[k].time << "\" part=\"0\" file=\"" << bubbles << "\"/>\n"
         << "<DataSet timestep=\"" << frames[k].time << "\" part=\"1\" file=\"" << films << "\"/>\n";
   }

@@ -54,29 +54,12 @@ int cmd_movie(const std::vector<std::string>& args) {
   if (width < 64 || width > 8000) throw InputError("--width must be 64 to 8000 pixels");
   if (!fs::is_directory(run)) throw InputError(run + ": not a run directory");
   refuse_overwrite(out, vm.count("force") > 0);
-  const std::vector<fs::path> files = run_snapshot_files(run);
-  if (files.empty()) throw InputError(run + ": no snapshots (initial.h5, snapshots/*.h5, final.h5)");
+  bool scaled = false;
+  const std::vector<RunFrame> frames = run_frames(run, scaled);  // all read and valid first
   const fs::path rsvg = find_program("rsvg-convert"), ffmpeg = find_program("ffmpeg");
   if (rsvg.empty() || ffmpeg.empty())
     throw InputError(std::string("froth movie needs ") + (rsvg.empty() ? "rsvg-convert (librsvg2-bin)" : "ffmpeg") +
                      ": install it (scripts/setup/setup.sh does)");
-  const bool scaled = fs::exists(fs::path(run) / run_file::kScene);
-  double clock = 1.0;
-  if (scaled) {
-    const Scene sc = load_scene((fs::path(run) / run_file::kScene).string(), {}, /*check_input=*/false);
-    clock = sc.model.D * sc.model.sigma;
-  }
-  // Every snapshot read and validated first; in time order, one frame per time.
-  std::vector<std::pair<double, fs::path>> frames;
-  for (const fs::path& p : files) {
-    const Froth f = read_snapshot(p.string());
-    const ValidationReport r = validate(f);
-    if (!r.valid()) throw InputError(p.string() + " is not a valid froth: " + r.problems.front().message);
-    frames.emplace_back(f.time * clock, p);
-  }
-  std::stable_sort(frames.begin(), frames.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  frames.erase(std::unique(frames.begin(), frames.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
-               frames.end());
   const fs::path tmp = fs::path(out).parent_path() / (fs::path(out).filename().string() + ".frames");
   fs::remove_all(tmp);
   fs::create_directories(tmp);
@@ -88,12 +71,12 @@ int cmd_movie(const std::vector<std::string>& args) {
     }
   } cleanup{tmp};
   for (size_t k = 0; k < frames.size(); ++k) {
-    const Froth f = read_snapshot(frames[k].second.string());
+    const Froth f = read_snapshot(frames[k].file.string());
     ExportOptions eo;
     eo.svg_width = width;
     std::ostringstream caption;
     caption.precision(4);
-    caption << (scaled ? "t~ = " : "t = ") << frames[k].first;
+    caption << (scaled ? "t~ = " : "t = ") << frames[k].time;
     eo.svg_caption = caption.str();
     char name[32];
     std::snprintf(name, sizeof name, "frame%05zu", k);
@@ -118,8 +101,8 @@ int cmd_movie(const std::vector<std::string>& args) {
     throw Error("froth movie: ffmpeg failed making " + out);
   }
   fs::rename(part, out);
-  std::cout << "wrote " << out << ": " << frames.size() << " frames, " << (scaled ? "t~ " : "t ") << frames.front().first
-            << " to " << frames.back().first << ", " << fps << " per second\n";
+  std::cout << "wrote " << out << ": " << frames.size() << " frames, " << (scaled ? "t~ " : "t ") << frames.front().time
+            << " to " << frames.back().time << ", " << fps << " per second\n";
   return kOk;
 }
 

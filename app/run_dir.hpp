@@ -44,6 +44,16 @@ std::string snapshot_name(int64_t index);
 // final.h5, those that exist, in that order (froth export --format pvd, froth movie).
 std::vector<std::filesystem::path> run_snapshot_files(const std::filesystem::path& run);
 
+// Those froths as frames of a time series: each read and validated (InputError naming a
+// missing, damaged or invalid one, or a run without snapshots), in time order, one per time
+// (the final froth is often the last snapshot again). Times in t~ = t D sigma with the run's
+// scene.ini (scaled), else in model time t.
+struct RunFrame {
+  double time = 0.0;
+  std::filesystem::path file;
+};
+std::vector<RunFrame> run_frames(const std::filesystem::path& run, bool& scaled);
+
 // An ensemble directory: its record, the scene of every sample (run_file::kScene) and one run
 // directory per sample, sample_NNN, with the sample's output in sample_NNN.log.
 inline constexpr const char* kEnsembleRecord = "ensemble.json";
