@@ -45,9 +45,9 @@ endif()
 # (tests/paraview; python3-paraview and xvfb, which scripts/setup/setup.sh installs).
 if(FROTH_PARAVIEW_TESTS)
   find_program(PVPYTHON pvpython)
-  find_program(XVFB_RUN xvfb-run)
-  if(NOT PVPYTHON OR NOT XVFB_RUN)
-    message(FATAL_ERROR "pvpython or xvfb-run not found: install python3-paraview, xvfb and xauth "
+  find_program(XVFB Xvfb)
+  if(NOT PVPYTHON OR NOT XVFB)
+    message(FATAL_ERROR "pvpython or Xvfb not found: install python3-paraview and xvfb "
       "(scripts/setup/setup.sh does), or configure with -DFROTH_PARAVIEW_TESTS=OFF")
   endif()
   add_test(NAME ParaView.series

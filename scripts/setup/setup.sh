@@ -7,7 +7,7 @@ cd "$(dirname "$0")/../.."
 packages=(build-essential cmake ccache libcgal-dev libboost-program-options-dev libeigen3-dev
   libgmp-dev libmpfr-dev libhdf5-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libhwy-dev python3-matplotlib python3-h5py evolver-nox librsvg2-bin time
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-paraview xvfb xauth ffmpeg)
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-paraview xvfb ffmpeg)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
