@@ -24,11 +24,29 @@ namespace fs = std::filesystem;
 // final.h5, in time order) one vtp of its bubbles and one of its films, and OUT/run.pvd
 // listing them with their times (t~) as two parts.
 int export_pvd(const fs::path& run, const fs::path& out, const ExportOptions& eo, bool force) {
-  if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !force)
-    throw InputError(out.string() + " exists; use --force to replace it, or -o another directory");
+  // A series' own files: run.pvd and fNNNNN_bubbles.vtp / fNNNNN_films.vtp. --force replaces
+  // those and nothing else: a folder holding anything more (a run, its snapshots) is refused.
+  auto ours = [](const fs::path& p) {
+    const std::string n = p.filename().string();
+    return n == "run.pvd" || (n.size() == 16 && n[0] == 'f' && n.substr(6) == "_films.vtp") ||
+           (n.size() == 18 && n[0] == 'f' && n.substr(6) == "_bubbles.vtp");
+  };
+  if (fs::exists(out)) {
+    if (!fs::is_directory(out)) throw InputError(out.string() + " exists and is not a directory");
+    for (const auto& e : fs::directory_iterator(out))
+      if (!ours(e.path()))
+        throw InputError(out.string() + " holds " + e.path().filename().string() +
+                         ", which is not part of a series froth wrote: -o another directory");
+    if (!fs::is_empty(out) && !force)
+      throw InputError(out.string() + " holds a series; use --force to replace it, or -o another directory");
+  }
   bool scaled = false;
   const std::vector<RunFrame> frames = run_frames(run, scaled);  // all read and valid before any write
-  if (force && fs::exists(out)) fs::remove_all(out);
+  if (fs::exists(out)) {
+    std::vector<fs::path> old;
+    for (const auto& e : fs::directory_iterator(out)) old.push_back(e.path());
+    for (const fs::path& p : old) fs::remove(p);
+  }
   fs::create_directories(out);
   std::ostringstream pvd;
   pvd.precision(17);

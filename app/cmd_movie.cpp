@@ -1,12 +1,14 @@
 // froth movie RUNDIR -o OUT.mp4|OUT.gif: a run's snapshots as a video. Each frame is the SVG
 // export of one snapshot (bubbles coloured by sides, the legend with N, mu2, E/E_hex) with t~
 // above the legend, made a PNG by rsvg-convert, the frames joined by ffmpeg (H.264 for mp4,
-// a palette GIF for gif). The frames go to a temporary folder beside OUT, removed at the end.
+// a palette GIF for gif). The frames go to a folder of its own beside OUT, removed at the end.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "app/cli.hpp"
 #include "app/run_dir.hpp"
@@ -60,9 +62,10 @@ int cmd_movie(const std::vector<std::string>& args) {
   if (rsvg.empty() || ffmpeg.empty())
     throw InputError(std::string("froth movie needs ") + (rsvg.empty() ? "rsvg-convert (librsvg2-bin)" : "ffmpeg") +
                      ": install it (scripts/setup/setup.sh does)");
-  const fs::path tmp = fs::path(out).parent_path() / (fs::path(out).filename().string() + ".frames");
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
+  // The frames in a folder of this process's own beside OUT (never one that was there).
+  const fs::path tmp = fs::path(out).parent_path() /
+                       ("." + fs::path(out).filename().string() + ".frames." + std::to_string(getpid()));
+  if (!fs::create_directories(tmp)) throw InputError(tmp.string() + " exists: remove it or -o another name");
   struct Cleanup {
     fs::path dir;
     ~Cleanup() {

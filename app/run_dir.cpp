@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <variant>
 
 #include "app/json.hpp"
 #include "app/scene.hpp"
+#include "dynamics/run/run.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/snapshot.hpp"
 #include "geometry/validate.hpp"
@@ -292,18 +294,17 @@ std::vector<fs::path> run_snapshot_files(const fs::path& run) {
 std::vector<RunFrame> run_frames(const fs::path& run, bool& scaled) {
   const std::vector<fs::path> files = run_snapshot_files(run);
   if (files.empty()) throw InputError(run.string() + ": no snapshots (initial.h5, snapshots/*.h5, final.h5): not a run directory?");
-  scaled = fs::exists(run / run_file::kScene);
-  double clock = 1.0;
-  if (scaled) {
-    const Scene sc = load_scene((run / run_file::kScene).string(), {}, /*check_input=*/false);
-    clock = sc.model.D * sc.model.sigma;
-  }
+  // t~ = t D sigma, or t where D = 0 (run_clock, as the run's own files count it).
+  std::optional<ModelParams> model;
+  if (fs::exists(run / run_file::kScene))
+    model = load_scene((run / run_file::kScene).string(), {}, /*check_input=*/false).model;
+  scaled = model && model->D > 0.0;
   std::vector<RunFrame> frames;
   for (const fs::path& p : files) {
     const Froth f = read_snapshot(p.string());
     const ValidationReport r = validate(f);
     if (!r.valid()) throw InputError(p.string() + " is not a valid froth: " + r.problems.front().message);
-    frames.push_back({f.time * clock, p});
+    frames.push_back({model ? run_clock(*model, f.time) : f.time, p});
   }
   std::stable_sort(frames.begin(), frames.end(), [](const RunFrame& a, const RunFrame& b) { return a.time < b.time; });
   frames.erase(std::unique(frames.begin(), frames.end(), [](const RunFrame& a, const RunFrame& b) { return a.time == b.time; }),

@@ -47,7 +47,7 @@ std::vector<std::filesystem::path> run_snapshot_files(const std::filesystem::pat
 // Those froths as frames of a time series: each read and validated (InputError naming a
 // missing, damaged or invalid one, or a run without snapshots), in time order, one per time
 // (the final froth is often the last snapshot again). Times in t~ = t D sigma with the run's
-// scene.ini (scaled), else in model time t.
+// scene.ini (scaled), else (no scene.ini, or D = 0) in model time t.
 struct RunFrame {
   double time = 0.0;
   std::filesystem::path file;

@@ -6,12 +6,16 @@
 // views that keep the froth alive; the rest are computed on each call. Every error froth
 // reports becomes a Python exception with the same message: InputError (a ValueError) for
 // unusable input, ResourceError (an OSError) for the machine's, FrothError (a RuntimeError)
-// for an invalid froth or a failed computation.
+// for an invalid froth or a failed computation; no memory is MemoryError.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
+#include <filesystem>
+#include <mutex>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "app/cli.hpp"
@@ -141,12 +145,25 @@ froth::Froth generate(int64_t bubbles, uint64_t seed, int lloyd, const std::stri
 // froth's sub-command args[0] with the rest as its arguments, as the program runs it, except
 // that its errors are raised (InputError, ResourceError, FrothError) instead of printed. The
 // exit status otherwise: 0, or 1 (an invalid froth, a failed run), 3 (interrupted).
+// One command at a time in a process (a run or ensemble sets and restores the process's
+// SIGINT/SIGTERM handlers); an ensemble runs in the froth program this module was built with
+// (it starts its samples as copies of the running program, which here is Python).
 int command(const std::vector<std::string>& args) {
   if (args.empty()) throw froth::InputError("command: no sub-command given");
   const std::string& cmd = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   namespace cli = froth::cli;
   py::gil_scoped_release free;  // a run takes minutes: other Python threads go on
+  static std::mutex one_at_a_time;
+  const std::lock_guard<std::mutex> lock(one_at_a_time);
+  if (cmd == "ensemble") {
+    std::vector<std::string> argv = {FROTH_PROGRAM};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const int status = cli::run_program(argv);
+    if (status < 0) throw froth::ResourceError(std::string("command: cannot run ") + FROTH_PROGRAM);
+    if (status == cli::kBadInput) throw froth::InputError("ensemble: refused its input (its message is above)");
+    return status;
+  }
   if (cmd == "generate") return cli::cmd_generate(rest);
   if (cmd == "validate") return cli::cmd_validate(rest);
   if (cmd == "export") return cli::cmd_export(rest);
@@ -164,20 +181,26 @@ PYBIND11_MODULE(_froth, m) {
   m.doc() = "froth: two-dimensional dry soap froths (the C++ engine)";
   m.attr("__version__") = froth::version();
   m.attr("version") = froth::version_text();
-  static py::exception<froth::InputError> input_error(m, "InputError", PyExc_ValueError);
-  static py::exception<froth::ResourceError> resource_error(m, "ResourceError", PyExc_OSError);
-  static py::exception<froth::Error> froth_error(m, "FrothError", PyExc_RuntimeError);
+  // Translators are tried last registered first: the most derived error last.
+  py::register_exception<froth::Error>(m, "FrothError", PyExc_RuntimeError);
+  py::register_exception<froth::ResourceError>(m, "ResourceError", PyExc_OSError);
+  py::register_exception<froth::InputError>(m, "InputError", PyExc_ValueError);
+  // The errors dispatch.cpp maps for the program, mapped the same way: a path that is missing
+  // or unreadable is the user's (InputError), a full disk or an I/O error the machine's
+  // (ResourceError), as is a failed system call; no memory is Python's MemoryError.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const froth::InputError& e) {
-      input_error(e.what());
-    } catch (const froth::ResourceError& e) {
-      resource_error(e.what());
-    } catch (const froth::Error& e) {
-      froth_error(e.what());
+    } catch (const std::filesystem::filesystem_error& e) {
+      const char* kind = froth::machine_error(e.code().value()) ? "ResourceError" : "InputError";
+      PyErr_SetString(py::module_::import("froth._froth").attr(kind).ptr(), e.what());
+    } catch (const std::system_error& e) {
+      PyErr_SetString(py::module_::import("froth._froth").attr("ResourceError").ptr(), e.what());
     }
   });
+  // As the program does (main.cpp): a write past a file size limit fails with EFBIG, a
+  // ResourceError, instead of killing the interpreter.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   py::class_<Froth>(m, "Froth", "A periodic two-dimensional froth: vertices, circular-arc films, bubbles.")
       .def_property_readonly("num_bubbles", &Froth::num_bubbles)

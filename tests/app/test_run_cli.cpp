@@ -223,7 +223,8 @@ TEST(MovieCli, AVideoOfARunHasOneFramePerSnapshot) {
     EXPECT_GT(w, 900);
     EXPECT_EQ(w % 2, 0);
     EXPECT_EQ(h % 2, 0);
-    EXPECT_FALSE(fs::exists(dir.file(std::string(name) + ".frames")));  // the frames are cleaned up
+    for (const auto& e : fs::directory_iterator(fs::path(dir.file("."))))  // the frames are cleaned up
+      EXPECT_EQ(e.path().filename().string().find(".frames"), std::string::npos) << e.path();
   }
   const std::string before = slurp(dir.file("m.mp4"));
   for (const std::string& bad : {dir.file("run") + " -o " + dir.file("m.mp4"),  // exists
@@ -235,6 +236,13 @@ TEST(MovieCli, AVideoOfARunHasOneFramePerSnapshot) {
     EXPECT_FALSE(fs::exists(dir.file("n.mp4")));
   }
   EXPECT_EQ(slurp(dir.file("m.mp4")), before);
+  // Without coarsening (D = 0) the frames are in model time t, one per snapshot (t~ = t D
+  // sigma would put them all at 0).
+  ASSERT_EQ(run(dir.file("s.ini") + " --set model.D=0 --set stop.t_tilde=2 --set output.snapshot_t_tilde=0.5,1,1.5 -o " +
+                    dir.file("still"), dir).status, 0);
+  const Result still = command("movie", dir.file("still") + " -o " + dir.file("still.gif"), dir);
+  ASSERT_EQ(still.status, 0) << still.err;
+  EXPECT_NE(still.out.find("5 frames, t 0 to 2"), std::string::npos) << still.out;
 }
 
 TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {

@@ -29,6 +29,14 @@ if "$froth" export "$dir/run" --format pvd -o "$dir/pv" 2> "$dir/err"; then
   echo "an existing series was overwritten without --force" >&2; exit 1
 fi
 grep -q -- "--force" "$dir/err"
+# Never into a folder that holds anything else: the run's own directory is refused, with
+# --force too, and nothing in it goes.
+before=$(ls -R "$dir/run" | md5sum)
+if "$froth" export "$dir/run" --format pvd -o "$dir/run" --force 2> "$dir/err"; then
+  echo "a series was written over the run directory" >&2; exit 1
+fi
+grep -q "not part of a series" "$dir/err"
+[[ $(ls -R "$dir/run" | md5sum) == "$before" ]] || { echo "the run directory changed" >&2; exit 1; }
 # ParaView's X build renders into an X server even offscreen: an Xvfb of our own, 24-bit (GLX
 # needs it), on a display no other server holds, ready (its socket there) before pvpython
 # connects, and with -noreset: ParaView opens a connection to probe OpenGL, closes it and

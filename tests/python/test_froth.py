@@ -179,15 +179,23 @@ def test_run_refusals(tmp_path):
     run.advance(steps=2)
     with pytest.raises(froth.InputError, match="exists"):
         froth.Run(str(scene), output=str(tmp_path / "r"))
+    bad = froth.Run(str(scene), output=str(tmp_path / "r2"), sets={"model.D": -1})
     with pytest.raises(froth.InputError, match="model.D|D"):
-        froth.Run(str(scene), output=str(tmp_path / "r2"), sets={"model.D": -1}).advance(steps=1)
+        bad.advance(steps=1)
+    # Refused before it started: the same Run starts once the key is right.
+    bad._sets = ["model.D=0.5"]
+    bad.advance(steps=1)
+    assert bad.step == 1
 
 
 def test_analyze_returns_the_analysis(tmp_path):
     scene = tmp_path / "e.ini"
     scene.write_text(SCENE.replace("t_tilde = 0", "t_tilde = 10"))
-    subprocess.run([EXE, "ensemble", str(scene), "--samples", "2", "--jobs", "2", "-o", str(tmp_path / "ens")],
-                   check=True, capture_output=True)
+    # The ensemble from Python too (it runs in the froth program, its samples copies of it).
+    assert froth.command(["ensemble", str(scene), "--samples", "2", "--jobs", "2", "-o", str(tmp_path / "ens")]) == 0
+    assert sorted(p.name for p in (tmp_path / "ens").glob("sample_00?")) == ["sample_000", "sample_001"]
+    with pytest.raises(froth.InputError):
+        froth.command(["ensemble", str(tmp_path / "none.ini"), "-o", str(tmp_path / "x")])
     a = froth.analyze(str(tmp_path / "ens"), window=(2, 10))
     assert a["window"] == {"from": 2.0, "to": 10.0}
     on_disk = tmp_path / "an"
