@@ -35,6 +35,10 @@ void refuse_overwrite(const std::string& path, bool force);
 // becomes a message on stderr (dispatch.cpp).
 int dispatch(const std::vector<std::string>& argv);
 
+// The sub-command of that name (one of the cmd_* below), or nullptr.
+using Command = int (*)(const std::vector<std::string>& args);
+Command find_command(const std::string& name);
+
 // Runs program ARGV (argv[0] is the program, a full path) and waits for it: its exit status,
 // -1 if it could not start or did not exit.
 int run_program(const std::vector<std::string>& argv);

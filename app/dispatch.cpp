@@ -35,6 +35,16 @@ const char* const kUsage =
     "(nothing was changed), 3 interrupted, or the machine failed (full disk, file size limit,\n"
     "I/O error, out of memory): files written before are intact, a run resumes with --resume";
 
+Command find_command(const std::string& name) {
+  static const std::pair<const char*, Command> table[] = {
+      {"generate", cmd_generate}, {"validate", cmd_validate}, {"export", cmd_export},
+      {"run", cmd_run},           {"ensemble", cmd_ensemble}, {"analyze", cmd_analyze},
+      {"bench", cmd_bench},       {"shear", cmd_shear},       {"movie", cmd_movie}};
+  for (const auto& [n, c] : table)
+    if (name == n) return c;
+  return nullptr;
+}
+
 int dispatch(const std::vector<std::string>& argv) {
   if (argv.empty()) {
     std::cerr << kUsage << '\n';
@@ -51,15 +61,7 @@ int dispatch(const std::vector<std::string>& argv) {
       std::cout << kUsage << '\n';
       return kOk;
     }
-    if (cmd == "generate") return cmd_generate(args);
-    if (cmd == "validate") return cmd_validate(args);
-    if (cmd == "export") return cmd_export(args);
-    if (cmd == "run") return cmd_run(args);
-    if (cmd == "ensemble") return cmd_ensemble(args);
-    if (cmd == "analyze") return cmd_analyze(args);
-    if (cmd == "bench") return cmd_bench(args);
-    if (cmd == "shear") return cmd_shear(args);
-    if (cmd == "movie") return cmd_movie(args);
+    if (const Command c = find_command(cmd)) return c(args);
     std::cerr << "froth: unknown command '" << cmd << "'\n\n" << kUsage << '\n';
     return kBadInput;
   } catch (const InputError& e) {

@@ -164,14 +164,7 @@ int command(const std::vector<std::string>& args) {
     if (status == cli::kBadInput) throw froth::InputError("ensemble: refused its input (its message is above)");
     return status;
   }
-  if (cmd == "generate") return cli::cmd_generate(rest);
-  if (cmd == "validate") return cli::cmd_validate(rest);
-  if (cmd == "export") return cli::cmd_export(rest);
-  if (cmd == "run") return cli::cmd_run(rest);
-  if (cmd == "ensemble") return cli::cmd_ensemble(rest);
-  if (cmd == "analyze") return cli::cmd_analyze(rest);
-  if (cmd == "shear") return cli::cmd_shear(rest);
-  if (cmd == "bench") return cli::cmd_bench(rest);
+  if (const cli::Command c = cli::find_command(cmd)) return c(rest);
   throw froth::InputError("command: unknown command '" + cmd + "'");
 }
 

@@ -400,7 +400,9 @@ bool TopologyEngine::t2_pair(Froth& f, H hT, std::vector<TopoEvent>& events, std
   // The joined film: the mean of the two curvatures it replaces (as seen along B' -> A'),
   // else straight.
   const double k_mean = 0.5 * (f.kappa_of(oa) + f.kappa_of(twin(ob)));
-  for (double k : {k_mean, 0.0}) {
+  const double curvatures[2] = {k_mean, 0.0};
+  for (int t = 0; t < (k_mean == 0.0 ? 1 : 2); ++t) {  // (straight once when the mean is 0)
+    const double k = curvatures[t];
     edit_.log().truncate(log);
     int32_t s0 = -1, s1 = -1;
     others_ccw(f, twin(ob), s0, s1);
@@ -428,7 +430,7 @@ bool TopologyEngine::t2_pair(Froth& f, H hT, std::vector<TopoEvent>& events, std
       return true;
     }
     undo().rollback(f, entry);
-    if (k == k_mean) why = pair + " vanishing together give no valid froth: " + fail;
+    if (t == 0) why = pair + " vanishing together give no valid froth: " + fail;
   }
   edit_.log().truncate(log);
   return false;

@@ -17,31 +17,40 @@
 namespace froth {
 namespace {
 
-// Visits the points of every cell in file order: film e's polyline (its tail, then its
-// pieces to its head), then bubble b's polygon (the pieces of its half-edges from its first
-// vertex round to that vertex again, unwrapped). point(p) for each point, end_cell() after each
-// cell.
+// The points of half-edge h after p (its end included, its start not), to the chordal
+// tolerance; returns its end.
+template <class Point>
+Vec2 arc_pieces_after(const Froth& f, int32_t h, Vec2 p, double tol, Point point) {
+  const ArcGeometry g = f.arc(h);
+  const int m = arc_pieces(g, tol);
+  for (int k = 1; k <= m; ++k) point(k == m ? p + f.chord(h) : p + arc_point(g, g.s * k / m));
+  return p + f.chord(h);
+}
+
+// Film e's polyline, every film in turn: its tail, then its pieces to its head. point(p) for
+// each point, end_cell() after each film.
 template <class Point, class EndCell>
-void walk_cells(const Froth& f, double tol, Point point, EndCell end_cell) {
-  // The points of half-edge h after p (its end included, its start not); returns its end.
-  auto pieces = [&](int32_t h, Vec2 p) {
-    const ArcGeometry g = f.arc(h);
-    const int m = arc_pieces(g, tol);
-    for (int k = 1; k <= m; ++k) point(k == m ? p + f.chord(h) : p + arc_point(g, g.s * k / m));
-    return p + f.chord(h);
-  };
+void walk_films(const Froth& f, double tol, Point point, EndCell end_cell) {
   for (int32_t e = 0; e < f.num_films(); ++e) {
     const Vec2 a = f.pos(f.he_origin[2 * e]);
     point(a);
-    pieces(2 * e, a);
+    arc_pieces_after(f, 2 * e, a, tol, point);
     end_cell();
   }
+}
+
+// Bubble b's polygon, every bubble in turn: the pieces of its half-edges from its first vertex
+// round to that vertex again, unwrapped (the polygon closes on its own: its last point is its
+// first vertex), each point moved by shift[b] if shift is given. point(b, p) for each point,
+// end_cell() after each bubble.
+template <class Point, class EndCell>
+void walk_bubbles(const Froth& f, double tol, const std::vector<Vec2>* shift, Point point, EndCell end_cell) {
   for (int32_t b = 0; b < f.num_bubbles(); ++b) {
-    // The polygon closes on its own: its last point is its first vertex, unwrapped.
+    const Vec2 d = shift ? (*shift)[b] : Vec2{0.0, 0.0};
     Vec2 p = f.pos(f.he_origin[f.bubble_he[b]]);
     int32_t h = f.bubble_he[b];
     do {
-      p = pieces(h, p);
+      p = arc_pieces_after(f, h, p, tol, [&](Vec2 q) { point(b, q + d); });
       h = f.he_next[h];
     } while (h != f.bubble_he[b]);
     end_cell();
@@ -89,20 +98,7 @@ void export_vtp_bubbles(const Froth& f, const std::string& path, double time, co
     const Vec2 local = first + f.box.min_image(c - first);
     shift[b] = f.box.wrap(local) - local;
   }
-  auto walk = [&](auto point, auto end_cell) {
-    for (int32_t b = 0; b < F; ++b) {
-      Vec2 p = f.pos(f.he_origin[f.bubble_he[b]]);
-      int32_t h = f.bubble_he[b];
-      do {
-        const ArcGeometry g = f.arc(h);
-        const int m = arc_pieces(g, tol);
-        for (int k = 1; k <= m; ++k) point(b, (k == m ? p + f.chord(h) : p + arc_point(g, g.s * k / m)) + shift[b]);
-        p = p + f.chord(h);
-        h = f.he_next[h];
-      } while (h != f.bubble_he[b]);
-      end_cell();
-    }
-  };
+  auto walk = [&](auto point, auto end_cell) { walk_bubbles(f, tol, &shift, point, end_cell); };
   std::vector<int64_t> offsets;
   offsets.reserve(static_cast<size_t>(F));
   int64_t points = 0;
@@ -135,16 +131,7 @@ void export_vtp_bubbles(const Froth& f, const std::string& path, double time, co
 void export_vtp_films(const Froth& f, const std::string& path, double time, const ExportOptions& opt) {
   const double tol = chordal_tolerance(f, opt);
   const int32_t E = f.num_films();
-  auto walk = [&](auto point, auto end_cell) {
-    for (int32_t e = 0; e < E; ++e) {
-      const Vec2 a = f.pos(f.he_origin[2 * e]);
-      const ArcGeometry g = f.arc(2 * e);
-      const int m = arc_pieces(g, tol);
-      point(a);
-      for (int k = 1; k <= m; ++k) point(k == m ? a + f.chord(2 * e) : a + arc_point(g, g.s * k / m));
-      end_cell();
-    }
-  };
+  auto walk = [&](auto point, auto end_cell) { walk_films(f, tol, point, end_cell); };
   std::vector<int64_t> offsets;
   offsets.reserve(static_cast<size_t>(E));
   int64_t points = 0;
@@ -170,43 +157,37 @@ void export_vtp_films(const Froth& f, const std::string& path, double time, cons
 void export_vtp(const Froth& f, const std::string& path, const ExportOptions& opt) {
   const double tol = chordal_tolerance(f, opt);
   const int32_t E = f.num_films(), F = f.num_bubbles();
+  // Every cell in file order: the films' polylines, then the bubbles' polygons.
+  auto walk = [&](auto point, auto end_cell) {
+    walk_films(f, tol, point, end_cell);
+    walk_bubbles(f, tol, nullptr, [&](int32_t, Vec2 p) { point(p); }, end_cell);
+  };
   // The first walk: where each cell ends.
   std::vector<int64_t> offsets;
   offsets.reserve(static_cast<size_t>(E) + F);
   int64_t points = 0;
-  walk_cells(f, tol, [&](Vec2) { ++points; }, [&] { offsets.push_back(points); });
+  walk([&](Vec2) { ++points; }, [&] { offsets.push_back(points); });
   const int64_t line_points = E > 0 ? offsets[E - 1] : 0;
   std::vector<double> area(F);
   for (int32_t b = 0; b < F; ++b) area[b] = bubble_area(f, b);
   write_stream_atomically(path, [&](std::ostream& o) {
     o.precision(17);
-    // Values 16 (integers) or 8 (reals) to a line.
-    auto array = [&](const char* type, const char* name, int64_t n, int per_line, auto value) {
-      o << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" format=\"ascii\">\n";
-      for (int64_t i = 0; i < n; ++i) o << value(i) << ((i % per_line == per_line - 1) ? '\n' : ' ');
-      o << "\n</DataArray>\n";
-    };
-    auto ints = [&](const char* type, const char* name, int64_t n, auto value) { array(type, name, n, 16, value); };
-    auto reals = [&](const char* name, auto value) { array("Float64", name, E + F, 8, value); };
-    o << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt64\">\n<PolyData>\n"
-      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << E
-      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"" << F << "\">\n";
+    auto reals = [&](const char* name, auto value) { data_array(o, "Float64", name, E + F, value); };
+    polydata_head(o, points, E, F, NAN);
     o << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    walk_cells(f, tol, [&](Vec2 p) { o << p.x << ' ' << p.y << " 0\n"; }, [] {});
+    walk([&](Vec2 p) { o << p.x << ' ' << p.y << " 0\n"; }, [] {});
     o << "</DataArray>\n</Points>\n<Lines>\n";
-    ints("Int64", "connectivity", line_points, [](int64_t i) { return i; });
-    ints("Int64", "offsets", E, [&](int64_t i) { return offsets[i]; });
+    data_array(o, "Int64", "connectivity", line_points, [](int64_t i) { return i; });
+    data_array(o, "Int64", "offsets", E, [&](int64_t i) { return offsets[i]; });
     o << "</Lines>\n<Polys>\n";
-    ints("Int64", "connectivity", points - line_points, [&](int64_t i) { return line_points + i; });
-    ints("Int64", "offsets", F, [&](int64_t i) { return offsets[E + i] - line_points; });
+    data_array(o, "Int64", "connectivity", points - line_points, [&](int64_t i) { return line_points + i; });
+    data_array(o, "Int64", "offsets", F, [&](int64_t i) { return offsets[E + i] - line_points; });
     o << "</Polys>\n<CellData Scalars=\"sides\">\n";
-    ints("Int32", "sides", E + F, [&](int64_t i) { return i < E ? 0 : f.sides(static_cast<int32_t>(i - E)); });
+    data_array(o, "Int32", "sides", E + F, [&](int64_t i) { return i < E ? 0 : f.sides(static_cast<int32_t>(i - E)); });
     reals("area", [&](int64_t i) { return i < E ? 0.0 : area[i - E]; });
     reals("pressure", [&](int64_t i) { return i < E ? 0.0 : f.gas[i - E] / area[i - E]; });
-    ints("Int64", "bubble_id", E + F, [&](int64_t i) { return i < E ? int64_t{-1} : int64_t{f.bubble_id[i - E]}; });
-    ints("Int32", "film", E + F, [&](int64_t i) { return i < E ? i : int64_t{-1}; });
+    data_array(o, "Int64", "bubble_id", E + F, [&](int64_t i) { return i < E ? int64_t{-1} : int64_t{f.bubble_id[i - E]}; });
+    data_array(o, "Int32", "film", E + F, [&](int64_t i) { return i < E ? i : int64_t{-1}; });
     reals("curvature", [&](int64_t i) { return i < E ? f.kappa[i] : 0.0; });
     reals("length", [&](int64_t i) { return i < E ? f.arc(2 * static_cast<int32_t>(i)).s : 0.0; });
     o << "</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
