@@ -4,7 +4,7 @@
 //   timeseries.csv   one row per output time
 //   structure.csv    at every output time, one row per side number (analysis/structure.hpp)
 //   events.csv       one row per topological process
-//   snapshots/       s0000.h5, ... at output.snapshot_t_tilde (validated)
+//   snapshots/       tTTTTTTT.TTTTT.h5 (named by t~) at the output.snapshot* schedule (validated)
 //   checkpoint.h5    the latest checkpoint: the froth and, in its parameters, the run state
 //   final.h5         the froth at the end; failure.h5 the froth a failure happened on
 //   summary.json     how the run ended
@@ -41,6 +41,7 @@
 #include "app/scene.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/rates.hpp"
+#include "dynamics/run/schedule.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/io/atomic_file.hpp"
 #include "geometry/io/snapshot.hpp"
@@ -153,6 +154,8 @@ void put_state(std::map<std::string, std::string>& m, const RunState& s, bool fi
   m["run.cpu_s"] = csv_number(s.cpu_s);
   m["run.t"] = csv_number(s.t);
   m["run.dt"] = csv_number(s.dt);
+  m["run.dt_min"] = csv_number(s.dt_min);
+  m["run.dt_max"] = csv_number(s.dt_max);
   m["run.finished"] = finished ? "1" : "0";
 }
 
@@ -184,9 +187,10 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
   }
   // Model time and step size (absent from checkpoints of froth before they were recorded:
   // then the froth's time and the scene's dt, which is what those runs used), and the CPU time
-  // so far (absent before it was recorded: counted from the resume).
+  // so far and the steps' range (absent before they were recorded: counted from the resume).
   for (auto [key, field] : {std::pair{"run.t", &RunState::t}, std::pair{"run.dt", &RunState::dt},
-                            std::pair{"run.cpu_s", &RunState::cpu_s}}) {
+                            std::pair{"run.cpu_s", &RunState::cpu_s}, std::pair{"run.dt_min", &RunState::dt_min},
+                            std::pair{"run.dt_max", &RunState::dt_max}}) {
     const auto it = m.find(key);
     if (it == m.end()) continue;
     const std::string& text = it->second;
@@ -234,24 +238,29 @@ class DirectoryObserver : public RunObserver {
     write_table(dir_ / run_file::kStructure, StructureCsv::schema(), structure_);
   }
   void snapshot(const Froth& f, int64_t index) override {
-    Froth g = f;
-    g.meta.insert(meta_.begin(), meta_.end());
-    write_snapshot(g, (index < 0 ? dir_ / run_file::kFinal
-                                 : dir_ / run_file::kSnapshots / snapshot_name(index)).string());
+    Froth g = stamped(f);
+    if (index < 0) {
+      write_snapshot(g, (dir_ / run_file::kFinal).string());
+      return;
+    }
+    // Named by t~; two snapshots whose t~ agree to the name's 5 decimals (steps below 1e-5
+    // t~) keep apart by their place in the schedule.
+    std::string name = snapshot_name(run_clock(model_, f.time));
+    if (name == last_snapshot_) name = name.substr(0, name.size() - 3) + "_" + std::to_string(index) + ".h5";
+    last_snapshot_ = name;
+    write_snapshot(g, (dir_ / run_file::kSnapshots / name).string());
   }
   void checkpoint(const Froth& f, const RunState& s) override {
     // The log holds at least the events the checkpoint counts, on disk, before the checkpoint
     // says so (a resume cuts the log back to that count, and refuses a shorter one).
     flush_events();
     sync_file((dir_ / run_file::kEvents).string());
-    Froth g = f;
-    g.meta.insert(meta_.begin(), meta_.end());
+    Froth g = stamped(f);
     put_state(g.meta, s, finished_next_);
     write_snapshot(g, (dir_ / run_file::kCheckpoint).string(), /*verify=*/true);
   }
   void failure(const Froth& f, const std::string& message) override {
-    Froth g = f;
-    g.meta.insert(meta_.begin(), meta_.end());
+    Froth g = stamped(f);
     g.meta["failure"] = message;
     write_snapshot(g, (dir_ / run_file::kFailure).string());
   }
@@ -287,8 +296,17 @@ class DirectoryObserver : public RunObserver {
   std::map<std::string, std::string> meta_;
   std::vector<std::string> rows_;
   std::vector<std::string> structure_;
+  // The froth with the run's parameters and its t~ beside its t.
+  Froth stamped(const Froth& f) const {
+    Froth g = f;
+    g.meta.insert(meta_.begin(), meta_.end());
+    g.meta["t_tilde"] = csv_number(run_clock(model_, f.time));
+    return g;
+  }
+
   ModelParams model_;
   SeriesRow last_row_;
+  std::string last_snapshot_;
   std::ofstream events_;
   bool progress_;
   bool finished_next_ = false;
@@ -305,7 +323,7 @@ class RunningObserver : public DirectoryObserver {
   }
 };
 
-RunSummary summary_of(const RunResult& r, const Scene& scene, bool resumed) {
+RunSummary summary_of(const RunResult& r, const RunState& state, const Scene& scene, bool resumed) {
   RunSummary s;
   s.status = r.end == RunEnd::Finished      ? kFinished
              : r.end == RunEnd::Interrupted ? kInterrupted
@@ -333,6 +351,10 @@ RunSummary summary_of(const RunResult& r, const Scene& scene, bool resumed) {
   std::copy(std::begin(r.stage_seconds), std::end(r.stage_seconds), s.stage_seconds.begin());
   s.integrator = scene.run.integrator;
   s.dt = scene.run.dt;
+  if (state.dt_max > 0.0) {
+    s.dt_min = state.dt_min;
+    s.dt_max = state.dt_max;
+  }
   return s;
 }
 
@@ -414,7 +436,7 @@ int execute(const fs::path& dir, Scene& scene, Froth& f, RunState& state,
     return froth::run(f, scene.model, scene.run, state, obs);
   }();
   obs.end_progress();
-  write_summary(dir, summary_of(r, scene, resumed));
+  write_summary(dir, summary_of(r, state, scene, resumed));
   if (r.end == RunEnd::Failed) {
     std::cerr << "froth run: " << dir.string() << ": stopped at " << r.reason << '\n'
               << "  the froth it stopped on: " << (dir / run_file::kFailure).string() << '\n';
@@ -468,10 +490,15 @@ int cmd_run(const std::vector<std::string>& args) {
       throw InputError(resume + ": not a run directory with a checkpoint (checkpoint.h5, scene.ini)");
     const RunLock lock(dir);
     Scene scene = load_scene((dir / run_file::kScene).string(), sets, /*check_input=*/false);
-    refuse_physics_change(load_scene((dir / run_file::kScene).string(), {}, /*check_input=*/false), scene, resume);
+    const Scene before = load_scene((dir / run_file::kScene).string(), {}, /*check_input=*/false);
+    refuse_physics_change(before, scene, resume);
     Froth f = read_snapshot((dir / run_file::kCheckpoint).string());
     bool finished = false;
     RunState state = get_state(f.meta, (dir / run_file::kCheckpoint).string(), finished);
+    // A new snapshot schedule goes on from the checkpoint's t~ (the index into the old one
+    // would point anywhere in it).
+    if (scene.run.snapshot_times != before.run.snapshot_times)
+      state.next_snapshot = first_snapshot_after(scene.run, run_clock(scene.model, f.time));
     // The checkpoint is an input froth like any other: the run never goes on from a damaged
     // one (nothing in the directory has changed yet).
     {

@@ -54,7 +54,11 @@ bool read_file_lines(const fs::path& file, std::string& header, std::vector<std:
 
 }  // namespace
 
-std::string snapshot_name(int64_t index) { return numbered("s%04lld.h5", index); }
+std::string snapshot_name(double t_tilde) {
+  char text[64];
+  std::snprintf(text, sizeof text, "t%013.5f.h5", t_tilde);
+  return text;
+}
 std::string sample_name(int64_t k) { return numbered("sample_%03lld", k); }
 std::string sample_log(int64_t k) { return sample_name(k) + ".log"; }
 
@@ -187,7 +191,9 @@ const std::pair<const char*, int64_t RunSummary::*> kContactChecks[] = {
     {"exact_pairs", &RunSummary::contact_exact_pairs},
     {"steps_taken_back", &RunSummary::contact_steps_taken_back}};
 const std::pair<const char*, SummaryMember> kSummaryTail[] = {{"integrator", &RunSummary::integrator},
-                                                              {"dt", &RunSummary::dt}};
+                                                              {"dt", &RunSummary::dt},
+                                                              {"dt_min", &RunSummary::dt_min},
+                                                              {"dt_max", &RunSummary::dt_max}};
 constexpr const char* kContactKey = "contact_checks";
 constexpr const char* kStageKey = "stage_seconds";
 

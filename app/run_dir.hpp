@@ -37,8 +37,9 @@ inline constexpr const char* kAll[] = {kScene,      kInitial, kSeries,   kEvents
                                        kCheckpoint, kFinal,   kFailure, kSummary};
 }  // namespace run_file
 
-// The snapshot at output.snapshot_t_tilde[index]: snapshots/s0000.h5, ...
-std::string snapshot_name(int64_t index);
+// A run's snapshot at t~ (or t where D = 0), named by it so that the names sort in time:
+// snapshots/t0000012.50000.h5 (7 digits before the point, 5 after).
+std::string snapshot_name(double t_tilde);
 
 // The froths a run directory holds over time: initial.h5, snapshots/*.h5 (by name) and
 // final.h5, those that exist, in that order (froth export --format pvd, froth movie).
@@ -161,7 +162,8 @@ struct RunSummary {
           contact_steps_taken_back = 0;
   std::array<double, RunResult::kStages> stage_seconds = nan_stages();  // by kStageNames
   std::string integrator;
-  double dt = NAN;
+  double dt = NAN;  // the scene's integrator.dt
+  double dt_min = NAN, dt_max = NAN;  // the shortest and longest step of the whole run (model time)
 
   static constexpr std::array<double, RunResult::kStages> nan_stages() {
     std::array<double, RunResult::kStages> a{};

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "dynamics/run/schedule.hpp"
 #include "geometry/errors.hpp"
 
 namespace froth {
@@ -91,7 +92,7 @@ const std::vector<SceneKey>& scene_keys() {
       {"output.series_interval", "0", scene_member<&S::run, &R::series_interval>(),
        "if > 0: a row every this much t~ instead"},
       {"output.snapshot_t_tilde", "", scene_member<&S::run, &R::snapshot_times>(),
-       "comma-separated t~ values at which to write snapshots"},
+       "t~ values (separated by commas or spaces) at which to write snapshots"},
       {"output.checkpoint_steps", "100000", scene_member<&S::run, &R::checkpoint_steps>(),
        "checkpoint every this many steps; 0: off"},
       {"output.checkpoint_seconds", "300", scene_member<&S::run, &R::checkpoint_seconds>(),
@@ -117,6 +118,11 @@ const std::vector<SceneKey>& scene_keys() {
       {"shear.max_strain_step", "0.001", scene_member<&S::model, &M::shear, &ShearFlow::max_strain_step>(),
        "adaptive: the largest strain the affine flow adds in one step (the flow is applied after "
        "each step; the method's error control does not see that splitting)"},
+      {"output.snapshot_every", "0", scene_member<&S::run, &R::snapshot_every>(),
+       "if > 0: a snapshot every this much t~ too, up to stop.t_tilde"},
+      {"output.snapshots_per_decade", "0", scene_member<&S::run, &R::snapshots_per_decade>(),
+       "if > 0: this many snapshots per decade of t~ too, log-spaced from output.series_first up to "
+       "stop.t_tilde", {0, 1000}},
   };
   return keys;
 }
@@ -163,9 +169,10 @@ void store(CurvatureLevel& m, const SceneKey&, const std::string& v) { m = parse
 void store(std::string& m, const SceneKey&, const std::string& v) { m = v; }
 void store(std::vector<double>& m, const SceneKey& k, const std::string& v) {
   m.clear();
-  std::istringstream list(v);
-  for (std::string item; std::getline(list, item, ',');)
-    if (!(item = trim(item)).empty()) m.push_back(to_double(k.name, item));
+  std::string text = v;  // commas or spaces between the numbers
+  std::replace(text.begin(), text.end(), ',', ' ');
+  std::istringstream list(text);
+  for (std::string item; list >> item;) m.push_back(to_double(k.name, item));
 }
 
 // Checks the lines of an INI text before Boost.Program_options sees them: a section header or
@@ -323,7 +330,7 @@ struct Takes {
   std::string operator()(Lattice& (*)(Scene&)) const { return "random or hex"; }
   std::string operator()(CurvatureLevel& (*)(Scene&)) const { return "dynamic, straight or equilibrated"; }
   std::string operator()(std::string& (*)(Scene&)) const { return ""; }  // a name: the help says which
-  std::string operator()(std::vector<double>& (*)(Scene&)) const { return "numbers, comma-separated"; }
+  std::string operator()(std::vector<double>& (*)(Scene&)) const { return "numbers, separated by commas or spaces"; }
   std::string operator()(auto) const {  // the whole numbers
     const WholeRange any;
     if (k.range.lo == any.lo && k.range.hi == any.hi) return "a whole number";
@@ -354,6 +361,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     s.values.emplace_back(k.name, v);
     k.assign(s, v);
   }
+  s.run.snapshot_times = snapshot_schedule(s.run);  // the list with the other two schedules
   resolve_input(s, path, overrides, check_input);
   check_scene(s);
   return s;

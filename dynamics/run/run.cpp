@@ -39,6 +39,8 @@ void check_run_params(const RunParams& p) {
     need(i == 0 || p.snapshot_times[i] > p.snapshot_times[i - 1],
          "output.snapshot_t_tilde must be increasing");
   }
+  need(p.snapshot_every >= 0.0 && std::isfinite(p.snapshot_every), "output.snapshot_every must be >= 0");
+  need(p.snapshots_per_decade >= 0, "output.snapshots_per_decade must be >= 0");
   need(p.checkpoint_steps >= 0 && p.checkpoint_seconds >= 0.0,
        "output.checkpoint_steps and output.checkpoint_seconds must be >= 0");
   need(p.validate_steps >= 0, "output.validate_steps must be >= 0");

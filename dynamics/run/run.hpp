@@ -34,7 +34,12 @@ struct RunParams {
   int series_per_decade = 10;
   double series_first = 0.01;
   double series_interval = 0.0;
+  // Snapshots: at the listed clock values, every snapshot_every of the clock (if > 0) and
+  // snapshots_per_decade log-spaced from series_first (if > 0), up to t_tilde_end. A scene
+  // gives the list; snapshot_schedule (schedule.hpp) merges the three into snapshot_times.
   std::vector<double> snapshot_times;  // clock values, increasing
+  double snapshot_every = 0.0;
+  int snapshots_per_decade = 0;
   // Checkpoints: every checkpoint_steps steps or checkpoint_seconds of wall time.
   int64_t checkpoint_steps = 100000;
   double checkpoint_seconds = 300.0;
@@ -74,6 +79,9 @@ struct RunState {
   // scene's dt). Checkpointed exactly, so that a method whose step varies resumes bit for bit.
   double t = 0.0;
   double dt = 0.0;
+  // The shortest and longest step taken so far (model time; 0 before the first step).
+  double dt_min = 0.0;
+  double dt_max = 0.0;
 };
 
 struct SeriesRow {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "geometry/errors.hpp"
 
 namespace froth {
 
@@ -26,6 +29,45 @@ void schedule_next_row(const RunParams& p, RunState& s, double clock) {
   }
   while (s.next_row < std::numeric_limits<int64_t>::max() && clock >= row_time(p, s.next_row))
     ++s.next_row;
+}
+
+std::vector<double> snapshot_schedule(const RunParams& p) {
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw InputError(what);
+  };
+  const std::vector<double>& list = p.snapshot_times;
+  for (size_t i = 0; i < list.size(); ++i) {
+    need(list[i] >= 0.0 && std::isfinite(list[i]), "output.snapshot_t_tilde values must be >= 0");
+    need(i == 0 || list[i] > list[i - 1], "output.snapshot_t_tilde must be increasing");
+  }
+  need(p.snapshot_every >= 0.0 && std::isfinite(p.snapshot_every), "output.snapshot_every must be >= 0");
+  need(p.snapshots_per_decade >= 0, "output.snapshots_per_decade must be >= 0");
+  const bool every = p.snapshot_every > 0.0, decades = p.snapshots_per_decade > 0;
+  need((!every && !decades) || p.t_tilde_end > 0.0, std::string(every ? "output.snapshot_every" : "output.snapshots_per_decade") +
+                                " needs stop.t_tilde > 0: the schedule runs up to it");
+  std::vector<double> times(list.begin(), list.end());
+  auto add = [&](double t, const char* key) {
+    times.push_back(t);
+    need(times.size() <= kMaxSnapshots, std::string(key) + ": more than " + std::to_string(kMaxSnapshots) +
+                                            " snapshots up to stop.t_tilde; take fewer");
+  };
+  if (every)
+    for (double k = 1.0; k * p.snapshot_every <= p.t_tilde_end; k += 1.0) add(k * p.snapshot_every, "output.snapshot_every");
+  if (decades)
+    for (int64_t k = 0;; ++k) {
+      const double t = p.series_first * std::pow(10.0, static_cast<double>(k) / p.snapshots_per_decade);
+      if (t > p.t_tilde_end) break;
+      add(t, "output.snapshots_per_decade");
+    }
+  std::sort(times.begin(), times.end());
+  std::vector<double> merged;
+  for (double t : times)
+    if (merged.empty() || t - merged.back() >= kSnapshotSpacing) merged.push_back(t);
+  return merged;
+}
+
+int64_t first_snapshot_after(const RunParams& p, double clock) {
+  return std::upper_bound(p.snapshot_times.begin(), p.snapshot_times.end(), clock) - p.snapshot_times.begin();
 }
 
 bool snapshot_due(const RunParams& p, const RunState& s, double clock) {

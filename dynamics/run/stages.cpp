@@ -440,6 +440,8 @@ void advance(RunContext& ctx) {
     s.t = f.time;
   }
   s.dt = r.dt_next;
+  s.dt_min = s.dt_min > 0.0 ? std::min(s.dt_min, r.dt) : r.dt;
+  s.dt_max = std::max(s.dt_max, r.dt);
   ctx.last_strain_step = 0.0;
   if (ctx.model.shear.active()) {
     const ShearFlow& shear = ctx.model.shear;

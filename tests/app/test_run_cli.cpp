@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -87,6 +89,14 @@ std::vector<std::string> series_without_wall(const std::string& csv) {
     rows.push_back(line.substr(0, a) + line.substr(b + 1));
   }
   return rows;
+}
+
+// The names of a run's snapshots (snapshots/*.h5), sorted.
+std::vector<std::string> snapshot_names(const std::string& run) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(run + "/snapshots")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 const char* kScene =
@@ -272,8 +282,11 @@ TEST(RunCli, ResumeAfterInterruptOrKillIsBitIdentical) {
     EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), whole) << "signal " << sig;
     EXPECT_EQ(slurp(out + "/structure.csv"), slurp(dir.file("whole/structure.csv"))) << "signal " << sig;
     EXPECT_EQ(slurp(out + "/final.h5"), final_whole) << "signal " << sig;
-    for (const char* s : {"/snapshots/s0000.h5", "/snapshots/s0001.h5"})
-      EXPECT_EQ(slurp(out + s), slurp(dir.file("whole") + s)) << s;
+    const std::vector<std::string> snaps = snapshot_names(out);
+    EXPECT_EQ(snaps, snapshot_names(dir.file("whole")));
+    EXPECT_EQ(snaps.size(), 2u);
+    for (const std::string& s : snaps)
+      EXPECT_EQ(slurp(out + "/snapshots/" + s), slurp(dir.file("whole") + "/snapshots/" + s)) << s;
     // A finished run resumed again does nothing.
     EXPECT_EQ(run("--resume " + out, dir).status, 0);
     EXPECT_EQ(series_without_wall(out + "/timeseries.csv"), whole);
@@ -960,6 +973,79 @@ TEST(RunCli, AnAdaptiveRunResumesBitIdentically) {
                                       "[output]\ncheckpoint_steps = 1000\ncheckpoint_seconds = 0\n";
   const std::string log = kill_resume_and_compare(dir);
   EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 40);
+  // The summary gives the steps' range over the whole run, the resumed one as the whole one
+  // (the range is in the checkpoint), not only the scene's first step.
+  const nlohmann::json whole = nlohmann::json::parse(slurp(dir.file("whole/summary.json")));
+  const nlohmann::json resumed = nlohmann::json::parse(slurp(dir.file("kill/summary.json")));
+  EXPECT_EQ(whole.at("dt"), 0.01);
+  EXPECT_GT(whole.at("dt_min").get<double>(), 0.0) << whole;
+  EXPECT_GT(whole.at("dt_max").get<double>(), 10.0 * whole.at("dt_min").get<double>()) << whole;
+  EXPECT_EQ(resumed.at("dt_min"), whole.at("dt_min"));
+  EXPECT_EQ(resumed.at("dt_max"), whole.at("dt_max"));
+}
+
+TEST(RunCli, AFixedStepRunsSummaryGivesItsStepAsTheRange) {
+  ScratchDir dir("summary_dt");
+  std::ofstream(dir.file("s.ini")) << kScene << "[integrator]\nthreads = 1\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " --set stop.t_tilde=0.1 -o " + dir.file("out"), dir).status, 0);
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
+  EXPECT_EQ(summary.at("dt_min"), 0.01) << summary;
+  EXPECT_EQ(summary.at("dt_max"), 0.01) << summary;
+}
+
+TEST(RunCli, SnapshotsAreNamedByTheirTTildeOnAListAnIntervalAndALogSchedule) {
+  // output.snapshot_t_tilde (commas or spaces), output.snapshot_every and
+  // output.snapshots_per_decade together: one snapshot per scheduled t~ (coinciding times
+  // once), each named by its t~ so that the names sort in time, each carrying t~ beside t.
+  ScratchDir dir("snapshot_schedule");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 2\nlloyd = 5\n"
+                                      "[integrator]\nthreads = 1\nmethod = multirate\ndt = 0.1\n"
+                                      "[stop]\nt_tilde = 2\nbubbles = 0\n"
+                                      "[output]\nsnapshot_t_tilde = 0.3 1.5\nsnapshot_every = 0.5\n"
+                                      "snapshots_per_decade = 2\nseries_first = 0.1\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("out"), dir).status, 0);
+  // list 0.3, 1.5; every 0.5, 1, 1.5, 2; per decade from 0.1: 0.1, 0.316..., 1
+  const std::vector<double> expected = {0.1, 0.3, std::sqrt(0.1), 0.5, 1.0, 1.5, 2.0};
+  const std::vector<std::string> names = snapshot_names(dir.file("out"));
+  ASSERT_EQ(names.size(), expected.size());
+  EXPECT_EQ(names.front(), "t0000000.10000.h5");
+  EXPECT_EQ(names[2], "t0000000.31623.h5");
+  EXPECT_EQ(names.back(), "t0000002.00000.h5");
+  for (size_t k = 0; k < names.size(); ++k) {
+    const froth::Froth f = froth::read_snapshot(dir.file("out/snapshots/" + names[k]));
+    const double t_tilde = std::stod(f.meta.at("t_tilde"));
+    EXPECT_NEAR(t_tilde, expected[k], 1e-12) << names[k];  // multirate lands its steps on outputs
+    EXPECT_NEAR(t_tilde, f.time * 0.2, 1e-15) << names[k];  // t~ = t D sigma, D = 0.2
+  }
+  EXPECT_EQ(std::stod(froth::read_snapshot(dir.file("out/final.h5")).meta.at("t_tilde")), 2.0);
+  // A schedule with no end, or of more snapshots than a run should write, is refused.
+  for (const std::string& bad : {std::string(" --set stop.t_tilde=0 --set stop.bubbles=50"),
+                                 std::string(" --set output.snapshot_every=1e-5")}) {
+    const Result r = run(dir.file("s.ini") + bad + " -o " + dir.file("bad"), dir);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("output.snapshot_every"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("bad")));
+  }
+}
+
+TEST(RunCli, AResumeWithANewSnapshotScheduleGoesOnFromTheCheckpoint) {
+  // A run to t~ = 2.2 with snapshots at 1 and 3, resumed to t~ = 4 with snapshots every 0.5
+  // instead: it keeps the snapshot at 1 and writes those of the new schedule after t~ 2.2
+  // (2.5, 3, 3.5, 4), none before (the old schedule's index would have pointed into the new
+  // list anywhere).
+  ScratchDir dir("snapshot_resume");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 2\nlloyd = 5\n"
+                                      "[integrator]\nthreads = 1\nmethod = multirate\ndt = 0.1\n"
+                                      "[stop]\nt_tilde = 2.2\nbubbles = 0\n"
+                                      "[output]\nsnapshot_t_tilde = 1, 3\n";
+  ASSERT_EQ(run(dir.file("s.ini") + " -o " + dir.file("out"), dir).status, 0);
+  EXPECT_EQ(snapshot_names(dir.file("out")), std::vector<std::string>{"t0000001.00000.h5"});
+  const Result r = run("--resume " + dir.file("out") + " --set stop.t_tilde=4 --set output.snapshot_t_tilde= "
+                       "--set output.snapshot_every=0.5", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(snapshot_names(dir.file("out")),
+            (std::vector<std::string>{"t0000001.00000.h5", "t0000002.50000.h5", "t0000003.00000.h5",
+                                      "t0000003.50000.h5", "t0000004.00000.h5"}));
 }
 
 namespace {

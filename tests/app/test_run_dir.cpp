@@ -133,7 +133,12 @@ TEST(RunDir, NamesOfSamplesAndSnapshots) {
   EXPECT_EQ(sample_name(1234), "sample_1234");
   EXPECT_EQ(sample_log(3), "sample_003.log");
   EXPECT_EQ(sample_name(0).rfind(kSamplePrefix, 0), 0u);
-  EXPECT_EQ(snapshot_name(12), "s0012.h5");
+  EXPECT_EQ(snapshot_name(12.5), "t0000012.50000.h5");
+  EXPECT_EQ(snapshot_name(0.0), "t0000000.00000.h5");
+  // Names sort as their times do (fixed width), across decades.
+  EXPECT_LT(snapshot_name(9.99999), snapshot_name(10.0));
+  EXPECT_LT(snapshot_name(999.5), snapshot_name(1000.0));
+  EXPECT_LT(snapshot_name(0.01), snapshot_name(0.0126));
 }
 
 namespace {

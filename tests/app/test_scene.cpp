@@ -154,7 +154,12 @@ TEST(Scene, EveryKeyReachesItsMemberAndNoOther) {
     Scene direct = defaults;
     k.assign(direct, v);
     for (const SceneKey& other : scene_keys()) {
-      if (&other == &k) {
+      // The interval and log-spaced snapshot schedules reach the run's snapshot times too:
+      // the list's member is the merged schedule (snapshot_schedule).
+      const bool schedule = other.name == std::string("output.snapshot_t_tilde") &&
+                            (k.name == std::string("output.snapshot_every") ||
+                             k.name == std::string("output.snapshots_per_decade"));
+      if (&other == &k || schedule) {
         EXPECT_NE(member_text(other, s), member_text(other, defaults)) << k.name << " = " << v << " changed nothing";
       } else {
         EXPECT_EQ(member_text(other, s), member_text(other, defaults)) << k.name << " = " << v << " changed " << other.name;
@@ -220,6 +225,15 @@ TEST(Scene, ValuesOutsideAKeysRangeAreRefusedNamingIt) {
   EXPECT_NE(error_of({"froth.lattice=square"}).find("froth.lattice must be random or hex"), std::string::npos);
   EXPECT_NE(error_of({"model.curvature=bent"}).find("model.curvature"), std::string::npos);
   EXPECT_NE(error_of({"output.snapshot_t_tilde=1, x"}).find("output.snapshot_t_tilde: 'x'"), std::string::npos);
+  EXPECT_NE(error_of({"output.snapshot_t_tilde=3, 1"}).find("output.snapshot_t_tilde must be increasing"),
+            std::string::npos);
+  EXPECT_NE(error_of({"output.snapshots_per_decade=-1"}).find("output.snapshots_per_decade"), std::string::npos);
+}
+
+TEST(Scene, ASnapshotListTakesCommasOrSpaces) {
+  const std::vector<double> want = {1.0, 2.5, 4.0};
+  for (const char* list : {"1,2.5,4", "1, 2.5, 4", "1 2.5 4", "1  2.5\t4", " 1, 2.5 4 "})
+    EXPECT_EQ(froth::load_scene("", {std::string("output.snapshot_t_tilde=") + list}).run.snapshot_times, want) << list;
 }
 
 TEST(Scene, TheResolvedSceneReadsBackToItself) {

@@ -7,6 +7,7 @@
 
 #include "dynamics/run/counters.hpp"
 #include "dynamics/run/schedule.hpp"
+#include "geometry/errors.hpp"
 
 namespace froth {
 namespace {
@@ -46,6 +47,53 @@ TEST(Schedule, SnapshotsAreTakenOnceEachInOrder) {
   schedule_next_snapshot(p, s, 9.0);
   EXPECT_EQ(s.next_snapshot, 3);
   EXPECT_FALSE(snapshot_due(p, s, 9.0));
+}
+
+TEST(Schedule, TheListTheIntervalAndTheDecadesMergeIntoOneSchedule) {
+  RunParams p;
+  p.t_tilde_end = 100.0;
+  // A list alone is the schedule (200, past the end, is kept: the run ends first), times
+  // closer than kSnapshotSpacing taken as one, the first of them.
+  p.snapshot_times = {0.5, 20.0, 20.000001, 200.0};
+  EXPECT_EQ(snapshot_schedule(p), (std::vector<double>{0.5, 20.0, 200.0}));
+  p.snapshot_times = {0.5, 20.0};
+  p.snapshot_every = 40.0;
+  p.snapshots_per_decade = 1;
+  p.series_first = 0.1;
+  // every: 40, 80; decades: 0.1, 1, 10, 100; the list: 0.5, 20
+  EXPECT_EQ(snapshot_schedule(p), (std::vector<double>{0.1, 0.5, 1.0, 10.0, 20.0, 40.0, 80.0, 100.0}));
+  // Across the schedules too.
+  p.snapshot_times = {10.0 + 0.5 * kSnapshotSpacing};
+  EXPECT_EQ(snapshot_schedule(p), (std::vector<double>{0.1, 1.0, 10.0, 40.0, 80.0, 100.0}));
+  RunParams q = p;
+  q.snapshot_times = snapshot_schedule(p);
+  EXPECT_EQ(first_snapshot_after(q, 0.0), 0);
+  EXPECT_EQ(first_snapshot_after(q, 10.0), 3);  // a snapshot at the clock itself is behind
+  EXPECT_EQ(first_snapshot_after(q, 1e9), 6);
+}
+
+TEST(Schedule, ASnapshotScheduleWithoutAnEndOrOfTooManyIsRefused) {
+  auto message = [](const RunParams& p) {
+    try {
+      snapshot_schedule(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  RunParams p;
+  p.t_tilde_end = 0.0;
+  p.snapshot_every = 1.0;
+  EXPECT_NE(message(p).find("output.snapshot_every needs stop.t_tilde > 0"), std::string::npos) << message(p);
+  p.t_tilde_end = 1e6;
+  EXPECT_NE(message(p).find("more than 100000 snapshots"), std::string::npos) << message(p);
+  p.snapshot_every = 0.0;
+  p.snapshots_per_decade = 1000;
+  p.series_first = 1e-200;
+  EXPECT_NE(message(p).find("output.snapshots_per_decade: more than"), std::string::npos) << message(p);
+  p.snapshots_per_decade = 0;
+  p.snapshot_times = {2.0, 1.0};
+  EXPECT_NE(message(p).find("output.snapshot_t_tilde must be increasing"), std::string::npos) << message(p);
 }
 
 TEST(Schedule, AnAdaptiveStepLandsExactlyOnTheNextOutput) {
