@@ -75,6 +75,13 @@ if(FROTH_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# cmake --install BUILD [--prefix P]: the program in P/bin, and the scripts it draws its figures
+# with (and the studies' scripts) in P/share/froth/scripts, where the installed program finds them.
+include(GNUInstallDirs)
+install(TARGETS froth RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scripts/plots scripts/studies DESTINATION ${CMAKE_INSTALL_DATADIR}/froth/scripts
+  USE_SOURCE_PERMISSIONS PATTERN "__pycache__" EXCLUDE)
+
 if(FROTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

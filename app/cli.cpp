@@ -65,6 +65,10 @@ std::filesystem::path script_path(const std::string& name) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) return {};
+  // Installed (cmake --install): PREFIX/bin/froth with PREFIX/share/froth/scripts.
+  const fs::path installed = exe.parent_path().parent_path() / "share" / "froth" / "scripts" / name;
+  if (fs::exists(installed)) return installed;
+  // In a build tree: the source tree's scripts/ above it.
   for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
     if (fs::exists(p / "scripts" / name)) return p / "scripts" / name;
   return {};

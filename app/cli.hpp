@@ -43,8 +43,9 @@ Command find_command(const std::string& name);
 // -1 if it could not start or did not exit.
 int run_program(const std::vector<std::string>& argv);
 
-// A script of froth's scripts folder: $FROTH_SCRIPTS/name, else the first scripts/name found
-// going up from the program's folder (the source tree of a build); empty if none.
+// A script of froth's scripts folder: $FROTH_SCRIPTS/name, else PREFIX/share/froth/scripts/name
+// beside an installed PREFIX/bin/froth, else the first scripts/name found going up from the
+// program's folder (the source tree of a build); empty if none.
 std::filesystem::path script_path(const std::string& name);
 
 // Draws what tables already written show: /usr/bin/python3 scripts/NAME ARGS... (Debian's

@@ -193,13 +193,14 @@ void write_bins(const fs::path& file, const std::vector<Bin>& bins) {
 }
 
 // OUT/classes.csv: per side number with a p(n) or a T2 fraction, every per-class value with its
-// error (NaN where the class has none).
+// error (NaN where the class has none), and the samples in which n occurs (those the values but
+// p and t2_fraction are means over).
 void write_classes(const fs::path& file, const ScalingValues& v) {
   std::ostringstream c;
   c << "n,p,p_err,dtheta,dtheta_err,dtheta_scaled,dtheta_scaled_err,t2_fraction,t2_fraction_err,"
        "area_ratio,area_ratio_err,aboav_m,aboav_m_err,dadt,dadt_err,dndt,dndt_err,"
        "dndt_von_neumann,dndt_von_neumann_err,dndt_angle,dndt_angle_err,"
-       "dndt_von_neumann_rms,dndt_von_neumann_rms_err,dndt_angle_rms,dndt_angle_rms_err\n";
+       "dndt_von_neumann_rms,dndt_von_neumann_rms_err,dndt_angle_rms,dndt_angle_rms_err,samples\n";
   std::set<int> ns;
   for (const auto& [n, e] : v.p) ns.insert(n);
   for (const auto& [n, e] : v.t2_fraction) ns.insert(n);
@@ -213,7 +214,8 @@ void write_classes(const fs::path& file, const ScalingValues& v) {
       << csv_pair(get(v.area_ratio, n)) << ',' << csv_pair(get(v.aboav_m, n)) << ','
       << csv_pair(get(v.dadt, n)) << ',' << csv_pair(get(v.dndt, n)) << ','
       << csv_pair(get(v.dndt_von_neumann, n)) << ',' << csv_pair(get(v.dndt_angle, n)) << ','
-      << csv_pair(get(v.dndt_von_neumann_rms, n)) << ',' << csv_pair(get(v.dndt_angle_rms, n)) << '\n';
+      << csv_pair(get(v.dndt_von_neumann_rms, n)) << ',' << csv_pair(get(v.dndt_angle_rms, n)) << ','
+      << get(v.area_ratio, n).samples << '\n';
   write_text_atomically(file.string(), c.str());
 }
 

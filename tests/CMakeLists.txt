@@ -54,3 +54,9 @@ if(FROTH_PARAVIEW_TESTS)
     COMMAND ${PROJECT_SOURCE_DIR}/tests/paraview/test_series.sh $<TARGET_FILE:froth> ${CMAKE_CURRENT_BINARY_DIR}/paraview_series)
   set_tests_properties(ParaView.series PROPERTIES TIMEOUT 300)
 endif()
+
+# froth installed (cmake --install) away from the source tree finds the scripts installed with
+# it (share/froth/scripts) and draws the figures of froth analyze.
+add_test(NAME Install.AnInstalledFrothDrawsItsFigures
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+set_tests_properties(Install.AnInstalledFrothDrawsItsFigures PROPERTIES TIMEOUT 300)
