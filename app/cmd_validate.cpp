@@ -31,7 +31,7 @@ Json report_json(const std::string& file, const Froth& f, const ValidationReport
     j["stress_film_trace"] = st.film_trace();
     j["pressure_part"] = st.pressure;
   } else {
-    for (const char* key : {"mu2", "mean_area", "area_cv", "energy", "energy_ratio", "p", "stress_xy", "n1",
+    for (const char* key : {"mean_sides", "mu2", "mean_area", "area_cv", "energy", "energy_ratio", "p", "stress_xy", "n1",
                             "stress_film_trace", "pressure_part"})
       j[key] = nullptr;
   }

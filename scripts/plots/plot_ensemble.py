@@ -95,7 +95,8 @@ def main():
     (axes[-1][-1] if spare else axes[0][0]).legend(handles, labels, fontsize=8 if spare else 7,
                                                    loc="center" if spare else "best")
     fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the reference {ref_case} "
-                 "(dashed: its noise floor; on the bottom edge: no difference)", fontsize=11)
+                 "(dashed: its noise floor; on the bottom edge: no difference)\n"
+                 "error bars: standard error of the paired difference from the reference", fontsize=11)
     fig.tight_layout()
     fig.savefig(sys.argv[2])
 

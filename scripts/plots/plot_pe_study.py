@@ -91,7 +91,8 @@ def main():
         lines.append(f"{label}: amplitude {val('growth_amplitude')}, mu2 {val('mu2')},")
         lines.append(f"   E/E_hex {val('energy_ratio')}, dtheta5 exponent {val('dtheta5_exponent')}")
     axes.flat[5].text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=8)
-    fig.suptitle("coarsening under steady shear at fixed Pe = rate <A> / (D sigma)")
+    fig.suptitle("coarsening under steady shear at fixed Pe = rate <A> / (D sigma); "
+                 "error bars: standard error of the ensemble mean")
     fig.tight_layout()
     fig.savefig(chart, dpi=110)
     print(chart)

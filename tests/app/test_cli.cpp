@@ -86,7 +86,10 @@ TEST(Cli, InvalidFrothExitsOneAndListsTheElements) {
   EXPECT_EQ(j.status, 1);
   const nlohmann::json report = nlohmann::json::parse(j.out);
   EXPECT_EQ(report.at("valid"), false);
-  EXPECT_TRUE(report.at("mu2").is_null());
+  // Every statistic is there, null: a reader finds the same keys for any froth.
+  for (const char* key : {"mean_sides", "mu2", "mean_area", "area_cv", "energy", "energy_ratio", "p", "stress_xy",
+                          "n1", "stress_film_trace", "pressure_part"})
+    EXPECT_TRUE(report.contains(key) && report.at(key).is_null()) << key;
   bool semicircle = false;
   for (const auto& p : report.at("problems"))
     semicircle = semicircle || (p.at("kind") == "beyond_semicircle" &&
