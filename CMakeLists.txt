@@ -76,10 +76,10 @@ if(FROTH_FUZZ)
 endif()
 
 # cmake --install BUILD [--prefix P]: the program in P/bin, and the scripts it draws its figures
-# with (and the studies' scripts) in P/share/froth/scripts, where the installed program finds them.
-include(GNUInstallDirs)
-install(TARGETS froth RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY scripts/plots scripts/studies DESTINATION ${CMAKE_INSTALL_DATADIR}/froth/scripts
+# with in P/share/froth/scripts/plots, where the installed program finds them (app/cli.cpp:
+# script_path looks in bin/../share/froth/scripts). The studies' scripts work in the source tree.
+install(TARGETS froth RUNTIME DESTINATION bin)
+install(DIRECTORY scripts/plots DESTINATION share/froth/scripts
   USE_SOURCE_PERMISSIONS PATTERN "__pycache__" EXCLUDE)
 
 if(FROTH_BUILD_TESTS)

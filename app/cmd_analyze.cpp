@@ -178,17 +178,19 @@ double earliest_end(const std::vector<Sample>& samples) {
   return end;
 }
 
-// OUT/bins.csv: per bin of t~, the samples in it and each binned quantity with its error.
+// OUT/bins.csv: per bin of t~, the samples in it and each binned quantity with its error, and
+// how many samples dtheta5 and the event columns come from (those with n = 5 rows, with T2s).
 void write_bins(const fs::path& file, const std::vector<Bin>& bins) {
   std::ostringstream b;
   b << "t_lo,t_hi,samples,bubbles,bubbles_err,mean_area,mean_area_err,energy_ratio,energy_ratio_err,"
        "mu2,mu2_err,dtheta5,dtheta5_err,t2_3,t2_3_err,t2_4,t2_4_err,t2_5,t2_5_err,t1_t2_ratio,"
-       "t1_t2_ratio_err\n";
+       "t1_t2_ratio_err,dtheta5_samples,t2_samples\n";
   for (const Bin& x : bins)
     b << num(x.lo) << ',' << num(x.hi) << ',' << x.bubbles.samples << ',' << csv_pair(x.bubbles) << ','
       << csv_pair(x.mean_area) << ',' << csv_pair(x.energy_ratio) << ',' << csv_pair(x.mu2) << ','
       << csv_pair(x.dtheta5) << ',' << csv_pair(x.t2_3) << ',' << csv_pair(x.t2_4) << ','
-      << csv_pair(x.t2_5) << ',' << csv_pair(x.t1_t2_ratio) << '\n';
+      << csv_pair(x.t2_5) << ',' << csv_pair(x.t1_t2_ratio) << ',' << x.dtheta5.samples << ','
+      << x.t2_3.samples << '\n';
   write_text_atomically(file.string(), b.str());
 }
 

@@ -543,6 +543,7 @@ int cmd_run(const std::vector<std::string>& args) {
   fs::create_directories(dir / run_file::kSnapshots);
   write_text_atomically((dir / run_file::kScene).string(), resolved_ini(scene));
   restart_clock(f);
+  f.meta["t_tilde"] = "0";  // a snapshot started from keeps its own t~ no more
   write_snapshot(f, (dir / run_file::kInitial).string());
   RunState state;
   return execute(dir, scene, f, state, {}, {}, false);

@@ -22,7 +22,7 @@ out=docs/performance.md
 while [ $# -gt 0 ]; do
   case "$1" in
     --full) full=1 ;;
-    -o) out=$2; shift ;;
+    -o) out=${2:?"-o needs a file"}; shift ;;
     -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "performance_report.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -44,7 +44,7 @@ commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!docs' || ech
 echo "$commit" > "$R/commit"
 date -u +%Y-%m-%d > "$R/date"
 {
-  lscpu | sed -n 's/^Model name: *//p' | head -1
+  lscpu | sed -n 's/^Model name: *//p' | head -1 | grep . || echo "an unnamed CPU"
   nproc
   free -g | awk '/Mem:/ {print $2}'
 } > "$R/machine"

@@ -58,5 +58,5 @@ endif()
 # froth installed (cmake --install) away from the source tree finds the scripts installed with
 # it (share/froth/scripts) and draws the figures of froth analyze.
 add_test(NAME Install.AnInstalledFrothDrawsItsFigures
-  COMMAND ${PROJECT_SOURCE_DIR}/tests/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/install/test_install.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.AnInstalledFrothDrawsItsFigures PROPERTIES TIMEOUT 300)

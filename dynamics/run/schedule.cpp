@@ -51,12 +51,16 @@ std::vector<double> snapshot_schedule(const RunParams& p) {
     need(times.size() <= kMaxSnapshots, std::string(key) + ": more than " + std::to_string(kMaxSnapshots) +
                                             " snapshots up to stop.t_tilde; take fewer");
   };
+  need(!decades || (p.series_first > 0.0 && std::isfinite(p.series_first)),
+       "output.series_first must be > 0 (output.snapshots_per_decade starts there)");
+  // (The end itself is in a schedule that reaches it to round-off: 3 x 0.1 is 0.30000000000000004.)
+  const double end = p.t_tilde_end * (1.0 + 1e-12);
   if (every)
-    for (double k = 1.0; k * p.snapshot_every <= p.t_tilde_end; k += 1.0) add(k * p.snapshot_every, "output.snapshot_every");
+    for (double k = 1.0; k * p.snapshot_every <= end; k += 1.0) add(k * p.snapshot_every, "output.snapshot_every");
   if (decades)
     for (int64_t k = 0;; ++k) {
       const double t = p.series_first * std::pow(10.0, static_cast<double>(k) / p.snapshots_per_decade);
-      if (t > p.t_tilde_end) break;
+      if (t > end) break;
       add(t, "output.snapshots_per_decade");
     }
   std::sort(times.begin(), times.end());

@@ -29,7 +29,11 @@ def have(name):
 
 def benchmarks(name):
     with open(os.path.join(R, name + ".json")) as f:
-        return [b for b in json.load(f)["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
+        bs = [b for b in json.load(f)["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
+    for b in bs:
+        if b.get("error_occurred"):
+            sys.exit(f"fill.py: {name}: {b['name']} failed: {b.get('error_message', '')}")
+    return bs
 
 
 def arg(b, key):
@@ -57,7 +61,7 @@ def block_step_sizes():
     for b in benchmarks("step_sizes"):
         t = arg(b, "threads")
         ns = [b[f"ns_{s}"] for s in ("1e3", "1e4", "1e5", "1e6")]
-        rows.append(f"| {'1' if t == 1 else 'all (2)'} | " + " | ".join(f"{v:.1f}" for v in ns) +
+        rows.append(f"| {'1' if t == 1 else 'all (' + str(int(b.get('threads', 0))) + ')'} | " + " | ".join(f"{v:.1f}" for v in ns) +
                     f" | {ns[3] / ns[0]:.2f}x |")
     return ["    build/release/tests/froth_bench_step --benchmark_filter=BM_SizeScaling", "",
             f"| threads {STAMP} | 1e3 bubbles | 1e4 | 1e5 | 1e6 | 1e6 / 1e3 |", "|---|---|---|---|---|---|"] + rows
@@ -68,7 +72,7 @@ def block_thread_scaling():
     return ["    build/release/tests/froth_bench_step --benchmark_filter=BM_ThreadScaling", "",
             f"| bubbles {STAMP} | " + " | ".join(str(arg(b, "bubbles")) for b in bs) + " |",
             "|---|" + "---|" * len(bs),
-            "| two threads' speed over one | " + " | ".join(f"{b['speedup']:.2f}x" for b in bs) + " |",
+            f"| {int(bs[0].get('threads', 2))} threads' speed over one | " + " | ".join(f"{b['speedup']:.2f}x" for b in bs) + " |",
             "| one thread, ns per bubble-step | " + " | ".join(f"{b['one_thread_ns']:.1f}" for b in bs) + " |"]
 
 
@@ -161,7 +165,7 @@ def block_run_1e6():
     return ["    froth run data/scenes/reference.ini --set froth.bubbles=1000000 --set stop.bubbles=0 --set stop.t_tilde=30", "",
             f"| {STAMP} | |", "|---|---|",
             f"| steps, bubbles left | {s['step']}, {s['bubbles']} |",
-            f"| T1s, T2s | {s.get('t1_total', 'n/a')}, {s.get('t2_total', 'n/a')} |",
+            f"| T1s, T2s | {s['t1_total']}, {s['t2_3'] + s['t2_4'] + s['t2_5'] + s['t2_other']} |",
             f"| wall, CPU | {wall:.0f} s, {cpu:.0f} s |",
             f"| wall per bubble-step | {ns:.1f} ns |",
             "| stages (wall s): " + ", ".join(st.keys()) + " | " + ", ".join(f"{v:.1f}" for v in st.values()) + " |",
@@ -206,7 +210,8 @@ BLOCKS = {
 
 
 def machine():
-    model, cores, gb = text("machine").splitlines()
+    lines = text("machine").splitlines()
+    model, cores, gb = (["an unnamed CPU"] + lines)[-3:]
     return [f"| machine | {model}, {cores} cores, {gb} GiB of memory (`lscpu`, `free -g`; {DATE}) |"]
 
 

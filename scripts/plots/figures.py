@@ -115,6 +115,9 @@ def main():
     title = f"{full} samples; window t~ in [{lo:.3g}, {hi:.3g}]"
     made = []
     per_bin = dict(counts=b["samples"], full=full)
+    # dtheta5 and the event columns come from the samples with n = 5 rows, with T2s, in a bin.
+    per_bin_d5 = dict(counts=b["dtheta5_samples"], full=full) if "dtheta5_samples" in b else per_bin
+    per_bin_t2 = dict(counts=b["t2_samples"], full=full) if "t2_samples" in b else per_bin
 
     def val(key):
         v = a.get(key, {})
@@ -161,10 +164,10 @@ def main():
 
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.4))
     for n, fmt in ((3, "o"), (4, "s"), (5, "^")):
-        errorbar(axs[0], t, b[f"t2_{n}"], b[f"t2_{n}_err"], fmt=fmt, label=f"T2_{n}", **per_bin)
+        errorbar(axs[0], t, b[f"t2_{n}"], b[f"t2_{n}_err"], fmt=fmt, label=f"T2_{n}", **per_bin_t2)
     axs[0].set_ylim(-0.02, 1.02)
     axs[0].set_ylabel("fraction of T2s (sides at ell^2)")
-    errorbar(axs[1], t, b["t1_t2_ratio"], b["t1_t2_ratio_err"], fmt="D", color="C3", **per_bin)
+    errorbar(axs[1], t, b["t1_t2_ratio"], b["t1_t2_ratio_err"], fmt="D", color="C3", **per_bin_t2)
     axs[1].set_ylabel("R_T1 / R_T2 (macroscopic T1s per T2)")
     for ax in axs:
         ax.set_xlabel("t~")
@@ -186,7 +189,7 @@ def main():
     fig, ax = plt.subplots(figsize=(6, 4.4))
     y = [v * scale for v in b["dtheta5"]]
     e = [v * scale for v in b["dtheta5_err"]]
-    errorbar(ax, t, y, e, label="ensemble, binned", **per_bin)
+    errorbar(ax, t, y, e, label="ensemble, binned", **per_bin_d5)
     pts = [(x, v) for x, v in zip(t, y) if lo <= x <= hi and v > 0]
     if pts:
         x0, y0 = pts[len(pts) // 2]

@@ -70,6 +70,11 @@ TEST(Schedule, TheListTheIntervalAndTheDecadesMergeIntoOneSchedule) {
   EXPECT_EQ(first_snapshot_after(q, 0.0), 0);
   EXPECT_EQ(first_snapshot_after(q, 10.0), 3);  // a snapshot at the clock itself is behind
   EXPECT_EQ(first_snapshot_after(q, 1e9), 6);
+  // The end is in a schedule that reaches it to round-off (3 x 0.1 > 0.3 in doubles).
+  RunParams r;
+  r.t_tilde_end = 0.3;
+  r.snapshot_every = 0.1;
+  EXPECT_EQ(snapshot_schedule(r).size(), 3u);
 }
 
 TEST(Schedule, ASnapshotScheduleWithoutAnEndOrOfTooManyIsRefused) {
@@ -91,6 +96,8 @@ TEST(Schedule, ASnapshotScheduleWithoutAnEndOrOfTooManyIsRefused) {
   p.snapshots_per_decade = 1000;
   p.series_first = 1e-200;
   EXPECT_NE(message(p).find("output.snapshots_per_decade: more than"), std::string::npos) << message(p);
+  p.series_first = 0.0;
+  EXPECT_NE(message(p).find("output.series_first must be > 0"), std::string::npos) << message(p);
   p.snapshots_per_decade = 0;
   p.snapshot_times = {2.0, 1.0};
   EXPECT_NE(message(p).find("output.snapshot_t_tilde must be increasing"), std::string::npos) << message(p);

@@ -2,12 +2,13 @@
 # froth installed (cmake --install) into a fresh prefix, away from the source tree, draws the
 # figures of froth analyze with the scripts installed beside it (PREFIX/share/froth/scripts):
 # a figure made, no "not made".
-#   test_install.sh BUILD_DIR WORK_DIR
+#   test_install.sh BUILD_DIR
+# (The prefix is a fresh folder under /tmp: inside the source tree the program would find the
+# source tree's scripts by walking up and prove nothing.)
 set -euo pipefail
 build=$1
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
+work=$(mktemp -d /tmp/froth_install.XXXXXX)
+trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 froth=$work/prefix/bin/froth
 test -x "$froth" || { echo "no $froth after cmake --install"; exit 1; }

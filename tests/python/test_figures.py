@@ -88,9 +88,10 @@ def test_a_point_from_fewer_samples_carries_its_count(analysis):
 
 
 def test_log_axes_are_labelled_with_plain_numbers(analysis):
-    # N from 100 to 30 over the log y axis: ticks at 1, 2, 5 per decade as plain numbers
-    # (30, 50, 100 ...), not as powers of ten.
+    # N from 100 to 30 over the log y axis, less than a decade: ticks at 1, 2, 5 per decade as
+    # plain numbers. 50 is one of them (the x axis, t~ over five decades, has ticks only at the
+    # decades); matplotlib's own log labels would be 10^1 and 10^2 with none between.
     t = texts(analysis / "bubbles.svg")
     numbers = {float(x) for x in t if re.fullmatch(r"[0-9.]+", x)}
-    assert {50.0, 100.0} <= numbers, t
-    assert not any("10^" in x or "10$" in x for x in t), t
+    assert 50.0 in numbers and 100.0 in numbers, t
+    assert {1.0, 10.0, 1000.0} <= numbers, t  # the t~ decades, as plain numbers too

@@ -37,9 +37,9 @@ def test_fill_replaces_the_blocks_it_has_results_for(tmp_path):
     (r / "machine").write_text("Some CPU @ 2.60GHz\n2\n23\n")
     bench = {"benchmarks": [
         {"name": "BM_SizeScaling/threads:1/min_time:30.000/real_time", "run_type": "iteration",
-         "ns_1e3": 40.0, "ns_1e4": 50.0, "ns_1e5": 70.0, "ns_1e6": 80.0},
+         "ns_1e3": 40.0, "ns_1e4": 50.0, "ns_1e5": 70.0, "ns_1e6": 80.0, "threads": 1.0},
         {"name": "BM_SizeScaling/threads:0/min_time:30.000/real_time", "run_type": "iteration",
-         "ns_1e3": 40.0, "ns_1e4": 30.0, "ns_1e5": 35.0, "ns_1e6": 40.0}]}
+         "ns_1e3": 40.0, "ns_1e4": 30.0, "ns_1e5": 35.0, "ns_1e6": 40.0, "threads": 2.0}]}
     (r / "step_sizes.json").write_text(json.dumps(bench))
     doc = tmp_path / "performance.md"
     doc.write_text(DOC)
