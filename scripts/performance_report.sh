@@ -6,7 +6,7 @@
 #
 #   scripts/performance_report.sh [--full] [-o FILE]
 #
-# Without --full (about 15 minutes on 2 cores): the step at 1e3-1e6 bubbles on one and two
+# Without --full (about 40 minutes on 2 cores; most of it preparing froths of 1e6 bubbles): the step at 1e3-1e6 bubbles on one and two
 # threads, thread scaling, the contact screen's and the shear's overhead, topological
 # processes, generate + validate to 1e6, and one whole run (N0 = 1000 to 50 bubbles).
 # With --full (about 2 hours and 7 GB more): a froth of 1e7 bubbles generated and validated,

@@ -118,7 +118,7 @@ def block_generate_validate():
     return ["    build/release/tests/froth_bench --benchmark_filter=GenerateAndValidate", "",
             f"| {STAMP} | " + " | ".join(size(int(b["name"].split("/")[1])) + " bubbles" for b in bs) + " |",
             "|---|" + "---|" * len(bs),
-            "| generate (4 Lloyd iterations) and fully validate | " + " | ".join(secs(b) for b in bs) + " |"]
+            "| generate a random Voronoi froth (no Lloyd iterations) and fully validate it | " + " | ".join(secs(b) for b in bs) + " |"]
 
 
 def run_row(run, what, cmd):
