@@ -60,3 +60,45 @@ def test_fill_replaces_the_blocks_it_has_results_for(tmp_path):
     (tmp_path / "plain.md").write_text("# nothing to fill\n")
     bad = subprocess.run(["/usr/bin/python3", FILL, str(r), str(tmp_path / "plain.md")], capture_output=True, text=True)
     assert bad.returncode != 0 and "no <!-- measured" in bad.stderr
+
+
+def test_fill_writes_the_full_reports_blocks(tmp_path):
+    # The --full measurements, as performance_report.sh leaves them: /usr/bin/time lines
+    # (wall, user, system seconds, peak kB), file sizes, summaries and the snapshot benchmark.
+    r = tmp_path / "results"
+    r.mkdir()
+    (r / "commit").write_text("abc1234\n")
+    (r / "date").write_text("2026-12-21\n")
+    (r / "machine").write_text("2\n23\n")  # lscpu without a model name
+    for name, line in (("generate_1e7", "97.0 90.0 5.0 6100000"), ("validate_1e7", "54.0 50.0 3.0 6100000"),
+                       ("validate_1e6", "2.7 2.5 0.1 700000"), ("run_1e6", "1200 2300 20 1340000"),
+                       ("long_1e4", "2100 2060 2 60000")):
+        (r / f"{name}.time").write_text(line + "\n")
+    for f, size, line in (("svg", 829e6, "27 26 1 616000"), ("vtp", 5.9e9, "135 130 5 616000"),
+                          ("fe", 3.6e9, "52 50 2 616000"), ("arr", 1.3e9, "369 360 9 8500000")):
+        (r / f"export_{f}.time").write_text(line + "\n")
+        (r / f"export_{f}.size").write_text(f"{int(size)}\n")
+    counters = {"t1_total": 9897, "t2_3": 100, "t2_4": 600, "t2_5": 100, "t2_other": 30}
+    for run, steps, bubbles in (("run_1e6", 15000, 999170), ("long_1e4", 110000000, 50)):
+        (r / run).mkdir()
+        (r / run / "summary.json").write_text(json.dumps(
+            {"step": steps, "bubbles": bubbles, "stage_seconds": {"evaluate": 900.0, "outputs": 100.0}, **counters}))
+    (r / "snapshot.json").write_text(json.dumps({"benchmarks": [
+        {"name": "BM_SnapshotAgainstGenerated/threads:0/min_time:20.000/real_time", "run_type": "iteration",
+         "snapshot_ns": 61.1, "renumbered_ns": 56.5, "generated_ns": 50.7, "snapshot_over_generated": 1.205,
+         "renumbered_over_generated": 1.114}]}))
+    doc = tmp_path / "performance.md"
+    doc.write_text("".join(f"<!-- measured: {b} -->\nold\n<!-- /measured -->\n"
+                           for b in ("machine", "big", "run_1e6", "exports", "snapshot", "runs_1e4")))
+    out = subprocess.run(["/usr/bin/python3", FILL, str(r), str(doc)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    text = doc.read_text()
+    assert "old" not in text
+    assert "| machine | an unnamed CPU, 2 cores, 23 GiB" in text
+    assert "| `froth generate --bubbles 10000000 --seed 7 -o F` | 97.0 s | 6.10 GB |" in text
+    assert "| steps, bubbles left | 15000, 999170 |" in text
+    assert "| T1s, T2s | 9897, 830 |" in text
+    assert "| wall per bubble-step | 80.0 ns |" in text  # 1200 s / (15000 x 1e6)
+    assert "| `arr --tolerance 0.3` | 1300 MB | 369 s | 8500 MB |" in text
+    assert "| ns per bubble-step | 61.1 | 56.5 | 50.7 | 1.21x | 1.11x |" in text
+    assert "about 29 CPU-hours, 14 hours on two cores" in text  # 50 x 2062 s
