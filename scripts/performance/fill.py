@@ -67,32 +67,33 @@ def block_step_sizes():
             f"| threads {STAMP} | 1e3 bubbles | 1e4 | 1e5 | 1e6 | 1e6 / 1e3 |", "|---|---|---|---|---|---|"] + rows
 
 
+def by_size(name, command, label, rows):
+    """A table of one benchmark over its sizes (the bubbles argument), a column each: the
+    header names the sizes by `label`, then a row per (title, value of a benchmark)."""
+    bs = sorted(benchmarks(name), key=lambda b: arg(b, "bubbles"))
+    return [f"    build/release/tests/froth_bench_step --benchmark_filter={command}", "",
+            f"| bubbles {STAMP} | " + " | ".join(label(arg(b, "bubbles")) for b in bs) + " |",
+            "|---|" + "---|" * len(bs)] + [
+        f"| {title(bs) if callable(title) else title} | " + " | ".join(value(b) for b in bs) + " |"
+        for title, value in rows]
+
+
 def block_thread_scaling():
-    bs = sorted(benchmarks("thread_scaling"), key=lambda b: arg(b, "bubbles"))
-    return ["    build/release/tests/froth_bench_step --benchmark_filter=BM_ThreadScaling", "",
-            f"| bubbles {STAMP} | " + " | ".join(str(arg(b, "bubbles")) for b in bs) + " |",
-            "|---|" + "---|" * len(bs),
-            f"| {int(bs[0].get('threads', 2))} threads' speed over one | " + " | ".join(f"{b['speedup']:.2f}x" for b in bs) + " |",
-            "| one thread, ns per bubble-step | " + " | ".join(f"{b['one_thread_ns']:.1f}" for b in bs) + " |"]
+    return by_size("thread_scaling", "BM_ThreadScaling", str, [
+        (lambda bs: f"{int(bs[0].get('threads', 2))} threads' speed over one", lambda b: f"{b['speedup']:.2f}x"),
+        ("one thread, ns per bubble-step", lambda b: f"{b['one_thread_ns']:.1f}")])
 
 
 def block_contact_overhead():
-    bs = sorted(benchmarks("contact_overhead"), key=lambda b: arg(b, "bubbles"))
-    return ["    build/release/tests/froth_bench_step --benchmark_filter=BM_ContactOverhead", "",
-            f"| bubbles {STAMP} | " + " | ".join(size(arg(b, "bubbles")) for b in bs) + " |",
-            "|---|" + "---|" * len(bs),
-            "| the screen's cost, % of a plain step | " + " | ".join(f"{b['overhead_percent']:.1f}" for b in bs) + " |"]
+    return by_size("contact_overhead", "BM_ContactOverhead", size, [
+        ("the screen's cost, % of a plain step", lambda b: f"{b['overhead_percent']:.1f}")])
 
 
 def block_shear_overhead():
-    bs = sorted(benchmarks("shear_overhead"), key=lambda b: arg(b, "bubbles"))
-    return ["    build/release/tests/froth_bench_step --benchmark_filter=BM_ShearOverhead", "",
-            f"| bubbles {STAMP} | " + " | ".join(size(arg(b, "bubbles")) for b in bs) + " |",
-            "|---|" + "---|" * len(bs),
-            "| a sheared step's cost over an unsheared one, % (evaluate, contacts, processes, step) | " +
-            " | ".join(f"{b['step_overhead_percent']:+.1f}" for b in bs) + " |",
-            "| the same with the outputs (validation every 1000 steps) | " +
-            " | ".join(f"{b['total_overhead_percent']:+.1f}" for b in bs) + " |"]
+    return by_size("shear_overhead", "BM_ShearOverhead", size, [
+        ("a sheared step's cost over an unsheared one, % (evaluate, contacts, processes, step)",
+         lambda b: f"{b['step_overhead_percent']:+.1f}"),
+        ("the same with the outputs (validation every 1000 steps)", lambda b: f"{b['total_overhead_percent']:+.1f}")])
 
 
 def block_processes():
