@@ -5,6 +5,7 @@
 
 #include "dynamics/integrate/integrator.hpp"
 #include "dynamics/run/context.hpp"
+#include "dynamics/run/schedule.hpp"
 #include "dynamics/run/stages.hpp"
 #include "geometry/errors.hpp"
 
@@ -34,13 +35,9 @@ void check_run_params(const RunParams& p) {
   need(p.series_per_decade >= 1, "output.series_per_decade must be >= 1");
   need(p.series_first > 0.0 && std::isfinite(p.series_first), "output.series_first must be > 0");
   need(p.series_interval >= 0.0, "output.series_interval must be >= 0");
-  for (size_t i = 0; i < p.snapshot_times.size(); ++i) {
-    need(p.snapshot_times[i] >= 0.0, "output.snapshot_t_tilde values must be >= 0");
-    need(i == 0 || p.snapshot_times[i] > p.snapshot_times[i - 1],
-         "output.snapshot_t_tilde must be increasing");
-  }
-  need(p.snapshot_every >= 0.0 && std::isfinite(p.snapshot_every), "output.snapshot_every must be >= 0");
-  need(p.snapshots_per_decade >= 0, "output.snapshots_per_decade must be >= 0");
+  // The snapshot times the run uses (the interval and log schedules are merged into them by
+  // snapshot_schedule, which checks their keys).
+  check_snapshot_list(p.snapshot_times);
   need(p.checkpoint_steps >= 0 && p.checkpoint_seconds >= 0.0,
        "output.checkpoint_steps and output.checkpoint_seconds must be >= 0");
   need(p.validate_steps >= 0, "output.validate_steps must be >= 0");

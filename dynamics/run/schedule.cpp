@@ -31,15 +31,19 @@ void schedule_next_row(const RunParams& p, RunState& s, double clock) {
     ++s.next_row;
 }
 
+void check_snapshot_list(const std::vector<double>& list) {
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (!(list[i] >= 0.0 && std::isfinite(list[i]))) throw InputError("output.snapshot_t_tilde values must be >= 0");
+    if (i > 0 && !(list[i] > list[i - 1])) throw InputError("output.snapshot_t_tilde must be increasing");
+  }
+}
+
 std::vector<double> snapshot_schedule(const RunParams& p) {
   auto need = [](bool ok, const std::string& what) {
     if (!ok) throw InputError(what);
   };
   const std::vector<double>& list = p.snapshot_times;
-  for (size_t i = 0; i < list.size(); ++i) {
-    need(list[i] >= 0.0 && std::isfinite(list[i]), "output.snapshot_t_tilde values must be >= 0");
-    need(i == 0 || list[i] > list[i - 1], "output.snapshot_t_tilde must be increasing");
-  }
+  check_snapshot_list(list);
   need(p.snapshot_every >= 0.0 && std::isfinite(p.snapshot_every), "output.snapshot_every must be >= 0");
   need(p.snapshots_per_decade >= 0, "output.snapshots_per_decade must be >= 0");
   const bool every = p.snapshot_every > 0.0, decades = p.snapshots_per_decade > 0;

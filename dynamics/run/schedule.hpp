@@ -25,6 +25,8 @@ void schedule_next_row(const RunParams& p, RunState& s, double clock);
 inline constexpr double kSnapshotSpacing = 1e-5;
 inline constexpr size_t kMaxSnapshots = 100000;
 std::vector<double> snapshot_schedule(const RunParams& p);
+// Throws InputError unless the list is of finite values >= 0, increasing.
+void check_snapshot_list(const std::vector<double>& list);
 // The index of the first snapshot time past `clock` (where a resumed run whose schedule was
 // changed goes on).
 int64_t first_snapshot_after(const RunParams& p, double clock);

@@ -53,8 +53,8 @@ def errorbar(ax, x, y, e, counts=None, full=None, **kw):
     fmt = kw.pop("fmt", "o")
     label = kw.pop("label", None)
     counts = counts if counts is not None else [full] * len(x)
-    whole = [i for i in range(len(x)) if counts[i] == full or full is None]
-    few = [i for i in range(len(x)) if i not in set(whole) and not math.isnan(y[i])]
+    whole = [i for i in range(len(x)) if full is None or counts[i] == full]
+    few = [i for i in range(len(x)) if not (full is None or counts[i] == full) and not math.isnan(y[i])]
 
     def pick(idx, values):
         return [values[i] for i in idx]
