@@ -6,6 +6,8 @@
 #include <limits>
 #include <set>
 
+#include "geometry/bookkeeping.hpp"
+
 namespace froth {
 
 namespace {
@@ -31,6 +33,37 @@ EventTally tally_events(const Sample& s, Keep keep) {
     }
   }
   return t;
+}
+
+// The class of a process for the side fluxes (ScalingValues::sides_gained).
+std::string flux_class(const SampleEvent& ev) {
+  if (ev.kind == "T1" || ev.kind == "contact") return ev.macroscopic ? "T1_macroscopic" : "T1_microscopic";
+  if (ev.kind == "T2") {
+    const int n = ev.sides_before.empty() ? 0 : ev.sides_before[0];
+    return n >= 3 && n <= 5 ? "T2_" + std::to_string(n) : "T2_other";
+  }
+  return "";  // no side changes
+}
+
+EventSides sides_of(const SampleEvent& ev) {
+  return {ev.kind, ev.triangle_pair, ev.bubbles, ev.sides_before, ev.sides_after};
+}
+
+// The side bookkeeping of sample s's whole log, added to b.
+void check_bookkeeping(const Sample& s, ScalingValues::Bookkeeping& b) {
+  if (s.events.empty()) return;
+  if (!s.events.front().has_sides) {
+    ++b.unchecked_samples;
+    return;
+  }
+  SideBookkeeping check;
+  auto note = [&](const std::string& broke, double when) {
+    if (broke.empty()) return;
+    if (b.broken++ == 0) b.problem = s.name + ", t~ = " + std::to_string(when) + ": " + broke;
+  };
+  for (const SampleEvent& ev : s.events) note(check.add(sides_of(ev)), ev.t_tilde);
+  note(check.finish(), s.events.back().t_tilde);
+  b.checked += check.checked();
 }
 
 // Per n, the sample's mean of `field` over its structure lines in the window.
@@ -64,7 +97,8 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.to = to;
   v.samples = static_cast<int64_t>(samples.size());
   std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
-  std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy;
+  std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy, macro_rate, micro_rate;
+  std::map<std::string, std::vector<double>> gained, lost;
   std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
   // p(n) of each sample with structure rows in the window: a side number absent from a
   // sample is p(n) = 0 there (averaged over only the samples where n occurs, p(3) and p(10)
@@ -175,6 +209,39 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
         t1_rate.push_back(static_cast<double>(t1) / ((bubbles / k) * (last - first)));
       }
     }
+    // Rates per bubble per unit t~: counts over the integral of N dt~ over the rows in the window.
+    check_bookkeeping(s, v.bookkeeping);
+    {
+      double exposure = 0.0;
+      const SampleRow* prev = nullptr;
+      for (const SampleRow& r : s.rows) {
+        if (!in(r.t_tilde, from, to)) continue;
+        if (prev) exposure += 0.5 * (prev->bubbles + r.bubbles) * (r.t_tilde - prev->t_tilde);
+        prev = &r;
+      }
+      if (exposure > 0.0) {
+        int64_t macro = 0, micro = 0;
+        std::map<std::string, double> g, l;
+        for (const char* k : {"T1_macroscopic", "T1_microscopic", "T2_3", "T2_4", "T2_5", "T2_other"}) g[k] = l[k] = 0.0;
+        const bool sides = !s.events.empty() && s.events.front().has_sides;
+        for (const SampleEvent& ev : s.events) {
+          if (!in(ev.t_tilde, from, to)) continue;
+          if (ev.kind == "T1" || ev.kind == "contact") ++(ev.macroscopic ? macro : micro);
+          const std::string k = flux_class(ev);
+          if (!sides || k.empty()) continue;
+          const SideFlux flux = side_flux(sides_of(ev));
+          g[k] += static_cast<double>(flux.gained);
+          l[k] += static_cast<double>(flux.lost);
+        }
+        macro_rate.push_back(static_cast<double>(macro) / exposure);
+        micro_rate.push_back(static_cast<double>(micro) / exposure);
+        if (sides)
+          for (const auto& [k, x] : g) {
+            gained[k].push_back(x / exposure);
+            lost[k].push_back(l[k] / exposure);
+          }
+      }
+    }
     // Events in the window.
     EventTally tally = tally_events(s, [&](double when) { return in(when, from, to); });
     std::map<int, int>& t2n = tally.t2_by_sides;
@@ -193,6 +260,13 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.aboav_a = mean_error(aboav);
   v.lewis_slope = mean_error(lewis);
   v.t1_t2_ratio = mean_error(ratio);
+  v.t1_macro_rate = mean_error(macro_rate);
+  v.t1_micro_rate = mean_error(micro_rate);
+  for (const auto& [k, x] : gained) v.sides_gained[k] = mean_error(x);
+  for (const auto& [k, x] : lost) v.sides_lost[k] = mean_error(x);
+  if (v.bookkeeping.unchecked_samples > 0)
+    v.notes.push_back("side bookkeeping and side fluxes: " + std::to_string(v.bookkeeping.unchecked_samples) +
+                      " samples' event logs have no side numbers (written by an older froth)");
   v.sheared = !stress.empty();
   if (v.sheared) {
     v.stress_xy = mean_error(stress);

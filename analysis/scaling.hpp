@@ -43,6 +43,12 @@ struct SampleEvent {  // one line of events.csv
   std::string kind;
   int sides_at_ell = 0;
   bool macroscopic = false;
+  // The bubbles' side numbers before and after (geometry/bookkeeping.hpp); has_sides false in
+  // a log written before froth had them.
+  bool has_sides = false;
+  bool triangle_pair = false;  // repair triangle_pair
+  std::vector<int64_t> bubbles;
+  std::vector<int32_t> sides_before, sides_after;
 };
 struct Sample {
   std::string name;
@@ -65,6 +71,20 @@ struct ScalingValues {
   // on contacts) per bubble per unit strain, and the mean texture anisotropy.
   bool sheared = false;
   Estimate stress_xy, stress_xy_fluctuation, n1, n1_fluctuation, t1_per_bubble_strain, texture_anisotropy;
+  // Per bubble per unit t~ in the window, from each sample's count over the integral of N dt~
+  // over its rows there: T1s (contact T1s included) whose four bubbles were all above ell^2
+  // (macroscopic) or not (microscopic), and the sides gained and lost by the bubbles that stay
+  // through each class of process: T1_macroscopic, T1_microscopic, T2_3, T2_4, T2_5 and
+  // T2_other (by the side number it vanished with).
+  Estimate t1_macro_rate, t1_micro_rate;
+  std::map<std::string, Estimate> sides_gained, sides_lost;
+  // The side bookkeeping (MODEL.md §9, geometry/bookkeeping.hpp) of every event of every
+  // sample's whole log: events checked, events that broke it (the first named in `problem`),
+  // samples whose log has no side numbers (an older froth's).
+  struct Bookkeeping {
+    int64_t checked = 0, broken = 0, unchecked_samples = 0;
+    std::string problem;
+  } bookkeeping;
   std::vector<std::string> notes;  // what could not be estimated, and why
 };
 

@@ -79,10 +79,36 @@ Sample read_sample(const fs::path& dir) {
     const CsvTable t = CsvTable::read(dir / run_file::kEvents, false);
     if (!t.header.empty()) {
       const size_t ct = t.find(k, C::t_tilde), ck = t.find(k, C::kind), cs = t.find(k, C::sides_at_ell),
-                   cm = t.find(k, C::macroscopic);
+                   cm = t.find(k, C::macroscopic), cb = t.find(k, C::bubbles), cr = t.find(k, C::repair),
+                   cbefore = t.find_if_there(k, C::sides_before), cafter = t.find_if_there(k, C::sides_after);
+      const bool sides = cbefore != CsvTable::kNone && cafter != CsvTable::kNone;
+      // A ;-separated list of whole numbers (the bubbles' ids and side numbers).
+      const auto whole = [&](size_t r, size_t at, auto& out) {
+        out.clear();
+        for (const std::string& x : split(t.rows[r][at], ';')) {
+          size_t used = 0;
+          long long v = 0;
+          try {
+            v = std::stoll(x, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (x.empty() || used != x.size())
+            throw InputError((dir / run_file::kEvents).string() + ": '" + x + "' is not a whole number");
+          out.push_back(static_cast<typename std::decay_t<decltype(out)>::value_type>(v));
+        }
+      };
       for (size_t r = 0; r < t.rows.size(); ++r) {
         const double when = t.number(r, ct);  // checks the row's length before its cells are read
-        s.events.push_back({when, t.rows[r][ck], static_cast<int>(t.number(r, cs)), t.rows[r][cm] == "1"});
+        SampleEvent ev{when, t.rows[r][ck], static_cast<int>(t.number(r, cs)), t.rows[r][cm] == "1"};
+        if (sides) {
+          ev.has_sides = true;
+          ev.triangle_pair = t.rows[r][cr].find("triangle_pair") != std::string::npos;
+          whole(r, cb, ev.bubbles);
+          whole(r, cbefore, ev.sides_before);
+          whole(r, cafter, ev.sides_after);
+        }
+        s.events.push_back(std::move(ev));
       }
     }
   }
@@ -121,6 +147,12 @@ Json estimate_json(const std::map<int, Estimate>& m) {
   return j;
 }
 
+Json estimate_json(const std::map<std::string, Estimate>& m) {
+  Json j = Json::object();
+  for (const auto& [k, e] : m) j[k] = estimate_json(e);
+  return j;
+}
+
 // OUT/analysis.json: the window, the samples, the model of the first sample (null where it has
 // no scene) and every scaling value as {value, error, samples}; null for what is not finite.
 Json analysis_json(const ScalingValues& v, double from, double to, const std::optional<ModelParams>& model) {
@@ -142,6 +174,12 @@ Json analysis_json(const ScalingValues& v, double from, double to, const std::op
           {"t2_fraction", estimate_json(v.t2_fraction)},
           {"t1_t2_ratio", estimate_json(v.t1_t2_ratio)},
           {"events", {{"t1_macro", v.t1_macro}, {"t2", v.t2}}},
+          {"t1_rate", {{"macroscopic", estimate_json(v.t1_macro_rate)}, {"microscopic", estimate_json(v.t1_micro_rate)}}},
+          {"sides_gained", estimate_json(v.sides_gained)},
+          {"sides_lost", estimate_json(v.sides_lost)},
+          {"side_bookkeeping", {{"checked", v.bookkeeping.checked}, {"broken", v.bookkeeping.broken},
+                                {"unchecked_samples", v.bookkeeping.unchecked_samples},
+                                {"first_problem", v.bookkeeping.problem.empty() ? Json(nullptr) : Json(v.bookkeeping.problem)}}},
           {"shear", v.sheared ? Json{{"stress_xy", estimate_json(v.stress_xy)},
                                      {"stress_xy_fluctuation", estimate_json(v.stress_xy_fluctuation)},
                                      {"n1", estimate_json(v.n1)},
@@ -244,6 +282,19 @@ void print_values(const ScalingValues& v, double from, double to) {
     const std::string name = "T2_" + std::to_string(n) + " fraction";
     line(name.c_str(), e);
   }
+  line("T1 macro/bubble/t~", v.t1_macro_rate);
+  line("T1 micro/bubble/t~", v.t1_micro_rate);
+  for (const auto& [k, e] : v.sides_gained) {
+    const std::string name = "sides +" + k;
+    line(name.c_str(), e);
+  }
+  for (const auto& [k, e] : v.sides_lost) {
+    const std::string name = "sides -" + k;
+    line(name.c_str(), e);
+  }
+  std::printf("  side bookkeeping: %lld events checked, %lld broken%s\n", static_cast<long long>(v.bookkeeping.checked),
+              static_cast<long long>(v.bookkeeping.broken),
+              v.bookkeeping.unchecked_samples ? " (some logs have no side numbers)" : "");
   if (v.sheared)
     for (const auto& [name, member] : kShear) line(name, v.*member);
   for (const std::string& note : v.notes) std::printf("  note: %s\n", note.c_str());
@@ -271,7 +322,8 @@ int cmd_analyze(const std::vector<std::string>& args) {
       "usage: froth analyze DIR... [--from T1] [--to T2] [-o OUT] [--force]\n"
       "Reads runs or ensembles (their finished samples) and writes the scaling values over the\n"
       "window [T1, T2] of t~ with errors from the spread over samples (OUT/analysis.json,\n"
-      "OUT/classes.csv) and the time series in log-spaced bins of t~ (OUT/bins.csv).\n";
+      "OUT/classes.csv) and the time series in log-spaced bins of t~ (OUT/bins.csv). It checks\n"
+      "the side bookkeeping of every logged process and exits 1 if one breaks it.\n";
   if (!parse(args, o, {{"dirs", -1}}, vm, usage)) return kOk;
   if (inputs.empty()) throw InputError("no run or ensemble directory given (see --help)");
   if (per_decade < 1 || per_decade > 100) throw InputError("--bins-per-decade must be between 1 and 100");
@@ -319,6 +371,13 @@ int cmd_analyze(const std::vector<std::string>& args) {
   std::printf("tables: %s, %s, %s\n", (dir / kAnalysisJson).c_str(), (dir / kBinsCsv).c_str(),
               (dir / kClassesCsv).c_str());
   std::fflush(stdout);
+  // A log whose processes broke the side bookkeeping is a froth that went wrong: the tables
+  // are written, the exit status says so.
+  if (v.bookkeeping.broken > 0) {
+    std::fprintf(stderr, "froth analyze: %lld events break the side bookkeeping (MODEL.md §9); the first: %s\n",
+                 static_cast<long long>(v.bookkeeping.broken), v.bookkeeping.problem.c_str());
+    return kInvalid;
+  }
   if (vm.count("no-figures")) return kOk;
   // Figures by scripts/plots/figures.py (matplotlib), which lists them; without it the tables stand alone.
   draw_with_script("figures", "plots/figures.py", {dir.string()}, "");

@@ -76,7 +76,10 @@ std::string series_row(const SeriesRow& r) {
 template <class T, class F>
 std::string joined(const std::vector<T>& v, F&& text) {
   std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ";" : "") + text(v[i]);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ';';
+    s += text(v[i]);
+  }
   return s;
 }
 
@@ -94,6 +97,9 @@ std::string event_row(const TopoEvent& e, const SeriesRow& w) {
   const bool t1 = e.kind != EventKind::T2 && e.kind != EventKind::Flatten;
   row[C::macroscopic] = t1 ? (e.macroscopic ? "1" : "0") : "";
   row[C::repair] = repair_text(e.kind, e.repair);
+  const auto whole = [](int32_t n) { return std::to_string(n); };
+  row[C::sides_before] = joined(e.sides_before, whole);
+  row[C::sides_after] = joined(e.sides_after, whole);
   return row.text();
 }
 

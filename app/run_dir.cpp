@@ -25,14 +25,6 @@ namespace froth::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string numbered(const char* format, int64_t k) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, format, static_cast<long long>(k));
-  return buf;
-}
-
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out;
   std::string cell;
@@ -40,6 +32,14 @@ std::vector<std::string> split(const std::string& line, char sep) {
   while (std::getline(in, cell, sep)) out.push_back(cell);
   if (!line.empty() && line.back() == sep) out.emplace_back();
   return out;
+}
+
+namespace {
+
+std::string numbered(const char* format, int64_t k) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, format, static_cast<long long>(k));
+  return buf;
 }
 
 // The first line of file (empty for an empty file) and the lines after it; false if the file
@@ -86,7 +86,7 @@ const CsvSchema& ShearCsv::schema() {
 
 const CsvSchema& EventsCsv::schema() {
   static const CsvSchema s{{"step", "t", "t_tilde", "kind", "sides", "sides_at_ell", "bubbles",
-                            "areas", "macroscopic", "repair"}};
+                            "areas", "macroscopic", "repair", "sides_before", "sides_after"}};
   return s;
 }
 
@@ -160,7 +160,18 @@ std::vector<std::string> read_lines(const fs::path& file, const CsvSchema& schem
     if (required) throw InputError(file.string() + ": cannot read the " + what);
     return lines;
   }
-  if (header != schema.header()) throw InputError(file.string() + ": not a froth " + what);
+  if (header != schema.header()) {
+    // Another froth's columns (a version before or after this one: its first three columns
+    // are this one's) or not froth's at all.
+    const std::vector<std::string> theirs = split(header, ','), ours = split(schema.header(), ',');
+    size_t same = 0;
+    while (same < theirs.size() && same < ours.size() && theirs[same] == ours[same]) ++same;
+    if (same >= std::min<size_t>(3, ours.size()))
+      throw InputError(file.string() + ": a " + what + " with other columns than this froth writes (written by "
+                       "another version of froth): resume the run with that version, or start a new run from its "
+                       "checkpoint (--set froth.input=DIR/checkpoint.h5)");
+    throw InputError(file.string() + ": not a froth " + what);
+  }
   return lines;
 }
 

@@ -83,7 +83,7 @@ struct SeriesCsv {
 // events.csv: one row per topological process, in the order they happened.
 struct EventsCsv {
   enum Column : size_t { step, t, t_tilde, kind, sides, sides_at_ell, bubbles, areas,
-                         macroscopic, repair, kColumns };
+                         macroscopic, repair, sides_before, sides_after, kColumns };
   static const CsvSchema& schema();
 };
 
@@ -117,6 +117,9 @@ class CsvRow {
  private:
   std::vector<std::string> cells_;
 };
+
+// The cells of a line between the separators (an empty line: none).
+std::vector<std::string> split(const std::string& line, char sep);
 
 // A table read back whole: its header and its rows, split into cells.
 struct CsvTable {

@@ -2,7 +2,7 @@
 # validate, the named tolerances and assertions), its exact checks behind CGAL (exact/: the
 # only sources that include CGAL), and file I/O and exports (io/).
 add_library(froth_geometry
-  arc.cpp assert.cpp edit.cpp froth.cpp generate.cpp shear.cpp stats.cpp validate.cpp
+  arc.cpp assert.cpp bookkeeping.cpp edit.cpp froth.cpp generate.cpp shear.cpp stats.cpp validate.cpp
   exact/exact_checks.cpp exact/voronoi.cpp exact/arrangement.cpp
   io/atomic_file.cpp io/snapshot.cpp io/export_svg.cpp io/export_vtp.cpp io/export_fe.cpp
   io/export_arr.cpp)

@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 add_executable(froth_tests
-  geometry/test_arc.cpp geometry/test_box.cpp geometry/test_shear.cpp geometry/test_edit.cpp geometry/test_froth.cpp geometry/test_generate.cpp geometry/test_validate.cpp
+  geometry/test_arc.cpp geometry/test_bookkeeping.cpp geometry/test_box.cpp geometry/test_shear.cpp geometry/test_edit.cpp geometry/test_froth.cpp geometry/test_generate.cpp geometry/test_validate.cpp
   geometry/test_snapshot.cpp geometry/test_export.cpp app/test_cli.cpp
   dynamics/test_rates.cpp dynamics/test_film_pass.cpp dynamics/test_physics.cpp dynamics/test_topology.cpp
   dynamics/test_contact.cpp dynamics/test_determinism.cpp dynamics/test_golden.cpp dynamics/test_quasistatic.cpp dynamics/test_shear_flow.cpp dynamics/test_schedule.cpp

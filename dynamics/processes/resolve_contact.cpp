@@ -23,13 +23,10 @@ bool flatten(Froth& f, TopologyEngine& topo, const Contact& c, std::vector<TopoE
   ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
   TopoEvent ev;
   ev.kind = EventKind::Flatten;
-  ev.bubbles.push_back(f.bubble_id[c.bubble]);
-  ev.areas.push_back(bubble_area(f, c.bubble));
-  for (int32_t e : films) {
-    const int32_t other = f.he_bubble[2 * e] == c.bubble ? f.he_bubble[2 * e + 1] : f.he_bubble[2 * e];
-    ev.bubbles.push_back(f.bubble_id[other]);
-    ev.areas.push_back(bubble_area(f, other));
-  }
+  add_event_bubble(f, ev, c.bubble);
+  for (int32_t e : films)
+    add_event_bubble(f, ev, f.he_bubble[2 * e] == c.bubble ? f.he_bubble[2 * e + 1] : f.he_bubble[2 * e]);
+  ev.sides_after = ev.sides_before;  // a change of curvatures only
   // The first rung (the curvatures as they are) is the froth before the step, clear of the
   // contact: flattening starts one rung down.
   for (size_t k = 1; k < kCurvatureLadder.size(); ++k) {

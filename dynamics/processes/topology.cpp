@@ -48,15 +48,39 @@ bool TopologyEngine::finish_try(Froth& f, const std::vector<int32_t>& touched, E
   return local_valid(f, touched, why);
 }
 
+void add_event_bubble(const Froth& f, TopoEvent& ev, int32_t b) {
+  ev.bubbles.push_back(f.bubble_id[b]);
+  ev.areas.push_back(bubble_area(f, b));
+  ev.index.push_back(b);
+  ev.sides_before.push_back(f.sides(b));
+}
+
+void finish_event_sides(const Froth& f, const EditLog& log, size_t moves, TopoEvent* first, TopoEvent* last) {
+  for (TopoEvent* ev = first; ev != last; ++ev) {
+    ev->sides_after.clear();
+    for (int32_t b : ev->index) {
+      for (size_t i = moves; i < log.moves.size() && b >= 0; ++i) {
+        const EditLog::Move& m = log.moves[i];
+        if (m.kind != Element::Bubble) continue;
+        if (b == m.to) b = -1;  // removed (its slot takes the last bubble, or it was the last)
+        else if (b == m.from) b = m.to;
+      }
+      ev->sides_after.push_back(b >= 0 ? f.sides(b) : 0);
+    }
+  }
+}
+
 template <class Impl>
-bool TopologyEngine::process(const Froth& f, Impl&& impl) {
+bool TopologyEngine::process(const Froth& f, std::vector<TopoEvent>& events, Impl&& impl) {
   if (use_index_ && !index_.built()) {  // before any edit of this state
     index_.build(f, keep_index_);
     moved_ = 0.0;
   }
   const EditLog::Mark from = edit_.log().mark();
+  const size_t first = events.size();
   const bool ok = impl();
   if (ok) {
+    finish_event_sides(f, edit_.log(), from.moves, events.data() + first, events.data() + events.size());
     touch_index(f, from);
     edit_.commit(f, from);  // the listeners told of its compaction moves (the index among them)
   } else {
@@ -201,7 +225,7 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
                         std::string& why, const std::array<int32_t, 2>* walls) {
   FROTH_ASSERT(e >= 0 && e < f.num_films(), "t1: film id out of range");
-  return process(f, [&] { return t1_impl(f, e, ell2, events, why, walls); });
+  return process(f, events, [&] { return t1_impl(f, e, ell2, events, why, walls); });
 }
 
 bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
@@ -226,10 +250,8 @@ bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoE
     const int32_t C = f.he_bubble[a2], D = f.he_bubble[b2];
     ev.macroscopic = true;
     for (int32_t b : {A, B, C, D}) {
-      const double area = bubble_area(f, b);
-      ev.bubbles.push_back(f.bubble_id[b]);
-      ev.areas.push_back(area);
-      ev.macroscopic = ev.macroscopic && area > ell2;
+      add_event_bubble(f, ev, b);
+      ev.macroscopic = ev.macroscopic && ev.areas.back() > ell2;
     }
   }
   // Walls to flatten if no split is valid: the contact's two, or for a T1 on a short film all
@@ -333,7 +355,7 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
 bool TopologyEngine::t2(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
                         std::string& why) {
   FROTH_ASSERT(b >= 0 && b < f.num_bubbles(), "t2: bubble id out of range");
-  return process(f, [&] { return t2_impl(f, b, ell2, events, why, 0); });
+  return process(f, events, [&] { return t2_impl(f, b, ell2, events, why, 0); });
 }
 
 namespace {
@@ -344,13 +366,10 @@ TopoEvent t2_event(const Froth& f, int32_t b) {
   ev.kind = EventKind::T2;
   ev.sides = f.sides(b);
   ev.sides_at_ell = f.bubble_sides_at_ell[b] > 0 ? f.bubble_sides_at_ell[b] : ev.sides;
-  ev.bubbles.push_back(f.bubble_id[b]);
-  ev.areas.push_back(bubble_area(f, b));
+  add_event_bubble(f, ev, b);
   H h = f.bubble_he[b];
   do {
-    const int32_t nb = f.he_bubble[h ^ 1];
-    ev.bubbles.push_back(f.bubble_id[nb]);
-    ev.areas.push_back(bubble_area(f, nb));
+    add_event_bubble(f, ev, f.he_bubble[h ^ 1]);
     h = f.he_next[h];
   } while (h != f.bubble_he[b]);
   return ev;

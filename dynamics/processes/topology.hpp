@@ -44,9 +44,20 @@ struct TopoEvent {
   int32_t sides_at_ell = 0;          // T2: sides when its area first fell below ell^2
   std::vector<int64_t> bubbles;      // stable ids: the T1's four, or the T2's bubble first
   std::vector<double> areas;         // their areas before the process
+  // Their side numbers before and after the process (0 after: the bubble vanished). A T1
+  // changes them by (-1, -1, +1, +1); a T2 of an n-sided bubble changes its neighbours' total
+  // by n - 6 (MODEL.md §9): geometry/bookkeeping.hpp checks it.
+  std::vector<int32_t> sides_before, sides_after;
+  std::vector<int32_t> index;        // their bubble indices before the process (internal)
   bool macroscopic = false;          // T1: all four bubbles above ell^2
   Repair repair;                     // the rules that made it valid (none: !repair.any())
 };
+
+// Adds bubble b (its id, area, index and side number before the process) to event ev.
+void add_event_bubble(const Froth& f, TopoEvent& ev, int32_t b);
+// Fills the events' sides_after from the froth after the process, following the bubbles
+// through the compaction moves the process logged (from `moves` on; a removed bubble has 0).
+void finish_event_sides(const Froth& f, const EditLog& log, size_t moves, TopoEvent* first, TopoEvent* last);
 
 class TopologyEngine {
  public:
@@ -179,7 +190,7 @@ class TopologyEngine {
   // One public process: the index built for this state if due, impl() run, then committed
   // (the listeners told of its compaction moves) or not, the undo log cleared.
   template <class Impl>
-  bool process(const Froth& f, Impl&& impl);
+  bool process(const Froth& f, std::vector<TopoEvent>& events, Impl&& impl);
 };
 
 }  // namespace froth

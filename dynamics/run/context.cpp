@@ -113,13 +113,25 @@ bool RunContext::check(const char* when) {
   return false;
 }
 
-void RunContext::record(bool contact) {
+bool RunContext::record(bool contact) {
+  EventSides sides;
   for (TopoEvent& ev : events) {
     if (contact && ev.kind == EventKind::T1) ev.kind = EventKind::Contact;
+    sides.kind = event_kind_name(ev.kind);
+    sides.triangle_pair = ev.repair.triangle_pair;
+    sides.bubbles = ev.bubbles;
+    sides.before = ev.sides_before;
+    sides.after = ev.sides_after;
+    const std::string broke = side_bookkeeping.add(sides);
+    if (!broke.empty()) {
+      fail("side bookkeeping (MODEL.md §9): " + broke);
+      return false;
+    }
     count_event(state.counts, ev.kind, ev.macroscopic, ev.sides_at_ell);
     ++state.events;
     observer.event(ev, event_time());
   }
+  return true;
 }
 
 }  // namespace froth

@@ -16,6 +16,7 @@
 #include "dynamics/processes/triggers.hpp"
 #include "dynamics/rates.hpp"
 #include "dynamics/run/run.hpp"
+#include "geometry/bookkeeping.hpp"
 
 namespace froth {
 
@@ -85,8 +86,10 @@ struct RunContext {
   // Full validation; on failure reports and returns false.
   bool check(const char* when);
   // Counts the processes in `events` (a contact's T1s as contact T1s) and hands them to the
-  // observer.
-  void record(bool contact);
+  // observer, after checking each one's side bookkeeping (MODEL.md §9; on a failure it ends
+  // the run as failed and returns false: the process broke the froth's topology rules).
+  bool record(bool contact);
+  SideBookkeeping side_bookkeeping;
 };
 
 }  // namespace froth

@@ -155,7 +155,7 @@ bool handle_contact(RunContext& ctx, const Contact& c) {
     ctx.fail(why);
     return false;
   }
-  ctx.record(true);
+  if (!ctx.record(true)) return false;
   if (ctx.params.validate_processes && !ctx.check("after a contact process")) return false;
   return true;
 }
@@ -203,7 +203,7 @@ bool process_all(RunContext& ctx) {
     ctx.evaluator.update(ctx.froth, ctx.rates, ch.vertices, vertices_from);
     ctx.processed = true;
     if (p.audit_local_rates && !audit_rates(ctx)) return false;
-    ctx.record(false);
+    if (!ctx.record(false)) return false;
   }
   return true;
 }

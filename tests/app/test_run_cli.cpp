@@ -350,7 +350,7 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   std::istringstream log(slurp(dir.file("out/events.csv")));
   std::string line;
   std::getline(log, line);
-  EXPECT_EQ(line, "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair");
+  EXPECT_EQ(line, "step,t,t_tilde,kind,sides,sides_at_ell,bubbles,areas,macroscopic,repair,sides_before,sides_after");
   int t1 = 0, t2 = 0;
   while (std::getline(log, line)) {
     t1 += line.find(",T1") != std::string::npos || line.find(",contact,") != std::string::npos;
@@ -368,6 +368,80 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   // The counters from column 19 on: t1_total, t1_macro, t1_reverted, t2_3 .. t2_other, ...
   EXPECT_EQ(std::stoi(cols[22]) + std::stoi(cols[23]) + std::stoi(cols[24]) + std::stoi(cols[25]), 40);
   EXPECT_EQ(std::stoi(cols[19]) + std::stoi(cols[21]), t1);
+
+  // froth analyze checks the side bookkeeping of every logged process (MODEL.md §9: the run
+  // checks each one too) and gives the T1 rates and side fluxes per bubble per unit t~: the
+  // window's T1s over the integral of N dt~ (trapezoids over the rows), to round-off.
+  const double end = std::stod(cols[2]);
+  const std::string window = " --from 0 --to " + cols[2] + " --no-figures";
+  ASSERT_EQ(command("analyze", dir.file("out") + window + " -o " + dir.file("an"), dir).status, 0);
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir.file("an/analysis.json")));
+  const int64_t events = t1 + t2;  // no flatten in this run: every row is a T1 kind or a T2
+  EXPECT_EQ(a.at("side_bookkeeping").at("checked"), events);
+  EXPECT_EQ(a.at("side_bookkeeping").at("broken"), 0);
+  EXPECT_TRUE(a.at("side_bookkeeping").at("first_problem").is_null());
+  double exposure = 0.0, t_prev = 0.0, n_prev = 0.0;
+  {
+    std::istringstream rows(csv);
+    std::string r;
+    std::getline(rows, r);
+    for (bool first = true; std::getline(rows, r); first = false) {
+      std::istringstream cells(r);
+      std::vector<std::string> c;
+      for (std::string x; std::getline(cells, x, ',');) c.push_back(x);
+      const double tt = std::stod(c[2]), n = std::stod(c[3]);
+      if (!first) exposure += 0.5 * (n + n_prev) * (tt - t_prev);
+      t_prev = tt;
+      n_prev = n;
+    }
+  }
+  ASSERT_GT(exposure, 0.0);
+  int64_t t1_window = 0;
+  {
+    std::istringstream rows(slurp(dir.file("out/events.csv")));
+    std::string r;
+    std::getline(rows, r);
+    while (std::getline(rows, r)) {
+      std::istringstream cells(r);
+      std::vector<std::string> c;
+      for (std::string x; std::getline(cells, x, ',');) c.push_back(x);
+      t1_window += (c[3] == "T1" || c[3] == "contact") && std::stod(c[2]) <= end;
+    }
+  }
+  const double rate = a.at("t1_rate").at("macroscopic").at("value").get<double>() +
+                      a.at("t1_rate").at("microscopic").at("value").get<double>();
+  EXPECT_NEAR(rate * exposure, static_cast<double>(t1_window), 1e-9 * t1_window);
+  // A T1 gains its two bubbles one side each and loses one each of the other two.
+  for (const char* k : {"T1_macroscopic", "T1_microscopic"})
+    EXPECT_NEAR(a.at("sides_gained").at(k).at("value").get<double>(), a.at("sides_lost").at(k).at("value").get<double>(),
+                1e-15) << k;
+  EXPECT_GT(a.at("sides_lost").at("T2_3").at("value").get<double>(), 0.0);
+
+  // A log whose sides do not add up is a froth gone wrong: analyze writes its tables, says
+  // which event, and exits 1; a log from before froth wrote side numbers is not checked.
+  std::string logged = slurp(dir.file("out/events.csv"));
+  const size_t at_row = logged.find(",T1,");
+  ASSERT_NE(at_row, std::string::npos);
+  const size_t end_of_row = logged.find('\n', at_row);
+  const size_t last_cell = logged.rfind(',', end_of_row);
+  logged.replace(last_cell + 1, end_of_row - last_cell - 1, "9;9;9;9");
+  std::ofstream(dir.file("out/events.csv")) << logged;
+  const Result broken = command("analyze", dir.file("out") + window + " -o " + dir.file("an2"), dir);
+  EXPECT_EQ(broken.status, 1);
+  EXPECT_NE(broken.err.find("break the side bookkeeping"), std::string::npos) << broken.err;
+  EXPECT_NE(broken.err.find("(a T1: -1, -1, +1, +1)"), std::string::npos) << broken.err;
+  EXPECT_TRUE(fs::exists(dir.file("an2/analysis.json")));
+  std::string old_log;
+  {
+    std::istringstream rows(logged);
+    for (std::string r; std::getline(rows, r);) old_log += r.substr(0, r.rfind(',', r.rfind(',') - 1)) + "\n";
+  }
+  std::ofstream(dir.file("out/events.csv")) << old_log;
+  ASSERT_EQ(command("analyze", dir.file("out") + window + " -o " + dir.file("an3"), dir).status, 0);
+  const nlohmann::json old = nlohmann::json::parse(slurp(dir.file("an3/analysis.json")));
+  EXPECT_EQ(old.at("side_bookkeeping").at("unchecked_samples"), 1);
+  EXPECT_EQ(old.at("side_bookkeeping").at("checked"), 0);
+  EXPECT_TRUE(old.at("sides_gained").empty());
 }
 
 TEST(RunCli, BadScenesChangeNoFile) {

@@ -11,6 +11,7 @@
 
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"
+#include "geometry/bookkeeping.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/exact/exact_checks.hpp"
 #include "geometry/validate.hpp"
@@ -30,6 +31,14 @@ Froth hex(int64_t n) { return test::hex_froth_of(n); }
 
 enum class Process { T1, T2 };
 
+// The side bookkeeping of MODEL.md §9 (geometry/bookkeeping.hpp) holds on every event.
+void expect_side_bookkeeping(const std::vector<TopoEvent>& events) {
+  SideBookkeeping check;
+  for (const TopoEvent& e : events)
+    EXPECT_EQ(check.add({event_kind_name(e.kind), e.repair.triangle_pair, e.bubbles, e.sides_before, e.sides_after}), "");
+  EXPECT_EQ(check.finish(), "");
+}
+
 // One process on film or bubble `which` through a fresh engine (ell^2 = 0.1), then the full
 // validate; its events in ev. Call it under ASSERT_NO_FATAL_FAILURE.
 void process(Froth& f, Process kind, int32_t which, std::vector<TopoEvent>& ev) {
@@ -39,6 +48,7 @@ void process(Froth& f, Process kind, int32_t which, std::vector<TopoEvent>& ev) 
   ASSERT_TRUE(kind == Process::T1 ? topo.t1(f, which, 0.1, ev, why) : topo.t2(f, which, 0.1, ev, why))
       << why;
   ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_NO_FATAL_FAILURE(expect_side_bookkeeping(ev));
 }
 
 // Side number of every bubble by stable id.
@@ -232,6 +242,19 @@ TEST(Topology, T2OfThreeFourAndFiveSidedBubbles) {
     for (int32_t k = 0; k < f.num_bubbles(); ++k)
       if (neighbours.count(f.bubble_id[k])) after += f.sides(k);
     EXPECT_EQ(after - before, n - 6) << n;
+    // Bubble by bubble (events.csv's sides_before and sides_after): every neighbour loses its
+    // film with the bubble, and the bubbles beside two of the n - 3 new films gain one, so
+    // that a T2 of 5 sides raises one neighbour (MODEL.md §9 says none).
+    ASSERT_EQ(ev[0].sides_after.size(), ev[0].bubbles.size());
+    EXPECT_EQ(ev[0].sides_before[0], n);
+    EXPECT_EQ(ev[0].sides_after[0], 0);
+    int raised = 0;
+    for (size_t i = 1; i < ev[0].bubbles.size(); ++i) {
+      EXPECT_EQ(ev[0].sides_after[i], sides_by_id(f).at(ev[0].bubbles[i]));
+      EXPECT_GE(ev[0].sides_after[i] - ev[0].sides_before[i], -1);
+      raised += ev[0].sides_after[i] > ev[0].sides_before[i];
+    }
+    EXPECT_EQ(raised, n == 5 ? 1 : 0) << n;
     const double gas_after = [&] { double g = 0; for (double x : f.gas) g += x; return g; }();
     EXPECT_NEAR(gas_after, gas_before - lost, 1e-9 * gas_before);  // its gas goes with it
   }
@@ -706,6 +729,12 @@ TEST(Topology, TwoAdjacentTrianglesVanishTogether) {
     for (const TopoEvent& x : ev) {
       EXPECT_EQ(x.kind, EventKind::T2);
       EXPECT_EQ(x.sides, 3);
+      // P and Q lose three sides each (9 -> 6), the other triangle vanishes with it.
+      std::vector<int32_t> before = x.sides_before, after = x.sides_after;
+      std::sort(before.begin(), before.end());
+      std::sort(after.begin(), after.end());
+      EXPECT_EQ(before, (std::vector<int32_t>{3, 3, 9, 9}));
+      EXPECT_EQ(after, (std::vector<int32_t>{0, 0, 6, 6}));
       EXPECT_TRUE(x.repair.triangle_pair);
       EXPECT_EQ(repair_text(x.kind, x.repair), "triangle_pair");
       ASSERT_EQ(x.bubbles.size(), 4u);  // itself, then its three neighbours
