@@ -47,8 +47,8 @@ struct SampleEvent {  // one line of events.csv
   // a log written before froth had them.
   bool has_sides = false;
   bool triangle_pair = false;  // repair triangle_pair
-  std::vector<int64_t> bubbles;
-  std::vector<int32_t> sides_before, sides_after;
+  std::vector<int64_t> bubbles = {};
+  std::vector<int32_t> sides_before = {}, sides_after = {};
 };
 struct Sample {
   std::string name;
