@@ -383,10 +383,10 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   double exposure = 0.0, t_prev = 0.0, n_prev = 0.0;
   {
     std::istringstream rows(csv);
-    std::string r;
-    std::getline(rows, r);
-    for (bool first = true; std::getline(rows, r); first = false) {
-      std::istringstream cells(r);
+    std::string text;
+    std::getline(rows, text);
+    for (bool first = true; std::getline(rows, text); first = false) {
+      std::istringstream cells(text);
       std::vector<std::string> c;
       for (std::string x; std::getline(cells, x, ',');) c.push_back(x);
       const double tt = std::stod(c[2]), n = std::stod(c[3]);
@@ -399,10 +399,10 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   int64_t t1_window = 0;
   {
     std::istringstream rows(slurp(dir.file("out/events.csv")));
-    std::string r;
-    std::getline(rows, r);
-    while (std::getline(rows, r)) {
-      std::istringstream cells(r);
+    std::string text;
+    std::getline(rows, text);
+    while (std::getline(rows, text)) {
+      std::istringstream cells(text);
       std::vector<std::string> c;
       for (std::string x; std::getline(cells, x, ',');) c.push_back(x);
       t1_window += (c[3] == "T1" || c[3] == "contact") && std::stod(c[2]) <= end;
@@ -410,7 +410,7 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   }
   const double rate = a.at("t1_rate").at("macroscopic").at("value").get<double>() +
                       a.at("t1_rate").at("microscopic").at("value").get<double>();
-  EXPECT_NEAR(rate * exposure, static_cast<double>(t1_window), 1e-9 * t1_window);
+  EXPECT_NEAR(rate * exposure, static_cast<double>(t1_window), 1e-9 * static_cast<double>(t1_window));
   // A T1 gains its two bubbles one side each and loses one each of the other two.
   for (const char* k : {"T1_macroscopic", "T1_microscopic"})
     EXPECT_NEAR(a.at("sides_gained").at(k).at("value").get<double>(), a.at("sides_lost").at(k).at("value").get<double>(),
@@ -434,7 +434,7 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   std::string old_log;
   {
     std::istringstream rows(logged);
-    for (std::string r; std::getline(rows, r);) old_log += r.substr(0, r.rfind(',', r.rfind(',') - 1)) + "\n";
+    for (std::string text; std::getline(rows, text);) old_log += text.substr(0, text.rfind(',', text.rfind(',') - 1)) + "\n";
   }
   std::ofstream(dir.file("out/events.csv")) << old_log;
   ASSERT_EQ(command("analyze", dir.file("out") + window + " -o " + dir.file("an3"), dir).status, 0);
