@@ -81,5 +81,6 @@ int cmd_analyze(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_shear(const std::vector<std::string>& args);
 int cmd_movie(const std::vector<std::string>& args);
+int cmd_sweep(const std::vector<std::string>& args);
 
 }  // namespace froth::cli

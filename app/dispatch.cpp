@@ -30,6 +30,7 @@ const char* const kUsage =
     "  bench      precision: error against CPU time of every method and model level\n"
     "  shear      quasi-static shear of a froth: strain increments, each relaxed, stress and T1s\n"
     "  movie      a video (mp4 or gif) of a run from its snapshots, t~ and N in every frame\n"
+    "  sweep      an ensemble at every point of a grid of scene values, analysed: sweep.csv\n"
     "\n"
     "exit status: 0 success (valid froth), 1 invalid froth or failed run, 2 unusable input\n"
     "(nothing was changed), 3 interrupted, or the machine failed (full disk, file size limit,\n"
@@ -39,7 +40,8 @@ Command find_command(const std::string& name) {
   static const std::pair<const char*, Command> table[] = {
       {"generate", cmd_generate}, {"validate", cmd_validate}, {"export", cmd_export},
       {"run", cmd_run},           {"ensemble", cmd_ensemble}, {"analyze", cmd_analyze},
-      {"bench", cmd_bench},       {"shear", cmd_shear},       {"movie", cmd_movie}};
+      {"bench", cmd_bench},       {"shear", cmd_shear},       {"movie", cmd_movie},
+      {"sweep", cmd_sweep}};
   for (const auto& [n, c] : table)
     if (name == n) return c;
   return nullptr;

@@ -1272,3 +1272,55 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
   EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file(".") + " --force", dir).status, 2);
   EXPECT_EQ(slurp(dir.file("other.txt")), "x");
 }
+
+TEST(Sweep, AGridOfEnsemblesWithTheSameSeedsResumesAndRefusesBadAxes) {
+  // froth sweep (MODEL.md §9): two values of gamma, two samples each, 80 bubbles to 40. Every
+  // point is an ensemble with the same seeds; sweep.csv has a row per point with its value
+  // and the analysis values with errors and sample counts.
+  ScratchDir dir("sweep");
+  std::ofstream(dir.file("e.ini")) << kEnsembleScene;
+  const std::string base = dir.file("e.ini") + " --samples 2 --jobs 2 -o " + dir.file("sw");
+  const Result r = command("sweep", base + " --vary model.gamma=0.5,1", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<nlohmann::json> seeds;
+  for (const char* p : {"sw/point_000", "sw/point_001"})
+    seeds.push_back(nlohmann::json::parse(slurp(dir.file(p) + "/ensemble.json")).at("seeds"));
+  EXPECT_EQ(seeds[0], seeds[1]);
+  EXPECT_EQ(seeds[0].size(), 2u);
+  EXPECT_NE(slurp(dir.file("sw/point_000/sample_000/scene.ini")).find("gamma = 0.5"), std::string::npos);
+  EXPECT_NE(slurp(dir.file("sw/point_001/sample_000/scene.ini")).find("gamma = 1"), std::string::npos);
+  std::istringstream csv(slurp(dir.file("sw/sweep.csv")));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(csv, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].rfind("point,model.gamma,window_from,window_to,samples,growth_amplitude,growth_amplitude_err,"
+                           "growth_amplitude_samples,energy_ratio,", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("point_000,0.5,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("point_001,1,", 0), 0u) << lines[2];
+  EXPECT_NE(lines[0].find(",mu2,mu2_err,mu2_samples,"), std::string::npos);
+
+  // Interrupted (a point lost with the table): the same command runs what is missing and
+  // leaves the finished point's samples as they were.
+  const std::string kept = slurp(dir.file("sw/point_000/sample_000/summary.json"));
+  fs::remove_all(dir.file("sw/point_001"));
+  fs::remove(dir.file("sw/sweep.csv"));
+  ASSERT_EQ(command("sweep", base + " --vary model.gamma=0.5,1", dir).status, 0);
+  EXPECT_EQ(slurp(dir.file("sw/point_000/sample_000/summary.json")), kept);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("sw/point_001/ensemble.json"))).at("seeds"), seeds[0]);
+  EXPECT_TRUE(fs::exists(dir.file("sw/sweep.csv")));
+
+  // Bad axes and another sweep in the same directory: exit 2, nothing written.
+  for (const char* bad : {"model.gamma", "model.gamma=", "model.gamma=1,,2", "model.gamm=1,2", "model.gamma=-1,1",
+                          "froth.seed=1,2", "froth.input=a.h5"}) {
+    const Result b = command("sweep", dir.file("e.ini") + " --samples 2 -o " + dir.file("bad") + " --vary " + bad, dir);
+    EXPECT_EQ(b.status, 2) << bad << ": " << b.err;
+    EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
+  }
+  const Result twice = command("sweep", base + " --vary model.gamma=1 --vary model.gamma=2", dir);
+  EXPECT_EQ(twice.status, 2);
+  const std::string record = slurp(dir.file("sw/sweep.json"));
+  const Result other = command("sweep", base + " --vary model.Gamma=1,2", dir);
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("another sweep"), std::string::npos) << other.err;
+  EXPECT_EQ(slurp(dir.file("sw/sweep.json")), record);
+}

@@ -1,0 +1,236 @@
+// froth sweep: an ensemble per point of a grid of scene values (MODEL.md §9's universality
+// sweep), the same seeds at every point, each analysed over one window, one table of them all.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "app/cli.hpp"
+#include "app/json.hpp"
+#include "app/run_dir.hpp"
+#include "app/scene.hpp"
+#include "geometry/errors.hpp"
+#include "geometry/io/atomic_file.hpp"
+
+namespace froth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kSweepRecord = "sweep.json";
+constexpr const char* kSweepCsv = "sweep.csv";
+
+struct Axis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+// KEY=V1,V2,...: a scene key and at least one value, each a value the key takes (checked on
+// the scene with the other --set), no key twice, not froth.seed (the seeds are the ensemble's)
+// nor froth.input.
+Axis parse_axis(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw InputError("--vary " + text + ": give KEY=V1,V2,... (e.g. --vary model.gamma=0.25,1,4)");
+  Axis a{text.substr(0, eq), split(text.substr(eq + 1), ',')};
+  for (const std::string& v : a.values)
+    if (v.empty()) throw InputError("--vary " + text + ": an empty value");
+  if (a.key == "froth.seed")
+    throw InputError("--vary froth.seed: every point runs the same seeds (the ensemble's, from froth.seed); "
+                     "vary --samples instead");
+  if (a.key == "froth.input") throw InputError("--vary froth.input: an ensemble generates its samples");
+  return a;
+}
+
+// The grid's points in order, the last axis fastest: each the --set values of its keys.
+std::vector<std::vector<std::string>> grid(const std::vector<Axis>& axes) {
+  std::vector<std::vector<std::string>> points = {{}};
+  for (const Axis& a : axes) {
+    std::vector<std::vector<std::string>> next;
+    for (const auto& p : points)
+      for (const std::string& v : a.values) {
+        auto q = p;
+        q.push_back(a.key + "=" + v);
+        next.push_back(q);
+      }
+    points = next;
+  }
+  return points;
+}
+
+std::string point_name(size_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "point_%03zu", k);
+  return buf;
+}
+
+// The flat columns of one analysis.json: every estimate as NAME, NAME_err, NAME_samples
+// (objects of estimates by n or class as NAME_K...), in the file's order.
+void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
+  auto number = [](const Json& x) {
+    if (!x.is_number()) return std::string("null");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", x.get<double>());
+    return std::string(buf);
+  };
+  if (j.is_object() && j.contains("value") && j.contains("error") && j.contains("samples")) {
+    out.emplace_back(prefix, number(j["value"]));
+    out.emplace_back(prefix + "_err", number(j["error"]));
+    out.emplace_back(prefix + "_samples", number(j["samples"]));
+    return;
+  }
+  if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it) flatten(it.value(), prefix + "_" + it.key(), out);
+}
+
+std::vector<std::pair<std::string, std::string>> analysis_columns(const Json& a) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const char* key : {"growth_amplitude", "energy_ratio", "mu2", "p", "dtheta", "dtheta_scaled", "dtheta5_exponent",
+                          "aboav_a", "lewis_slope", "t2_fraction", "t1_t2_ratio", "t1_rate"})
+    if (a.contains(key)) flatten(a[key], key, out);
+  return out;
+}
+
+}  // namespace
+
+int cmd_sweep(const std::vector<std::string>& args) {
+  std::string scene_file, out;
+  std::vector<std::string> varies, sets;
+  int64_t samples = 0;
+  int jobs = 1;
+  double from = -1, to = -1;
+  po::options_description o("sweep options");
+  o.add_options()
+      ("scene", po::value<std::string>(&scene_file), "scene file (INI)")
+      ("vary", po::value<std::vector<std::string>>(&varies)->composing(),
+       "a scene key and its values: --vary section.key=V1,V2,... (repeatable: the grid of all)")
+      ("samples", po::value<int64_t>(&samples), "samples per point K (>= 1)")
+      ("jobs,j", po::value<int>(&jobs), "samples run at a time (default 1)")
+      ("output,o", po::value<std::string>(&out), "sweep directory")
+      ("set", po::value<std::vector<std::string>>(&sets)->composing(),
+       "override a scene key at every point: --set section.key=value (repeatable)")
+      ("from", po::value<double>(&from), "start of the analysis window in t~ (default: a tenth of its end)")
+      ("to", po::value<double>(&to), "end of the window in t~ (default: each point's earliest end of a sample)")
+      ("help,h", "this help");
+  po::variables_map vm;
+  const std::string usage =
+      "usage: froth sweep SCENE.ini --vary section.key=V1,V2,... [--vary ...] --samples K [--jobs J]\n"
+      "                  -o DIR [--set section.key=value ...] [--from T1] [--to T2]\n"
+      "Runs an ensemble of K samples (froth ensemble) at every point of the grid of the --vary\n"
+      "values, in DIR/point_NNN, every point with the same seeds (from the scene's froth.seed),\n"
+      "analyses each (froth analyze over the window [T1, T2] of t~, in DIR/point_NNN/analysis)\n"
+      "and writes DIR/sweep.csv: one row per point, its values, then every analysis value with its\n"
+      "error and sample count. The same command again continues an interrupted sweep.\n"
+      "Exit status: 0 every point finished, 1 a sample failed, 2 bad input, 3 interrupted.\n";
+  if (!parse(args, o, {{"scene", 1}}, vm, usage)) return kOk;
+  if (scene_file.empty()) throw InputError("no scene file given (see --help)");
+  if (varies.empty()) throw InputError("no --vary given: a sweep varies at least one scene key");
+  if (samples < 1) throw InputError("--samples must be at least 1");
+  if (jobs < 1) throw InputError("--jobs must be at least 1");
+  if (out.empty()) throw InputError("no sweep directory given (-o DIR)");
+  if (vm.count("from") && !(from >= 0.0 && std::isfinite(from))) throw InputError("--from must be a time >= 0");
+  if (vm.count("to") && !(to > 0.0 && std::isfinite(to))) throw InputError("--to must be a time > 0");
+  std::vector<Axis> axes;
+  for (const std::string& v : varies) {
+    axes.push_back(parse_axis(v));
+    for (size_t i = 0; i + 1 < axes.size(); ++i)
+      if (axes[i].key == axes.back().key) throw InputError("--vary " + axes.back().key + " given twice");
+  }
+  const std::vector<std::vector<std::string>> points = grid(axes);
+  // Every point's scene loads (a bad key or value is refused here, before anything runs).
+  for (const auto& p : points) {
+    std::vector<std::string> all = sets;
+    all.insert(all.end(), p.begin(), p.end());
+    for (const std::string& kv : p)
+      for (const std::string& s : sets)
+        if (s.substr(0, s.find('=')) == kv.substr(0, kv.find('=')))
+          throw InputError("--set " + s + " and --vary " + kv.substr(0, kv.find('=')) + ": one key, two settings");
+    (void)load_scene(scene_file, all);
+  }
+  // The sweep's record: what it is, so that the same command continues it and another is refused.
+  const fs::path dir(out);
+  Json record = {{"scene", fs::absolute(scene_file).lexically_normal().string()}, {"samples", samples},
+                 {"set", sets}, {"vary", Json::array()}, {"points", Json::array()}};
+  for (const Axis& a : axes) record["vary"].push_back({{"key", a.key}, {"values", a.values}});
+  for (size_t k = 0; k < points.size(); ++k) record["points"].push_back({{"dir", point_name(k)}, {"set", points[k]}});
+  if (fs::exists(dir / kSweepRecord)) {
+    Json before = read_json(dir / kSweepRecord);
+    Json mine = record;
+    before.erase("samples");
+    mine.erase("samples");
+    if (before != mine)
+      throw InputError((dir / kSweepRecord).string() + " is another sweep (another scene, --set or --vary): "
+                       "give a new -o DIR");
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw InputError(dir.string() + " exists and is not a sweep: give a new -o DIR");
+  }
+  fs::create_directories(dir);
+  write_json(dir / kSweepRecord, record);
+
+  // Each point's ensemble, in order; an interrupted one stops the sweep (run it again).
+  int status = kOk;
+  for (size_t k = 0; k < points.size(); ++k) {
+    std::vector<std::string> e = {scene_file, "--samples", std::to_string(samples), "--jobs", std::to_string(jobs),
+                                  "-o", (dir / point_name(k)).string()};
+    for (const std::string& s : sets) e.insert(e.end(), {"--set", s});
+    for (const std::string& s : points[k]) e.insert(e.end(), {"--set", s});
+    std::cout << "sweep: " << point_name(k);
+    for (const std::string& s : points[k]) std::cout << " " << s;
+    std::cout << std::endl;
+    const int r = cmd_ensemble(e);
+    if (r == kResumable) return kResumable;
+    if (r != kOk) status = kInvalid;
+  }
+  // Each finished point analysed, and the table.
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const fs::path pd = dir / point_name(k), an = pd / "analysis";
+    std::vector<std::string> a = {pd.string(), "-o", an.string(), "--no-figures", "--force"};
+    if (vm.count("from")) a.insert(a.end(), {"--from", std::to_string(from)});
+    if (vm.count("to")) a.insert(a.end(), {"--to", std::to_string(to)});
+    std::cout << "sweep: analysing " << point_name(k) << std::endl;
+    if (cmd_analyze(a) != kOk) status = kInvalid;
+    if (!fs::exists(an / "analysis.json")) continue;
+    const Json j = read_json(an / "analysis.json");
+    std::vector<std::string> row = {point_name(k)};
+    std::vector<std::string> names = {"point"};
+    for (size_t i = 0; i < axes.size(); ++i) {
+      names.push_back(axes[i].key);
+      row.push_back(points[k][i].substr(points[k][i].find('=') + 1));
+    }
+    names.insert(names.end(), {"window_from", "window_to", "samples"});
+    row.insert(row.end(), {std::to_string(j["window"]["from"].get<double>()), std::to_string(j["window"]["to"].get<double>()),
+                           std::to_string(j["samples"].get<int64_t>())});
+    for (const auto& [name, value] : analysis_columns(j)) {
+      names.push_back(name);
+      row.push_back(value);
+    }
+    // Columns of every point: a value one point has and another lacks (a side number) is null there.
+    for (const std::string& n : names)
+      if (std::find(header.begin(), header.end(), n) == header.end()) header.push_back(n);
+    std::map<std::string, std::string> cells;
+    for (size_t i = 0; i < names.size(); ++i) cells[names[i]] = row[i];
+    std::vector<std::string> ordered;
+    for (const std::string& n : header) ordered.push_back(cells.count(n) ? cells[n] : "null");
+    rows.push_back(ordered);
+  }
+  std::string text;
+  for (size_t i = 0; i < header.size(); ++i) text += (i ? "," : "") + header[i];
+  text += "\n";
+  for (auto& r : rows) {
+    r.resize(header.size(), "null");
+    for (size_t i = 0; i < r.size(); ++i) text += (i ? "," : "") + r[i];
+    text += "\n";
+  }
+  write_text_atomically((dir / kSweepCsv).string(), text);
+  std::cout << "sweep: " << (dir / kSweepCsv).string() << " (" << rows.size() << " of " << points.size()
+            << " points)" << std::endl;
+  return status;
+}
+
+}  // namespace froth::cli
