@@ -72,6 +72,10 @@ class StopSignals {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
+// A word for bash, in single quotes; "0-3,5,7-9" for Slurm's --array (cmd_ensemble.cpp).
+std::string shell_quote(const std::string& s);
+std::string array_spec(const std::vector<int64_t>& ks);
+
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);

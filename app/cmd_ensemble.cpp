@@ -49,6 +49,27 @@
 #include "geometry/io/atomic_file.hpp"
 
 namespace froth::cli {
+// A word for bash, in single quotes.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// "0-3,5,7-9" for Slurm's --array.
+std::string array_spec(const std::vector<int64_t>& ks) {
+  std::string spec;
+  for (size_t i = 0; i < ks.size();) {
+    size_t j = i;
+    while (j + 1 < ks.size() && ks[j + 1] == ks[j] + 1) ++j;
+    if (!spec.empty()) spec += ',';
+    spec += std::to_string(ks[i]);
+    if (j > i) spec += '-' + std::to_string(ks[j]);
+    i = j + 1;
+  }
+  return spec;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -104,27 +125,6 @@ bool sbatch_safe(const std::string& v) {
   for (char c : v)
     if (!std::isalnum(static_cast<unsigned char>(c)) && !std::strchr("-_:.,", c)) return false;
   return true;
-}
-
-// A word for bash, in single quotes.
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// "0-3,5,7-9" for Slurm's --array.
-std::string array_spec(const std::vector<int64_t>& ks) {
-  std::string spec;
-  for (size_t i = 0; i < ks.size();) {
-    size_t j = i;
-    while (j + 1 < ks.size() && ks[j + 1] == ks[j] + 1) ++j;
-    if (!spec.empty()) spec += ',';
-    spec += std::to_string(ks[i]);
-    if (j > i) spec += '-' + std::to_string(ks[j]);
-    i = j + 1;
-  }
-  return spec;
 }
 
 struct SlurmOptions {

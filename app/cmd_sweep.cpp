@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,72 @@ std::vector<std::pair<std::string, std::string>> analysis_columns(const Json& a)
   return out;
 }
 
+// --emit slurm: every point's ensemble directory prepared (froth ensemble --emit slurm, which
+// checks the Slurm options), then one job array over the unfinished samples of every point:
+// task t runs sample t mod K of point t / K.
+int emit_sweep(const fs::path& dir, const std::string& scene_file, const std::vector<std::string>& sets,
+               const std::vector<std::vector<std::string>>& points, int64_t samples, const std::string& time,
+               const std::string& partition, const std::string& mem) {
+  std::vector<int64_t> left;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const fs::path pd = dir / point_name(k);
+    std::vector<std::string> e = {scene_file, "--samples", std::to_string(samples), "-o", pd.string(), "--emit", "slurm"};
+    if (!time.empty()) e.insert(e.end(), {"--time", time});
+    if (!partition.empty()) e.insert(e.end(), {"--partition", partition});
+    if (!mem.empty()) e.insert(e.end(), {"--mem", mem});
+    for (const std::string& s : sets) e.insert(e.end(), {"--set", s});
+    for (const std::string& s : points[k]) e.insert(e.end(), {"--set", s});
+    if (const int r = cmd_ensemble(e); r != kOk) return r;
+    for (int64_t s = 0; s < samples; ++s) {
+      const std::string st = run_status(pd / sample_name(s));
+      if (st != kFinished && st != kFailed) left.push_back(static_cast<int64_t>(k) * samples + s);
+    }
+  }
+  const fs::path abs = fs::absolute(dir).lexically_normal(), script = abs / "sweep.sbatch";
+  if (left.empty()) {
+    std::cout << dir.string() << ": every sample of every point has finished or failed; nothing to submit\n";
+    std::error_code ec;
+    fs::remove(script, ec);
+    return kOk;
+  }
+  fs::create_directories(abs / "slurm");
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
+  std::ostringstream b;
+  b << "#!/bin/bash\n"
+    << "# froth sweep " << abs.string() << " as one Slurm job array over every sample of every point\n"
+    << "# not yet finished (task t: sample t % " << samples << " of point t / " << samples << "), written by\n"
+    << "# froth sweep --emit slurm. Submit: sbatch " << script.string() << "\n"
+    << "# Each task is a sample of its point's ensemble (froth ensemble --sample), which checkpoints at\n"
+    << "# SIGTERM and resumes when requeued. When the array is done, the sweep's command without\n"
+    << "# --emit analyses every point and writes sweep.csv.\n"
+    << "#SBATCH --job-name=froth-sweep-" << abs.filename().string() << "\n"
+    << "#SBATCH --array=" << array_spec(left) << "\n"
+    << "#SBATCH --output=" << (abs / "slurm" / "task_%4a.out").string() << "\n"
+    << "#SBATCH --open-mode=append\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=1\n"
+    << "#SBATCH --mem=" << (mem.empty() ? "1G" : mem) << "\n";
+  if (!time.empty()) b << "#SBATCH --time=" << time << "\n";
+  if (!partition.empty()) b << "#SBATCH --partition=" << partition << "\n";
+  b << "#SBATCH --requeue\n"
+    << "#SBATCH --signal=B:TERM@120\n"
+    << "points=(";
+  for (size_t k = 0; k < points.size(); ++k) b << (k ? " " : "") << shell_quote((abs / point_name(k)).string());
+  b << ")\n"
+    << "point=${points[$((SLURM_ARRAY_TASK_ID / " << samples << "))]}\n"
+    << "sample=$((SLURM_ARRAY_TASK_ID % " << samples << "))\n"
+    << "echo \"froth: $point sample $sample, attempt $((${SLURM_RESTART_COUNT:-0} + 1)), on $(hostname), "
+       "$(date -u +%FT%TZ)\"\n"
+    << "exec " << shell_quote(exe) << " ensemble \"$point/scene.ini\" --samples " << samples
+    << " -o \"$point\" --sample \"$sample\"\n";
+  write_text_atomically(script.string(), b.str());
+  fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                  fs::perm_options::add);
+  std::cout << script.string() << ": a job array of " << left.size() << " samples over " << points.size()
+            << " points; submit it with\n  sbatch " << script.string() << "\n";
+  return kOk;
+}
+
 }  // namespace
 
 int cmd_sweep(const std::vector<std::string>& args) {
@@ -102,6 +169,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
   std::vector<std::string> varies, sets;
   int64_t samples = 0;
   int jobs = 1;
+  std::string emit, slurm_time, partition, mem;
   double from = -1, to = -1;
   po::options_description o("sweep options");
   o.add_options()
@@ -115,6 +183,10 @@ int cmd_sweep(const std::vector<std::string>& args) {
        "override a scene key at every point: --set section.key=value (repeatable)")
       ("from", po::value<double>(&from), "start of the analysis window in t~ (default: a tenth of its end)")
       ("to", po::value<double>(&to), "end of the window in t~ (default: each point's earliest end of a sample)")
+      ("emit", po::value<std::string>(&emit), "write a batch script instead of running: slurm")
+      ("time", po::value<std::string>(&slurm_time), "with --emit slurm: time limit of each task (sbatch --time)")
+      ("partition", po::value<std::string>(&partition), "with --emit slurm: partition (sbatch --partition)")
+      ("mem", po::value<std::string>(&mem), "with --emit slurm: memory of each task (sbatch --mem; default 1G)")
       ("help,h", "this help");
   po::variables_map vm;
   const std::string usage =
@@ -125,13 +197,19 @@ int cmd_sweep(const std::vector<std::string>& args) {
       "analyses each (froth analyze over the window [T1, T2] of t~, in DIR/point_NNN/analysis)\n"
       "and writes DIR/sweep.csv: one row per point, its values, then every analysis value with its\n"
       "error and sample count. The same command again continues an interrupted sweep.\n"
-      "Exit status: 0 every point finished, 1 a sample failed, 2 bad input, 3 interrupted.\n";
+      "Exit status: 0 every point finished, 1 a sample failed, 2 bad input, 3 interrupted.\n"
+      "On a cluster: --emit slurm [--time T] [--partition P] [--mem M] writes DIR/sweep.sbatch,\n"
+      "one Slurm job array over every unfinished sample of every point; when it is done, the\n"
+      "same command without --emit analyses the points and writes the table.\n";
   if (!parse(args, o, {{"scene", 1}}, vm, usage)) return kOk;
   if (scene_file.empty()) throw InputError("no scene file given (see --help)");
   if (varies.empty()) throw InputError("no --vary given: a sweep varies at least one scene key");
   if (samples < 1) throw InputError("--samples must be at least 1");
   if (jobs < 1) throw InputError("--jobs must be at least 1");
   if (out.empty()) throw InputError("no sweep directory given (-o DIR)");
+  if (!emit.empty() && emit != "slurm") throw InputError("--emit " + emit + ": the one batch system is slurm");
+  if (emit.empty() && (vm.count("time") || vm.count("partition") || vm.count("mem")))
+    throw InputError("--time, --partition and --mem go with --emit slurm");
   if (vm.count("from") && !(from >= 0.0 && std::isfinite(from))) throw InputError("--from must be a time >= 0");
   if (vm.count("to") && !(to > 0.0 && std::isfinite(to))) throw InputError("--to must be a time > 0");
   std::vector<Axis> axes;
@@ -170,6 +248,8 @@ int cmd_sweep(const std::vector<std::string>& args) {
   }
   fs::create_directories(dir);
   write_json(dir / kSweepRecord, record);
+
+  if (!emit.empty()) return emit_sweep(dir, scene_file, sets, points, samples, slurm_time, partition, mem);
 
   // Each point's ensemble, in order; an interrupted one stops the sweep (run it again).
   int status = kOk;

@@ -1324,3 +1324,35 @@ TEST(Sweep, AGridOfEnsemblesWithTheSameSeedsResumesAndRefusesBadAxes) {
   EXPECT_NE(other.err.find("another sweep"), std::string::npos) << other.err;
   EXPECT_EQ(slurp(dir.file("sw/sweep.json")), record);
 }
+
+TEST(Sweep, OneSlurmArrayOverEverySampleOfEveryPoint) {
+  // --emit slurm: one array over the 2 x 2 samples; task t runs sample t % 2 of point t / 2
+  // (run here by bash, as a Slurm task would). Emitted again, the array holds what is left; the
+  // sweep's command without --emit then runs the rest and writes the table.
+  ScratchDir dir("sweep_slurm");
+  std::ofstream(dir.file("e.ini")) << kEnsembleScene;
+  const std::string base = dir.file("e.ini") + " --samples 2 -o " + dir.file("sw") + " --vary model.gamma=0.5,1";
+  ASSERT_EQ(command("sweep", base + " --emit slurm --time 1:00:00 --mem 2G", dir).status, 0);
+  const std::string script = slurp(dir.file("sw/sweep.sbatch"));
+  for (const char* line : {"#SBATCH --array=0-3\n", "#SBATCH --time=1:00:00\n", "#SBATCH --mem=2G\n",
+                           "#SBATCH --requeue\n", "sample=$((SLURM_ARRAY_TASK_ID % 2))\n"})
+    EXPECT_NE(script.find(line), std::string::npos) << line << " in\n" << script;
+  EXPECT_FALSE(fs::exists(dir.file("sw/point_000/sample_000"))) << "--emit runs nothing";
+  const std::string task = "SLURM_ARRAY_TASK_ID=3 bash " + dir.file("sw/sweep.sbatch") + " > " + dir.file("task.txt") + " 2>&1";
+  ASSERT_EQ(std::system(task.c_str()), 0) << slurp(dir.file("task.txt"));
+  EXPECT_NE(slurp(dir.file("sw/point_001/sample_001/summary.json")).find("\"status\": \"finished\""), std::string::npos);
+  EXPECT_NE(slurp(dir.file("sw/point_001/sample_001/scene.ini")).find("gamma = 1"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.file("sw/point_000/sample_000")));
+  ASSERT_EQ(command("sweep", base + " --emit slurm", dir).status, 0);
+  EXPECT_NE(slurp(dir.file("sw/sweep.sbatch")).find("#SBATCH --array=0-2\n"), std::string::npos);
+  const std::string ran = slurp(dir.file("sw/point_001/sample_001/final.h5"));
+  ASSERT_EQ(command("sweep", base, dir).status, 0);
+  EXPECT_EQ(slurp(dir.file("sw/point_001/sample_001/final.h5")), ran) << "a finished sample is not run again";
+  std::istringstream csv(slurp(dir.file("sw/sweep.csv")));
+  int rows = 0;
+  for (std::string l; std::getline(csv, l);) ++rows;
+  EXPECT_EQ(rows, 3);
+  // Slurm options without --emit, or another batch system: exit 2.
+  EXPECT_EQ(command("sweep", base + " --time 1:00", dir).status, 2);
+  EXPECT_EQ(command("sweep", base + " --emit pbs", dir).status, 2);
+}
