@@ -7,7 +7,10 @@
 #      node and puts it back in the queue, as a preemption does; the requeued task resumes the
 #      sample from its checkpoint;
 #   3. once the array is done, `froth analyze` of the Slurm ensemble equals that of a local
-#      `froth ensemble` of the same scene and seeds, file for file.
+#      `froth ensemble` of the same scene and seeds, file for file;
+#   4. `froth sweep SCENE --vary model.gamma=0.5,1 --samples 2 --emit slurm` writes one array
+#      over the 4 samples of its 2 points, sbatch runs it, and the sweep's command without
+#      --emit then gives the same sweep.csv as a local sweep.
 #
 # Needs root (it installs the packages if they are missing and runs the daemons). Takes about
 # two minutes. Not part of .ci/run: it starts system daemons. Run before touching the Slurm
@@ -137,5 +140,23 @@ done
 for k in 000 001 002 003; do
   cmp -s "$W/local_ens/sample_$k/events.csv" "$W/slurm_ens/sample_$k/events.csv" || fail "sample_$k: event logs differ"
 done
-echo "test_slurm: PASS: the analysis of the Slurm ensemble equals the local ensemble's ($(cd "$W/local_an" && ls | tr '\n' ' '))"
+echo "test_slurm: the analysis of the Slurm ensemble equals the local ensemble's ($(cd "$W/local_an" && ls | tr '\n' ' '))"
+
+# A sweep of two points as one array over its four samples, against the same sweep run here.
+"$FROTH" sweep "$W/scene.ini" --vary model.gamma=0.5,1 --samples 2 -o "$W/slurm_sweep" --emit slurm --time 10:00 \
+  --mem 300M > "$W/sweep_emit.txt" || fail "froth sweep --emit slurm failed"
+grep -q -- "--array=0-3" "$W/slurm_sweep/sweep.sbatch" || fail "the sweep's script does not hold an array of 4"
+JOB=$(sbatch --parsable "$W/slurm_sweep/sweep.sbatch")
+echo "test_slurm: sweep job array $JOB submitted"
+for _ in $(seq 600); do
+  [ -z "$(squeue -h -j "$JOB" 2>/dev/null)" ] && break
+  sleep 1
+done
+[ -z "$(squeue -h -j "$JOB")" ] || fail "the sweep's array did not finish within 10 minutes"
+"$FROTH" sweep "$W/scene.ini" --vary model.gamma=0.5,1 --samples 2 -o "$W/slurm_sweep" > "$W/sweep_slurm.txt" \
+  || fail "the sweep's analysis after the array failed"
+"$FROTH" sweep "$W/scene.ini" --vary model.gamma=0.5,1 --samples 2 --jobs 2 -o "$W/local_sweep" > "$W/sweep_local.txt" \
+  || fail "the local sweep failed"
+cmp -s "$W/slurm_sweep/sweep.csv" "$W/local_sweep/sweep.csv" || fail "sweep.csv differs between the Slurm and the local sweep"
+echo "test_slurm: PASS: the Slurm ensemble and sweep equal the local ones"
 rm -rf "$W"
