@@ -75,6 +75,11 @@ class StopSignals {
 // A word for bash, in single quotes; "0-3,5,7-9" for Slurm's --array (cmd_ensemble.cpp).
 std::string shell_quote(const std::string& s);
 std::string array_spec(const std::vector<int64_t>& ks);
+// The #SBATCH lines of a job array of single tasks: its name, array, output file, the CPUs
+// of a task (the scene's integrator.threads; 0: one, with OMP_NUM_THREADS exported to match),
+// memory, and the time limit and partition where given; requeued, SIGTERM 120 s before the end.
+std::string sbatch_directives(const std::string& name, const std::string& array, const std::filesystem::path& output,
+                              int threads, const std::string& mem, const std::string& time, const std::string& partition);
 
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);

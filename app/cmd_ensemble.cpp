@@ -56,6 +56,24 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+std::string sbatch_directives(const std::string& name, const std::string& array, const std::filesystem::path& output, int threads,
+                              const std::string& mem, const std::string& time, const std::string& partition) {
+  std::ostringstream b;
+  b << "#SBATCH --job-name=" << name << "\n"
+    << "#SBATCH --array=" << array << "\n"
+    << "#SBATCH --output=" << output.string() << "\n"
+    << "#SBATCH --open-mode=append\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=" << (threads > 0 ? threads : 1) << "\n"
+    << "#SBATCH --mem=" << mem << "\n";
+  if (!time.empty()) b << "#SBATCH --time=" << time << "\n";
+  if (!partition.empty()) b << "#SBATCH --partition=" << partition << "\n";
+  b << "#SBATCH --requeue\n"
+    << "#SBATCH --signal=B:TERM@120\n";
+  if (threads == 0) b << "export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}\n";
+  return b.str();
+}
+
 // "0-3,5,7-9" for Slurm's --array.
 std::string array_spec(const std::vector<int64_t>& ks) {
   std::string spec;
@@ -157,19 +175,9 @@ int emit_slurm(const fs::path& dir, int64_t samples, const SlurmOptions& so) {
     << "# A task at its time limit or preempted gets SIGTERM 120 s before it is killed; its sample\n"
     << "# checkpoints, and the requeued or resubmitted task resumes it. Finished samples are never\n"
     << "# run again. When the array is done: froth analyze " << abs.string() << "\n"
-    << "#SBATCH --job-name=froth-" << abs.filename().string() << "\n"
-    << "#SBATCH --array=" << array_spec(left) << "\n"
-    << "#SBATCH --output=" << (abs / "slurm" / "sample_%3a.out").string() << "\n"
-    << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --ntasks=1\n"
-    << "#SBATCH --cpus-per-task=" << (so.threads > 0 ? so.threads : 1) << "\n"
-    << "#SBATCH --mem=" << so.mem << "\n";
-  if (!so.time.empty()) b << "#SBATCH --time=" << so.time << "\n";
-  if (!so.partition.empty()) b << "#SBATCH --partition=" << so.partition << "\n";
-  b << "#SBATCH --requeue\n"
-    << "#SBATCH --signal=B:TERM@120\n";
-  if (so.threads == 0) b << "export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}\n";
-  b << "echo \"froth: sample $SLURM_ARRAY_TASK_ID, attempt $((${SLURM_RESTART_COUNT:-0} + 1)), on $(hostname), "
+    << sbatch_directives("froth-" + abs.filename().string(), array_spec(left), abs / "slurm" / "sample_%3a.out",
+                         so.threads, so.mem, so.time, so.partition)
+    << "echo \"froth: sample $SLURM_ARRAY_TASK_ID, attempt $((${SLURM_RESTART_COUNT:-0} + 1)), on $(hostname), "
        "$(date -u +%FT%TZ)\"\n";
   b << "exec " << shell_quote(exe) << " ensemble " << shell_quote((abs / run_file::kScene).string())
     << " --samples " << samples << " -o " << shell_quote(abs.string())

@@ -102,6 +102,10 @@ std::vector<std::pair<std::string, std::string>> analysis_columns(const Json& a)
 int emit_sweep(const fs::path& dir, const std::string& scene_file, const std::vector<std::string>& sets,
                const std::vector<std::vector<std::string>>& points, int64_t samples, const std::string& time,
                const std::string& partition, const std::string& mem) {
+  // One CPU count for every task: the scene's integrator.threads (not varied, or the first point's).
+  std::vector<std::string> first = sets;
+  first.insert(first.end(), points.front().begin(), points.front().end());
+  const int threads = load_scene(scene_file, first).run.threads;
   std::vector<int64_t> left;
   for (size_t k = 0; k < points.size(); ++k) {
     const fs::path pd = dir / point_name(k);
@@ -134,17 +138,8 @@ int emit_sweep(const fs::path& dir, const std::string& scene_file, const std::ve
     << "# Each task is a sample of its point's ensemble (froth ensemble --sample), which checkpoints at\n"
     << "# SIGTERM and resumes when requeued. When the array is done, the sweep's command without\n"
     << "# --emit analyses every point and writes sweep.csv.\n"
-    << "#SBATCH --job-name=froth-sweep-" << abs.filename().string() << "\n"
-    << "#SBATCH --array=" << array_spec(left) << "\n"
-    << "#SBATCH --output=" << (abs / "slurm" / "task_%4a.out").string() << "\n"
-    << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --ntasks=1\n"
-    << "#SBATCH --cpus-per-task=1\n"
-    << "#SBATCH --mem=" << (mem.empty() ? "1G" : mem) << "\n";
-  if (!time.empty()) b << "#SBATCH --time=" << time << "\n";
-  if (!partition.empty()) b << "#SBATCH --partition=" << partition << "\n";
-  b << "#SBATCH --requeue\n"
-    << "#SBATCH --signal=B:TERM@120\n"
+    << sbatch_directives("froth-sweep-" + abs.filename().string(), array_spec(left), abs / "slurm" / "task_%4a.out",
+                         threads, mem.empty() ? "1G" : mem, time, partition)
     << "points=(";
   for (size_t k = 0; k < points.size(); ++k) b << (k ? " " : "") << shell_quote((abs / point_name(k)).string());
   b << ")\n"
