@@ -97,7 +97,8 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.to = to;
   v.samples = static_cast<int64_t>(samples.size());
   std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
-  std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy, macro_rate, micro_rate;
+  std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy, macro_rate, micro_rate, blocked_rate,
+      per_film;
   std::map<std::string, std::vector<double>> gained, lost;
   std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
   // p(n) of each sample with structure rows in the window: a side number absent from a
@@ -220,13 +221,19 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
         prev = &r;
       }
       if (exposure > 0.0) {
-        int64_t macro = 0, micro = 0;
+        int64_t macro = 0, micro = 0, blocked = 0;
+        std::set<std::pair<int64_t, int64_t>> films;
         std::map<std::string, double> g, l;
         for (const char* k : {"T1_macroscopic", "T1_microscopic", "T2_3", "T2_4", "T2_5", "T2_other"}) g[k] = l[k] = 0.0;
         const bool sides = !s.events.empty() && s.events.front().has_sides;
         for (const SampleEvent& ev : s.events) {
           if (!in(ev.t_tilde, from, to)) continue;
           if (ev.kind == "T1" || ev.kind == "contact") ++(ev.macroscopic ? macro : micro);
+          if (ev.kind == "T1_blocked") {
+            ++blocked;
+            if (ev.bubbles.size() >= 2)
+              films.insert({std::min(ev.bubbles[0], ev.bubbles[1]), std::max(ev.bubbles[0], ev.bubbles[1])});
+          }
           const std::string k = flux_class(ev);
           if (!sides || k.empty()) continue;
           const SideFlux flux = side_flux(sides_of(ev));
@@ -235,6 +242,8 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
         }
         macro_rate.push_back(static_cast<double>(macro) / exposure);
         micro_rate.push_back(static_cast<double>(micro) / exposure);
+        blocked_rate.push_back(static_cast<double>(blocked) / exposure);
+        if (!films.empty()) per_film.push_back(static_cast<double>(blocked) / static_cast<double>(films.size()));
         if (sides)
           for (const auto& [k, x] : g) {
             gained[k].push_back(x / exposure);
@@ -262,6 +271,8 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.t1_t2_ratio = mean_error(ratio);
   v.t1_macro_rate = mean_error(macro_rate);
   v.t1_micro_rate = mean_error(micro_rate);
+  v.t1_blocked_rate = mean_error(blocked_rate);
+  v.blocks_per_film = mean_error(per_film);
   for (const auto& [k, x] : gained) v.sides_gained[k] = mean_error(x);
   for (const auto& [k, x] : lost) v.sides_lost[k] = mean_error(x);
   if (v.bookkeeping.unchecked_samples > 0)

@@ -77,6 +77,10 @@ struct ScalingValues {
   // through each class of process: T1_macroscopic, T1_microscopic, T2_3, T2_4, T2_5 and
   // T2_other (by the side number it vanished with).
   Estimate t1_macro_rate, t1_micro_rate;
+  // model.t1 = microscopic: T1s blocked per bubble per unit t~ (as above), and blocks per
+  // blocked film (a film named by its two bubbles) in the sample's window: how often the same
+  // film is blocked again.
+  Estimate t1_blocked_rate, blocks_per_film;
   std::map<std::string, Estimate> sides_gained, sides_lost;
   // The side bookkeeping (MODEL.md §9, geometry/bookkeeping.hpp) of every event of every
   // sample's whole log: events checked, events that broke it (the first named in `problem`),

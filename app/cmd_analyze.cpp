@@ -174,7 +174,8 @@ Json analysis_json(const ScalingValues& v, double from, double to, const std::op
           {"t2_fraction", estimate_json(v.t2_fraction)},
           {"t1_t2_ratio", estimate_json(v.t1_t2_ratio)},
           {"events", {{"t1_macro", v.t1_macro}, {"t2", v.t2}}},
-          {"t1_rate", {{"macroscopic", estimate_json(v.t1_macro_rate)}, {"microscopic", estimate_json(v.t1_micro_rate)}}},
+          {"t1_rate", {{"macroscopic", estimate_json(v.t1_macro_rate)}, {"microscopic", estimate_json(v.t1_micro_rate)},
+                       {"blocked", estimate_json(v.t1_blocked_rate)}, {"blocks_per_film", estimate_json(v.blocks_per_film)}}},
           {"sides_gained", estimate_json(v.sides_gained)},
           {"sides_lost", estimate_json(v.sides_lost)},
           {"side_bookkeeping", {{"checked", v.bookkeeping.checked}, {"broken", v.bookkeeping.broken},
@@ -284,6 +285,10 @@ void print_values(const ScalingValues& v, double from, double to) {
   }
   line("T1 macro/bubble/t~", v.t1_macro_rate);
   line("T1 micro/bubble/t~", v.t1_micro_rate);
+  if (v.t1_blocked_rate.value > 0.0) {
+    line("T1 blocked/bub/t~", v.t1_blocked_rate);
+    line("blocks per film", v.blocks_per_film);
+  }
   for (const auto& [k, e] : v.sides_gained) {
     const std::string name = "sides +" + k;
     line(name.c_str(), e);
@@ -371,6 +376,23 @@ int cmd_analyze(const std::vector<std::string>& args) {
   std::printf("tables: %s, %s, %s\n", (dir / kAnalysisJson).c_str(), (dir / kBinsCsv).c_str(),
               (dir / kClassesCsv).c_str());
   std::fflush(stdout);
+  // A sample run under model.t1 = microscopic whose log holds a macroscopic T1 (its four
+  // bubbles above ell^2) broke its own rule: checked here from the log, not from the switch.
+  int64_t against_rule = 0;
+  for (const Sample& s : samples) {
+    const fs::path sf = fs::path(s.name) / run_file::kScene;
+    if (!fs::exists(sf) || load_scene(sf.string(), {}, /*check_input=*/false).model.t1 != T1Rule::Microscopic) continue;
+    for (const SampleEvent& ev : s.events)
+      if ((ev.kind == "T1" || ev.kind == "contact") && ev.macroscopic) {
+        if (against_rule++ == 0)
+          std::fprintf(stderr, "froth analyze: %s runs with model.t1 = microscopic and its log has a macroscopic T1 at t~ = %g\n",
+                       s.name.c_str(), ev.t_tilde);
+      }
+  }
+  if (against_rule > 0) {
+    std::fprintf(stderr, "froth analyze: %lld macroscopic T1s in runs that block them\n", static_cast<long long>(against_rule));
+    return kInvalid;
+  }
   // A log whose processes broke the side bookkeeping is a froth that went wrong: the tables
   // are written, the exit status says so.
   if (v.bookkeeping.broken > 0) {

@@ -173,7 +173,14 @@ RunState get_state(const std::map<std::string, std::string>& m, const std::strin
     return it->second;
   };
   RunState s;
+  // The counters an older froth did not have count 0 in its checkpoints.
+  auto newer = [](const std::string& key) {
+    for (size_t i = kCountersSince; i < kCounters; ++i)
+      if (key == std::string("run.") + kCounterNames[i]) return true;
+    return false;
+  };
   for_each_state_field(s, [&](const std::string& key, int64_t& field) {
+    if (newer(key) && m.find(key) == m.end()) return;
     const std::string& text = need(key);
     int64_t v = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);

@@ -118,6 +118,10 @@ const std::vector<SceneKey>& scene_keys() {
       {"shear.max_strain_step", "0.001", scene_member<&S::model, &M::shear, &ShearFlow::max_strain_step>(),
        "adaptive: the largest strain the affine flow adds in one step (the flow is applied after "
        "each step; the method's error control does not see that splitting)"},
+      {"model.t1", "all", scene_member<&S::model, &M::t1>(),
+       "all: every T1 the triggers call for; microscopic: a T1 whose four bubbles all have areas above "
+       "ell^2 = rc L is blocked (resolved back to the topology it came from, logged as T1_blocked; "
+       "MODEL.md §9), microscopic T1s and T2s go on"},
       {"output.snapshot_every", "0", scene_member<&S::run, &R::snapshot_every>(),
        "if > 0: a snapshot every this much t~ too, up to stop.t_tilde"},
       {"output.snapshots_per_decade", "0", scene_member<&S::run, &R::snapshots_per_decade>(),
@@ -166,6 +170,7 @@ void store(Int& m, const SceneKey& k, const std::string& v) { m = static_cast<In
 void store(bool& m, const SceneKey& k, const std::string& v) { m = to_whole(k, v, {0, 1}) != 0; }
 void store(Lattice& m, const SceneKey& k, const std::string& v) { m = parse_lattice(v, k.name); }
 void store(CurvatureLevel& m, const SceneKey&, const std::string& v) { m = parse_curvature_level(v); }
+void store(T1Rule& m, const SceneKey&, const std::string& v) { m = parse_t1_rule(v); }
 void store(std::string& m, const SceneKey&, const std::string& v) { m = v; }
 void store(std::vector<double>& m, const SceneKey& k, const std::string& v) {
   m.clear();
@@ -329,6 +334,7 @@ struct Takes {
   std::string operator()(bool& (*)(Scene&)) const { return "0 or 1"; }
   std::string operator()(Lattice& (*)(Scene&)) const { return "random or hex"; }
   std::string operator()(CurvatureLevel& (*)(Scene&)) const { return "dynamic, straight or equilibrated"; }
+  std::string operator()(T1Rule& (*)(Scene&)) const { return "all or microscopic"; }
   std::string operator()(std::string& (*)(Scene&)) const { return ""; }  // a name: the help says which
   std::string operator()(std::vector<double>& (*)(Scene&)) const { return "numbers, separated by commas or spaces"; }
   std::string operator()(auto) const {  // the whole numbers

@@ -32,7 +32,7 @@ struct Scene {
 // a name (std::string), or numbers separated by commas.
 using SceneMember =
     std::variant<double& (*)(Scene&), int64_t& (*)(Scene&), int& (*)(Scene&), uint64_t& (*)(Scene&),
-                 bool& (*)(Scene&), Lattice& (*)(Scene&), CurvatureLevel& (*)(Scene&),
+                 bool& (*)(Scene&), Lattice& (*)(Scene&), CurvatureLevel& (*)(Scene&), T1Rule& (*)(Scene&),
                  std::string& (*)(Scene&), std::vector<double>& (*)(Scene&)>;
 
 // The member of a Scene that a path of member pointers leads to (&Scene::model,

@@ -56,6 +56,14 @@ const char* curvature_level_name(CurvatureLevel c) {
   return "dynamic";
 }
 
+const char* t1_rule_name(T1Rule r) { return r == T1Rule::Microscopic ? "microscopic" : "all"; }
+
+T1Rule parse_t1_rule(const std::string& text) {
+  for (T1Rule r : {T1Rule::All, T1Rule::Microscopic})
+    if (text == t1_rule_name(r)) return r;
+  throw InputError("model.t1: unknown rule '" + text + "' (all or microscopic)");
+}
+
 CurvatureLevel parse_curvature_level(const std::string& text) {
   for (CurvatureLevel c : {CurvatureLevel::Dynamic, CurvatureLevel::Straight, CurvatureLevel::Equilibrated})
     if (text == curvature_level_name(c)) return c;

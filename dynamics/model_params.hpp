@@ -20,6 +20,11 @@ enum class CurvatureLevel {
   Equilibrated,
 };
 
+// Which T1s the froth may make (MODEL.md §9): all, or only microscopic ones. With
+// Microscopic, a T1 trigger whose four bubbles all have areas above ell^2 is resolved to the
+// topology it came from and logged as a blocked T1 (EventKind::T1Blocked).
+enum class T1Rule { All, Microscopic };
+
 // Imposed shear (MODEL.md §8): the strain grows as rate t + amplitude sin(2 pi t / period), the
 // box's tilt with it, and the vertices move with the affine flow x -> x + d_strain y on top of
 // their friction-limited motion (vertex friction is relative to the affine flow).
@@ -52,6 +57,7 @@ struct ModelParams {
   // time, > 0) unless they shrink below rc / 4 (processes/triggers.hpp).
   double fresh_time = 0.1;
   CurvatureLevel curvature = CurvatureLevel::Dynamic;
+  T1Rule t1 = T1Rule::All;
   ShearFlow shear;
 };
 
@@ -59,6 +65,9 @@ struct ModelParams {
 // model.curvature for anything else.
 const char* curvature_level_name(CurvatureLevel c);
 CurvatureLevel parse_curvature_level(const std::string& text);
+// "all", "microscopic"; parse_t1_rule throws InputError naming model.t1 for anything else.
+const char* t1_rule_name(T1Rule r);
+T1Rule parse_t1_rule(const std::string& text);
 
 // Throws InputError naming the first parameter that is not physical (non-positive sigma or
 // rc; negative gamma, Gamma or D; anything non-finite; the equilibrated level with Gamma = 0,

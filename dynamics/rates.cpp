@@ -8,6 +8,7 @@
 
 #include "dynamics/film_pass.hpp"
 #include "dynamics/parallel.hpp"
+#include "dynamics/processes/hold.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
 
@@ -315,7 +316,29 @@ void RateEvaluator::evaluate(const Froth& f, Rates& r) {
   flags_ = {};
   for (int32_t blk = 0; blk < film_blocks; ++blk) count_film_block(blk, 1);
   for (int32_t blk = 0; blk < bubble_blocks; ++blk) count_bubble_block(blk, 1);
+  hold_films(f, r);
   add_up();
+}
+
+void RateEvaluator::hold_films(const Froth& f, Rates& r) {
+  r.held.clear();
+  if (p_.t1 != T1Rule::Microscopic) return;
+  const int32_t E = f.num_films();
+  const double hold2 = kHoldLength * p_.rc * kHoldLength * p_.rc;
+  for (int32_t e = 0; e < E; ++e) {
+    const double cx = chord_[3 * e], cy = chord_[3 * e + 1];
+    if (!(cx * cx + cy * cy < hold2) || !t1_would_be_blocked(p_, f, e, area_.data(), ell2_)) continue;
+    r.held.push_back(e);
+  }
+  hold_all(r.held.size(), p_.gamma * p_.sigma, [&](size_t i) {
+    const int32_t e = r.held[i], u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+    return hold_film(chord_[3 * e], chord_[3 * e + 1], r.vx[u], r.vy[u], r.vx[v], r.vy[v]);
+  });
+  for (int32_t e : r.held)
+    for (int32_t w : {f.he_origin[2 * e], f.he_origin[2 * e + 1]}) {  // the blocks' largest speeds stay bounds
+      double& m = block_vmax2_[w / kSumBlock];
+      m = std::max(m, r.vx[w] * r.vx[w] + r.vy[w] * r.vy[w]);
+    }
 }
 
 void RateEvaluator::place_bubble(const Froth& f, int32_t b) {
@@ -354,8 +377,8 @@ void RateEvaluator::update(const Froth& f, Rates& r, const std::vector<int32_t>&
   FROTH_ASSERT(vertices_from <= vertices.size(), "update: a mark past the changed vertices");
   const int32_t E = f.num_films(), F = f.num_bubbles(), V = f.num_vertices();
   const int32_t F0 = static_cast<int32_t>(offset_.size());
-  // Without a layout of the froth before the processes: all of it.
-  if (stamp_ == 0 || static_cast<int32_t>(area_.size()) != F0 ||
+  // Without a layout of the froth before the processes, or with held films: all of it.
+  if (stamp_ == 0 || p_.t1 == T1Rule::Microscopic || static_cast<int32_t>(area_.size()) != F0 ||
       r.dgas.size() != static_cast<size_t>(F0)) {
     evaluate(f, r);
     return;

@@ -47,6 +47,9 @@ struct Rates {
   std::vector<double> vx, vy;  // per vertex
   std::vector<double> dkappa;  // per film (zero when kappa_rule is Fixed)
   std::vector<double> dgas;    // per bubble (zero when gas does not flow)
+  // model.t1 = microscopic: the films held at this state (processes/hold.hpp), in film order;
+  // their vertices' velocities above are those of the hold.
+  std::vector<int32_t> held;
   KappaRule kappa_rule = KappaRule::Rate;
   bool gas_flows = true;  // false: D = 0, gas stays where it is
   void resize(const Froth& f);
@@ -85,7 +88,8 @@ class RateEvaluator final : public CompactionListener {
   // full evaluation: the envelope flags (the screen has not caught up with the processes yet)
   // and newly_below_ell (counted with ell^2 at the evaluation of each block; after a process,
   // scan the bubbles instead). Tested against evaluate() after every process of long runs
-  // (RunParams::audit_local_rates).
+  // (RunParams::audit_local_rates). Under model.t1 = microscopic it evaluates in full (the
+  // held films, processes/hold.hpp, couple the velocities of their two vertices).
   void update(const Froth& f, Rates& r, const std::vector<int32_t>& vertices, size_t vertices_from);
   // A compaction move of a process (CompactionListener): kept for the next update(), which
   // moves the bubble's place in the layout and re-evaluates around it; an evaluate() forgets
@@ -160,6 +164,8 @@ class RateEvaluator final : public CompactionListener {
   template <bool kHeights>
   void bubble_block_walk(const Froth& f, int32_t blk);
   void vertex_block(const Froth& f, Rates& r, int32_t blk);
+  // model.t1 = microscopic: finds the held films and holds them (processes/hold.hpp).
+  void hold_films(const Froth& f, Rates& r);
   // The froth-wide sums and largest speed from the blocks, in block order.
   void add_up() const;
   const RateEvaluator& sums() const {

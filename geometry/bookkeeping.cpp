@@ -54,7 +54,7 @@ std::string check_one(const EventSides& ev) {
     if (n == 4 && d[0] == -1 && d[1] == -1 && d[2] == 1 && d[3] == 1) return "";
     return changes(ev) + " (a T1: -1, -1, +1, +1)";
   }
-  if (ev.kind == "T1_reverted" || ev.kind == "flatten") {
+  if (ev.kind == "T1_reverted" || ev.kind == "T1_blocked" || ev.kind == "flatten") {
     if (std::all_of(d.begin(), d.end(), [](int32_t x) { return x == 0; })) return "";
     return changes(ev) + " (none change)";
   }

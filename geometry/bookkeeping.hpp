@@ -1,6 +1,6 @@
 // The side bookkeeping of topological processes (MODEL.md §9), checked exactly on every event
 // of a log (the run checks each process it logs, froth analyze each log it reads): a T1 changes the sides of its four bubbles by (-1, -1, +1, +1) (the film's two
-// bubbles lose one, the two at its ends gain one); a reverted T1 and a flatten
+// bubbles lose one, the two at its ends gain one); a reverted or blocked T1 and a flatten
 // change none; a T2 of an n-sided bubble removes it and changes its neighbours' sides by
 // n - 6 in total (each neighbour counted once). Two adjacent triangles that vanish together
 // (repair triangle_pair, two consecutive events) are one process on their union, a lens of
@@ -18,7 +18,7 @@
 namespace froth {
 
 struct EventSides {
-  std::string kind;            // events.csv's kind: T1, T1_reverted, contact, flatten, T2
+  std::string kind;            // events.csv's kind: T1, T1_reverted, T1_blocked, contact, flatten, T2
   bool triangle_pair = false;  // T2: vanished together with the adjacent triangle (the next event)
   std::vector<int64_t> bubbles;
   std::vector<int32_t> before, after;  // side numbers; after 0: the bubble vanished

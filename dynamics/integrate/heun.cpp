@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics/processes/hold.hpp"
+
 namespace froth {
 namespace {
 
@@ -35,6 +37,14 @@ bool HeunStages::predict(Froth& f, const Rates& k1, RateEvaluator& eval, double 
 
 void HeunStages::correct(Froth& f, const Rates& k1, RateEvaluator& eval, double h, VertexMotion* motion) {
   mean_rates(f, k1, k2_, mean_);
+  // The films held at the start stay held in the mean rates, on their chords at the start: the
+  // corrector, an Euler step from there, then cannot shorten them (the mean of two held rates
+  // on two different chords could, by a little).
+  hold_all(k1.held.size(), eval.params().gamma * eval.params().sigma, [&](size_t i) {
+    const int32_t e = k1.held[i], u = f.he_origin[2 * e], v = f.he_origin[2 * e + 1];
+    const Vec2 c = f.box.min_image(f.pos(v) - f.pos(u));
+    return hold_film(c.x, c.y, mean_.vx[u], mean_.vy[u], mean_.vx[v], mean_.vy[v]);
+  });
   corrector_.set_motion(motion);
   corrector_.advance(f, mean_, eval, h);
 }

@@ -11,6 +11,7 @@
 
 #include "dynamics/integrate/boundary.hpp"
 #include "dynamics/motion.hpp"
+#include "dynamics/processes/hold.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/arc.hpp"
 #include "geometry/numerics.hpp"
@@ -91,6 +92,7 @@ void MultirateEuler::choose_fast(const Froth& f, const Try& t) {
   const Rates& r = t.r;
   if (film_mark_.size() != static_cast<size_t>(E)) film_mark_.assign(E, 0);
   if (vertex_mark_.size() != static_cast<size_t>(V)) vertex_mark_.assign(V, 0);
+  if (fast_slot_.size() != static_cast<size_t>(V)) fast_slot_.assign(V, -1);
   fast_.clear();
   near_.clear();
   fast_films_.clear();
@@ -116,6 +118,7 @@ void MultirateEuler::choose_fast(const Froth& f, const Try& t) {
     for (int32_t v : {a, b})
       if (!vertex_mark_[v]) {  // (no vertex is near yet)
         vertex_mark_[v] = 1;
+        fast_slot_[v] = static_cast<int32_t>(fast_.size());
         fast_.push_back(v);
       }
   }
@@ -267,6 +270,16 @@ bool MultirateEuler::fast_velocities(const Froth& f, const Try& t, double& lmin)
     fvx_[i] = gs * sx;
     fvy_[i] = gs * sy;
   }
+  // model.t1 = microscopic: the films held at the step's start (hold.hpp) stay held while
+  // they are short (both their vertices are fast: their chords are below the fast length).
+  const double hold = kHoldLength * m_.rc;
+  hold_all(t.r.held.size(), gs, [&](size_t i) {
+    const int32_t e = t.r.held[i];
+    const int32_t iu = fast_slot_[f.he_origin[2 * e]], iv = fast_slot_[f.he_origin[2 * e + 1]];
+    if (iu < 0 || iv < 0) return 0.0;
+    const Vec2 c = chord_in_box(box, f, 2 * e);
+    return dot(c, c) < hold * hold ? hold_film(c.x, c.y, fvx_[iu], fvy_[iu], fvx_[iv], fvy_[iv]) : 0.0;
+  });
   return true;
 }
 
@@ -469,7 +482,10 @@ void MultirateEuler::slow_gas(Froth& f, const Try& t, double tau) {
 }
 
 void MultirateEuler::clear_marks() {
-  for (int32_t v : fast_) vertex_mark_[v] = 0;
+  for (int32_t v : fast_) {
+    vertex_mark_[v] = 0;
+    fast_slot_[v] = -1;
+  }
   for (int32_t v : near_) vertex_mark_[v] = 0;
   for (int32_t e : fast_films_) film_mark_[e] = 0;
   for (int32_t e : near_films_) film_mark_[e] = 0;

@@ -106,6 +106,7 @@ class MultirateEuler final : public Integrator {
   // Marks: vertex 1 fast, 2 near (a slow vertex whose position the substeps need); film 1
   // fast, 2 near (its curvature moves on with the substeps). 0 between tries.
   std::vector<uint8_t> film_mark_, vertex_mark_;
+  std::vector<int32_t> fast_slot_;  // per vertex its index in fast_, or -1
   // Per fast vertex its velocity in the substep and its path; per fast film its chord after
   // the last substep; per watched bubble its area then.
   std::vector<double> fvx_, fvy_, fast_d_, watch_area_, fast_path_;

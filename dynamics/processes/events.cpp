@@ -11,6 +11,7 @@ const char* event_kind_name(EventKind k) {
     case EventKind::Contact: return "contact";
     case EventKind::Flatten: return "flatten";
     case EventKind::T2: return "T2";
+    case EventKind::T1Blocked: return "T1_blocked";
   }
   return "?";
 }

@@ -14,9 +14,10 @@ enum class EventKind : uint8_t {
   Contact,     // the T1 done on a contact of the two films flanking it (contact.hpp)
   Flatten,     // a contact of two films at one vertex, cleared by flattening them
   T2,          // a bubble below 10 rc^2 vanished
+  T1Blocked,   // model.t1 = microscopic: a macroscopic T1 resolved back to the old topology
 };
 
-// "T1", "T1_reverted", "contact", "flatten", "T2".
+// "T1", "T1_reverted", "contact", "flatten", "T2", "T1_blocked".
 const char* event_kind_name(EventKind k);
 
 // The repair rules of a resolution (topology.hpp), in the order the log writes them:

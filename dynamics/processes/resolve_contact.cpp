@@ -47,7 +47,10 @@ bool flatten(Froth& f, TopologyEngine& topo, const Contact& c, std::vector<TopoE
 bool resolve_contact(Froth& f, TopologyEngine& topo, ContactScreen& screen, const Contact& c,
                      double ell2, std::vector<TopoEvent>& events, std::string& why) {
   const bool flanking = !c.adjacent && c.between >= 0;
-  if (flanking) {
+  // model.t1 = microscopic: a contact whose T1 would be macroscopic is cleared by flattening
+  // its two films instead (the run stops, saying so, if that does not clear them).
+  const bool blocked = flanking && topo.t1_blocked(f, c.between, ell2);
+  if (flanking && !blocked) {
     const std::array<int32_t, 2> walls = {c.film_a, c.film_b};
     topo.begin_processes();
     const bool done = topo.t1(f, c.between, ell2, events, why, &walls);
@@ -59,7 +62,10 @@ bool resolve_contact(Froth& f, TopologyEngine& topo, ContactScreen& screen, cons
     }
   } else {
     if (!flatten(f, topo, c, events, why)) {
-      why = "contact: " + c.describe() + "; no flattening of the two films clears them: " + why;
+      why = "contact: " + c.describe() + (blocked ? "; its T1 on film " + std::to_string(c.between) +
+                                                        " would be macroscopic (model.t1 = microscopic blocks it)"
+                                                  : std::string()) +
+            "; no flattening of the two films clears them: " + why;
       return false;
     }
     // A change of curvatures only: the screen looks again around the films' ends.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "dynamics/processes/hold.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/undo.hpp"
 #include "geometry/exact/exact_checks.hpp"
@@ -150,6 +151,7 @@ bool TopologyEngine::resolve(Froth& f, int32_t M, Vec2 m, std::vector<int32_t> S
         if (other == before || other == after) continue;
       }
       if (first && sp.switch_only && k % 2 == 0) continue;
+      if (first && sp.revert_only && k % 2 != 0) continue;
       if (first && admissible++ < sp.skip) continue;
       chosen = k;
       break;
@@ -222,6 +224,16 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
   return finish_try(f, touched, EventKind::T1, id, why);
 }
 
+bool TopologyEngine::t1_blocked(const Froth& f, int32_t e, double ell2) const {
+  if (p_.t1 != T1Rule::Microscopic) return false;
+  H a2, a1, b2, b1;
+  others_ccw(f, 2 * e, a2, a1);
+  others_ccw(f, 2 * e + 1, b2, b1);
+  for (int32_t b : {f.he_bubble[2 * e], f.he_bubble[2 * e + 1], f.he_bubble[a2], f.he_bubble[b2]})
+    if (!(bubble_area(f, b) > ell2)) return false;
+  return true;
+}
+
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,
                         std::string& why, const std::array<int32_t, 2>* walls) {
   FROTH_ASSERT(e >= 0 && e < f.num_films(), "t1: film id out of range");
@@ -268,8 +280,16 @@ bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoE
   const size_t entry = undo().mark();
   std::vector<double> k0;
   for (int32_t w : flat) k0.push_back(f.kappa[w]);
+  // model.t1 = microscopic (MODEL.md §9): a macroscopic T1 on a short film is resolved back to
+  // the topology it came from. (A contact's T1 is forced: the films touch; resolve_contact
+  // flattens them instead where the T1 would be macroscopic.)
+  const bool blocked = !forced && p_.t1 == T1Rule::Microscopic && ev.macroscopic;
   std::array<Split, 4> rules = repair_rules();
-  for (Split& r : rules) r.switch_only = forced;
+  for (Split& r : rules) {
+    r.switch_only = forced;
+    r.revert_only = blocked;
+    if (blocked) r.length *= kBlockedLength;  // and then held there (hold.hpp)
+  }
   const EditLog::Mark log = edit_.log().mark();
   for (size_t k = 0; k < kCurvatureLadder.size(); ++k) {
     for (int i = 0; i < 4; ++i) {
@@ -279,7 +299,7 @@ bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoE
       std::string fail;
       edit_.log().truncate(log);
       if (try_t1(f, e, rules[i], reverted, fail)) {
-        ev.kind = reverted ? EventKind::T1Reverted : EventKind::T1;
+        ev.kind = blocked ? EventKind::T1Blocked : reverted ? EventKind::T1Reverted : EventKind::T1;
         ev.repair = split_repair(i);
         ev.repair.scale = kCurvatureLadder[k];
         events.push_back(ev);

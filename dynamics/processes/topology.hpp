@@ -45,8 +45,8 @@ struct TopoEvent {
   std::vector<int64_t> bubbles;      // stable ids: the T1's four, or the T2's bubble first
   std::vector<double> areas;         // their areas before the process
   // Their side numbers before and after the process (0 after: the bubble vanished). A T1
-  // changes them by (-1, -1, +1, +1); a T2 of an n-sided bubble changes its neighbours' total
-  // by n - 6 (MODEL.md §9): geometry/bookkeeping.hpp checks it.
+  // changes them by (-1, -1, +1, +1); a T2 of an n-sided bubble lowers its neighbours' total
+  // by 6 - n (MODEL.md §9): geometry/bookkeeping.hpp checks it.
   std::vector<int32_t> sides_before, sides_after;
   std::vector<int32_t> index;        // their bubble indices before the process (internal)
   bool macroscopic = false;          // T1: all four bubbles above ell^2
@@ -71,6 +71,9 @@ class TopologyEngine {
   void unlisten(CompactionListener* l) { edit_.unlisten(l); }
 
   explicit TopologyEngine(const ModelParams& p) : p_(p) { edit_.listen(&index_listener_); }
+  // Whether a T1 on film e would be blocked (model.t1 = microscopic, MODEL.md §9): its four
+  // bubbles, the film's two sides and the two at its ends, all have areas above ell2.
+  bool t1_blocked(const Froth& f, int32_t e, double ell2) const;
   TopologyEngine(const TopologyEngine&) = delete;
   TopologyEngine& operator=(const TopologyEngine&) = delete;
 
@@ -143,6 +146,7 @@ class TopologyEngine {
     int skip = 0;         // use the (skip+1)-th best admissible pair for the first split
     double length = 0.0;  // length of the new films
     bool switch_only = false;  // T1: only the pairs that change the topology (odd k)
+    bool revert_only = false;  // T1: only the pairs that keep it (even k): a blocked T1
   };
   std::array<Split, 4> repair_rules() const;
   bool try_t1(Froth& f, int32_t e, const Split& s, bool& reverted, std::string& why);

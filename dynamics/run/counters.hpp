@@ -21,12 +21,16 @@ enum class Counter : uint8_t {
   T2Other,
   T1Contact,   // T1s done on a contact (also counted in T1Total and T1Macro)
   Flatten,     // contacts of two films at one vertex, cleared by flattening them
+  T1Blocked,   // model.t1 = microscopic: macroscopic T1s resolved back to the old topology
 };
 
-inline constexpr size_t kCounters = 9;
+inline constexpr size_t kCounters = 10;
 inline constexpr const char* kCounterNames[kCounters] = {
     "t1_total", "t1_macro", "t1_reverted", "t2_3", "t2_4", "t2_5", "t2_other", "t1_contact",
-    "flatten"};
+    "flatten", "t1_blocked"};
+// Counters from this one on may be missing from a checkpoint of an older froth (they count 0
+// there: those runs could not block a T1).
+inline constexpr size_t kCountersSince = 9;
 
 struct EventCounts {
   std::array<int64_t, kCounters> n{};
@@ -50,6 +54,7 @@ inline constexpr EventCounting kEventCounting[] = {
     {EventKind::T1Reverted, Counter::T1Reverted, false, false},
     {EventKind::Flatten, Counter::Flatten, false, false},
     {EventKind::T2, Counter::T2Other, false, false},  // by side number: t2_class
+    {EventKind::T1Blocked, Counter::T1Blocked, false, false},
 };
 
 // The T2 counter of a bubble with n sides at ell^2.

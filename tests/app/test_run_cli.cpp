@@ -125,7 +125,7 @@ TEST(RunCli, WritesARunDirectory) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
             "strain,stress_xy,n1,stress_film_trace,pressure_part,texture_xx,texture_xy,texture_yy,"
-            "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other,t1_contact,flatten");
+            "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other,t1_contact,flatten,t1_blocked");
   EXPECT_NE(slurp(dir.file("out/summary.json")).find("\"status\": \"finished\""), std::string::npos);
   // The run directory is not overwritten without --force, and nothing in it changes.
   const std::string before = slurp(dir.file("out/timeseries.csv"));
@@ -364,7 +364,7 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   std::vector<std::string> cols;
   std::istringstream row(last);
   for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
-  ASSERT_EQ(cols.size(), 28u);
+  ASSERT_EQ(cols.size(), 29u);
   // The counters from column 19 on: t1_total, t1_macro, t1_reverted, t2_3 .. t2_other, ...
   EXPECT_EQ(std::stoi(cols[22]) + std::stoi(cols[23]) + std::stoi(cols[24]) + std::stoi(cols[25]), 40);
   EXPECT_EQ(std::stoi(cols[19]) + std::stoi(cols[21]), t1);

@@ -31,6 +31,7 @@ struct MemberText {
   }
   std::string operator()(froth::Lattice& v) const { return std::to_string(static_cast<int>(v)); }
   std::string operator()(froth::CurvatureLevel& v) const { return froth::curvature_level_name(v); }
+  std::string operator()(froth::T1Rule& v) const { return froth::t1_rule_name(v); }
   std::string operator()(std::string& v) const { return v; }
   std::string operator()(std::vector<double>& v) const {
     std::string t;
@@ -54,6 +55,7 @@ struct OtherValue {
   std::string operator()(bool& (*)(Scene&)) const { return std::string(k.value) == "0" ? "1" : "0"; }
   std::string operator()(froth::Lattice& (*)(Scene&)) const { return "hex"; }
   std::string operator()(froth::CurvatureLevel& (*)(Scene&)) const { return "straight"; }
+  std::string operator()(froth::T1Rule& (*)(Scene&)) const { return "microscopic"; }
   std::string operator()(std::string& (*)(Scene&)) const {
     return k.name == std::string("froth.input") ? "start.h5" : "heun";
   }
@@ -199,7 +201,8 @@ TEST(Scene, ValuesOutsideAKeysRangeAreRefusedNamingIt) {
                        !std::holds_alternative<std::string& (*)(Scene&)>(k.member) &&
                        !std::holds_alternative<std::vector<double>& (*)(Scene&)>(k.member) &&
                        !std::holds_alternative<froth::Lattice& (*)(Scene&)>(k.member) &&
-                       !std::holds_alternative<froth::CurvatureLevel& (*)(Scene&)>(k.member);
+                       !std::holds_alternative<froth::CurvatureLevel& (*)(Scene&)>(k.member) &&
+                       !std::holds_alternative<froth::T1Rule& (*)(Scene&)>(k.member);
     if (std::holds_alternative<double& (*)(Scene&)>(k.member) || whole) {
       const std::string e = error_of({std::string(k.name) + "=abc"});
       EXPECT_NE(e.find(k.name), std::string::npos) << e;

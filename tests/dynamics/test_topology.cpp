@@ -9,6 +9,7 @@
 #include <set>
 #include <tuple>
 
+#include "dynamics/processes/hold.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"
 #include "geometry/bookkeeping.hpp"
@@ -170,6 +171,53 @@ TEST(Topology, T1BetweenFourHexagons) {
   EXPECT_NEAR(norm(c), 0.01, 1e-9);
   EXPECT_NEAR(dot(c, old_chord) / (norm(c) * norm(old_chord)), 0.0, 1e-9);
   EXPECT_EQ(adjacency(f).count({std::min(idA, idB), std::max(idA, idB)}), 0u);
+}
+
+TEST(Topology, AMacroscopicT1IsBlockedUnderTheMicroscopicRuleAndAMicroscopicOneIsNot) {
+  // model.t1 = microscopic (MODEL.md §9): the film whose forces favour a T1 (as in
+  // T1BetweenFourHexagons), between four hexagons of area 1000 above ell^2, is resolved back
+  // to the old network, logged as T1_blocked, with a new film a hair longer than rc
+  // (processes/hold.hpp) exempt from the trigger for fresh_time. With ell^2 above the
+  // hexagons' area the same T1 is microscopic and goes on.
+  const int32_t e = 40;
+  ModelParams m;
+  m.t1 = T1Rule::Microscopic;
+  {
+    Froth f = prepared_t1(e);
+    const auto before = adjacency(f);
+    const auto sides = sides_by_id(f);
+    TopologyEngine topo(m);
+    EXPECT_TRUE(topo.t1_blocked(f, e, 0.1));
+    std::vector<TopoEvent> ev;
+    std::string why;
+    ASSERT_TRUE(topo.t1(f, e, 0.1, ev, why)) << why;
+    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    ASSERT_EQ(ev.size(), 1u);
+    EXPECT_EQ(ev[0].kind, EventKind::T1Blocked);
+    EXPECT_STREQ(event_kind_name(ev[0].kind), "T1_blocked");
+    EXPECT_TRUE(ev[0].macroscopic);
+    ASSERT_EQ(ev[0].bubbles.size(), 4u);
+    for (double a : ev[0].areas) EXPECT_GT(a, 0.1);
+    EXPECT_EQ(adjacency(f), before);
+    EXPECT_EQ(sides_by_id(f), sides);  // no side number changes
+    // A hair over rc (held there), to the round-off of vertex positions of order 100 (1e-12).
+    EXPECT_NEAR(norm(f.chord(2 * e)), kBlockedLength * 0.01, 1e-12);
+    EXPECT_EQ(f.film_fresh_until[e], f.time + m.fresh_time);
+  }
+  {
+    Froth f = prepared_t1(e);
+    TopologyEngine topo(m);
+    const double ell2 = 2000.0;  // every bubble below ell^2: the T1 is microscopic
+    EXPECT_FALSE(topo.t1_blocked(f, e, ell2));
+    std::vector<TopoEvent> ev;
+    std::string why;
+    ASSERT_TRUE(topo.t1(f, e, ell2, ev, why)) << why;
+    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    ASSERT_EQ(ev.size(), 1u);
+    EXPECT_EQ(ev[0].kind, EventKind::T1);
+    EXPECT_FALSE(ev[0].macroscopic);
+  }
+  EXPECT_FALSE(TopologyEngine(ModelParams{}).t1_blocked(prepared_t1(e), e, 0.1)) << "the rule all blocks nothing";
 }
 
 TEST(Topology, T1RevertsWhenTheForcesFavourTheOldTopology) {

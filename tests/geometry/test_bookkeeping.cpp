@@ -20,8 +20,8 @@ TEST(SideBookkeeping, EachProcessKeepsItsRuleAndABrokenOneIsNamed) {
   // A T1 (and a contact T1): the film's two bubbles lose one, the two at its ends gain one.
   EXPECT_EQ(k.add(event("T1", {1, 2, 3, 4}, {6, 7, 5, 6}, {5, 6, 6, 7})), "");
   EXPECT_EQ(k.add(event("contact", {1, 2, 3, 4}, {6, 7, 5, 6}, {5, 6, 6, 7})), "");
-  // Reverted and flattened: no side changes.
-  for (const char* kind : {"T1_reverted", "flatten"})
+  // Reverted, blocked and flattened: no side changes.
+  for (const char* kind : {"T1_reverted", "T1_blocked", "flatten"})
     EXPECT_EQ(k.add(event(kind, {1, 2, 3}, {6, 7, 5}, {6, 7, 5})), "") << kind;
   // A T2 of 3, 4 and 5 sides: the neighbours' total changes by n - 6; a T2 of 5 raises one.
   EXPECT_EQ(k.add(event("T2", {9, 1, 2, 3}, {3, 6, 7, 5}, {0, 5, 6, 4})), "");
@@ -34,18 +34,18 @@ TEST(SideBookkeeping, EachProcessKeepsItsRuleAndABrokenOneIsNamed) {
   EXPECT_EQ(k.add(event("T2", {7, 8, 1, 2}, {3, 3, 9, 9}, {0, 0, 6, 6}, true)), "");
   EXPECT_EQ(k.add(event("T2", {8, 1, 7, 2}, {3, 9, 3, 9}, {0, 6, 0, 6}, true)), "");
   EXPECT_EQ(k.finish(), "");
-  EXPECT_EQ(k.checked(), 9);
+  EXPECT_EQ(k.checked(), 10);
 
   auto broken = [](const EventSides& e) {
     SideBookkeeping c;
     const std::string a = c.add(e), b = c.finish();
     return a + b;
   };
-  // A T1 that changed the wrong bubbles, a reverted T1 that changed any, a T2 whose total is
+  // A T1 that changed the wrong bubbles, a blocked T1 that changed any, a T2 whose total is
   // off, a T2 that left its bubble, an unknown kind, a pair without its second triangle.
   EXPECT_NE(broken(event("T1", {1, 2, 3, 4}, {6, 7, 5, 6}, {7, 8, 4, 5})).find("(a T1: -1, -1, +1, +1)"),
             std::string::npos);
-  EXPECT_NE(broken(event("T1_reverted", {1, 2, 3, 4}, {6, 7, 5, 6}, {5, 6, 6, 7})).find("(none change)"),
+  EXPECT_NE(broken(event("T1_blocked", {1, 2, 3, 4}, {6, 7, 5, 6}, {5, 6, 6, 7})).find("(none change)"),
             std::string::npos);
   EXPECT_NE(broken(event("T2", {9, 1, 2, 3, 4}, {4, 6, 7, 5, 6}, {0, 5, 6, 4, 6})).find("change by -2 in total, here -3"),
             std::string::npos);
