@@ -99,6 +99,7 @@ class RateEvaluator final : public CompactionListener {
   const ModelParams& params() const { return p_; }
   // ell^2 = rc L(t) for the newly_below_ell count (0: not counted).
   void set_ell2(double ell2) { ell2_ = ell2; }
+  double ell2() const { return ell2_; }
   // Per-film envelopes |x - center| <= width of x = kappa d / 2 kept by the contact screen
   // (contact.hpp); a film outside its envelope is flagged (EvalFlags::envelope). Ignored while
   // their size does not match the froth's films (after a topological process, until the screen

@@ -5,10 +5,15 @@
 #include <cmath>
 #include <limits>
 
+#include "dynamics/processes/hold.hpp"
+
 namespace froth {
 
-double AdaptiveHeun::shrink_bound(const Froth& f, const Rates& r) const {
+double AdaptiveHeun::shrink_bound(const Froth& f, const Rates& r, const RateEvaluator& eval) const {
   double bound = std::numeric_limits<double>::infinity();
+  const ModelParams& m = eval.params();
+  const bool blocking = m.t1 == T1Rule::Microscopic;
+  const double hold = kHoldLength * m.rc;
   const int32_t E = f.num_films(), F = f.num_bubbles();
   for (int32_t e = 0; e < E; ++e) {
     const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
@@ -17,6 +22,13 @@ double AdaptiveHeun::shrink_bound(const Froth& f, const Rates& r) const {
     // d d/dt = c . (v_b - v_a) / d; the film shortens when that is negative.
     const double rate_d = c.x * (r.vx[b] - r.vx[a]) + c.y * (r.vy[b] - r.vy[a]);  // = d * dd/dt
     if (rate_d < 0.0) bound = std::min(bound, a_.max_shrink * d2 / -rate_d);
+    // model.t1 = microscopic: a film whose T1 would be blocked, shortening towards rc, lands
+    // at most nine tenths of the way there, so that it comes to rc within the hold's margin
+    // (processes/hold.hpp) and is held instead of stepping past rc and being blocked again.
+    if (blocking && rate_d < 0.0 && d2 > hold * hold) {
+      const double d = std::sqrt(d2), to_rc = 0.9 * (d - m.rc) * d / -rate_d;
+      if (to_rc < bound && t1_would_be_blocked(m, f, e, eval.area().data(), eval.ell2())) bound = to_rc;
+    }
   }
   if (r.gas_flows)
     for (int32_t k = 0; k < F; ++k)
@@ -45,7 +57,7 @@ double AdaptiveHeun::error_ratio(const Froth& f, const Rates& k1, double h) cons
 
 StepResult AdaptiveHeun::advance(Froth& f, const Rates& k1, RateEvaluator& eval, double dt) {
   stages_.save(f);
-  double h = std::min({dt, a_.dt_max, shrink_bound(f, k1)});
+  double h = std::min({dt, a_.dt_max, shrink_bound(f, k1, eval)});
   for (int tries = 0; tries < 60 && h >= a_.dt_min; ++tries) {
     if (!stages_.predict(f, k1, eval, h)) {
       h *= 0.25;

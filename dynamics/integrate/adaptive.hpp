@@ -23,7 +23,7 @@ class AdaptiveHeun final : public Integrator {
   // Exact: the state before the step is kept.
   void step_back(Froth& f, const Rates& start, double dt) override;
   // The step bound at f with rates r (model time; infinite if nothing shrinks).
-  double shrink_bound(const Froth& f, const Rates& r) const;
+  double shrink_bound(const Froth& f, const Rates& r, const RateEvaluator& eval) const;
 
  private:
   // The largest ratio of a component's error estimate h |k2 - k1| / 2 to its tolerance.

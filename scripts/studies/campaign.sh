@@ -11,6 +11,11 @@
 #   scripts/studies/campaign.sh shear_0.01  [FIRST LAST]   Ca = rate sqrt(A0) / (gamma sigma) = 0.001, 0.01,
 #   scripts/studies/campaign.sh shear_0.1   [FIRST LAST]   0.1, to strain 5 or t~ = 1000, whichever comes
 #                                            first, full validation every 100 steps (seeds 5001..5200)
+#   scripts/studies/campaign.sh blocked [FIRST LAST] model.t1 = microscopic (MODEL.md §9): N0 = 1e3 to 50
+#                                            bubbles, multirate at dt = 0.2, full validation every
+#                                            1000 steps (seeds 7001..7100); each run is then
+#                                            analysed (froth analyze: its side bookkeeping, and no
+#                                            macroscopic T1 in its log), failures in OUT/blocked.analyze
 #   scripts/studies/campaign.sh report [PART ...]    the table of each part: how the runs ended, events
 #
 # Environment: OUT (default runs/campaign), JOBS (runs at a time, default 2), FROTH (the
@@ -50,6 +55,10 @@ case $part in
     first=5001 last=5200
     sets=(--set froth.bubbles=1000 --set shear.rate="$rate" --set stop.strain=5 --set stop.t_tilde=1000
       --set stop.bubbles=16 --set output.validate_steps=100) ;;
+  blocked)
+    first=7001 last=7100
+    sets=(--set froth.bubbles=1000 --set model.t1=microscopic --set integrator.method=multirate
+      --set integrator.dt=0.2 --set output.validate_steps=1000) ;;
   *) echo "campaign: unknown part '$part'" >&2; exit 2 ;;
 esac
 first=${2:-$first}
@@ -82,6 +91,10 @@ one() {  # one seed: run (or resume), then append its line
   # A run that was interrupted (the campaign stopped by a signal) gets no line: it resumes next time.
   grep -q '"status": "interrupted"' "$dir/summary.json" 2>/dev/null && return 0
   "$PY" scripts/studies/campaign_report.py --line "$seed" "$dir" >>"$results"
+  if [[ $part == blocked ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
+    "$bin" analyze "$dir" --no-figures --force -o "$dir/analysis" >"$dir.analyze" 2>&1 ||
+      echo "$seed $(tail -1 "$dir.analyze")" >>"$OUT/$part.analyze"
+  fi
   if [[ ($part == early || $part == shear_*) && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
     rm -f "$dir"/*.h5 "$dir"/snapshots/*.h5
   fi

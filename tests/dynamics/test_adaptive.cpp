@@ -152,7 +152,7 @@ TEST(Physics, AdaptiveStepsNeverShortenAFilmByMoreThanTheBound) {
     }
     std::vector<double> before(f.num_films());
     for (int32_t e = 0; e < f.num_films(); ++e) before[e] = norm(f.chord(2 * e));
-    const double bound = method.shrink_bound(f, r);
+    const double bound = method.shrink_bound(f, r, eval);
     const StepResult s = method.advance(f, r, eval, 10.0);
     ASSERT_TRUE(s.accepted);
     EXPECT_LE(s.dt, bound);

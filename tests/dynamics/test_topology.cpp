@@ -434,6 +434,36 @@ TEST(Topology, NewFilmDoesNotFlipBackAndForth) {
   }
 }
 
+TEST(Topology, ABlockedFilmIsHeldAtRcByEveryIntegrator) {
+  // model.t1 = microscopic: the film of T1BetweenFourHexagons, whose curved neighbours keep
+  // pulling it shut, is blocked once and then held a hair over rc (processes/hold.hpp) for
+  // t~ = 1 (t = 5, the spokes relax over L / (gamma sigma) ~ 30). Without the hold its own
+  // tension closes it below rc / 4 in about 3 rc / (4 gamma sigma) = 0.0075 and it is blocked
+  // again every ~0.1 (fresh_time): dozens of blocks.
+  const int32_t e = 40;
+  ModelParams m;
+  m.t1 = T1Rule::Microscopic;
+  for (const char* method : {"euler", "heun", "adaptive", "multirate"}) {
+    Froth f = prepared_t1(e);
+    RunParams p;
+    p.integrator = method;
+    p.dt = std::string(method) == "multirate" ? 0.2 : 0.01;
+    p.t_tilde_end = 1.0;
+    p.stop_bubbles = 0;
+    p.validate_processes = true;
+    RunState s;
+    Recorder rec;
+    const RunResult r = run(f, m, p, s, rec);
+    ASSERT_NE(r.end, RunEnd::Failed) << method << ": " << rec.message;
+    int blocked = 0;
+    for (const TopoEvent& ev : rec.events) blocked += ev.kind == EventKind::T1Blocked;
+    EXPECT_EQ(blocked, 1) << method << ": " << rec.events.size() << " processes";
+    EXPECT_EQ(rec.events.size(), 1u) << method;
+    EXPECT_GE(norm(f.chord(2 * e)), 0.01) << method;
+    EXPECT_TRUE(validate(f).valid()) << method << ": " << problems(validate(f));
+  }
+}
+
 TEST(Topology, FreshTimeIsTheModelsAndSwitchesTheExemption) {
   // model.fresh_time (triggers.hpp) sets how long a new film is exempt: the film made at
   // t = 2 is marked fresh until 2 + fresh_time, exactly (one addition).
