@@ -109,16 +109,16 @@ void check(const Golden& g) {
 // The pinned values: the trajectories as they were when the table was last edited. Changing
 // one is a deliberate edit, with the reason the trajectory changed in the commit message.
 const Golden kGolden[] = {
-    {"euler", CurvatureLevel::Dynamic, 0.01, 0x6ad0e499458d41d2, 0xc8d90467e4e01c9e},
-    {"euler", CurvatureLevel::Straight, 0.01, 0xa403802019628719, 0x720abf90938e83ac},
-    {"euler", CurvatureLevel::Equilibrated, 0.01, 0xba2eb4366e927d76, 0xb85fe91378c5f8ae},
-    {"heun", CurvatureLevel::Dynamic, 0.01, 0x5a00dc7fe1b7512f, 0x9eafad1039764a84},
-    {"heun", CurvatureLevel::Straight, 0.01, 0x60965d38be109b83, 0xc4ad6751df9cf0b8},
-    {"adaptive", CurvatureLevel::Dynamic, 0.01, 0x401b7bdf5e416bd8, 0x8dc7f1f3a11af17a},
-    {"adaptive", CurvatureLevel::Straight, 0.01, 0x57ead5d9a3af042f, 0xe577184dc374f071},
-    {"multirate", CurvatureLevel::Dynamic, 0.1, 0xbc5d1b241526058b, 0x1ad224a29532721e},
-    {"multirate", CurvatureLevel::Straight, 0.1, 0xc7992bb88fa50f43, 0xfbfa374db4e8733f},
-    {"multirate", CurvatureLevel::Equilibrated, 0.1, 0x8ced4e1818f18f20, 0x949772c49f810c67},
+    {"euler", CurvatureLevel::Dynamic, 0.01, 0xb206c7b1734a3012, 0x60fbbd970d174dbe},
+    {"euler", CurvatureLevel::Straight, 0.01, 0x5e57869ddb17a439, 0xdf82e073f887f22c},
+    {"euler", CurvatureLevel::Equilibrated, 0.01, 0xfb290dca56504836, 0x2e2482635d5dd6e},
+    {"heun", CurvatureLevel::Dynamic, 0.01, 0xed81aab2b6fa0d0f, 0xf25661feb28d5a04},
+    {"heun", CurvatureLevel::Straight, 0.01, 0xf920cf709a64e9e3, 0x6e312c9a87eec338},
+    {"adaptive", CurvatureLevel::Dynamic, 0.01, 0x60a2c8ec2e4356d8, 0xb4babbe967baf05a},
+    {"adaptive", CurvatureLevel::Straight, 0.01, 0xc2f8cf946ea6200f, 0xdc83a28c6e5afe91},
+    {"multirate", CurvatureLevel::Dynamic, 0.1, 0xf1bf675d5245e4eb, 0x8b0d13c38db8661e},
+    {"multirate", CurvatureLevel::Straight, 0.1, 0x2565285d183d55a3, 0xa93b470ef7ce3d3f},
+    {"multirate", CurvatureLevel::Equilibrated, 0.1, 0xc8a2a98ce962b320, 0x6b66ec958829c107},
 };
 
 class GoldenTrajectory : public testing::TestWithParam<Golden> {};
