@@ -327,7 +327,7 @@ void RateEvaluator::hold_films(const Froth& f, Rates& r) {
   const double hold2 = kHoldLength * p_.rc * kHoldLength * p_.rc;
   for (int32_t e = 0; e < E; ++e) {
     const double cx = chord_[3 * e], cy = chord_[3 * e + 1];
-    if (!(cx * cx + cy * cy < hold2) || !t1_would_be_blocked(p_, f, e, area_.data(), ell2_)) continue;
+    if (!(cx * cx + cy * cy < hold2) || !t1_would_be_blocked(p_, f, e, [&](int32_t b) { return area_[b]; }, ell2_)) continue;
     r.held.push_back(e);
   }
   hold_all(r.held.size(), p_.gamma * p_.sigma, [&](size_t i) {

@@ -27,7 +27,7 @@ double AdaptiveHeun::shrink_bound(const Froth& f, const Rates& r, const RateEval
     // (processes/hold.hpp) and is held instead of stepping past rc and being blocked again.
     if (blocking && rate_d < 0.0 && d2 > hold * hold) {
       const double d = std::sqrt(d2), to_rc = 0.9 * (d - m.rc) * d / -rate_d;
-      if (to_rc < bound && t1_would_be_blocked(m, f, e, eval.area().data(), eval.ell2())) bound = to_rc;
+      if (to_rc < bound && t1_would_be_blocked(m, f, e, [&](int32_t k) { return eval.area()[k]; }, eval.ell2())) bound = to_rc;
     }
   }
   if (r.gas_flows)

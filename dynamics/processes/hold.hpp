@@ -24,15 +24,20 @@ namespace froth {
 inline constexpr double kBlockedLength = 1.0 + 1e-6;  // the new film of a blocked T1, in rc
 inline constexpr double kHoldLength = 1.0 + 1e-3;     // films shorter than this (in rc) may be held
 
-// Whether film e's T1 would be blocked: model.t1 = microscopic and its four bubbles (its two
-// sides and the two at its ends) all have areas above ell2 (areas per bubble index).
-inline bool t1_would_be_blocked(const ModelParams& p, const Froth& f, int32_t e, const double* area, double ell2) {
+// Whether film e's T1 would be blocked: model.t1 = microscopic, neither of its two sides is a
+// triangle (there the trigger is a T2 of the triangle, MODEL.md §4, which goes on under every
+// rule), and its four bubbles (its two sides and the two at its ends) all have areas above
+// ell2 (area(b) per bubble index).
+template <class Area>
+bool t1_would_be_blocked(const ModelParams& p, const Froth& f, int32_t e, Area&& area, double ell2) {
   if (p.t1 != T1Rule::Microscopic) return false;
+  const int32_t A = f.he_bubble[2 * e], B = f.he_bubble[2 * e + 1];
+  if (f.sides(A) == 3 || f.sides(B) == 3) return false;
   int32_t a2, a1, b2, b1;
   others_ccw(f, 2 * e, a2, a1);
   others_ccw(f, 2 * e + 1, b2, b1);
-  for (int32_t b : {f.he_bubble[2 * e], f.he_bubble[2 * e + 1], f.he_bubble[a2], f.he_bubble[b2]})
-    if (!(area[b] > ell2)) return false;
+  for (int32_t b : {A, B, f.he_bubble[a2], f.he_bubble[b2]})
+    if (!(area(b) > ell2)) return false;
   return true;
 }
 

@@ -45,12 +45,20 @@ bool flatten(Froth& f, TopologyEngine& topo, const Contact& c, std::vector<TopoE
 }
 
 bool resolve_contact(Froth& f, TopologyEngine& topo, ContactScreen& screen, const Contact& c,
-                     double ell2, std::vector<TopoEvent>& events, std::string& why) {
+                     double ell2, std::vector<TopoEvent>& events, std::string& why, bool pinch) {
   const bool flanking = !c.adjacent && c.between >= 0;
   // model.t1 = microscopic: a contact whose T1 would be macroscopic is cleared by flattening
   // its two films instead (the run stops, saying so, if that does not clear them).
   const bool blocked = flanking && topo.t1_blocked(f, c.between, ell2);
-  if (flanking && !blocked) {
+  if (pinch && f.sides(c.bubble) == 3) {
+    topo.begin_processes();
+    const bool done = topo.t2(f, c.bubble, ell2, events, why);
+    topo.end_processes();
+    if (!done) {
+      why = "contact: " + c.describe() + "; the T2 of the triangle it pinches off failed: " + why;
+      return false;
+    }
+  } else if (flanking && !blocked) {
     const std::array<int32_t, 2> walls = {c.film_a, c.film_b};
     topo.begin_processes();
     const bool done = topo.t1(f, c.between, ell2, events, why, &walls);

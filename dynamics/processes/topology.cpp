@@ -225,13 +225,7 @@ bool TopologyEngine::try_t1(Froth& f, int32_t e, const Split& sp, bool& reverted
 }
 
 bool TopologyEngine::t1_blocked(const Froth& f, int32_t e, double ell2) const {
-  if (p_.t1 != T1Rule::Microscopic) return false;
-  H a2, a1, b2, b1;
-  others_ccw(f, 2 * e, a2, a1);
-  others_ccw(f, 2 * e + 1, b2, b1);
-  for (int32_t b : {f.he_bubble[2 * e], f.he_bubble[2 * e + 1], f.he_bubble[a2], f.he_bubble[b2]})
-    if (!(bubble_area(f, b) > ell2)) return false;
-  return true;
+  return t1_would_be_blocked(p_, f, e, [&](int32_t b) { return bubble_area(f, b); }, ell2);
 }
 
 bool TopologyEngine::t1(Froth& f, int32_t e, double ell2, std::vector<TopoEvent>& events,

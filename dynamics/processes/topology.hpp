@@ -71,8 +71,9 @@ class TopologyEngine {
   void unlisten(CompactionListener* l) { edit_.unlisten(l); }
 
   explicit TopologyEngine(const ModelParams& p) : p_(p) { edit_.listen(&index_listener_); }
-  // Whether a T1 on film e would be blocked (model.t1 = microscopic, MODEL.md §9): its four
-  // bubbles, the film's two sides and the two at its ends, all have areas above ell2.
+  // Whether a T1 on film e would be blocked (model.t1 = microscopic, MODEL.md §9): neither side
+  // of it is a triangle (whose short film is its T2) and its four bubbles, the film's two sides
+  // and the two at its ends, all have areas above ell2 (processes/hold.hpp).
   bool t1_blocked(const Froth& f, int32_t e, double ell2) const;
   TopologyEngine(const TopologyEngine&) = delete;
   TopologyEngine& operator=(const TopologyEngine&) = delete;

@@ -151,7 +151,8 @@ bool handle_contact(RunContext& ctx, const Contact& c) {
   step_back(ctx);
   ctx.events.clear();
   std::string why;
-  if (!resolve_contact(ctx.froth, ctx.topology, ctx.screen, c, ctx.ell2_now(), ctx.events, why)) {
+  const bool pinch = ctx.contacts_without_step >= kContactsBeforePinch;
+  if (!resolve_contact(ctx.froth, ctx.topology, ctx.screen, c, ctx.ell2_now(), ctx.events, why, pinch)) {
     ctx.fail(why);
     return false;
   }

@@ -20,6 +20,8 @@
 #include <sstream>
 #include <thread>
 
+#include "app/run_dir.hpp"
+#include "dynamics/processes/triggers.hpp"
 #include "geometry/io/snapshot.hpp"
 #include "geometry/validate.hpp"
 #include "support.hpp"
@@ -961,26 +963,30 @@ TEST(RunCli, AStepThatEndsARoundOffShortOfTheEndLandsOnIt) {
   EXPECT_EQ(summary.at("t_tilde").get<double>(), 2.0) << summary;
 }
 
-TEST(RunCli, AContactThatComesBackEveryTimeItsStepIsTakenAgainStopsTheRun) {
+TEST(RunCli, ATriangleWhoseWallsTouchEveryTimeItsStepIsTakenAgainIsPinchedOff) {
   // 200 fresh random bubbles of mean area 10 at D = 1, rc = 0.005, dt = 0.01: at step 1933 a
-  // bubble of area 0.002 (its pressure far above its neighbours') has two walls that touch
+  // triangle of area 0.002 (its pressure far above its neighbours') has two walls that touch
   // after the step; flattened and stepped again, they bulge back and touch again. The run
   // looped there for ever (the count of contacts without a step started again after every
-  // clean screen of the state taken back); it must stop there, with the valid froth before
-  // the step as failure.h5.
+  // clean screen of the state taken back), then stopped after 1000 contacts; now the
+  // triangle is pinched off at the 24th contact in a row (kContactsBeforePinch), as its T2,
+  // on the froth before the step, and the run goes on to its end.
   ScratchDir dir("contact_loop");
   std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 200\nmean-area = 10\nseed = 2\n[model]\nD = 1\nrc = 0.005\n"
-                                      "[integrator]\nthreads = 1\ndt = 0.01\n[stop]\nt_tilde = 20\nbubbles = 0\n";
+                                      "[integrator]\nthreads = 1\ndt = 0.01\n[stop]\nt_tilde = 20\nbubbles = 0\n"
+                                      "[output]\nvalidate_steps = 1\n";
   const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("more than 1000 contacts without a step"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("stopped at step 1932 "), std::string::npos) << r.err;  // the step before
-  // Forward Euler's steps are all dt: it cannot retake this one shorter, and says which can.
-  EXPECT_NE(r.err.find("a method with variable steps, multirate or adaptive, would retake the step shorter"),
-            std::string::npos) << r.err;
-  EXPECT_TRUE(fs::exists(dir.file("out/failure.h5")));
-  EXPECT_FALSE(fs::exists(dir.file("out/final.h5")));
-  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/failure.h5"))).valid());
+  ASSERT_EQ(r.status, 0) << r.err;
+  int flattens = 0, pinched = 0;
+  for (const std::string& row : froth::cli::split(slurp(dir.file("out/events.csv")), '\n')) {
+    const std::vector<std::string> c = froth::cli::split(row, ',');
+    if (c.size() < 7 || c[0] != "1932") continue;
+    flattens += c[3] == "flatten";
+    pinched += c[3] == "T2" && c[4] == "3";
+  }
+  EXPECT_EQ(flattens, froth::kContactsBeforePinch - 1);
+  EXPECT_EQ(pinched, 1);
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
 }
 
 TEST(RunCli, AContactThatComesBackUnderALongStepIsSteppedPastShorter) {
@@ -1005,6 +1011,37 @@ TEST(RunCli, AContactThatComesBackUnderALongStepIsSteppedPastShorter) {
   EXPECT_NE(events.find("flatten"), std::string::npos);  // the contact is met, and stepped past
   const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
   EXPECT_EQ(summary.at("t_tilde").get<double>(), 4.0) << summary;
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
+}
+
+TEST(RunCli, ATriangleWhoseFilmsTouchAgainAndAgainIsPinchedOff) {
+  // tests/data/needle_triangle_microscopic.h5: demo_ensemble under model.t1 = microscopic
+  // (Euler at 0.01) at t~ = 1198, 174 bubbles. Bubble 123, four-sided, has shrunk between two
+  // blocked junctions into a ribbon 3.97 long and rc wide. When its area falls below ell^2 the
+  // contact T1 at one end leaves a triangle of area 0.018 whose two long films meet at a
+  // hairline angle: they touch, are flattened and bulge back at every step. The run stopped
+  // there after 1000 contacts; now the triangle is pinched off after kContactsBeforePinch (24)
+  // contacts in a row, as its T2 (T2_3), and the run goes on, valid at every step.
+  ScratchDir dir("needle_triangle");
+  const std::string start = std::string(FROTH_SOURCE_DIR) + "/tests/data/needle_triangle_microscopic.h5";
+  std::ofstream(dir.file("s.ini")) << "[froth]\ninput = " << start << "\n[model]\nt1 = microscopic\n"
+                                   << "[integrator]\nthreads = 1\n[stop]\nt_tilde = 2\nbubbles = 0\n"
+                                   << "[output]\nseries_first = 100\nvalidate_steps = 1\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<std::string> rows = froth::cli::split(slurp(dir.file("out/events.csv")), '\n');
+  int flattens = 0;
+  bool pinched = false;
+  for (const std::string& row : rows) {
+    const std::vector<std::string> c = froth::cli::split(row, ',');
+    if (c.size() < 7 || c[0] != "226") continue;
+    if (c[3] == "flatten") ++flattens;
+    if (c[3] == "T2" && c[4] == "3" && c[6].rfind("123;", 0) == 0) pinched = true;
+  }
+  EXPECT_EQ(flattens, froth::kContactsBeforePinch - 2);  // the contact T1 and the T2 are the others
+  EXPECT_TRUE(pinched) << slurp(dir.file("out/events.csv"));
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
+  EXPECT_EQ(summary.at("t_tilde").get<double>(), 2.0) << summary;
   EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
 }
 

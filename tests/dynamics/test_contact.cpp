@@ -13,6 +13,7 @@
 
 #include "dynamics/integrate/euler.hpp"
 #include "dynamics/processes/contact.hpp"
+#include "dynamics/processes/resolve_contact.hpp"
 #include "dynamics/processes/topology.hpp"
 #include "dynamics/run/run.hpp"
 #include "geometry/exact/exact_checks.hpp"
@@ -176,6 +177,47 @@ TEST(Contact, ConvergingWallsTriggerANearMissDoesNotAndMirrorImagesAgree) {
     check_threshold([&](double s) { return mirror(test::converging_walls(s, e)); }, me, mirrored);
     EXPECT_GT(direct, 0.2);
     EXPECT_NEAR(direct, mirrored, 1e-9) << "film " << e;
+  }
+}
+
+TEST(Contact, AContactWhoseT1WouldBeMacroscopicIsFlattenedUnderTheMicroscopicRule) {
+  // The converging walls of hex_froth_of(16) (every bubble above ell^2 = 0.1) touching
+  // across film e: under model.t1 = all the T1 on e is done (the run logs it as a contact);
+  // under model.t1 = microscopic that T1 would be macroscopic, so the two walls are flattened
+  // instead: one flatten event, the topology and every vertex as they were, the walls clear.
+  const int32_t e = 0;
+  double threshold = 0.0;
+  check_threshold([&](double s) { return test::converging_walls(s, e); }, e, threshold);
+  for (T1Rule rule : {T1Rule::All, T1Rule::Microscopic}) {
+    ModelParams m;
+    m.t1 = rule;
+    Froth f = test::converging_walls(std::min(0.95, threshold + 0.02), e);
+    const Froth before = f;
+    Screened sc(m);
+    Contact c;
+    ASSERT_TRUE(sc.contact(f, c));
+    ASSERT_EQ(c.between, e) << c.describe();
+    TopologyEngine topo(m);
+    EXPECT_EQ(topo.t1_blocked(f, e, 0.1), rule == T1Rule::Microscopic);
+    std::vector<TopoEvent> events;
+    std::string why;
+    ASSERT_TRUE(resolve_contact(f, topo, sc.screen, c, 0.1, events, why)) << why;
+    std::string what;
+    EXPECT_FALSE(exactly_invalid(f, what)) << what;
+    EXPECT_TRUE(validate(f).valid());
+    ASSERT_EQ(events.size(), 1u);
+    if (rule == T1Rule::All) {  // the T1 (logged as a contact by the run)
+      EXPECT_EQ(events[0].kind, EventKind::T1);
+      EXPECT_NE(f.he_origin, before.he_origin);
+      continue;
+    }
+    EXPECT_EQ(events[0].kind, EventKind::Flatten);
+    EXPECT_EQ(f.he_origin, before.he_origin);
+    EXPECT_EQ(f.he_bubble, before.he_bubble);
+    EXPECT_EQ(f.x, before.x);
+    EXPECT_EQ(f.y, before.y);
+    Screened again(m);
+    EXPECT_FALSE(again.contact(f, c)) << c.describe();
   }
 }
 

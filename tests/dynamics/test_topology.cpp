@@ -587,6 +587,83 @@ int32_t next_to_triangle(const Froth& f, int n, int32_t& tri) {
 
 }  // namespace
 
+TEST(Topology, AShortFilmOfATriangleIsNeverHeldButIsItsT2) {
+  // model.t1 = microscopic blocks T1s, not T2s: a film shorter than rc on a triangle is its
+  // T2 (MODEL.md §4) under every rule, so it is never held, even with all four bubbles above
+  // ell^2. (Held, it would keep the triangle's base at rc while the triangle shrinks to a
+  // sliver, instead of its T2.) The film of another bubble in the same place is held, as
+  // hold.hpp says.
+  ModelParams m;
+  m.t1 = T1Rule::Microscopic;
+  Froth f = test::random_froth(300, 4, 1);
+  const double ell2 = m.rc * std::sqrt(1e3);  // rc L at the start, mean area 1000
+  // A triangle (its area well above ell^2) and a bubble of four or more sides beside it.
+  int32_t tri = -1, six = -1;
+  for (int32_t t = 0; t < f.num_bubbles() && six < 0; ++t) {
+    if (f.sides(t) != 3 || !(bubble_area(f, t) > 30.0 * ell2)) continue;
+    tri = t;
+    six = f.he_bubble[f.bubble_he[t] ^ 1];
+  }
+  ASSERT_GE(six, 0);
+  ASSERT_GT(f.sides(six), 3);
+  const int64_t tri_id = f.bubble_id[tri];
+  const int32_t e = f.bubble_he[tri] >> 1;  // a film of the triangle
+  int32_t other = -1;                       // a film of that bubble's away from the triangle
+  for (int32_t h = f.bubble_he[six];; h = f.he_next[h]) {
+    const int32_t o = h >> 1, u = f.he_origin[2 * o], v = f.he_origin[2 * o + 1];
+    bool clear = true;
+    for (int32_t g = f.bubble_he[tri];;) {
+      clear = clear && f.he_origin[g] != u && f.he_origin[g] != v;
+      if ((g = f.he_next[g]) == f.bubble_he[tri]) break;
+    }
+    if (clear && f.sides(f.he_bubble[h ^ 1]) > 3) {
+      other = o;
+      break;
+    }
+    ASSERT_NE(f.he_next[h], f.bubble_he[six]) << "no film of bubble " << six << " away from its triangle";
+  }
+  shrink_film(f, e, 1.0005 * m.rc);
+  shrink_film(f, other, 1.0005 * m.rc);
+  // A triangle whose film is at rc is a sliver of area about rc h / 2 below ell^2 = rc L; its
+  // two other films bulged out (sagitta a tenth of the chord, as a triangle's pressure does)
+  // give it an area well above ell^2.
+  for (int32_t h = f.bubble_he[tri];;) {
+    const int32_t g = h >> 1;
+    if (g != e) {
+      const double a0 = bubble_area(f, tri), k = 0.8 / norm(f.chord(2 * g));
+      f.kappa[g] = k;
+      if (bubble_area(f, tri) < a0) f.kappa[g] = -k;
+    }
+    if ((h = f.he_next[h]) == f.bubble_he[tri]) break;
+  }
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  {  // the triangle film's four bubbles are all above ell^2: only its triangle spares it
+    int32_t a2, a1, b2, b1;
+    others_ccw(f, 2 * e, a2, a1);
+    others_ccw(f, 2 * e + 1, b2, b1);
+    for (int32_t b : {f.he_bubble[2 * e], f.he_bubble[2 * e + 1], f.he_bubble[a2], f.he_bubble[b2]})
+      ASSERT_GT(bubble_area(f, b), ell2) << "bubble " << b;
+  }
+  TopologyEngine topo(m);
+  EXPECT_FALSE(topo.t1_blocked(f, e, ell2));
+  EXPECT_TRUE(topo.t1_blocked(f, other, ell2));
+  RateEvaluator eval(m);
+  eval.set_ell2(ell2);
+  Rates r;
+  eval.evaluate(f, r);
+  EXPECT_EQ(r.held, std::vector<int32_t>{other});
+  // Its trigger is the triangle's T2 under the microscopic rule too, bookkept.
+  std::vector<TopoEvent> ev;
+  std::string why;
+  ASSERT_TRUE(topo.t1(f, e, ell2, ev, why)) << why;
+  ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, EventKind::T2);
+  EXPECT_EQ(ev[0].sides, 3);
+  EXPECT_EQ(ev[0].bubbles[0], tri_id);
+  ASSERT_NO_FATAL_FAILURE(expect_side_bookkeeping(ev));
+}
+
 TEST(Topology, EveryKindOfFailedProcessLeavesTheFrothByteForByte) {
   // The undo log (undo.hpp) takes back every edit of a failed try; a veto on the local check
   // makes every try fail after its edits are made.
