@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 
 #include "geometry/bookkeeping.hpp"
+#include "geometry/errors.hpp"
 
 namespace froth {
 
@@ -336,6 +338,46 @@ constexpr std::array kBinValues = {&Bin::bubbles, &Bin::mean_area, &Bin::energy_
 enum BinValue { kBubbles, kMeanArea, kEnergyRatio, kMu2, kDtheta5, kT2Of3, kT2Of4, kT2Of5, kT1T2Ratio };
 static_assert(kT1T2Ratio + 1 == kBinValues.size());
 }  // namespace
+
+double time_at_area_ratio(const Sample& s, double ratio) {
+  if (s.rows.empty() || !(s.rows.front().mean_area > 0.0)) return std::nan("");
+  const double a0 = s.rows.front().mean_area;
+  for (size_t r = 0; r < s.rows.size(); ++r) {
+    const double g = s.rows[r].mean_area / a0;
+    if (g < ratio) continue;
+    if (r == 0) return s.rows[0].t_tilde;
+    const double g0 = s.rows[r - 1].mean_area / a0, t0 = s.rows[r - 1].t_tilde;
+    return t0 + (ratio - g0) / (g - g0) * (s.rows[r].t_tilde - t0);
+  }
+  return std::nan("");
+}
+
+std::pair<double, double> window_in_time(const std::vector<Sample>& samples, WindowBy by, double lo, double hi) {
+  if (samples.empty()) throw InputError("no samples to find the window in");
+  double t[2] = {0.0, 0.0};
+  const double bounds[2] = {lo, hi};
+  for (const Sample& s : samples) {
+    if (s.rows.empty()) throw InputError(s.name + ": no rows");
+    const double n0 = s.rows.front().bubbles;
+    for (int k = 0; k < 2; ++k) {
+      const double ratio = by == WindowBy::AreaRatio ? bounds[k] : n0 / bounds[k];
+      const double tk = time_at_area_ratio(s, ratio);
+      if (!std::isfinite(tk)) {
+        char msg[320];
+        const SampleRow& last = s.rows.back();
+        if (by == WindowBy::AreaRatio)
+          std::snprintf(msg, sizeof msg, "%s never reaches <A>/A0 = %g: it ends at t~ = %g with <A>/A0 = %g", s.name.c_str(),
+                        bounds[k], last.t_tilde, last.mean_area / s.rows.front().mean_area);
+        else
+          std::snprintf(msg, sizeof msg, "%s never comes down to %g bubbles: it ends at t~ = %g with %g", s.name.c_str(),
+                        bounds[k], last.t_tilde, last.bubbles);
+        throw InputError(msg);
+      }
+      t[k] += tk / static_cast<double>(samples.size());
+    }
+  }
+  return {t[0], t[1]};
+}
 
 std::vector<Bin> binned_series(const std::vector<Sample>& samples, int per_decade) {
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;

@@ -94,6 +94,18 @@ struct ScalingValues {
 
 ScalingValues scaling_values(const std::vector<Sample>& samples, double from, double to);
 
+// A window of the scaling regime given by the froth's state rather than by time: by the growth
+// of the mean area, <A>/A0 from lo to hi (A0 the mean area of a sample's first row, t~ = 0 for
+// a generated froth), or by the bubble count, N from lo down to hi (the same thing: <A>/A0 =
+// N0/N at a fixed box).
+enum class WindowBy { AreaRatio, Bubbles };
+// The t~ at which sample s's <A>/A0 first reaches `ratio`, linear between its rows; NaN if it
+// never does (its run ended first).
+double time_at_area_ratio(const Sample& s, double ratio);
+// The window in t~ for such a state window: [mean over the samples of the time each reaches
+// lo, the same for hi]. An InputError names a sample that never reaches the window's end.
+std::pair<double, double> window_in_time(const std::vector<Sample>& samples, WindowBy by, double lo, double hi);
+
 struct Bin {
   double lo = 0, hi = 0;
   Estimate bubbles, mean_area, energy_ratio, mu2, dtheta5;

@@ -81,6 +81,11 @@ std::string array_spec(const std::vector<int64_t>& ks);
 std::string sbatch_directives(const std::string& name, const std::string& array, const std::filesystem::path& output,
                               int threads, const std::string& mem, const std::string& time, const std::string& partition);
 
+// An analysis window given as --window: "t=T1:T2" (t~), "area=R1:R2" (<A>/A0 from R1 to R2)
+// or "bubbles=N1:N2" (N from N1 down to N2). Sets by to "t", "area" or "bubbles"; an InputError
+// for anything else.
+void parse_window(const std::string& text, std::string& by, double& lo, double& hi);
+
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);

@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "analysis/scaling.hpp"
@@ -307,16 +308,47 @@ void print_values(const ScalingValues& v, double from, double to) {
 
 }  // namespace
 
+void parse_window(const std::string& text, std::string& by, double& lo, double& hi) {
+  const std::string form = "--window " + text + ": give t=T1:T2 (t~), area=R1:R2 (<A>/A0) or bubbles=N1:N2";
+  const size_t eq = text.find('='), colon = text.find(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq) throw InputError(form);
+  by = text.substr(0, eq);
+  if (by != "t" && by != "area" && by != "bubbles") throw InputError(form);
+  auto number = [&](const std::string& v) {
+    size_t used = 0;
+    double x = NAN;
+    try {
+      x = std::stod(v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != v.size() || !std::isfinite(x)) throw InputError(form + " ('" + v + "' is not a number)");
+    return x;
+  };
+  lo = number(text.substr(eq + 1, colon - eq - 1));
+  hi = number(text.substr(colon + 1));
+  if (by == "t" && !(lo >= 0.0 && hi > lo)) throw InputError("--window " + text + ": t~ from T1 >= 0 to a later T2");
+  if (by == "area" && !(lo >= 1.0 && hi > lo))
+    throw InputError("--window " + text + ": <A>/A0 grows from 1: give 1 <= R1 < R2");
+  if (by == "bubbles" && !(hi >= 1.0 && lo > hi))
+    throw InputError("--window " + text + ": N falls: give N1 > N2 >= 1 (from N1 bubbles down to N2)");
+}
+
 int cmd_analyze(const std::vector<std::string>& args) {
   std::vector<std::string> inputs;
   std::string out;
   double from = -1, to = -1;
+  std::string window;
   int per_decade = 5;
   po::options_description o("analyze options");
   o.add_options()
       ("dirs", po::value<std::vector<std::string>>(&inputs), "run or ensemble directories")
       ("from", po::value<double>(&from), "start of the window in t~ (default: a tenth of its end)")
       ("to", po::value<double>(&to), "end of the window in t~ (default: the earliest end of a sample)")
+      ("window", po::value<std::string>(&window),
+       "the window instead by t~ (t=T1:T2), by the growth of the mean area (area=R1:R2, <A>/A0 from R1 "
+       "to R2) or by the bubble count (bubbles=N1:N2, from N1 down to N2); in t~ from each sample's "
+       "crossing times, averaged")
       ("bins-per-decade", po::value<int>(&per_decade), "bins of the time series per decade of t~ (default 5)")
       ("output,o", po::value<std::string>(&out), "output directory (default: analysis)")
       ("no-figures", "write the tables only")
@@ -324,7 +356,8 @@ int cmd_analyze(const std::vector<std::string>& args) {
       ("help,h", "this help");
   po::variables_map vm;
   const std::string usage =
-      "usage: froth analyze DIR... [--from T1] [--to T2] [-o OUT] [--force]\n"
+      "usage: froth analyze DIR... [--from T1] [--to T2 | --window t=T1:T2|area=R1:R2|bubbles=N1:N2]\n"
+      "                     [-o OUT] [--force]\n"
       "Reads runs or ensembles (their finished samples) and writes the scaling values over the\n"
       "window [T1, T2] of t~ with errors from the spread over samples (OUT/analysis.json,\n"
       "OUT/classes.csv) and the time series in log-spaced bins of t~ (OUT/bins.csv). It checks\n"
@@ -334,10 +367,23 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (per_decade < 1 || per_decade > 100) throw InputError("--bins-per-decade must be between 1 and 100");
   if (vm.count("from") && !(from >= 0.0 && std::isfinite(from))) throw InputError("--from must be a time >= 0");
   if (vm.count("to") && !(to > 0.0 && std::isfinite(to))) throw InputError("--to must be a time > 0");
+  std::string by = "t";
+  double lo = NAN, hi = NAN;
+  if (!window.empty()) {
+    if (vm.count("from") || vm.count("to")) throw InputError("--window and --from/--to: give the window one way");
+    parse_window(window, by, lo, hi);
+  }
   const std::vector<Sample> samples = read_samples(inputs);
   const double end = earliest_end(samples);
-  if (!vm.count("to")) to = end;
-  if (!vm.count("from")) from = to / 10.0;
+  if (by == "t" && !window.empty()) {
+    from = lo;
+    to = hi;
+  } else if (by != "t") {
+    std::tie(from, to) = window_in_time(samples, by == "area" ? WindowBy::AreaRatio : WindowBy::Bubbles, lo, hi);
+  } else {
+    if (!vm.count("to")) to = end;
+    if (!vm.count("from")) from = to / 10.0;
+  }
   if (!(to > from)) throw InputError("the window is empty: --to must be after --from");
   // A window with no row of any sample in it has nothing to estimate: say where the rows are.
   {
@@ -369,7 +415,9 @@ int cmd_analyze(const std::vector<std::string>& args) {
   const std::vector<Bin> bins = binned_series(samples, per_decade);
 
   fs::create_directories(dir);
-  write_json(dir / kAnalysisJson, analysis_json(v, from, to, model));
+  Json json = analysis_json(v, from, to, model);
+  if (!window.empty()) json["window"].update({{"by", by}, {"lo", lo}, {"hi", hi}});
+  write_json(dir / kAnalysisJson, json);
   write_bins(dir / kBinsCsv, bins);
   write_classes(dir / kClassesCsv, v);
   print_values(v, from, to);

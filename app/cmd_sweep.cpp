@@ -63,6 +63,35 @@ std::vector<std::vector<std::string>> grid(const std::vector<Axis>& axes) {
   return points;
 }
 
+// The same value of a scene key: numerically where both are numbers ("1" and "1.0"), else as text.
+bool same_value(const std::string& a, const std::string& b) {
+  size_t ua = 0, ub = 0;
+  try {
+    const double x = std::stod(a, &ua), y = std::stod(b, &ub);
+    if (ua == a.size() && ub == b.size()) return x == y;
+  } catch (const std::exception&) {
+  }
+  return a == b;
+}
+
+// One key at a time from the reference (every key at the scene's own value): the reference
+// first, then each axis's other values with the other keys at the reference's. Every point
+// sets every varied key, as a grid's does.
+std::vector<std::vector<std::string>> one_at_a_time(const std::vector<Axis>& axes, const std::vector<std::string>& base) {
+  std::vector<std::vector<std::string>> points;
+  std::vector<std::string> ref;
+  for (size_t i = 0; i < axes.size(); ++i) ref.push_back(axes[i].key + "=" + base[i]);
+  points.push_back(ref);
+  for (size_t i = 0; i < axes.size(); ++i)
+    for (const std::string& v : axes[i].values) {
+      if (same_value(v, base[i])) continue;
+      auto q = ref;
+      q[i] = axes[i].key + "=" + v;
+      points.push_back(q);
+    }
+  return points;
+}
+
 std::string point_name(size_t k) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "point_%03zu", k);
@@ -166,6 +195,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
   int jobs = 1;
   std::string emit, slurm_time, partition, mem;
   double from = -1, to = -1;
+  std::string window, design = "grid";
   po::options_description o("sweep options");
   o.add_options()
       ("scene", po::value<std::string>(&scene_file), "scene file (INI)")
@@ -178,6 +208,12 @@ int cmd_sweep(const std::vector<std::string>& args) {
        "override a scene key at every point: --set section.key=value (repeatable)")
       ("from", po::value<double>(&from), "start of the analysis window in t~ (default: a tenth of its end)")
       ("to", po::value<double>(&to), "end of the window in t~ (default: each point's earliest end of a sample)")
+      ("window", po::value<std::string>(&window),
+       "the window as froth analyze takes it: t=T1:T2, area=R1:R2 (<A>/A0) or bubbles=N1:N2")
+      ("design", po::value<std::string>(&design),
+       "grid (every combination of the values, default) or one-at-a-time (the reference, every key "
+       "at the scene's value, then each key's other values with the rest at the reference's)")
+      ("no-figures", "write the table only")
       ("emit", po::value<std::string>(&emit), "write a batch script instead of running: slurm")
       ("time", po::value<std::string>(&slurm_time), "with --emit slurm: time limit of each task (sbatch --time)")
       ("partition", po::value<std::string>(&partition), "with --emit slurm: partition (sbatch --partition)")
@@ -186,12 +222,15 @@ int cmd_sweep(const std::vector<std::string>& args) {
   po::variables_map vm;
   const std::string usage =
       "usage: froth sweep SCENE.ini --vary section.key=V1,V2,... [--vary ...] --samples K [--jobs J]\n"
-      "                  -o DIR [--set section.key=value ...] [--from T1] [--to T2]\n"
+      "                  -o DIR [--design grid|one-at-a-time] [--set section.key=value ...]\n"
+      "                  [--from T1] [--to T2 | --window t=T1:T2|area=R1:R2|bubbles=N1:N2]\n"
       "Runs an ensemble of K samples (froth ensemble) at every point of the grid of the --vary\n"
-      "values, in DIR/point_NNN, every point with the same seeds (from the scene's froth.seed),\n"
-      "analyses each (froth analyze over the window [T1, T2] of t~, in DIR/point_NNN/analysis)\n"
-      "and writes DIR/sweep.csv: one row per point, its values, then every analysis value with its\n"
-      "error and sample count. The same command again continues an interrupted sweep.\n"
+      "values (or one key at a time from the scene's values), in DIR/point_NNN, every point with\n"
+      "the same seeds (from the scene's froth.seed), analyses each (froth analyze over the window,\n"
+      "in DIR/point_NNN/analysis) and writes DIR/sweep.csv: one row per point, its values, then\n"
+      "every analysis value with its error and sample count, and the figures DIR/sweep_KEY.png\n"
+      "(each value against each key, the reference point's as a band) and DIR/sweep_dtheta5.png.\n"
+      "The same command again continues an interrupted sweep.\n"
       "Exit status: 0 every point finished, 1 a sample failed, 2 bad input, 3 interrupted.\n"
       "On a cluster: --emit slurm [--time T] [--partition P] [--mem M] writes DIR/sweep.sbatch,\n"
       "one Slurm job array over every unfinished sample of every point; when it is done, the\n"
@@ -207,13 +246,32 @@ int cmd_sweep(const std::vector<std::string>& args) {
     throw InputError("--time, --partition and --mem go with --emit slurm");
   if (vm.count("from") && !(from >= 0.0 && std::isfinite(from))) throw InputError("--from must be a time >= 0");
   if (vm.count("to") && !(to > 0.0 && std::isfinite(to))) throw InputError("--to must be a time > 0");
+  if (!window.empty()) {
+    if (vm.count("from") || vm.count("to")) throw InputError("--window and --from/--to: give the window one way");
+    std::string by;
+    double lo = 0, hi = 0;
+    parse_window(window, by, lo, hi);
+  }
+  if (design != "grid" && design != "one-at-a-time")
+    throw InputError("--design " + design + ": grid or one-at-a-time");
   std::vector<Axis> axes;
   for (const std::string& v : varies) {
     axes.push_back(parse_axis(v));
     for (size_t i = 0; i + 1 < axes.size(); ++i)
       if (axes[i].key == axes.back().key) throw InputError("--vary " + axes.back().key + " given twice");
   }
-  const std::vector<std::vector<std::string>> points = grid(axes);
+  // The reference: every varied key at the scene's own value (with the --set).
+  std::vector<std::string> base;
+  {
+    const Scene scene = load_scene(scene_file, sets);
+    for (const Axis& a : axes) {
+      const auto it = std::find_if(scene.values.begin(), scene.values.end(), [&](const auto& kv) { return kv.first == a.key; });
+      base.push_back(it == scene.values.end() ? std::string() : it->second);
+    }
+  }
+  const std::vector<std::vector<std::string>> points = design == "grid" ? grid(axes) : one_at_a_time(axes, base);
+  if (design == "one-at-a-time" && points.size() == 1)
+    throw InputError("--design one-at-a-time: every --vary value is the scene's own; nothing to vary");
   // Every point's scene loads (a bad key or value is refused here, before anything runs).
   for (const auto& p : points) {
     std::vector<std::string> all = sets;
@@ -227,9 +285,17 @@ int cmd_sweep(const std::vector<std::string>& args) {
   // The sweep's record: what it is, so that the same command continues it and another is refused.
   const fs::path dir(out);
   Json record = {{"scene", fs::absolute(scene_file).lexically_normal().string()}, {"samples", samples},
-                 {"set", sets}, {"vary", Json::array()}, {"points", Json::array()}};
-  for (const Axis& a : axes) record["vary"].push_back({{"key", a.key}, {"values", a.values}});
-  for (size_t k = 0; k < points.size(); ++k) record["points"].push_back({{"dir", point_name(k)}, {"set", points[k]}});
+                 {"set", sets}, {"design", design}, {"vary", Json::array()}, {"points", Json::array()},
+                 {"reference", nullptr}};
+  for (size_t i = 0; i < axes.size(); ++i)
+    record["vary"].push_back({{"key", axes[i].key}, {"values", axes[i].values}, {"reference", base[i]}});
+  for (size_t k = 0; k < points.size(); ++k) {
+    record["points"].push_back({{"dir", point_name(k)}, {"set", points[k]}});
+    bool ref = true;  // the point with every key at the reference's value
+    for (size_t i = 0; i < axes.size(); ++i)
+      ref = ref && same_value(points[k][i].substr(points[k][i].find('=') + 1), base[i]);
+    if (ref && record["reference"].is_null()) record["reference"] = point_name(k);
+  }
   if (fs::exists(dir / kSweepRecord)) {
     Json before = read_json(dir / kSweepRecord);
     Json mine = record;
@@ -268,6 +334,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
     std::vector<std::string> a = {pd.string(), "-o", an.string(), "--no-figures", "--force"};
     if (vm.count("from")) a.insert(a.end(), {"--from", std::to_string(from)});
     if (vm.count("to")) a.insert(a.end(), {"--to", std::to_string(to)});
+    if (!window.empty()) a.insert(a.end(), {"--window", window});
     std::cout << "sweep: analysing " << point_name(k) << std::endl;
     if (cmd_analyze(a) != kOk) status = kInvalid;
     if (!fs::exists(an / "analysis.json")) continue;
@@ -305,6 +372,8 @@ int cmd_sweep(const std::vector<std::string>& args) {
   write_text_atomically((dir / kSweepCsv).string(), text);
   std::cout << "sweep: " << (dir / kSweepCsv).string() << " (" << rows.size() << " of " << points.size()
             << " points)" << std::endl;
+  // Figures by scripts/plots/sweep.py (matplotlib); without it the table stands alone.
+  if (!vm.count("no-figures") && !rows.empty()) draw_with_script("sweep figures", "plots/sweep.py", {dir.string()}, "");
   return status;
 }
 

@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "analysis/estimators.hpp"
 #include "analysis/scaling.hpp"
+#include "geometry/errors.hpp"
 #include "geometry/shear.hpp"
 
 namespace froth {
@@ -189,4 +191,38 @@ TEST(Scaling, TextureAnisotropyOfAlignedAndIsotropicFilms) {
 }
 
 }  // namespace
+
+TEST(Scaling, AWindowByAreaOrBubblesIsTheMeanOfTheSamplesCrossingTimes) {
+  // Two samples of N0 = 1000 in a box of 1e6 whose N falls as 1000 / (1 + t~ / c): <A>/A0 =
+  // 1 + t~ / c, linear in t~, so linear interpolation between rows is exact (to round-off).
+  // c = 10 and 20: <A>/A0 = 3 at t~ 20 and 40, mean 30; N = 200 (<A>/A0 = 5) at 40 and 80.
+  std::vector<Sample> samples(2);
+  for (int k = 0; k < 2; ++k) {
+    const double c = 10.0 * (k + 1);
+    samples[k].name = k == 0 ? "s0" : "s1";
+    for (double t = 0.0; t <= 100.0; t += 7.0) {
+      SampleRow r;
+      r.t_tilde = t;
+      r.bubbles = 1000.0 / (1.0 + t / c);
+      r.mean_area = 1e6 / r.bubbles;
+      samples[k].rows.push_back(r);
+    }
+  }
+  EXPECT_NEAR(time_at_area_ratio(samples[0], 3.0), 20.0, 1e-12);
+  EXPECT_TRUE(std::isnan(time_at_area_ratio(samples[0], 12.0)));  // ends at 1 + 98 / 10 = 10.8
+  const auto [a0, a1] = window_in_time(samples, WindowBy::AreaRatio, 3.0, 5.0);
+  EXPECT_NEAR(a0, 30.0, 1e-12);
+  EXPECT_NEAR(a1, 60.0, 1e-12);
+  const auto [b0, b1] = window_in_time(samples, WindowBy::Bubbles, 1000.0 / 3.0, 200.0);
+  EXPECT_NEAR(b0, 30.0, 1e-12);
+  EXPECT_NEAR(b1, 60.0, 1e-12);
+  // The second sample ends at <A>/A0 = 1 + 98 / 20 = 5.9: a window to 6 is refused, naming it.
+  try {
+    (void)window_in_time(samples, WindowBy::AreaRatio, 3.0, 6.0);
+    ADD_FAILURE() << "a window past a sample's end";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s1 never reaches <A>/A0 = 6"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace froth

@@ -1362,6 +1362,53 @@ TEST(Sweep, AGridOfEnsemblesWithTheSameSeedsResumesAndRefusesBadAxes) {
   EXPECT_EQ(slurp(dir.file("sw/sweep.json")), record);
 }
 
+TEST(Sweep, OneKeyAtATimeFromTheReferenceOverAWindowOfBubbleCounts) {
+  // --design one-at-a-time: the reference (gamma 1 and D 1, the scene's) first, then each
+  // key's other values with the other at the reference's: three points, not the grid's four.
+  // --window bubbles=70:45 reaches froth analyze: each point's window runs from the mean t~ at
+  // which its samples came down to 70 bubbles to that of 45. The figures are drawn (their
+  // content is checked by tests/python/test_sweep_figures.py).
+  ScratchDir dir("sweep_oaat");
+  std::ofstream(dir.file("e.ini")) << kEnsembleScene;
+  const std::string base = dir.file("e.ini") + " --samples 2 --jobs 2 -o " + dir.file("sw") +
+                           " --design one-at-a-time --vary model.gamma=0.5,1 --vary model.D=1,2 --window bubbles=70:45";
+  const Result r = command("sweep", base, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json rec = nlohmann::json::parse(slurp(dir.file("sw/sweep.json")));
+  EXPECT_EQ(rec.at("design"), "one-at-a-time");
+  EXPECT_EQ(rec.at("reference"), "point_000");
+  ASSERT_EQ(rec.at("points").size(), 3u) << rec;
+  EXPECT_EQ(rec["points"][0]["set"], nlohmann::json({"model.gamma=1", "model.D=1"}));
+  EXPECT_EQ(rec["points"][1]["set"], nlohmann::json({"model.gamma=0.5", "model.D=1"}));
+  EXPECT_EQ(rec["points"][2]["set"], nlohmann::json({"model.gamma=1", "model.D=2"}));
+  EXPECT_EQ(rec["vary"][1]["reference"], "1");
+  for (const char* p : {"point_000", "point_001", "point_002"}) {
+    const nlohmann::json a = nlohmann::json::parse(slurp(dir.file("sw/") + p + "/analysis/analysis.json"));
+    const nlohmann::json& w = a.at("window");
+    EXPECT_EQ(w.at("by"), "bubbles") << p;
+    EXPECT_EQ(w.at("lo").get<double>(), 70.0);
+    EXPECT_EQ(w.at("hi").get<double>(), 45.0);
+    // Between the samples' crossing times: after the start (80 bubbles) and before the end (40).
+    EXPECT_GT(w.at("from").get<double>(), 0.0) << p;
+    EXPECT_LT(w.at("from").get<double>(), w.at("to").get<double>()) << p;
+  }
+  std::istringstream csv(slurp(dir.file("sw/sweep.csv")));
+  int rows = 0;
+  for (std::string l; std::getline(csv, l);) ++rows;
+  EXPECT_EQ(rows, 4);
+  for (const char* fig : {"sw/sweep_model_gamma.png", "sw/sweep_model_D.png", "sw/sweep_dtheta5.png"})
+    EXPECT_TRUE(fs::exists(dir.file(fig))) << fig << "\n" << r.out;
+  // A bad design, a bad window, a window given twice, a one-at-a-time sweep of the scene's own
+  // values only: exit 2, nothing written.
+  const std::string scene = dir.file("e.ini") + " --samples 2 -o " + dir.file("bad") + " --vary model.gamma=1";
+  for (const char* bad : {" --design latin", " --window bubbles=40:70", " --window area=0.5:2", " --window n=1:2",
+                          " --window t=1:2 --from 1", " --design one-at-a-time"}) {
+    const Result b = command("sweep", scene + bad, dir);
+    EXPECT_EQ(b.status, 2) << bad << ": " << b.err;
+    EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
+  }
+}
+
 TEST(Sweep, OneSlurmArrayOverEverySampleOfEveryPoint) {
   // --emit slurm: one array over the 2 x 2 samples; task t runs sample t % 2 of point t / 2
   // (run here by bash, as a Slurm task would). Emitted again, the array holds what is left; the
