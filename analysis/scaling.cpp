@@ -100,7 +100,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.samples = static_cast<int64_t>(samples.size());
   std::vector<double> growth, energy, mu2, exponent, aboav, lewis, ratio;
   std::vector<double> stress, stress_sd, n1, n1_sd, t1_rate, anisotropy, macro_rate, micro_rate, blocked_rate,
-      per_film;
+      held_per_bubble, per_film;
   std::map<std::string, std::vector<double>> gained, lost;
   std::map<int, std::vector<double>> p, dtheta, scaled, t2frac;
   // p(n) of each sample with structure rows in the window: a side number absent from a
@@ -242,6 +242,14 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
           g[k] += static_cast<double>(flux.gained);
           l[k] += static_cast<double>(flux.lost);
         }
+        double held = 0.0;
+        int64_t counted = 0;
+        for (const SampleRow& r : s.rows)
+          if (in(r.t_tilde, from, to) && r.bubbles > 0) {
+            held += r.held_films / r.bubbles;
+            ++counted;
+          }
+        if (counted > 0 && std::isfinite(held)) held_per_bubble.push_back(held / static_cast<double>(counted));
         macro_rate.push_back(static_cast<double>(macro) / exposure);
         micro_rate.push_back(static_cast<double>(micro) / exposure);
         blocked_rate.push_back(static_cast<double>(blocked) / exposure);
@@ -275,6 +283,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.t1_micro_rate = mean_error(micro_rate);
   v.t1_blocked_rate = mean_error(blocked_rate);
   v.blocks_per_film = mean_error(per_film);
+  v.held_per_bubble = mean_error(held_per_bubble);
   for (const auto& [k, x] : gained) v.sides_gained[k] = mean_error(x);
   for (const auto& [k, x] : lost) v.sides_lost[k] = mean_error(x);
   if (v.bookkeeping.unchecked_samples > 0)

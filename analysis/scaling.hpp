@@ -29,6 +29,9 @@ struct SampleRow {
   // Shear (0 in runs made before froth wrote them): the strain, sigma_xy, N1 and the films'
   // texture anisotropy (geometry/shear.hpp).
   double strain = 0, stress_xy = 0, n1 = 0, texture_anisotropy = 0;
+  // model.t1 = microscopic: the films held at the row (NaN in a table written before froth
+  // wrote them).
+  double held_films = 0;
 };
 struct SampleClass {  // one line of structure.csv
   double t_tilde = 0;
@@ -81,6 +84,11 @@ struct ScalingValues {
   // blocked film (a film named by its two bubbles) in the sample's window: how often the same
   // film is blocked again.
   Estimate t1_blocked_rate, blocks_per_film;
+  // model.t1 = microscopic: held films (blocked junctions) per bubble, each sample's mean over
+  // its rows in the window. Unlike the blocked rate, which counts the triggers a method steps
+  // past (the adaptive method's capped steps hold a film before it triggers), it is a property
+  // of the state.
+  Estimate held_per_bubble;
   std::map<std::string, Estimate> sides_gained, sides_lost;
   // The side bookkeeping (MODEL.md §9, geometry/bookkeeping.hpp) of every event of every
   // sample's whole log: events checked, events that broke it (the first named in `problem`),

@@ -50,11 +50,13 @@ Sample read_sample(const fs::path& dir) {
     const size_t shear[] = {t.find_if_there(k, C::strain), t.find_if_there(k, C::stress_xy),
                             t.find_if_there(k, C::n1), t.find_if_there(k, C::texture_xx),
                             t.find_if_there(k, C::texture_xy), t.find_if_there(k, C::texture_yy)};
+    const size_t ch = t.find_if_there(k, C::held_films);
     for (size_t r = 0; r < t.rows.size(); ++r) {
       double x[6];
       for (int i = 0; i < 6; ++i) x[i] = shear[i] == CsvTable::kNone ? 0.0 : t.number(r, shear[i]);
       s.rows.push_back({t.number(r, ct), t.number(r, cb), t.number(r, ca), t.number(r, ce), t.number(r, cm), x[0],
-                        x[1], x[2], Texture::anisotropy_of(x[3], x[4], x[5])});
+                        x[1], x[2], Texture::anisotropy_of(x[3], x[4], x[5]),
+                        ch == CsvTable::kNone ? std::nan("") : t.number(r, ch)});
     }
   }
   {
@@ -176,7 +178,8 @@ Json analysis_json(const ScalingValues& v, double from, double to, const std::op
           {"t1_t2_ratio", estimate_json(v.t1_t2_ratio)},
           {"events", {{"t1_macro", v.t1_macro}, {"t2", v.t2}}},
           {"t1_rate", {{"macroscopic", estimate_json(v.t1_macro_rate)}, {"microscopic", estimate_json(v.t1_micro_rate)},
-                       {"blocked", estimate_json(v.t1_blocked_rate)}, {"blocks_per_film", estimate_json(v.blocks_per_film)}}},
+                       {"blocked", estimate_json(v.t1_blocked_rate)}, {"blocks_per_film", estimate_json(v.blocks_per_film)},
+                       {"held_per_bubble", estimate_json(v.held_per_bubble)}}},
           {"sides_gained", estimate_json(v.sides_gained)},
           {"sides_lost", estimate_json(v.sides_lost)},
           {"side_bookkeeping", {{"checked", v.bookkeeping.checked}, {"broken", v.bookkeeping.broken},
@@ -289,6 +292,9 @@ void print_values(const ScalingValues& v, double from, double to) {
   if (v.t1_blocked_rate.value > 0.0) {
     line("T1 blocked/bub/t~", v.t1_blocked_rate);
     line("blocks per film", v.blocks_per_film);
+  }
+  if (v.held_per_bubble.value > 0.0) {
+    line("held films/bubble", v.held_per_bubble);
   }
   for (const auto& [k, e] : v.sides_gained) {
     const std::string name = "sides +" + k;

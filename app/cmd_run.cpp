@@ -67,6 +67,7 @@ std::string series_row(const SeriesRow& r) {
   CsvRow row(C::schema());
   row[C::step] = std::to_string(r.step);
   row[C::bubbles] = std::to_string(r.bubbles);
+  row[C::held_films] = std::to_string(r.held_films);
   for (const auto& [column, member] : kNumbers) row[column] = csv_number(r.*member);
   for (size_t i = 0; i < kCounters; ++i) row[C::kCounters + i] = std::to_string(r.counts.n[i]);
   return row.text();

@@ -72,7 +72,8 @@ const CsvSchema& SeriesCsv::schema() {
   static const CsvSchema s = [] {
     CsvSchema c{{"step", "t", "t_tilde", "bubbles", "mean_area", "energy_ratio", "mu2", "gas_total",
                  "area_error", "max_speed", "wall_s", "strain", "stress_xy", "n1",
-                 "stress_film_trace", "pressure_part", "texture_xx", "texture_xy", "texture_yy"}};
+                 "stress_film_trace", "pressure_part", "texture_xx", "texture_xy", "texture_yy",
+                 "held_films"}};
     for (const char* name : kCounterNames) c.columns.emplace_back(name);
     return c;
   }();

@@ -76,7 +76,7 @@ struct SeriesCsv {
   enum Column : size_t { step, t, t_tilde, bubbles, mean_area, energy_ratio, mu2, gas_total,
                          area_error, max_speed, wall_s, strain, stress_xy, n1,
                          stress_film_trace, pressure_part, texture_xx, texture_xy, texture_yy,
-                         kCounters };
+                         held_films, kCounters };
   static const CsvSchema& schema();
 };
 

@@ -78,6 +78,7 @@ SeriesRow RunContext::make_row(double wall) const {
   r.texture_xx = texture.xx;
   r.texture_xy = texture.xy;
   r.texture_yy = texture.yy;
+  r.held_films = static_cast<int32_t>(rates.held.size());
   r.counts = state.counts;
   return r;
 }

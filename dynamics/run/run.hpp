@@ -96,6 +96,9 @@ struct SeriesRow {
   double strain = 0, stress_xy = 0, n1 = 0, stress_film_trace = 0, pressure_part = 0;
   // The films' texture tensor <l l^T> (geometry/shear.hpp).
   double texture_xx = 0, texture_xy = 0, texture_yy = 0;
+  // model.t1 = microscopic: the films held at this state (blocked four-fold junctions,
+  // processes/hold.hpp); 0 under the rule all.
+  int32_t held_films = 0;
   EventCounts counts;
 };
 

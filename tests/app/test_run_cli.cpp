@@ -126,7 +126,7 @@ TEST(RunCli, WritesARunDirectory) {
   const std::string csv = slurp(dir.file("out/timeseries.csv"));
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "step,t,t_tilde,bubbles,mean_area,energy_ratio,mu2,gas_total,area_error,max_speed,wall_s,"
-            "strain,stress_xy,n1,stress_film_trace,pressure_part,texture_xx,texture_xy,texture_yy,"
+            "strain,stress_xy,n1,stress_film_trace,pressure_part,texture_xx,texture_xy,texture_yy,held_films,"
             "t1_total,t1_macro,t1_reverted,t2_3,t2_4,t2_5,t2_other,t1_contact,flatten,t1_blocked");
   EXPECT_NE(slurp(dir.file("out/summary.json")).find("\"status\": \"finished\""), std::string::npos);
   // The run directory is not overwritten without --force, and nothing in it changes.
@@ -366,10 +366,11 @@ TEST(RunCli, TopologicalProcessesAreLogged) {
   std::vector<std::string> cols;
   std::istringstream row(last);
   for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
-  ASSERT_EQ(cols.size(), 29u);
-  // The counters from column 19 on: t1_total, t1_macro, t1_reverted, t2_3 .. t2_other, ...
-  EXPECT_EQ(std::stoi(cols[22]) + std::stoi(cols[23]) + std::stoi(cols[24]) + std::stoi(cols[25]), 40);
-  EXPECT_EQ(std::stoi(cols[19]) + std::stoi(cols[21]), t1);
+  ASSERT_EQ(cols.size(), 30u);
+  EXPECT_EQ(cols[19], "0");  // held_films: none under model.t1 = all
+  // The counters from column 20 on: t1_total, t1_macro, t1_reverted, t2_3 .. t2_other, ...
+  EXPECT_EQ(std::stoi(cols[23]) + std::stoi(cols[24]) + std::stoi(cols[25]) + std::stoi(cols[26]), 40);
+  EXPECT_EQ(std::stoi(cols[20]) + std::stoi(cols[22]), t1);
 
   // froth analyze checks the side bookkeeping of every logged process (MODEL.md §9: the run
   // checks each one too) and gives the T1 rates and side fluxes per bubble per unit t~: the
@@ -961,6 +962,46 @@ TEST(RunCli, AStepThatEndsARoundOffShortOfTheEndLandsOnIt) {
   const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
   EXPECT_EQ(summary.at("step"), 100) << summary;
   EXPECT_EQ(summary.at("t_tilde").get<double>(), 2.0) << summary;
+}
+
+TEST(RunCli, AMicroscopicRunCountsItsBlocksAndHeldFilmsAndAnalyzeChecksItsLog) {
+  // demo_ensemble under model.t1 = microscopic (multirate at 0.2) to t~ = 1500: blocked T1s
+  // are logged and counted, the films held at a row are in timeseries.csv (held_films), and
+  // froth analyze gives the blocked rate, blocks per film and held films per bubble. It checks
+  // the rule from the log: the same log with one T1 marked macroscopic fails (exit 1).
+  ScratchDir dir("microscopic");
+  const std::string scene = std::string(FROTH_SOURCE_DIR) + "/data/scenes/demo_ensemble.ini";
+  const Result r = run(scene + " -o " + dir.file("out") + " --set model.t1=microscopic --set integrator.method=multirate"
+                       " --set integrator.dt=0.2 --set stop.t_tilde=1500 --set stop.bubbles=0", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const froth::cli::CsvTable series = froth::cli::CsvTable::read(dir.file("out/timeseries.csv"), true);
+  const size_t held = std::find(series.header.begin(), series.header.end(), "held_films") - series.header.begin();
+  ASSERT_LT(held, series.header.size());
+  int rows_held = 0;
+  for (const auto& row : series.rows) rows_held += std::stoi(row[held]) > 0;
+  EXPECT_GT(rows_held, 0);
+  const std::string log = slurp(dir.file("out/events.csv"));
+  EXPECT_NE(log.find(",T1_blocked,"), std::string::npos);
+  ASSERT_EQ(command("analyze", dir.file("out") + " --from 0 --to 1500 --no-figures -o " + dir.file("an"), dir).status, 0);
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir.file("an/analysis.json")));
+  const nlohmann::json& rate = a.at("t1_rate");
+  EXPECT_EQ(rate.at("macroscopic").at("value").get<double>(), 0.0);
+  EXPECT_GT(rate.at("blocked").at("value").get<double>(), 0.0);
+  EXPECT_GE(rate.at("blocks_per_film").at("value").get<double>(), 1.0);
+  EXPECT_GT(rate.at("held_per_bubble").at("value").get<double>(), 0.0);
+  // One microscopic T1 row marked macroscopic: the rule is broken in the log.
+  std::string forged = log;
+  size_t at = forged.find(",T1,");
+  ASSERT_NE(at, std::string::npos);
+  const size_t end_of_row = forged.find('\n', at);
+  const size_t flag = forged.rfind(",0,,", end_of_row);
+  ASSERT_TRUE(flag != std::string::npos && flag > at) << forged.substr(at, end_of_row - at);
+  forged.replace(flag, 4, ",1,,");
+  std::ofstream(dir.file("out/events.csv")) << forged;
+  const Result bad = command("analyze", dir.file("out") + " --from 0 --to 1500 --no-figures -o " + dir.file("an2"), dir);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("runs with model.t1 = microscopic and its log has a macroscopic T1"), std::string::npos)
+      << bad.err;
 }
 
 TEST(RunCli, ATriangleWhoseWallsTouchEveryTimeItsStepIsTakenAgainIsPinchedOff) {
