@@ -348,17 +348,31 @@ enum BinValue { kBubbles, kMeanArea, kEnergyRatio, kMu2, kDtheta5, kT2Of3, kT2Of
 static_assert(kT1T2Ratio + 1 == kBinValues.size());
 }  // namespace
 
+namespace {
+
+// The first t~ at which g(row) reaches x from below (linear between rows; the first row's
+// time if it is there already); NaN if it never does. past_start: the first row is past x.
+template <class G>
+double first_time(const Sample& s, G&& g, double x, bool* past_start = nullptr) {
+  for (size_t r = 0; r < s.rows.size(); ++r) {
+    const double y = g(s.rows[r]);
+    if (y < x) continue;
+    if (r == 0) {
+      if (past_start) *past_start = y > x;
+      return s.rows[0].t_tilde;
+    }
+    const double y0 = g(s.rows[r - 1]), t0 = s.rows[r - 1].t_tilde;
+    return t0 + (x - y0) / (y - y0) * (s.rows[r].t_tilde - t0);
+  }
+  return std::nan("");
+}
+
+}  // namespace
+
 double time_at_area_ratio(const Sample& s, double ratio) {
   if (s.rows.empty() || !(s.rows.front().mean_area > 0.0)) return std::nan("");
   const double a0 = s.rows.front().mean_area;
-  for (size_t r = 0; r < s.rows.size(); ++r) {
-    const double g = s.rows[r].mean_area / a0;
-    if (g < ratio) continue;
-    if (r == 0) return s.rows[0].t_tilde;
-    const double g0 = s.rows[r - 1].mean_area / a0, t0 = s.rows[r - 1].t_tilde;
-    return t0 + (ratio - g0) / (g - g0) * (s.rows[r].t_tilde - t0);
-  }
-  return std::nan("");
+  return first_time(s, [&](const SampleRow& r) { return r.mean_area / a0; }, ratio);
 }
 
 std::pair<double, double> window_in_time(const std::vector<Sample>& samples, WindowBy by, double lo, double hi) {
@@ -366,17 +380,25 @@ std::pair<double, double> window_in_time(const std::vector<Sample>& samples, Win
   double t[2] = {0.0, 0.0};
   const double bounds[2] = {lo, hi};
   for (const Sample& s : samples) {
-    if (s.rows.empty()) throw InputError(s.name + ": no rows");
-    const double n0 = s.rows.front().bubbles;
+    if (s.rows.empty() || !(s.rows.front().mean_area > 0.0)) throw InputError(s.name + ": no rows");
+    const SampleRow &first = s.rows.front(), &last = s.rows.back();
     for (int k = 0; k < 2; ++k) {
-      const double ratio = by == WindowBy::AreaRatio ? bounds[k] : n0 / bounds[k];
-      const double tk = time_at_area_ratio(s, ratio);
+      // By bubbles on the count itself (-N reaches -N_k), so that a run that stopped at
+      // exactly N_k bubbles reaches it.
+      bool past = false;
+      const double tk = by == WindowBy::AreaRatio
+                            ? first_time(s, [&](const SampleRow& r) { return r.mean_area / first.mean_area; }, bounds[k], &past)
+                            : first_time(s, [](const SampleRow& r) { return -r.bubbles; }, -bounds[k], &past);
+      char msg[320];
+      if (past && k == 0 && by == WindowBy::Bubbles) {  // (<A>/A0 starts at 1, and R1 >= 1)
+        std::snprintf(msg, sizeof msg, "%s starts with %g bubbles, fewer than the window's %g", s.name.c_str(),
+                      first.bubbles, bounds[k]);
+        throw InputError(msg);
+      }
       if (!std::isfinite(tk)) {
-        char msg[320];
-        const SampleRow& last = s.rows.back();
         if (by == WindowBy::AreaRatio)
           std::snprintf(msg, sizeof msg, "%s never reaches <A>/A0 = %g: it ends at t~ = %g with <A>/A0 = %g", s.name.c_str(),
-                        bounds[k], last.t_tilde, last.mean_area / s.rows.front().mean_area);
+                        bounds[k], last.t_tilde, last.mean_area / first.mean_area);
         else
           std::snprintf(msg, sizeof msg, "%s never comes down to %g bubbles: it ends at t~ = %g with %g", s.name.c_str(),
                         bounds[k], last.t_tilde, last.bubbles);

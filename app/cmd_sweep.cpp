@@ -301,6 +301,13 @@ int cmd_sweep(const std::vector<std::string>& args) {
     Json mine = record;
     before.erase("samples");
     mine.erase("samples");
+    if (!before.contains("design") && design == "grid") {
+      // A grid sweep recorded before froth wrote the design and the reference: the same sweep
+      // if all else agrees (its record is then written anew).
+      mine.erase("design");
+      mine.erase("reference");
+      for (Json& v : mine["vary"]) v.erase("reference");
+    }
     if (before != mine)
       throw InputError((dir / kSweepRecord).string() + " is another sweep (another scene, --set or --vary): "
                        "give a new -o DIR");

@@ -37,7 +37,8 @@ struct StepResult {
   // The step it took (an adaptive method may take less than it was offered).
   double dt = 0.0;
   // An upper bound of how far any vertex moved in the step (infinite: not known; then the
-  // driver bounds it by 3 gamma sigma dt, three unit tensions).
+  // driver bounds it by 3 gamma sigma dt, three unit tensions, but under
+  // model.t1 = microscopic, whose held films can take a vertex faster).
   double reach = std::numeric_limits<double>::infinity();
 };
 

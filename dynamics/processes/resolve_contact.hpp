@@ -13,9 +13,9 @@
 //    triggers.hpp ("flatten") until the films are clear of each other; gas and chords are
 //    kept, areas change by the segment areas;
 //  - two films of a triangle that touch again and again, each flattening bulged back by the
-//    next step (kContactsBeforePinch in a row, triggers.hpp; the run driver says so with
-//    `pinch`): the triangle is pinched off and goes as its T2 (T2_3), as it would for a film
-//    of it shorter than rc;
+//    next step (kContactsBeforePinch contacts of that bubble in a row, triggers.hpp; the run
+//    driver says so with `pinch`): the triangle is pinched off and goes as its T2 (T2_3), as
+//    it would for a film of it shorter than rc;
 //  - anything else (a bubble pinched between two films far apart on its boundary) would need
 //    a pinch-off, which froth does not model.
 #pragma once
@@ -35,8 +35,8 @@ bool contact_has_process(const Contact& c);
 // appended to `events`; the screen then catches up around it (after_processes) and the
 // topology engine's change log is cleared. False with `why` set (the whole message, naming the
 // contact) when the process fails or a contact is left after it: the run stops.
-// `pinch`: the contact came back kContactsBeforePinch times without a step (a triangle's is
-// then its T2).
+// `pinch`: the contact's bubble has had kContactsBeforePinch contacts in a row without a step
+// (a triangle is then pinched off as its T2).
 bool resolve_contact(Froth& f, TopologyEngine& topo, ContactScreen& screen, const Contact& c,
                      double ell2, std::vector<TopoEvent>& events, std::string& why, bool pinch = false);
 

@@ -21,9 +21,9 @@ inline constexpr int64_t kMaxContactsPerStep = 1000;
 // run of contacts (stages.cpp, handle_contact): a step too long for the films' curvature
 // relaxation bulges flattened films back into the same contact each time it is retaken.
 inline constexpr int64_t kContactsBeforeShorterStep = 8;
-// Two films of a triangle that touch again after this many contacts in a row without a step
-// (their flattening bulged back by every step, after a method with variable steps has
-// shortened its step twice) pinch the triangle off: it goes as its T2 (MODEL.md §4, "a
+// A triangle whose films touch in this many contacts in a row without a step, every one of
+// them its own (their flattening bulged back by every step, after a method with variable
+// steps has shortened its step twice), is pinched off: it goes as its T2 (MODEL.md §4, "a
 // bubble pinched off"), as a film of it shorter than rc would take it. (A needle-thin
 // triangle left by the blocked T1s of model.t1 = microscopic, two long films 0.01 apart at
 // its base and meeting at a hairline angle, is one.)

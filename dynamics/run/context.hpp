@@ -56,6 +56,9 @@ struct RunContext {
   bool stepped = false;       // the state is one step from the one prev_rates was evaluated at
   bool stage_failed = false;  // a stage inside the last step met a state the model cannot evaluate
   int64_t contacts_without_step = 0;  // contacts handled without an accepted step in between
+  // The bubble (stable id) of the last of them and how many in a row were its (the pinch of
+  // a triangle, triggers.hpp).
+  int64_t contact_bubble = -1, contacts_of_bubble = 0;
   double contact_step_cap = 0.0;      // > 0: the step retaken after repeated contacts is at most this
   std::vector<double> back_x, back_y;  // step_back(): the positions it leaves (kept buffers)
   double last_dt = 0.0, t_before = 0.0;  // the last step: its size, the time before it

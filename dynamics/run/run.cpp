@@ -79,6 +79,8 @@ void step_until_end(RunContext& ctx) {
     // contact and bulged again by the step, loop forever: a tiny high-pressure bubble.)
     if (ctx.stepped) {
       ctx.contacts_without_step = 0;
+      ctx.contact_bubble = -1;
+      ctx.contacts_of_bubble = 0;
       ctx.contact_step_cap = 0.0;
     }
     const bool processed_ok = stage::processes(ctx) && stage::settle(ctx);

@@ -151,7 +151,10 @@ bool handle_contact(RunContext& ctx, const Contact& c) {
   step_back(ctx);
   ctx.events.clear();
   std::string why;
-  const bool pinch = ctx.contacts_without_step >= kContactsBeforePinch;
+  const int64_t id = ctx.froth.bubble_id[c.bubble];
+  ctx.contacts_of_bubble = id == ctx.contact_bubble ? ctx.contacts_of_bubble + 1 : 1;
+  ctx.contact_bubble = id;
+  const bool pinch = ctx.contacts_of_bubble >= kContactsBeforePinch;
   if (!resolve_contact(ctx.froth, ctx.topology, ctx.screen, c, ctx.ell2_now(), ctx.events, why, pinch)) {
     ctx.fail(why);
     return false;
@@ -422,8 +425,11 @@ void advance(RunContext& ctx) {
   const StepResult r = ctx.integrator->advance(f, ctx.rates, ctx.evaluator, h);
   ctx.last_dt = r.dt;
   // How far the vertices went, for the kept index of the local checks: the method's bound if
-  // it has one (forward Euler: dt times the largest speed), else three unit tensions.
-  ctx.last_reach = std::min(step_reach(ctx.model, h), r.reach);
+  // it has one (forward Euler: dt times the largest speed), else three unit tensions. Under
+  // model.t1 = microscopic a held film's two vertices share their approach (hold.hpp), which
+  // can take one past three unit tensions (up to sqrt(k) times for k vertices held together):
+  // only the method's own bound counts (none: the index is built again).
+  ctx.last_reach = ctx.model.t1 == T1Rule::Microscopic ? r.reach : std::min(step_reach(ctx.model, h), r.reach);
   ctx.topology.moved(ctx.last_reach);
   if (!r.accepted) {  // back to where the step started; numerics() stops the run there
     ctx.integrator->step_back(f, ctx.rates, r.dt);

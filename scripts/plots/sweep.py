@@ -61,20 +61,35 @@ def main():
     points = [r["point"] for r in rows]
     t = {k: [number(r[k]) for r in rows] for k in rows[0] if k != "point"} if rows else {}
     keys = [v["key"] for v in record["vary"]]
-    refs = {v["key"]: number(v.get("reference", "")) for v in record["vary"]}
+    raw = {k: [r[k] for r in rows] for k in keys}
+    refs = {v["key"]: v.get("reference", "") for v in record["vary"]}
+    # A key whose values are not all numbers (model.t1 = all, microscopic) is drawn by
+    # category: at 0, 1, 2, ... in the order of its --vary list, labelled with its values.
+    numeric = {k: all(not math.isnan(number(x)) for x in raw[k] + [refs[k]]) for k in keys}
+    order = {v["key"]: v["values"] for v in record["vary"]}
+
+    def at_reference(k, i):
+        return number(raw[k][i]) == number(refs[k]) if numeric[k] else raw[k][i] == refs[k]
+
+    def position(k, i):
+        if numeric[k]:
+            return t[k][i]
+        return float(order[k].index(raw[k][i])) if raw[k][i] in order[k] else float(len(order[k]))
+
     ref_row = points.index(record["reference"]) if record.get("reference") in points else None
     design = record.get("design", "grid")
     made = []
 
     for key in keys:
         others = [k for k in keys if k != key]
-        line = [i for i in range(len(points)) if all(t[k][i] == refs[k] for k in others)]
+        line = [i for i in range(len(points)) if all(at_reference(k, i) for k in others)]
         note = ""
         if len(line) < 2:
             line = list(range(len(points)))
             note = "; every point (no line through the reference)"
-        line.sort(key=lambda i: t[key][i])
-        x = [t[key][i] for i in line]
+        line.sort(key=lambda i: position(key, i))
+        x = [position(key, i) for i in line]
+        names = {position(key, i): raw[key][i] for i in line}
         drawn = [(name, label) for name, label in VALUES if name in t and some([t[name][i] for i in line])]
         if not drawn:
             continue
@@ -94,14 +109,14 @@ def main():
             errorbar(ax, x, y, e, counts=k, full=max(full))
             ax.set_xlabel(key)
             ax.set_ylabel(label)
-            if all(v > 0 for v in x) and max(x) >= 4 * min(x):
+            if numeric[key] and all(v > 0 for v in x) and max(x) >= 4 * min(x):
                 ax.set_xscale("log")
                 ax.set_xlim(min(x) / 1.5, max(x) * 1.5)
             else:
                 pad = 0.1 * (max(x) - min(x)) if max(x) > min(x) else 0.5 * abs(x[0]) or 1.0
                 ax.set_xlim(min(x) - pad, max(x) + pad)
-            ax.set_xticks(sorted(set(x)))  # the sweep's own values, as plain numbers
-            ax.set_xticklabels([f"{v:g}" for v in sorted(set(x))])
+            ax.set_xticks(sorted(set(x)))  # the sweep's own values, as plain numbers or as given
+            ax.set_xticklabels([f"{v:g}" if numeric[key] else names[v] for v in sorted(set(x))])
             ax.minorticks_off()
         for ax in list(axs.flat)[len(drawn):]:
             ax.remove()
@@ -125,7 +140,7 @@ def main():
         scale = gamma / D
         tt = [math.sqrt(lo * hi) for lo, hi in zip(b["t_lo"], b["t_hi"])]
         keep = [j for j, v in enumerate(b["dtheta5"]) if not math.isnan(v) and v != 0]
-        differs = [f"{k}={t[k][i]:g}" for k in keys if t[k][i] != refs[k]]
+        differs = [f"{k}={raw[k][i]}" for k in keys if not at_reference(k, i)]
         label = ", ".join(differs) if differs else "reference"
         counts = b.get("dtheta5_samples", b["samples"])
         errorbar(ax, [tt[j] for j in keep], [abs(b["dtheta5"][j]) * scale for j in keep],

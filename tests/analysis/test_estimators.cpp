@@ -193,36 +193,49 @@ TEST(Scaling, TextureAnisotropyOfAlignedAndIsotropicFilms) {
 }  // namespace
 
 TEST(Scaling, AWindowByAreaOrBubblesIsTheMeanOfTheSamplesCrossingTimes) {
-  // Two samples of N0 = 1000 in a box of 1e6 whose N falls as 1000 / (1 + t~ / c): <A>/A0 =
-  // 1 + t~ / c, linear in t~, so linear interpolation between rows is exact (to round-off).
-  // c = 10 and 20: <A>/A0 = 3 at t~ 20 and 40, mean 30; N = 200 (<A>/A0 = 5) at 40 and 80.
-  std::vector<Sample> samples(2);
-  for (int k = 0; k < 2; ++k) {
-    const double c = 10.0 * (k + 1);
-    samples[k].name = k == 0 ? "s0" : "s1";
-    for (double t = 0.0; t <= 100.0; t += 7.0) {
-      SampleRow r;
-      r.t_tilde = t;
-      r.bubbles = 1000.0 / (1.0 + t / c);
-      r.mean_area = 1e6 / r.bubbles;
-      samples[k].rows.push_back(r);
+  // Two samples of N0 = 1000 in a box of 1e6, rows every 7 in t~. By area: N falls as
+  // 1000 / (1 + t~ / c), so <A>/A0 = 1 + t~ / c is linear in t~ and linear interpolation
+  // between rows is exact (to round-off): c = 10 and 20 reach <A>/A0 = 3 at t~ 20 and 40
+  // (mean 30) and 5 at 40 and 80 (mean 60). By bubbles (interpolated on N itself): N falls as
+  // 1000 - c t~, so N = 600 comes at t~ 40 and 20 (c = 10, 20; mean 30), N = 300 at 70 and 35.
+  auto samples = [](bool linear_in_n) {
+    std::vector<Sample> v(2);
+    for (int k = 0; k < 2; ++k) {
+      const double c = 10.0 * (k + 1);
+      v[k].name = k == 0 ? "s0" : "s1";
+      for (double t = 0.0; t <= 98.0 && (!linear_in_n || 1000.0 - c * t >= 1.0); t += 7.0) {
+        SampleRow r;
+        r.t_tilde = t;
+        r.bubbles = linear_in_n ? 1000.0 - c * t : 1000.0 / (1.0 + t / c);
+        r.mean_area = 1e6 / r.bubbles;
+        v[k].rows.push_back(r);
+      }
     }
-  }
-  EXPECT_NEAR(time_at_area_ratio(samples[0], 3.0), 20.0, 1e-12);
-  EXPECT_TRUE(std::isnan(time_at_area_ratio(samples[0], 12.0)));  // ends at 1 + 98 / 10 = 10.8
-  const auto [a0, a1] = window_in_time(samples, WindowBy::AreaRatio, 3.0, 5.0);
+    return v;
+  };
+  const std::vector<Sample> by_area = samples(false), by_count = samples(true);
+  EXPECT_NEAR(time_at_area_ratio(by_area[0], 3.0), 20.0, 1e-12);
+  EXPECT_TRUE(std::isnan(time_at_area_ratio(by_area[0], 12.0)));  // ends at 1 + 98 / 10 = 10.8
+  const auto [a0, a1] = window_in_time(by_area, WindowBy::AreaRatio, 3.0, 5.0);
   EXPECT_NEAR(a0, 30.0, 1e-12);
   EXPECT_NEAR(a1, 60.0, 1e-12);
-  const auto [b0, b1] = window_in_time(samples, WindowBy::Bubbles, 1000.0 / 3.0, 200.0);
-  EXPECT_NEAR(b0, 30.0, 1e-12);
-  EXPECT_NEAR(b1, 60.0, 1e-12);
-  // The second sample ends at <A>/A0 = 1 + 98 / 20 = 5.9: a window to 6 is refused, naming it.
-  try {
-    (void)window_in_time(samples, WindowBy::AreaRatio, 3.0, 6.0);
-    ADD_FAILURE() << "a window past a sample's end";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("s1 never reaches <A>/A0 = 6"), std::string::npos) << e.what();
-  }
+  const auto [b0, b1] = window_in_time(by_count, WindowBy::Bubbles, 600.0, 300.0);
+  EXPECT_NEAR(b0, 0.5 * (40.0 + 20.0), 1e-12);
+  EXPECT_NEAR(b1, 0.5 * (70.0 + 35.0), 1e-12);
+  // A window to the count the samples end on is reached (20 bubbles, at t~ 98 and 49).
+  EXPECT_NO_THROW((void)window_in_time(by_count, WindowBy::Bubbles, 600.0, 20.0));
+  // Past a sample's end, or before its start: refused, naming the sample.
+  auto refused = [](const std::vector<Sample>& v, WindowBy by, double lo, double hi, const std::string& says) {
+    try {
+      (void)window_in_time(v, by, lo, hi);
+      ADD_FAILURE() << "no error for " << says;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused(by_area, WindowBy::AreaRatio, 3.0, 6.0, "s1 never reaches <A>/A0 = 6");  // s1 ends at 1 + 98 / 20
+  refused(by_count, WindowBy::Bubbles, 600.0, 10.0, "s0 never comes down to 10 bubbles");
+  refused(by_count, WindowBy::Bubbles, 2000.0, 300.0, "s0 starts with 1000 bubbles, fewer than the window's 2000");
 }
 
 }  // namespace froth

@@ -987,7 +987,20 @@ TEST(RunCli, AMicroscopicRunCountsItsBlocksAndHeldFilmsAndAnalyzeChecksItsLog) {
   const nlohmann::json& rate = a.at("t1_rate");
   EXPECT_EQ(rate.at("macroscopic").at("value").get<double>(), 0.0);
   EXPECT_GT(rate.at("blocked").at("value").get<double>(), 0.0);
-  EXPECT_GE(rate.at("blocks_per_film").at("value").get<double>(), 1.0);
+  // Blocks per film: the blocked T1s over the films they blocked, each named by its two
+  // bubbles (the first two of the row), as counted here from the log.
+  int blocks = 0;
+  std::set<std::pair<std::string, std::string>> films;
+  for (const std::string& row : froth::cli::split(log, '\n')) {
+    const std::vector<std::string> c = froth::cli::split(row, ',');
+    if (c.size() < 7 || c[3] != "T1_blocked") continue;
+    const std::vector<std::string> b = froth::cli::split(c[6], ';');
+    ++blocks;
+    films.insert({std::min(b[0], b[1], [](auto& x, auto& y) { return std::stoll(x) < std::stoll(y); }),
+                  std::max(b[0], b[1], [](auto& x, auto& y) { return std::stoll(x) < std::stoll(y); })});
+  }
+  ASSERT_GT(films.size(), 0u);
+  EXPECT_NEAR(rate.at("blocks_per_film").at("value").get<double>(), static_cast<double>(blocks) / static_cast<double>(films.size()), 1e-12);
   EXPECT_GT(rate.at("held_per_bubble").at("value").get<double>(), 0.0);
   // One microscopic T1 row marked macroscopic: the rule is broken in the log.
   std::string forged = log;
@@ -1079,7 +1092,7 @@ TEST(RunCli, ATriangleWhoseFilmsTouchAgainAndAgainIsPinchedOff) {
     if (c[3] == "flatten") ++flattens;
     if (c[3] == "T2" && c[4] == "3" && c[6].rfind("123;", 0) == 0) pinched = true;
   }
-  EXPECT_EQ(flattens, froth::kContactsBeforePinch - 2);  // the contact T1 and the T2 are the others
+  EXPECT_EQ(flattens, froth::kContactsBeforePinch - 1);  // the 24th contact of the triangle is its T2
   EXPECT_TRUE(pinched) << slurp(dir.file("out/events.csv"));
   const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
   EXPECT_EQ(summary.at("t_tilde").get<double>(), 2.0) << summary;
@@ -1386,6 +1399,16 @@ TEST(Sweep, AGridOfEnsemblesWithTheSameSeedsResumesAndRefusesBadAxes) {
   EXPECT_EQ(slurp(dir.file("sw/point_000/sample_000/summary.json")), kept);
   EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("sw/point_001/ensemble.json"))).at("seeds"), seeds[0]);
   EXPECT_TRUE(fs::exists(dir.file("sw/sweep.csv")));
+  // A record written before froth recorded the design and the reference continues too.
+  nlohmann::ordered_json old = nlohmann::ordered_json::parse(slurp(dir.file("sw/sweep.json")));  // as froth writes it
+  EXPECT_EQ(old.at("reference"), "point_001");  // gamma = 1, the scene's own
+  old.erase("design");
+  old.erase("reference");
+  for (nlohmann::ordered_json& v : old["vary"]) v.erase("reference");
+  std::ofstream(dir.file("sw/sweep.json")) << old.dump(2);
+  const Result again = command("sweep", base + " --vary model.gamma=0.5,1 --no-figures", dir);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("sw/sweep.json"))).at("design"), "grid");
 
   // Bad axes and another sweep in the same directory: exit 2, nothing written.
   for (const char* bad : {"model.gamma", "model.gamma=", "model.gamma=1,,2", "model.gamm=1,2", "model.gamma=-1,1",
