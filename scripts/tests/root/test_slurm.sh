@@ -30,7 +30,7 @@ export SLURM_CONF=$W/slurm.conf
 cleanup() {
   [ -f "$W/slurmd.pid" ] && kill "$(cat "$W/slurmd.pid")" 2>/dev/null || true
   [ -f "$W/slurmctld.pid" ] && kill "$(cat "$W/slurmctld.pid")" 2>/dev/null || true
-  [ -n "${MUNGE_STARTED:-}" ] && pkill -x munged 2>/dev/null || true
+  [ -n "${MUNGE_STARTED:-}" ] && [ -f "$W/munge/munged.pid" ] && kill "$(cat "$W/munge/munged.pid")" 2>/dev/null || true
 }
 trap cleanup EXIT
 fail() { echo "test_slurm: FAIL: $*" >&2; echo "(work directory kept: $W)" >&2; exit 1; }
@@ -41,7 +41,8 @@ if ! munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1; then
   mkdir -p /run/munge /var/log/munge /var/lib/munge
   chown munge:munge /run/munge /var/log/munge /var/lib/munge /etc/munge /etc/munge/munge.key
   chmod 0400 /etc/munge/munge.key
-  runuser -u munge -- /usr/sbin/munged
+  mkdir -p "$W/munge" && chmod 755 "$W" && chown munge:munge "$W/munge"  # its pid file, to stop it by its id
+  runuser -u munge -- /usr/sbin/munged --pid-file="$W/munge/munged.pid"
   MUNGE_STARTED=1
   sleep 1
 fi
