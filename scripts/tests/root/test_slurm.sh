@@ -160,4 +160,6 @@ done
   || fail "the local sweep failed"
 cmp -s "$W/slurm_sweep/sweep.csv" "$W/local_sweep/sweep.csv" || fail "sweep.csv differs between the Slurm and the local sweep"
 echo "test_slurm: PASS: the Slurm ensemble and sweep equal the local ones"
+cleanup  # the daemons, by the ids in their pid files, before the directory that holds them goes
+trap - EXIT
 rm -rf "$W"
