@@ -25,37 +25,66 @@ namespace fs = std::filesystem;
 constexpr const char* kSweepRecord = "sweep.json";
 constexpr const char* kSweepCsv = "sweep.csv";
 
+// One axis of the sweep: a scene key and its values, or keys that change together
+// ("model.D+integrator.dt=0.2:0.2,1:0.1": a step that follows the parameter); values[j][c] is
+// the j-th value of keys[c].
 struct Axis {
-  std::string key;
-  std::vector<std::string> values;
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> values;
+  std::vector<std::string> column(size_t c) const {
+    std::vector<std::string> v;
+    for (const auto& t : values) v.push_back(t[c]);
+    return v;
+  }
 };
 
-// KEY=V1,V2,...: a scene key and at least one value, each a value the key takes (checked on
-// the scene with the other --set), no key twice, not froth.seed (the seeds are the ensemble's)
-// nor froth.input.
+// KEY=V1,V2,... or KEY1+KEY2=V1:W1,V2:W2,...: scene keys and at least one value of each, every
+// value one its key takes (checked on the scene with the other --set), no key twice, not
+// froth.seed (the seeds are the ensemble's) nor froth.input.
 Axis parse_axis(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw InputError("--vary " + text + ": give KEY=V1,V2,... (e.g. --vary model.gamma=0.25,1,4)");
-  Axis a{text.substr(0, eq), split(text.substr(eq + 1), ',')};
-  for (const std::string& v : a.values)
-    if (v.empty()) throw InputError("--vary " + text + ": an empty value");
-  if (a.key == "froth.seed")
-    throw InputError("--vary froth.seed: every point runs the same seeds (the ensemble's, from froth.seed); "
-                     "vary --samples instead");
-  if (a.key == "froth.input") throw InputError("--vary froth.input: an ensemble generates its samples");
+    throw InputError("--vary " + text + ": give KEY=V1,V2,... (e.g. --vary model.gamma=0.25,1,4) or "
+                     "KEY1+KEY2=V1:W1,V2:W2,...");
+  Axis a;
+  a.keys = split(text.substr(0, eq), '+');
+  for (const std::string& v : split(text.substr(eq + 1), ',')) {
+    // One key: the value as it is (it may hold a ':'); linked keys: their values by ':'.
+    std::vector<std::string> t = a.keys.size() == 1 ? std::vector<std::string>{v} : split(v, ':');
+    if (t.size() != a.keys.size())
+      throw InputError("--vary " + text + ": '" + v + "' gives " + std::to_string(t.size()) + " values for " +
+                       std::to_string(a.keys.size()) + " keys (V1:W1 for KEY1+KEY2)");
+    for (const std::string& x : t)
+      if (x.empty()) throw InputError("--vary " + text + ": an empty value");
+    a.values.push_back(t);
+  }
+  for (const std::string& k : a.keys) {
+    if (k.empty()) throw InputError("--vary " + text + ": an empty key");
+    if (k == "froth.seed")
+      throw InputError("--vary froth.seed: every point runs the same seeds (the ensemble's, from froth.seed); "
+                       "vary --samples instead");
+    if (k == "froth.input") throw InputError("--vary froth.input: an ensemble generates its samples");
+  }
   return a;
 }
 
-// The grid's points in order, the last axis fastest: each the --set values of its keys.
+// The --set values of tuple j of axis a.
+std::vector<std::string> settings(const Axis& a, size_t j) {
+  std::vector<std::string> s;
+  for (size_t c = 0; c < a.keys.size(); ++c) s.push_back(a.keys[c] + "=" + a.values[j][c]);
+  return s;
+}
+
+// The grid's points in order, the last axis fastest: each the --set values of every key of
+// every axis, in axis order.
 std::vector<std::vector<std::string>> grid(const std::vector<Axis>& axes) {
   std::vector<std::vector<std::string>> points = {{}};
   for (const Axis& a : axes) {
     std::vector<std::vector<std::string>> next;
     for (const auto& p : points)
-      for (const std::string& v : a.values) {
+      for (size_t j = 0; j < a.values.size(); ++j) {
         auto q = p;
-        q.push_back(a.key + "=" + v);
+        for (const std::string& kv : settings(a, j)) q.push_back(kv);
         next.push_back(q);
       }
     points = next;
@@ -74,19 +103,26 @@ bool same_value(const std::string& a, const std::string& b) {
   return a == b;
 }
 
-// One key at a time from the reference (every key at the scene's own value): the reference
-// first, then each axis's other values with the other keys at the reference's. Every point
-// sets every varied key, as a grid's does.
-std::vector<std::vector<std::string>> one_at_a_time(const std::vector<Axis>& axes, const std::vector<std::string>& base) {
+// One axis at a time from the reference (every key at the scene's own value: base[c] for
+// keys[c], the varied keys, each once): the reference first, then each axis's other values
+// with the other axes at the reference's. Every point sets every varied key, as a grid's does.
+// A key may change with several axes here (the step with each parameter that needs its own).
+std::vector<std::vector<std::string>> one_at_a_time(const std::vector<Axis>& axes, const std::vector<std::string>& keys,
+                                                    const std::vector<std::string>& base) {
+  auto column = [&](const std::string& k) {
+    return static_cast<size_t>(std::find(keys.begin(), keys.end(), k) - keys.begin());
+  };
   std::vector<std::vector<std::string>> points;
   std::vector<std::string> ref;
-  for (size_t i = 0; i < axes.size(); ++i) ref.push_back(axes[i].key + "=" + base[i]);
+  for (size_t c = 0; c < keys.size(); ++c) ref.push_back(keys[c] + "=" + base[c]);
   points.push_back(ref);
-  for (size_t i = 0; i < axes.size(); ++i)
-    for (const std::string& v : axes[i].values) {
-      if (same_value(v, base[i])) continue;
+  for (const Axis& a : axes)
+    for (size_t j = 0; j < a.values.size(); ++j) {
+      bool at_base = true;
+      for (size_t c = 0; c < a.keys.size(); ++c) at_base = at_base && same_value(a.values[j][c], base[column(a.keys[c])]);
+      if (at_base) continue;
       auto q = ref;
-      q[i] = axes[i].key + "=" + v;
+      for (size_t c = 0; c < a.keys.size(); ++c) q[column(a.keys[c])] = a.keys[c] + "=" + a.values[j][c];
       points.push_back(q);
     }
   return points;
@@ -200,7 +236,8 @@ int cmd_sweep(const std::vector<std::string>& args) {
   o.add_options()
       ("scene", po::value<std::string>(&scene_file), "scene file (INI)")
       ("vary", po::value<std::vector<std::string>>(&varies)->composing(),
-       "a scene key and its values: --vary section.key=V1,V2,... (repeatable: the grid of all)")
+       "a scene key and its values: --vary section.key=V1,V2,... (repeatable: the grid of all); keys "
+       "that change together: --vary model.D+integrator.dt=0.2:0.2,1:0.1")
       ("samples", po::value<int64_t>(&samples), "samples per point K (>= 1)")
       ("jobs,j", po::value<int>(&jobs), "samples run at a time (default 1)")
       ("output,o", po::value<std::string>(&out), "sweep directory")
@@ -255,21 +292,37 @@ int cmd_sweep(const std::vector<std::string>& args) {
   if (design != "grid" && design != "one-at-a-time")
     throw InputError("--design " + design + ": grid or one-at-a-time");
   std::vector<Axis> axes;
+  std::vector<std::string> keys;  // every varied key once, axis by axis: the columns of a point
   for (const std::string& v : varies) {
     axes.push_back(parse_axis(v));
-    for (size_t i = 0; i + 1 < axes.size(); ++i)
-      if (axes[i].key == axes.back().key) throw InputError("--vary " + axes.back().key + " given twice");
+    const Axis& a = axes.back();
+    for (size_t c = 0; c < a.keys.size(); ++c) {
+      const bool again = std::find(keys.begin(), keys.end(), a.keys[c]) != keys.end();
+      // A key that changes with another axis (c > 0) may be in several under one-at-a-time.
+      if (again && (c == 0 || design != "one-at-a-time" ||
+                    std::find(a.keys.begin(), a.keys.begin() + static_cast<std::ptrdiff_t>(c), a.keys[c]) !=
+                        a.keys.begin() + static_cast<std::ptrdiff_t>(c)))
+        throw InputError("--vary " + a.keys[c] + " given twice" +
+                         (c > 0 && design != "one-at-a-time" ? std::string(" (a key may follow several axes only "
+                                                                           "with --design one-at-a-time)")
+                                                             : std::string()));
+      if (!again) keys.push_back(a.keys[c]);
+    }
   }
+  for (const Axis& a : axes)  // an axis's own key is in no other axis
+    for (const Axis& b : axes)
+      if (&a != &b && std::find(b.keys.begin(), b.keys.end(), a.keys[0]) != b.keys.end())
+        throw InputError("--vary " + a.keys[0] + " given twice");
   // The reference: every varied key at the scene's own value (with the --set).
   std::vector<std::string> base;
   {
     const Scene scene = load_scene(scene_file, sets);
-    for (const Axis& a : axes) {
-      const auto it = std::find_if(scene.values.begin(), scene.values.end(), [&](const auto& kv) { return kv.first == a.key; });
+    for (const std::string& k : keys) {
+      const auto it = std::find_if(scene.values.begin(), scene.values.end(), [&](const auto& kv) { return kv.first == k; });
       base.push_back(it == scene.values.end() ? std::string() : it->second);
     }
   }
-  const std::vector<std::vector<std::string>> points = design == "grid" ? grid(axes) : one_at_a_time(axes, base);
+  const std::vector<std::vector<std::string>> points = design == "grid" ? grid(axes) : one_at_a_time(axes, keys, base);
   if (design == "one-at-a-time" && points.size() == 1)
     throw InputError("--design one-at-a-time: every --vary value is the scene's own; nothing to vary");
   // Every point's scene loads (a bad key or value is refused here, before anything runs).
@@ -287,13 +340,18 @@ int cmd_sweep(const std::vector<std::string>& args) {
   Json record = {{"scene", fs::absolute(scene_file).lexically_normal().string()}, {"samples", samples},
                  {"set", sets}, {"design", design}, {"vary", Json::array()}, {"points", Json::array()},
                  {"reference", nullptr}};
-  for (size_t i = 0; i < axes.size(); ++i)
-    record["vary"].push_back({{"key", axes[i].key}, {"values", axes[i].values}, {"reference", base[i]}});
+  for (size_t i = 0, c0 = 0; i < axes.size(); c0 += axes[i].keys.size(), ++i) {
+    // The axis by its first key; the keys that change with it, if any, under "with".
+    Json axis = {{"key", axes[i].keys[0]}, {"values", axes[i].column(0)}, {"reference", base[c0]}};
+    for (size_t c = 1; c < axes[i].keys.size(); ++c)
+      axis["with"].push_back({{"key", axes[i].keys[c]}, {"values", axes[i].column(c)}, {"reference", base[c0 + c]}});
+    record["vary"].push_back(axis);
+  }
   for (size_t k = 0; k < points.size(); ++k) {
     record["points"].push_back({{"dir", point_name(k)}, {"set", points[k]}});
     bool ref = true;  // the point with every key at the reference's value
-    for (size_t i = 0; i < axes.size(); ++i)
-      ref = ref && same_value(points[k][i].substr(points[k][i].find('=') + 1), base[i]);
+    for (size_t c = 0; c < keys.size(); ++c)
+      ref = ref && same_value(points[k][c].substr(points[k][c].find('=') + 1), base[c]);
     if (ref && record["reference"].is_null()) record["reference"] = point_name(k);
   }
   if (fs::exists(dir / kSweepRecord)) {
@@ -348,9 +406,9 @@ int cmd_sweep(const std::vector<std::string>& args) {
     const Json j = read_json(an / "analysis.json");
     std::vector<std::string> row = {point_name(k)};
     std::vector<std::string> names = {"point"};
-    for (size_t i = 0; i < axes.size(); ++i) {
-      names.push_back(axes[i].key);
-      row.push_back(points[k][i].substr(points[k][i].find('=') + 1));
+    for (size_t c = 0; c < keys.size(); ++c) {
+      names.push_back(keys[c]);
+      row.push_back(points[k][c].substr(points[k][c].find('=') + 1));
     }
     names.insert(names.end(), {"window_from", "window_to", "samples"});
     row.insert(row.end(), {std::to_string(j["window"]["from"].get<double>()), std::to_string(j["window"]["to"].get<double>()),

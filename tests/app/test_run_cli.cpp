@@ -1428,24 +1428,31 @@ TEST(Sweep, AGridOfEnsemblesWithTheSameSeedsResumesAndRefusesBadAxes) {
 
 TEST(Sweep, OneKeyAtATimeFromTheReferenceOverAWindowOfBubbleCounts) {
   // --design one-at-a-time: the reference (gamma 1 and D 1, the scene's) first, then each
-  // key's other values with the other at the reference's: three points, not the grid's four.
+  // axis's other values with the other at the reference's: three points, not the grid's four.
+  // D and the step change together (model.D+integrator.dt): D = 2 runs at dt = 0.005.
   // --window bubbles=70:45 reaches froth analyze: each point's window runs from the mean t~ at
   // which its samples came down to 70 bubbles to that of 45. The figures are drawn (their
   // content is checked by tests/python/test_sweep_figures.py).
   ScratchDir dir("sweep_oaat");
   std::ofstream(dir.file("e.ini")) << kEnsembleScene;
   const std::string base = dir.file("e.ini") + " --samples 2 --jobs 2 -o " + dir.file("sw") +
-                           " --design one-at-a-time --vary model.gamma=0.5,1 --vary model.D=1,2 --window bubbles=70:45";
+                           " --design one-at-a-time --vary model.gamma=0.5,1 --vary model.D+integrator.dt=1:0.01,2:0.005"
+                           " --window bubbles=70:45";
   const Result r = command("sweep", base, dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json rec = nlohmann::json::parse(slurp(dir.file("sw/sweep.json")));
   EXPECT_EQ(rec.at("design"), "one-at-a-time");
   EXPECT_EQ(rec.at("reference"), "point_000");
   ASSERT_EQ(rec.at("points").size(), 3u) << rec;
-  EXPECT_EQ(rec["points"][0]["set"], nlohmann::json({"model.gamma=1", "model.D=1"}));
-  EXPECT_EQ(rec["points"][1]["set"], nlohmann::json({"model.gamma=0.5", "model.D=1"}));
-  EXPECT_EQ(rec["points"][2]["set"], nlohmann::json({"model.gamma=1", "model.D=2"}));
+  EXPECT_EQ(rec["points"][0]["set"], nlohmann::json({"model.gamma=1", "model.D=1", "integrator.dt=0.01"}));
+  EXPECT_EQ(rec["points"][1]["set"], nlohmann::json({"model.gamma=0.5", "model.D=1", "integrator.dt=0.01"}));
+  EXPECT_EQ(rec["points"][2]["set"], nlohmann::json({"model.gamma=1", "model.D=2", "integrator.dt=0.005"}));
   EXPECT_EQ(rec["vary"][1]["reference"], "1");
+  EXPECT_EQ(rec["vary"][1]["with"][0]["key"], "integrator.dt");
+  EXPECT_EQ(rec["vary"][1]["with"][0]["values"], nlohmann::json({"0.01", "0.005"}));
+  const std::string ran = slurp(dir.file("sw/point_002/sample_000/scene.ini"));
+  EXPECT_NE(ran.find("dt = 0.005\n"), std::string::npos) << ran;
+  EXPECT_NE(ran.find("D = 2\n"), std::string::npos) << ran;
   for (const char* p : {"point_000", "point_001", "point_002"}) {
     const nlohmann::json a = nlohmann::json::parse(slurp(dir.file("sw/") + p + "/analysis/analysis.json"));
     const nlohmann::json& w = a.at("window");
@@ -1458,15 +1465,32 @@ TEST(Sweep, OneKeyAtATimeFromTheReferenceOverAWindowOfBubbleCounts) {
   }
   std::istringstream csv(slurp(dir.file("sw/sweep.csv")));
   int rows = 0;
-  for (std::string l; std::getline(csv, l);) ++rows;
+  for (std::string l; std::getline(csv, l);) {
+    if (rows == 0) {
+      EXPECT_EQ(l.rfind("point,model.gamma,model.D,integrator.dt,window_from,", 0), 0u) << l;
+    }
+    ++rows;
+  }
   EXPECT_EQ(rows, 4);
   for (const char* fig : {"sw/sweep_model_gamma.png", "sw/sweep_model_D.png", "sw/sweep_dtheta5.png"})
     EXPECT_TRUE(fs::exists(dir.file(fig))) << fig << "\n" << r.out;
+  // A step that follows two axes (one at a time only): gamma 4 at dt 0.0025, D 2 at 0.005.
+  const Result two = command("sweep", dir.file("e.ini") + " --samples 1 -o " + dir.file("two") +
+                                          " --design one-at-a-time --vary model.gamma+integrator.dt=1:0.01,4:0.0025"
+                                          " --vary model.D+integrator.dt=1:0.01,2:0.005 --emit slurm", dir);
+  ASSERT_EQ(two.status, 0) << two.err;
+  const nlohmann::json rec2 = nlohmann::json::parse(slurp(dir.file("two/sweep.json")));
+  ASSERT_EQ(rec2.at("points").size(), 3u) << rec2;
+  EXPECT_EQ(rec2["points"][1]["set"], nlohmann::json({"model.gamma=4", "integrator.dt=0.0025", "model.D=1"}));
+  EXPECT_EQ(rec2["points"][2]["set"], nlohmann::json({"model.gamma=1", "integrator.dt=0.005", "model.D=2"}));
   // A bad design, a bad window, a window given twice, a one-at-a-time sweep of the scene's own
-  // values only: exit 2, nothing written.
+  // values only, a tuple of the wrong length, a key in two axes of a grid: exit 2, nothing
+  // written.
   const std::string scene = dir.file("e.ini") + " --samples 2 -o " + dir.file("bad") + " --vary model.gamma=1";
   for (const char* bad : {" --design latin", " --window bubbles=40:70", " --window area=0.5:2", " --window n=1:2",
-                          " --window t=1:2 --from 1", " --design one-at-a-time"}) {
+                          " --window t=1:2 --from 1", " --design one-at-a-time",
+                          " --vary model.D+integrator.dt=1:0.01,2", " --vary model.D+model.gamma=1:1",
+                          " --vary model.D+integrator.dt=1:0.01 --vary model.Gamma+integrator.dt=1:0.01"}) {
     const Result b = command("sweep", scene + bad, dir);
     EXPECT_EQ(b.status, 2) << bad << ": " << b.err;
     EXPECT_FALSE(fs::exists(dir.file("bad"))) << bad;
