@@ -340,11 +340,12 @@ int cmd_sweep(const std::vector<std::string>& args) {
   Json record = {{"scene", fs::absolute(scene_file).lexically_normal().string()}, {"samples", samples},
                  {"set", sets}, {"design", design}, {"vary", Json::array()}, {"points", Json::array()},
                  {"reference", nullptr}};
-  for (size_t i = 0, c0 = 0; i < axes.size(); c0 += axes[i].keys.size(), ++i) {
+  auto base_of = [&](const std::string& k) { return base[static_cast<size_t>(std::find(keys.begin(), keys.end(), k) - keys.begin())]; };
+  for (const Axis& a : axes) {
     // The axis by its first key; the keys that change with it, if any, under "with".
-    Json axis = {{"key", axes[i].keys[0]}, {"values", axes[i].column(0)}, {"reference", base[c0]}};
-    for (size_t c = 1; c < axes[i].keys.size(); ++c)
-      axis["with"].push_back({{"key", axes[i].keys[c]}, {"values", axes[i].column(c)}, {"reference", base[c0 + c]}});
+    Json axis = {{"key", a.keys[0]}, {"values", a.column(0)}, {"reference", base_of(a.keys[0])}};
+    for (size_t c = 1; c < a.keys.size(); ++c)
+      axis["with"].push_back({{"key", a.keys[c]}, {"values", a.column(c)}, {"reference", base_of(a.keys[c])}});
     record["vary"].push_back(axis);
   }
   for (size_t k = 0; k < points.size(); ++k) {

@@ -1483,6 +1483,8 @@ TEST(Sweep, OneKeyAtATimeFromTheReferenceOverAWindowOfBubbleCounts) {
   ASSERT_EQ(rec2.at("points").size(), 3u) << rec2;
   EXPECT_EQ(rec2["points"][1]["set"], nlohmann::json({"model.gamma=4", "integrator.dt=0.0025", "model.D=1"}));
   EXPECT_EQ(rec2["points"][2]["set"], nlohmann::json({"model.gamma=1", "integrator.dt=0.005", "model.D=2"}));
+  EXPECT_EQ(rec2["vary"][1]["reference"], "1");  // D's, and the step's under with: the scene's own
+  EXPECT_EQ(rec2["vary"][1]["with"][0]["reference"], "0.01");
   // A bad design, a bad window, a window given twice, a one-at-a-time sweep of the scene's own
   // values only, a tuple of the wrong length, a key in two axes of a grid: exit 2, nothing
   // written.
