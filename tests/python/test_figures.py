@@ -8,9 +8,9 @@ import csv
 import os
 import re
 import subprocess
-import xml.etree.ElementTree as ET
 
 import pytest
+from svg_text import texts
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXE = os.environ.get("FROTH_EXE", os.path.join(SOURCE, "build", "release", "app", "froth"))
@@ -34,15 +34,6 @@ bubbles = 30
 series_per_decade = 20
 checkpoint_seconds = 0
 """
-
-
-def texts(svg):
-    """The text of every <text> element of an SVG, in document order."""
-    out = []
-    for el in ET.parse(svg).iter():
-        if el.tag.endswith("text"):
-            out.append("".join(el.itertext()).strip())
-    return [t for t in out if t]
 
 
 @pytest.fixture(scope="module")

@@ -10,10 +10,9 @@ import csv
 import json
 import os
 import subprocess
-import sys
-import xml.etree.ElementTree as ET
 
 import pytest
+from svg_text import texts
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPT = os.path.join(SOURCE, "scripts", "plots", "sweep.py")
@@ -25,14 +24,6 @@ POINTS = [  # gamma, D, T1 rule, mu2 (err), dtheta5 at the two bins
     (1.0, 1.0, "all", 1.26, 0.02, [0.02, 0.01]),
     (1.0, 0.2, "microscopic", 1.10, 0.02, [0.004, 0.002]),
 ]
-
-
-def texts(svg):
-    out = []
-    for el in ET.parse(svg).iter():
-        if el.tag.endswith("text"):
-            out.append("".join(el.itertext()).strip())
-    return [t for t in out if t]
 
 
 @pytest.fixture(scope="module")
