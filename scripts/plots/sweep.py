@@ -13,7 +13,6 @@ directory. Called by `froth sweep`; by hand:
 Needs Debian's python3-matplotlib for /usr/bin/python3. Error bars are standard errors of the
 ensemble mean; a value from fewer samples than its point's is drawn hollow with [k].
 """
-import csv
 import json
 import math
 import os
@@ -21,6 +20,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from figures import errorbar, log_axis, plt, save, some, table  # noqa: E402  (exits 3 without matplotlib)
+from sweep_data import number, read_sweep  # noqa: E402
 
 # The scaling values drawn (sweep.csv's columns, each with NAME_err and NAME_samples), with
 # their axis labels; the per-n ones for the side numbers the froth is made of.
@@ -43,21 +43,11 @@ VALUES = [
 ]
 
 
-def number(text):
-    try:
-        return float(text)
-    except ValueError:
-        return float("nan")
-
-
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     out = sys.argv[1]
-    with open(os.path.join(out, "sweep.json")) as f:
-        record = json.load(f)
-    with open(os.path.join(out, "sweep.csv")) as f:
-        rows = list(csv.DictReader(f))
+    record, rows = read_sweep(out)
     points = [r["point"] for r in rows]
     t = {k: [number(r[k]) for r in rows] for k in rows[0] if k != "point"} if rows else {}
     keys = [v["key"] for v in record["vary"]]

@@ -8,11 +8,12 @@ the reference in combined errors, (v - v_ref) / sqrt(e^2 + e_ref^2).
 Reads SWEEP_DIR/sweep.json and SWEEP_DIR/sweep.csv (froth sweep). The samples of two points
 run the same seeds but diverge within a few T1s, so the errors are combined as independent.
 """
-import csv
-import json
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "plots"))
+from sweep_data import number, read_sweep  # noqa: E402
 
 VALUES = [
     ("growth_amplitude", "growth amplitude"),
@@ -37,21 +38,11 @@ VALUES = [
 ]
 
 
-def number(text):
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return float("nan")
-
-
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     out = sys.argv[1]
-    with open(os.path.join(out, "sweep.json")) as f:
-        record = json.load(f)
-    with open(os.path.join(out, "sweep.csv")) as f:
-        rows = list(csv.DictReader(f))
+    record, rows = read_sweep(out)
     ref = next((r for r in rows if r["point"] == record.get("reference")), None)
     keys = [v["key"] for v in record["vary"]]
     refs = {v["key"]: v.get("reference") for v in record["vary"]}
