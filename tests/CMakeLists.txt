@@ -6,7 +6,7 @@ add_executable(froth_tests
   dynamics/test_contact.cpp dynamics/test_determinism.cpp dynamics/test_golden.cpp dynamics/test_quasistatic.cpp dynamics/test_shear_flow.cpp dynamics/test_schedule.cpp
   dynamics/test_integrator.cpp dynamics/test_euler.cpp dynamics/test_heun.cpp dynamics/test_adaptive.cpp
   dynamics/test_multirate.cpp analysis/test_structure.cpp analysis/test_estimators.cpp
-  app/test_run_cli.cpp app/test_run_dir.cpp app/test_shear_cli.cpp app/test_cli_shared.cpp app/test_scene.cpp)
+  app/test_run_cli.cpp app/test_run_dir.cpp app/test_shear_cli.cpp app/test_cli_shared.cpp app/test_scene.cpp app/test_every_method.cpp)
 find_package(hwy REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(froth_tests PRIVATE froth_app froth_geometry froth_dynamics froth_analysis froth_warnings

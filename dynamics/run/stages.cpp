@@ -269,7 +269,23 @@ Screened screen_contacts(RunContext& ctx) {
   return Screened::Go;
 }
 
+namespace {
+// Side numbers of the bubbles whose area has first fallen below ell^2 (the T2_n statistics of
+// MODEL.md §5), on the state of the last evaluation.
+void record_sides_at_ell(RunContext& ctx) {
+  for (int32_t b : ctx.evaluator.unrecorded_below(ctx.froth, ctx.ell2_now()))
+    ctx.froth.bubble_sides_at_ell[b] = ctx.evaluator.sides()[b];
+}
+}  // namespace
+
 bool processes(RunContext& ctx) {
+  // Before the step's processes: a bubble's area crossed ell^2 during the step, and a
+  // trigger was reached at its end (multirate ends its step in the substep where a film falls
+  // below rc), so the crossing came first. Taken after the processes, a bubble that crossed in
+  // the step whose T1 took one of its sides counted with one side fewer: a step of 0.2 called
+  // 0.6% of all vanishing bubbles triangles that were four-sided at ell^2 (the triangle bias
+  // of multirate's T2_3 share, +0.0048 at N0 = 1e4 over t~ 0-2000).
+  if (ctx.evaluator.flags().newly_below_ell > 0) record_sides_at_ell(ctx);
   ctx.topology.begin_processes();
   const bool ok = process_all(ctx);
   ctx.topology.end_processes();
@@ -287,11 +303,10 @@ bool settle(RunContext& ctx) {
   ctx.topology.changes().clear();
   if (ctx.params.validate_processes && !ctx.events.empty() && !ctx.check("after a topological process"))
     return false;
-  // Side numbers of bubbles whose area first falls below ell^2 (for the T2_n statistics).
-  // After processes the count is not kept (RateEvaluator::update): scan.
-  if (ctx.evaluator.flags().newly_below_ell > 0 || ctx.processed)
-    for (int32_t b : ctx.evaluator.unrecorded_below(ctx.froth, ctx.ell2_now()))
-      ctx.froth.bubble_sides_at_ell[b] = ctx.evaluator.sides()[b];
+  // Bubbles the processes brought below ell^2 (a T2's neighbours, or ell^2 itself grown as
+  // N fell), with their sides after them. The count is not kept after processes
+  // (RateEvaluator::update): scan.
+  if (ctx.processed) record_sides_at_ell(ctx);
   return true;
 }
 

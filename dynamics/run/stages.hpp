@@ -3,9 +3,11 @@
 //   evaluate         rates of the current state (MODEL.md §3)                     [Evaluate]
 //   screen_contacts  contacts of films (contact.hpp): a contact takes the step back, is
 //                    resolved (resolve_contact.hpp) and the step is taken again     [Contacts]
-//   processes        T1 and T2 one after another, each on the froth the previous one
-//                    left; settle: the screen catches up on what they changed,
-//                    validation after processes, side numbers at ell^2             [Processes]
+//   processes        side numbers at ell^2 of the state the step made; T1 and T2 one
+//                    after another, each on the froth the previous one left; settle:
+//                    the screen catches up on what they changed, validation after
+//                    processes, side numbers at ell^2 of bubbles they brought below it
+//                                                                                  [Processes]
 //   numerics         a non-finite or unphysical state stops the run
 //   outputs          the rows and snapshots due at this step; end: an end condition (last
 //                    row, final snapshot and checkpoint); checkpoint: on schedule, on the
