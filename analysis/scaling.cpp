@@ -69,10 +69,12 @@ void check_bookkeeping(const Sample& s, ScalingValues::Bookkeeping& b) {
 }
 
 // Per n, the sample's mean of `field` over its structure lines in the window.
+// Over the rows where the value is defined (a rate over no untouched bubble, a trajectory rate
+// at a first row, a column an older table lacks: NaN).
 std::map<int, double> class_means(const Sample& s, double from, double to, double SampleClass::*field) {
   std::map<int, std::pair<double, int>> acc;
   for (const SampleClass& c : s.classes)
-    if (in(c.t_tilde, from, to)) {
+    if (in(c.t_tilde, from, to) && std::isfinite(c.*field)) {
       auto& a = acc[c.n];
       a.first += c.*field;
       ++a.second;
@@ -110,7 +112,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   // over the samples where it occurs, and their sample counts say over how many.
   std::vector<std::map<int, double>> per_sample_p;
   std::map<int, std::vector<double>> byn_area, byn_m, byn_dadt, byn_dndt, byn_vn, byn_angle, byn_vn_rms,
-      byn_angle_rms;
+      byn_angle_rms, byn_track;
   for (const Sample& s : samples) {
     std::vector<double> t, A;
     double e = 0, m = 0;
@@ -156,6 +158,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
       if (std::isfinite(x)) byn_vn_rms[n].push_back(x);
     for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dndt_angle_rms))
       if (std::isfinite(x)) byn_angle_rms[n].push_back(x);
+    for (const auto& [n, x] : class_means(s, from, to, &SampleClass::dadt_track)) byn_track[n].push_back(x);
     for (const auto& [n, x] : dn) dtheta[n].push_back(x);
     const auto five = dn.find(5);
     if (five != dn.end() && five->second != 0.0)
@@ -322,6 +325,7 @@ ScalingValues scaling_values(const std::vector<Sample>& samples, double from, do
   v.dndt_angle = mean_errors(byn_angle);
   v.dndt_von_neumann_rms = mean_errors(byn_vn_rms);
   v.dndt_angle_rms = mean_errors(byn_angle_rms);
+  v.dadt_track = mean_errors(byn_track);
   if (growth.size() < samples.size())
     v.notes.push_back("growth amplitude: " + std::to_string(samples.size() - growth.size()) +
                       " sample(s) have fewer than 3 rows in the window");

@@ -40,6 +40,9 @@ struct SampleClass {  // one line of structure.csv
   double dadt = 0, dndt = 0, dndt_von_neumann = 0, dndt_angle = 0;
   // Bubble by bubble (analysis/structure.hpp); NaN in a table written before froth had them.
   double dndt_von_neumann_rms = 0, dndt_angle_rms = 0;
+  // <dA/dt>_n along the trajectory since the row before (NaN at a first row, and in a table
+  // written before froth had it).
+  double dadt_track = 0;
 };
 struct SampleEvent {  // one line of events.csv
   double t_tilde = 0;
@@ -68,6 +71,7 @@ struct ScalingValues {
   // By n, the sample's means over the window (for Lewis, Aboav-Weaire and von Neumann plots).
   std::map<int, Estimate> area_ratio, aboav_m, dadt, dndt, dndt_von_neumann, dndt_angle;
   std::map<int, Estimate> dndt_von_neumann_rms, dndt_angle_rms;  // bubble by bubble
+  std::map<int, Estimate> dadt_track;  // along the trajectory
   int64_t t1_macro = 0, t2 = 0;  // events in the window, all samples
   // Under shear (samples whose strain grows over the window; MODEL.md §8): per sample the mean
   // and the standard deviation over its rows of sigma_xy and N1, its T1s (on short films and

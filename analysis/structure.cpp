@@ -101,9 +101,14 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
     dadt[b] = area_rate(f, r, b);
   }
   struct Sum {
-    int64_t count = 0, corners = 0, below = 0;
-    double area = 0, m = 0, dtheta = 0, dadt = 0, dndt = 0, vn2 = 0, angle2 = 0;
+    int64_t count = 0, corners = 0, below = 0, untouched = 0;
+    double area = 0, m = 0, dtheta = 0, dadt = 0, dndt = 0, vn2 = 0, angle2 = 0, dev = 0, track = 0;
   };
+  // Untouched since the last row (all at the first); the rates along the trajectory over the
+  // time since it (none at the first row, or a row at the same time).
+  const bool tracked = f.row_time >= 0.0 && f.time > f.row_time;
+  const double since = f.time - f.row_time;
+  const auto untouched = [&](int32_t b) { return f.row_time < 0.0 || f.bubble_row_area[b] > 0.0; };
   // Von Neumann's law for an n-sided bubble, and the angle-corrected one for a bubble whose
   // corners deviate from 120 degrees by `dev` in all.
   const auto von_neumann = [&](int n) { return D * sigma * (std::numbers::pi / 3.0) * (n - 6); };
@@ -121,13 +126,17 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
       s.dtheta += dtheta[k];
       dev += dtheta[k];
     }
-    const double vn = von_neumann(sides[b]), angle = angle_corrected(sides[b], dev);
-    s.vn2 += (r.dgas[b] - vn) * (r.dgas[b] - vn);
-    s.angle2 += (r.dgas[b] - angle) * (r.dgas[b] - angle);
     s.corners += sides[b];
     s.m += m[b];
+    if (!untouched(b)) continue;
+    const double vn = von_neumann(sides[b]), angle = angle_corrected(sides[b], dev);
+    ++s.untouched;
+    s.vn2 += (r.dgas[b] - vn) * (r.dgas[b] - vn);
+    s.angle2 += (r.dgas[b] - angle) * (r.dgas[b] - angle);
+    s.dev += dev;
     s.dadt += dadt[b];
     s.dndt += r.dgas[b];
+    if (tracked) s.track += (area[b] - f.bubble_row_area[b]) / since;
   }
   for (const auto& [n, s] : by_n) {
     SideClass c;
@@ -138,12 +147,15 @@ Structure measure_structure(const Froth& f, const RateView& r, double sigma, dou
     c.area_ratio = s.area / k / mean_area;
     c.aboav_m = s.m / k;
     c.dtheta = s.dtheta / static_cast<double>(s.corners);
-    c.dadt = s.dadt / k;
-    c.dndt = s.dndt / k;
     c.dndt_von_neumann = von_neumann(n);
-    c.dndt_angle = angle_corrected(n, n * c.dtheta);
-    c.dndt_von_neumann_rms = std::sqrt(s.vn2 / k);
-    c.dndt_angle_rms = std::sqrt(s.angle2 / k);
+    c.untouched = s.untouched;
+    const double u = static_cast<double>(s.untouched), nan = std::numeric_limits<double>::quiet_NaN();
+    c.dadt = s.untouched ? s.dadt / u : nan;
+    c.dndt = s.untouched ? s.dndt / u : nan;
+    c.dndt_angle = s.untouched ? angle_corrected(n, s.dev / u) : nan;
+    c.dndt_von_neumann_rms = s.untouched ? std::sqrt(s.vn2 / u) : nan;
+    c.dndt_angle_rms = s.untouched ? std::sqrt(s.angle2 / u) : nan;
+    c.dadt_track = s.untouched && tracked ? s.track / u : nan;
     c.below_ell = s.below;
     out.classes.push_back(c);
   }

@@ -15,6 +15,14 @@
 //   law for that bubble (von Neumann's, and D sigma [(pi / 3)(n - 6) - its own sum of corner
 //   deviations]); the second is 0 when the films are at their Laplace curvatures, and what
 //   it is otherwise measures how far they lag (under shear, for instance).
+// The rates are over the class's *untouched* bubbles, those no topological process has touched
+// since the last series row (all of them at the first row): right after a process a bubble's
+// corners are far from balance and its vertices move fast, so the model's instantaneous rate
+// there is a transient that a row taken just after processes (the end of a long step that
+// ended on a trigger) would see far more often than a row of small steps. Beside the
+// instantaneous <dA/dt>_n, the rate along the trajectory, dadt_track: the mean over the
+// untouched bubbles of (A_b now - A_b at the last row) / (the time between the rows), from the
+// areas the froth keeps from that row (Froth::bubble_row_area); NaN at the first row.
 // Also ell^2 = rc L(t), L = sqrt(<A>), and the number of n-sided bubbles below it.
 // Plain types only: the rates come in as the arrays of a rate evaluation (dynamics/rates.hpp).
 #pragma once
@@ -33,6 +41,8 @@ struct SideClass {
   double dadt = 0, dndt = 0, dndt_von_neumann = 0, dndt_angle = 0;
   double dndt_von_neumann_rms = 0, dndt_angle_rms = 0;  // bubble by bubble
   int64_t below_ell = 0;
+  int64_t untouched = 0;  // the bubbles the rates are over
+  double dadt_track = 0;  // <dA/dt>_n along the trajectory since the last row (NaN: none)
 };
 
 struct Structure {

@@ -68,12 +68,13 @@ Sample read_sample(const fs::path& dir) {
                    ca = t.find(k, C::area_ratio), cm = t.find(k, C::aboav_m), cd = t.find(k, C::dtheta),
                    cA = t.find(k, C::dadt), cN = t.find(k, C::dndt), cv = t.find(k, C::dndt_von_neumann),
                    cg = t.find(k, C::dndt_angle), cvr = t.find_if_there(k, C::dndt_von_neumann_rms),
-                   cgr = t.find_if_there(k, C::dndt_angle_rms);
+                   cgr = t.find_if_there(k, C::dndt_angle_rms), ctr = t.find_if_there(k, C::dadt_track);
       const auto maybe = [&](size_t r, size_t at) { return at == CsvTable::kNone ? std::nan("") : t.number(r, at); };
       for (size_t r = 0; r < t.rows.size(); ++r)
         s.classes.push_back({t.number(r, ct), static_cast<int>(t.number(r, cn)), t.number(r, cp),
                              t.number(r, ca), t.number(r, cm), t.number(r, cd), t.number(r, cA),
-                             t.number(r, cN), t.number(r, cv), t.number(r, cg), maybe(r, cvr), maybe(r, cgr)});
+                             t.number(r, cN), t.number(r, cv), t.number(r, cg), maybe(r, cvr), maybe(r, cgr),
+                             maybe(r, ctr)});
     }
   }
   {
@@ -245,7 +246,8 @@ void write_classes(const fs::path& file, const ScalingValues& v) {
   c << "n,p,p_err,dtheta,dtheta_err,dtheta_scaled,dtheta_scaled_err,t2_fraction,t2_fraction_err,"
        "area_ratio,area_ratio_err,aboav_m,aboav_m_err,dadt,dadt_err,dndt,dndt_err,"
        "dndt_von_neumann,dndt_von_neumann_err,dndt_angle,dndt_angle_err,"
-       "dndt_von_neumann_rms,dndt_von_neumann_rms_err,dndt_angle_rms,dndt_angle_rms_err,samples\n";
+       "dndt_von_neumann_rms,dndt_von_neumann_rms_err,dndt_angle_rms,dndt_angle_rms_err,dadt_track,dadt_track_err,"
+       "samples\n";
   std::set<int> ns;
   for (const auto& [n, e] : v.p) ns.insert(n);
   for (const auto& [n, e] : v.t2_fraction) ns.insert(n);
@@ -260,7 +262,7 @@ void write_classes(const fs::path& file, const ScalingValues& v) {
       << csv_pair(get(v.dadt, n)) << ',' << csv_pair(get(v.dndt, n)) << ','
       << csv_pair(get(v.dndt_von_neumann, n)) << ',' << csv_pair(get(v.dndt_angle, n)) << ','
       << csv_pair(get(v.dndt_von_neumann_rms, n)) << ',' << csv_pair(get(v.dndt_angle_rms, n)) << ','
-      << get(v.area_ratio, n).samples << '\n';
+      << csv_pair(get(v.dadt_track, n)) << ',' << get(v.area_ratio, n).samples << '\n';
   write_text_atomically(file.string(), c.str());
 }
 

@@ -113,7 +113,7 @@ void append_structure_rows(std::vector<std::string>& out, const Structure& s, si
       {C::p, &K::p}, {C::area_ratio, &K::area_ratio}, {C::aboav_m, &K::aboav_m}, {C::dtheta, &K::dtheta},
       {C::dadt, &K::dadt}, {C::dndt, &K::dndt}, {C::dndt_von_neumann, &K::dndt_von_neumann},
       {C::dndt_angle, &K::dndt_angle}, {C::dndt_von_neumann_rms, &K::dndt_von_neumann_rms},
-      {C::dndt_angle_rms, &K::dndt_angle_rms}};
+      {C::dndt_angle_rms, &K::dndt_angle_rms}, {C::dadt_track, &K::dadt_track}};
   for (const SideClass& c : s.classes) {
     CsvRow row(C::schema());
     row[C::row] = std::to_string(index);
@@ -123,6 +123,7 @@ void append_structure_rows(std::vector<std::string>& out, const Structure& s, si
     row[C::count] = std::to_string(c.count);
     for (const auto& [column, member] : kNumbers) row[column] = csv_number(c.*member);
     row[C::below_ell] = std::to_string(c.below_ell);
+    row[C::untouched] = std::to_string(c.untouched);
     row[C::ell2] = csv_number(s.ell2);
     out.push_back(row.text());
   }

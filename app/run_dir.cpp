@@ -94,7 +94,7 @@ const CsvSchema& EventsCsv::schema() {
 const CsvSchema& StructureCsv::schema() {
   static const CsvSchema s{{"row", "step", "t_tilde", "n", "count", "p", "area_ratio", "aboav_m",
                             "dtheta", "dadt", "dndt", "dndt_von_neumann", "dndt_angle", "below_ell",
-                            "ell2", "dndt_von_neumann_rms", "dndt_angle_rms"}};
+                            "ell2", "dndt_von_neumann_rms", "dndt_angle_rms", "untouched", "dadt_track"}};
   return s;
 }
 

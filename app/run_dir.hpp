@@ -92,7 +92,7 @@ struct EventsCsv {
 struct StructureCsv {
   enum Column : size_t { row, step, t_tilde, n, count, p, area_ratio, aboav_m, dtheta, dadt,
                          dndt, dndt_von_neumann, dndt_angle, below_ell, ell2, dndt_von_neumann_rms,
-                         dndt_angle_rms, kColumns };
+                         dndt_angle_rms, untouched, dadt_track, kColumns };
   static const CsvSchema& schema();
 };
 

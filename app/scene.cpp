@@ -74,6 +74,14 @@ const std::vector<SceneKey>& scene_keys() {
       {"integrator.substep", "0.5", scene_member<&S::run, &R::adaptive, &A::substep>(),
        "multirate: the fast vertices' substep is at most this times the shortest fast film / "
        "(gamma sigma)"},
+      {"integrator.drift", "1", scene_member<&S::run, &R::adaptive, &A::drift>(),
+       "multirate: 1: the stiff curvatures' implicit step sees how the vertices and the gas move "
+       "their Laplace values over the step (so that they stay where the model's relaxation keeps "
+       "them); 0: it does not (froth before this key)"},
+      {"integrator.stiff_threshold", "0.75", scene_member<&S::run, &R::adaptive, &A::stiff_threshold>(),
+       "multirate: the films of bubbles whose breathing mode's dt Gamma (P / A) sum dS/dkappa exceeds "
+       "this take the linearly implicit curvature step (0.75: where forward Euler would be near its "
+       "limit; 0: every bubble, forward Euler's accuracy at about 1.8x the cost of a step)"},
       // More threads than this are a typing error (libgomp crashes or runs out of memory on them).
       {"integrator.threads", "0", scene_member<&S::run, &R::threads>(), "OpenMP threads (0: all)", {0, 1024}},
       {"stop.t_tilde", "10000", scene_member<&S::run, &R::t_tilde_end>(),

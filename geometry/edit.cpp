@@ -113,9 +113,9 @@ int32_t FrothEditor::remove_bubble(Froth& f, int32_t b) {
       undo_.set(f.he_bubble, h, b);
       h = f.he_next[h];
     } while (h != f.bubble_he[last]);
-    undo_.copy_each(b, last, f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell);
+    undo_.copy_each(b, last, f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell, f.bubble_row_area);
   }
-  undo_.pop_each(f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell);
+  undo_.pop_each(f.gas, f.bubble_he, f.bubble_id, f.bubble_sides_at_ell, f.bubble_row_area);
   return logged_move(Element::Bubble, last, b);
 }
 

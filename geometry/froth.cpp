@@ -28,6 +28,7 @@ bool sizes_in_step(const Froth& f) {
   return f.y.size() == V && f.vertex_he.size() == 3 * V && f.he_origin.size() == 2 * E &&
          f.he_next.size() == 2 * E && f.he_bubble.size() == 2 * E && f.film_fresh_until.size() == E &&
          f.bubble_he.size() == F && f.bubble_id.size() == F && f.bubble_sides_at_ell.size() == F &&
+         f.bubble_row_area.size() == F &&
          3 * V == 2 * E;
 }
 
@@ -171,6 +172,7 @@ Froth build_froth(const Box& box, std::vector<double> x, std::vector<double> y,
   }
   f.next_bubble_id = nb;
   f.bubble_sides_at_ell.assign(nb, 0);
+  f.bubble_row_area.assign(nb, 0.0);
   f.film_fresh_until.assign(ne, 0.0);
   return f;
 }
@@ -182,6 +184,9 @@ void fill_gas(Froth& f, double P0) {
 void restart_clock(Froth& f) {
   for (double& t : f.film_fresh_until) t = t > f.time ? t - f.time : 0.0;
   f.time = 0.0;
+  // The rows of the run before are not this run's: nothing is tracked from them.
+  std::fill(f.bubble_row_area.begin(), f.bubble_row_area.end(), 0.0);
+  f.row_time = -1.0;
 }
 
 }  // namespace froth

@@ -64,6 +64,12 @@ struct Froth {
   // and the model time until which a film made by a resolution is exempt from the T1 trigger.
   std::vector<int32_t> bubble_sides_at_ell;  // per bubble
   std::vector<double> film_fresh_until;      // per film
+  // Bookkeeping of the area rates measured along the trajectory (structure.csv's dadt_track),
+  // kept with the froth so that a resumed run measures what the whole run would: each bubble's
+  // area at the last series row, 0 where it is not tracked (a topological process touched it
+  // since, or there was no row), and the model time of that row (-1: none yet).
+  std::vector<double> bubble_row_area;  // per bubble
+  double row_time = -1.0;
 
   // How the froth was made and with which parameters (key -> value as text), kept in snapshots.
   std::map<std::string, std::string> meta;
@@ -118,7 +124,8 @@ Froth build_froth(const Box& box, std::vector<double> x, std::vector<double> y,
 void fill_gas(Froth& f, double P0);
 
 // Model time back to 0 for a run that starts from a snapshot: every film keeps what is left
-// of its T1 exemption (film_fresh_until is an absolute time; one that has passed becomes 0).
+// of its T1 exemption (film_fresh_until is an absolute time; one that has passed becomes 0),
+// and no bubble is tracked from the rows of the run before.
 void restart_clock(Froth& f);
 
 }  // namespace froth

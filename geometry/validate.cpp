@@ -36,6 +36,7 @@ void check_structure(const Froth& f, ValidationReport& r) {
       static_cast<int32_t>(f.he_bubble.size()) != H || static_cast<int32_t>(f.bubble_he.size()) != F ||
       static_cast<int32_t>(f.bubble_id.size()) != F ||
       static_cast<int32_t>(f.bubble_sides_at_ell.size()) != F ||
+      static_cast<int32_t>(f.bubble_row_area.size()) != F ||
       static_cast<int32_t>(f.film_fresh_until.size()) != E) {
     add_problem(r, "array_sizes", "array sizes disagree (vertices, films, half-edges, bubbles)", {});
     return;

@@ -90,6 +90,8 @@ void check_adaptive_params(const AdaptiveParams& a) {
   need(a.dt_max > 0.0 && std::isfinite(a.dt_max), "integrator.dt_max must be a positive number");
   need(a.fast_factor > 0.0 && std::isfinite(a.fast_factor), "integrator.fast_factor must be a positive number");
   need(a.substep > 0.0 && a.substep <= 1.0, "integrator.substep must be in (0, 1]");
+  need(a.stiff_threshold >= 0.0 && std::isfinite(a.stiff_threshold),
+       "integrator.stiff_threshold must be a number >= 0");
 }
 
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a,

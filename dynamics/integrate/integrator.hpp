@@ -54,6 +54,12 @@ struct AdaptiveParams {
   double dt_min = 1e-10;      // a step that must be smaller than this fails
   double fast_factor = 3.0;   // multirate: films shorter than this times gamma sigma dt are fast
   double substep = 0.5;       // multirate: substeps of at most this times l_min / (gamma sigma)
+  // multirate: the stiff curvatures' implicit step sees how the vertices and the gas move
+  // their Laplace values over the step (multirate.cpp, laplace_drift); false: the step before.
+  bool drift = true;
+  // multirate: the bubbles whose films take the implicit curvature step, those whose breathing
+  // mode's h Gamma a_b sum s exceeds this (0: every bubble).
+  double stiff_threshold = 0.75;
 };
 // Throws InputError naming the key of the first unusable setting.
 void check_adaptive_params(const AdaptiveParams& a);

@@ -33,7 +33,8 @@ void LaplaceSolve::slopes(const Froth& f, const std::vector<double>* chords) {
 }
 
 int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c,
-                            double g, double threshold, double c_outside, std::vector<double>& y) {
+                            double g, double threshold, double c_outside, std::vector<double>& y,
+                            const std::vector<double>* forcing) {
   const int32_t E = f.num_films(), F = f.num_bubbles();
   const std::vector<double>& area = eval.area();
   const std::vector<double>& P = eval.pressure();
@@ -72,7 +73,7 @@ int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std
         col_.push_back(j);
         weight_.push_back(g * slope_[e]);
       }
-      sum += ((k & 1) ? -1.0 : 1.0) * slope_[e] * rhs[e];
+      sum += ((k & 1) ? -1.0 : 1.0) * slope_[e] * (forcing ? rhs[e] + (*forcing)[e] : rhs[e]);
     });
     rhs_[i] = sum;
   }
@@ -122,7 +123,8 @@ int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std
   for (int32_t e = 0; e < E; ++e) {
     const int32_t jl = index_[f.he_bubble[2 * e]], jr = index_[f.he_bubble[2 * e + 1]];
     if (jl < 0 && jr < 0) continue;
-    y[e] = (rhs[e] - g * ((jl >= 0 ? q_[jl] : 0.0) - (jr >= 0 ? q_[jr] : 0.0))) * inv_c;
+    const double fe = forcing ? rhs[e] + (*forcing)[e] : rhs[e];
+    y[e] = (fe - g * ((jl >= 0 ? q_[jl] : 0.0) - (jr >= 0 ? q_[jr] : 0.0))) * inv_c;
   }
   for (int32_t b : bubbles_) index_[b] = -1;
   return n;

@@ -20,7 +20,9 @@
 // solved matrix-free by conjugate gradients with a Jacobi preconditioner, and then
 // y_e = (f_e - g (q_l - q_r)) / c. Two uses:
 //   - the linearly implicit (Rosenbrock-Euler) curvature step of multirate: c = 1 + h Gamma
-//     sigma, g = h Gamma, f = dkappa/dt, and y is dkappa/dt over the step;
+//     sigma, g = h Gamma, f = dkappa/dt, and y is dkappa/dt over the step; with `forcing`,
+//     the films in the system have f + forcing instead (multirate.cpp: how the other
+//     variables move their Laplace values over the step);
 //   - the Newton step to the Laplace values of model.curvature = equilibrated: c = sigma,
 //     g = 1, f = F, and y the change of kappa.
 // Kept buffers: no allocation once sized for a froth.
@@ -42,7 +44,8 @@ class LaplaceSolve {
   // Solves as above with the slopes of the last slopes(f) and the areas and pressures of the
   // evaluation `eval` of f; returns the number of bubbles in the system.
   int32_t solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c, double g,
-                double threshold, double c_outside, std::vector<double>& y);
+                double threshold, double c_outside, std::vector<double>& y,
+                const std::vector<double>* forcing = nullptr);
   const std::vector<double>& slope() const { return slope_; }
   const std::vector<double>& bubble_slope() const { return bubble_slope_; }  // sum over its films
   int64_t iterations() const { return iterations_; }

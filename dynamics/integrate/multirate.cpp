@@ -19,6 +19,7 @@
 namespace froth {
 namespace {
 
+
 // The chord of half-edge k in the substeps: every position is in the box. (The stages pass
 // their own copy of f.box to this and to place(): for the compiler a store into the froth's
 // arrays could change the froth's box, which it would then read again after every store.)
@@ -106,8 +107,9 @@ void MultirateEuler::choose_fast(const Froth& f, const Try& t) {
     const Vec2 c = box.min_image_in_box({f.x[b] - f.x[a], f.y[b] - f.y[a]});
     const double d = std::sqrt(dot(c, c));
     chord0_[e] = d;
-    perimeter_[f.he_bubble[2 * e]] += d;
-    perimeter_[f.he_bubble[2 * e + 1]] += d;
+    const int32_t left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
+    perimeter_[left] += d;
+    perimeter_[right] += d;
     if (d >= fast_length) {
       const double rate_d = c.x * (r.vx[b] - r.vx[a]) + c.y * (r.vy[b] - r.vy[a]);  // = d * dd/dt
       if (!(d * d + t.h * rate_d < fast_length * d)) continue;
@@ -125,14 +127,18 @@ void MultirateEuler::choose_fast(const Froth& f, const Try& t) {
   for (int32_t b = 0; b < F; ++b) perimeter_[b] *= 0.5 * std::numbers::pi;
 }
 
-// The curvatures (laplace.hpp). Dynamic: the bubbles with h Gamma a_b sum_b s > 3/4 are
-// stiff (forward Euler on their breathing mode, at rate up to Gamma (sigma + 2 a_b sum s),
-// would be near or past its limit of 2), and the films of stiff bubbles take a linearly
-// implicit (Rosenbrock-Euler) step together; the others the Euler step. Splitting the
-// implicit set by film instead of by bubble, or treating every film implicitly, measured
-// 3-17x larger errors than Euler at the same step on an event-free interval, so the implicit
-// set is kept to where Euler would fail. Equilibrated: the Newton step to the Laplace values,
-// spread over the step.
+// The curvatures (laplace.hpp). Dynamic: the films of the bubbles whose h Gamma a_b sum_b s
+// exceeds integrator.stiff_threshold (3/4: where forward Euler on the bubble's breathing mode,
+// at rate up to Gamma (sigma + 2 a_b sum_b s), would be near its limit; 0: every bubble) take
+// a linearly implicit (Rosenbrock-Euler) step together, which sees how the vertices and the gas
+// move their Laplace values over the step (laplace_drift); the others the Euler step.
+// Measured on the relaxed froth of the work-precision chart (docs/methods.md), position errors
+// at t~ = 250 against Heun at a small step, at h = 0.2 and 0.5: with the drift and every bubble
+// implicit, forward Euler's first-order line (3.3e-4, 1.0e-3); with the drift and the threshold
+// 3/4, 0.0081 and 0.0041 (the responses of the bubbles left out of the system); without the
+// drift and the threshold 3/4, 0.024 and 0.10 (the implicit step's lag of (1 + lambda h) /
+// lambda behind a drifting target, which made every film implicit 3-17x worse than Euler).
+// Equilibrated: the Newton step to the Laplace values, spread over the step.
 void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h) {
   laplace_.slopes(f, &chord0_);
   if (r.kappa_rule == KappaRule::Laplace) {
@@ -141,9 +147,70 @@ void MultirateEuler::curvature_steps(const Froth& f, const Rates& r, const RateE
   } else {
     const double hG = h * m_.Gamma;
     // (Below the threshold the films take the Euler step: y = f.)
-    stats_.stiff_bubbles = laplace_.solve(f, eval, r.dkappa, 1.0 + hG * m_.sigma, hG, 0.75, 1.0, dk_);
+    if (a_.drift) laplace_drift(f, r, eval, hG);
+    stats_.stiff_bubbles =
+        laplace_.solve(f, eval, r.dkappa, 1.0 + hG * m_.sigma, hG, a_.stiff_threshold, 1.0, dk_,
+                       a_.drift ? &drift_ : nullptr);
   }
   stats_.solver_iterations = laplace_.iterations();
+}
+
+// How the vertices and the gas move each film's Laplace value P_l - P_r over the step, at
+// fixed curvatures: drift_e = h Gamma (dP_l/dt - dP_r/dt), dP_b/dt = (dN_b/dt - P_b dA_b/dt)
+// / A_b with dA_b/dt the area the films of b sweep at the vertex velocities (their chords'
+// ends, and their segments' growth with their chords at fixed kappa). In the linearly implicit
+// step this is the W-method's term h J_kappa,x x' + h J_kappa,N N': without it, a stiff film
+// relaxing at rate lambda toward a Laplace value that drifts at rate c lags it by c (1 +
+// lambda h) / lambda instead of the model's c / lambda (forward Euler's lag is the model's),
+// so the stiff curvatures sat off the slow manifold by about c h, and the instantaneous rates
+// at the end of every step were off by lambda c h: 5-sided bubbles' dA/dt 2% from their
+// actual change at multirate's 0.2 (structure.csv's dadt against dadt_track).
+void MultirateEuler::laplace_drift(const Froth& f, const Rates& r, const RateEvaluator& eval, double hG) {
+  const int32_t E = f.num_films(), F = f.num_bubbles();
+  const std::vector<double>& area = eval.area();
+  const std::vector<double>& P = eval.pressure();
+  const std::vector<double>& slope = laplace_.bubble_slope();
+  // Only the films of the implicit system use it (the bubbles LaplaceSolve::solve takes, by
+  // its own test), and they need dP/dt of those bubbles and of their neighbours: marks 2 and 1.
+  bubble_need_.assign(F, 0);
+  for (int32_t b = 0; b < F; ++b)
+    if (area[b] > 0.0 && P[b] > 0.0 && hG * P[b] / area[b] * slope[b] > a_.stiff_threshold) bubble_need_[b] = 2;
+  for (int32_t e = 0; e < E; ++e) {
+    uint8_t& l = bubble_need_[f.he_bubble[2 * e]];
+    uint8_t& rr = bubble_need_[f.he_bubble[2 * e + 1]];
+    if (l == 2 && rr == 0) rr = 1;
+    if (rr == 2 && l == 0) l = 1;
+  }
+  area_rate_.assign(F, 0.0);
+  const Box box = f.box;
+  for (int32_t e = 0; e < E; ++e) {
+    const int32_t left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
+    if (!bubble_need_[left] && !bubble_need_[right]) continue;
+    const int32_t a = f.he_origin[2 * e], b = f.he_origin[2 * e + 1];
+    const Vec2 c = box.min_image_in_box({f.x[b] - f.x[a], f.y[b] - f.y[a]});
+    const double d = chord0_[e];
+    // The area film e sweeps for its left bubble: its chord at its ends' mean normal velocity,
+    // and its segment S = (d^2 / 4) x area(x), x = kappa d / 2, growing with its chord at
+    // dS/dd = (kappa d^2 / 4)(area(x) + arc_area_slope(x)) (the series of area(x) to x^4 below
+    // |x| = 0.3, 1e-4 relative, as the slope's estimate); rate_d is d dd/dt.
+    double rate = 0.5 * ((r.vx[a] + r.vx[b]) * c.y - (r.vy[a] + r.vy[b]) * c.x);
+    const double k = f.kappa[e];
+    if (k != 0.0) {
+      const double rate_d = c.x * (r.vx[b] - r.vx[a]) + c.y * (r.vy[b] - r.vy[a]);
+      const double x = std::clamp(0.5 * k * d, -1.0, 1.0), u = x * x;
+      const double ratio = u < 0.09 ? 2.0 / 3.0 + u * (0.2 + u * (3.0 / 28.0)) : arc_ratios(x).area;
+      rate += 0.25 * k * d * (ratio + arc_area_slope_estimate(x)) * rate_d;
+    }
+    area_rate_[left] += rate;
+    area_rate_[right] -= rate;
+  }
+  // Now dP/dt of each bubble that needs it.
+  for (int32_t b = 0; b < F; ++b)
+    area_rate_[b] = bubble_need_[b] && area[b] > 0.0
+                        ? ((r.gas_flows ? r.dgas[b] : 0.0) - P[b] * area_rate_[b]) / area[b]
+                        : 0.0;
+  drift_.resize(E);
+  for (int32_t e = 0; e < E; ++e) drift_[e] = hG * (area_rate_[f.he_bubble[2 * e]] - area_rate_[f.he_bubble[2 * e + 1]]);
 }
 
 // The watched bubbles: small enough that their area could reach the T2 trigger within the

@@ -68,6 +68,9 @@ class MultirateEuler final : public Integrator {
   void choose_fast(const Froth& f, const Try& t);
   // The curvature increments per unit step dk_ for a step h (the stiff ones solved together).
   void curvature_steps(const Froth& f, const Rates& r, const RateEvaluator& eval, double h);
+  // Per film h Gamma times the rate of its Laplace value from the vertices and the gas (drift_;
+  // per bubble dP/dt in area_rate_).
+  void laplace_drift(const Froth& f, const Rates& r, const RateEvaluator& eval, double hG);
   // The watched bubbles, and the near vertices and films (slow ones the substeps move on).
   void choose_watched(const Froth& f, const Try& t);
   // The watched bubbles' films and their state for the substeps.
@@ -100,7 +103,8 @@ class MultirateEuler final : public Integrator {
   // Per film its chord at the step's start, per bubble the bound of its perimeter (pi / 2
   // times its chords'; in the slow gas step its stiffness instead), per film dk_ (the
   // curvature step per unit time).
-  std::vector<double> chord0_, perimeter_, dk_;
+  std::vector<double> chord0_, perimeter_, dk_, drift_, area_rate_;
+  std::vector<uint8_t> bubble_need_;  // laplace_drift: 2 in the implicit system, 1 beside it
   // The fast vertices and films, the near ones, the watched bubbles.
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
   // Marks: vertex 1 fast, 2 near (a slow vertex whose position the substeps need); film 1

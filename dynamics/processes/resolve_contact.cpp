@@ -27,6 +27,7 @@ bool flatten(Froth& f, TopologyEngine& topo, const Contact& c, std::vector<TopoE
   for (int32_t e : films)
     add_event_bubble(f, ev, f.he_bubble[2 * e] == c.bubble ? f.he_bubble[2 * e + 1] : f.he_bubble[2 * e]);
   ev.sides_after = ev.sides_before;  // a change of curvatures only
+  ev.index_after = ev.index;
   // The first rung (the curvatures as they are) is the froth before the step, clear of the
   // contact: flattening starts one rung down.
   for (size_t k = 1; k < kCurvatureLadder.size(); ++k) {

@@ -59,6 +59,7 @@ void add_event_bubble(const Froth& f, TopoEvent& ev, int32_t b) {
 void finish_event_sides(const Froth& f, const EditLog& log, size_t moves, TopoEvent* first, TopoEvent* last) {
   for (TopoEvent* ev = first; ev != last; ++ev) {
     ev->sides_after.clear();
+    ev->index_after.clear();
     for (int32_t b : ev->index) {
       for (size_t i = moves; i < log.moves.size() && b >= 0; ++i) {
         const EditLog::Move& m = log.moves[i];
@@ -67,6 +68,7 @@ void finish_event_sides(const Froth& f, const EditLog& log, size_t moves, TopoEv
         else if (b == m.from) b = m.to;
       }
       ev->sides_after.push_back(b >= 0 ? f.sides(b) : 0);
+      ev->index_after.push_back(b);
     }
   }
 }

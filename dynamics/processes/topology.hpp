@@ -49,14 +49,16 @@ struct TopoEvent {
   // by 6 - n (MODEL.md §9): geometry/bookkeeping.hpp checks it.
   std::vector<int32_t> sides_before, sides_after;
   std::vector<int32_t> index;        // their bubble indices before the process (internal)
+  std::vector<int32_t> index_after;  // and after it, -1 for a bubble that vanished (internal)
   bool macroscopic = false;          // T1: all four bubbles above ell^2
   Repair repair;                     // the rules that made it valid (none: !repair.any())
 };
 
 // Adds bubble b (its id, area, index and side number before the process) to event ev.
 void add_event_bubble(const Froth& f, TopoEvent& ev, int32_t b);
-// Fills the events' sides_after from the froth after the process, following the bubbles
-// through the compaction moves the process logged (from `moves` on; a removed bubble has 0).
+// Fills the events' sides_after and index_after from the froth after the process, following
+// the bubbles through the compaction moves the process logged (from `moves` on; a removed
+// bubble has 0 sides and index -1).
 void finish_event_sides(const Froth& f, const EditLog& log, size_t moves, TopoEvent* first, TopoEvent* last);
 
 class TopologyEngine {

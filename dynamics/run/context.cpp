@@ -1,5 +1,6 @@
 #include "dynamics/run/context.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <sstream>
@@ -114,6 +115,20 @@ bool RunContext::check(const char* when) {
   return false;
 }
 
+// The bubbles of a process leave the area rates measured along the trajectory until the next
+// series row (Froth::bubble_row_area): their areas changed by the process, not by the flow.
+void RunContext::untrack(const TopoEvent& ev) {
+  for (size_t k = 0; k < ev.bubbles.size(); ++k) {
+    int32_t b = k < ev.index_after.size() ? ev.index_after[k] : -1;
+    if (k < ev.sides_after.size() && ev.sides_after[k] == 0) continue;  // vanished
+    // A later process of the same contact may have moved it (never seen; found by its id).
+    if (b < 0 || b >= froth.num_bubbles() || froth.bubble_id[b] != ev.bubbles[k])
+      b = static_cast<int32_t>(std::find(froth.bubble_id.begin(), froth.bubble_id.end(), ev.bubbles[k]) -
+                               froth.bubble_id.begin());
+    if (b < froth.num_bubbles()) froth.bubble_row_area[b] = 0.0;
+  }
+}
+
 bool RunContext::record(bool contact) {
   EventSides sides;
   for (TopoEvent& ev : events) {
@@ -129,6 +144,7 @@ bool RunContext::record(bool contact) {
       return false;
     }
     count_event(state.counts, ev.kind, ev.macroscopic, ev.sides_at_ell);
+    untrack(ev);
     ++state.events;
     observer.event(ev, event_time());
   }

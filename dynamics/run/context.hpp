@@ -92,6 +92,7 @@ struct RunContext {
   // observer, after checking each one's side bookkeeping (MODEL.md §9; on a failure it ends
   // the run as failed and returns false: the process broke the froth's topology rules).
   bool record(bool contact);
+  void untrack(const TopoEvent& ev);
   SideBookkeeping side_bookkeeping;
 };
 

@@ -270,6 +270,20 @@ Screened screen_contacts(RunContext& ctx) {
 }
 
 namespace {
+// A row of the time series and of the structure table; then every bubble's area at this row,
+// from which the next row measures the area rates along the trajectory
+// (Froth::bubble_row_area; a process until then takes its bubbles out again).
+void write_row(RunContext& ctx) {
+  ctx.observer.row(ctx.make_row(ctx.wall_now()));
+  ctx.observer.row_state(ctx.froth, ctx.rates);
+  ++ctx.state.rows;
+  ctx.state.last_row_step = ctx.state.step;
+  Froth& f = ctx.froth;
+  const std::vector<double>& area = ctx.evaluator.area();
+  std::copy(area.begin(), area.begin() + f.num_bubbles(), f.bubble_row_area.begin());
+  f.row_time = f.time;
+}
+
 // Side numbers of the bubbles whose area has first fallen below ell^2 (the T2_n statistics of
 // MODEL.md §5), on the state of the last evaluation.
 void record_sides_at_ell(RunContext& ctx) {
@@ -339,10 +353,7 @@ bool outputs(RunContext& ctx, bool& row_done) {
   RunState& s = ctx.state;
   const double clock = run_clock(ctx.model, ctx.froth.time);
   if (row_due(p, s, clock)) {
-    ctx.observer.row(ctx.make_row(ctx.wall_now()));
-    ctx.observer.row_state(ctx.froth, ctx.rates);
-    ++s.rows;
-    s.last_row_step = s.step;
+    write_row(ctx);
     row_done = true;
     schedule_next_row(p, s, clock);
   }
@@ -366,10 +377,7 @@ bool end(RunContext& ctx, bool row_done) {
   if (p.stop_speed > 0.0 && ctx.evaluator.max_speed() < p.stop_speed) reached = kReachedEquilibrium;
   if (reached.empty()) return false;
   if (!row_done && s.last_row_step != s.step) {  // a resumed, finished run has it already
-    ctx.observer.row(ctx.make_row(ctx.wall_now()));
-    ctx.observer.row_state(ctx.froth, ctx.rates);
-    ++s.rows;
-    s.last_row_step = s.step;
+    write_row(ctx);
   }
   if (!ctx.check("at the end")) return true;
   ctx.observer.snapshot(ctx.froth, -1);

@@ -287,7 +287,8 @@ bool same_froth(const Froth& a, const Froth& b) {
          a.vertex_he == b.vertex_he && a.he_origin == b.he_origin && a.he_bubble == b.he_bubble &&
          a.he_next == b.he_next && a.kappa == b.kappa && a.film_fresh_until == b.film_fresh_until &&
          a.bubble_id == b.bubble_id && a.gas == b.gas && a.bubble_he == b.bubble_he &&
-         a.bubble_sides_at_ell == b.bubble_sides_at_ell && a.meta == b.meta;
+         a.bubble_sides_at_ell == b.bubble_sides_at_ell && a.bubble_row_area == b.bubble_row_area &&
+         a.row_time == b.row_time && a.meta == b.meta;
 }
 }  // namespace
 
@@ -303,6 +304,7 @@ void write_snapshot(const Froth& f, const std::string& path, bool verify) {
     w.attribute(root, "tilt", f.box.tilt);
     w.attribute(root, "strain", f.strain);
     w.attribute(root, "time", f.time);
+    w.attribute(root, "row_time", f.row_time);
     w.attribute(root, "next_bubble_id", f.next_bubble_id);
     const int32_t E = f.num_films();
     std::vector<int32_t> tail(E), head(E), left(E), right(E);
@@ -330,6 +332,7 @@ void write_snapshot(const Froth& f, const std::string& path, bool verify) {
     w.dataset(gb, "gas", f.gas);
     w.dataset(gb, "first_halfedge", f.bubble_he);
     w.dataset(gb, "sides_at_ell", f.bubble_sides_at_ell);
+    w.dataset(gb, "row_area", f.bubble_row_area);
     const hid_t gp = w.group("parameters");
     for (const auto& [k, v] : f.meta) w.attribute(gp, k.c_str(), v);
     w.finish();
@@ -450,7 +453,7 @@ Froth read_direct(const std::string& path) {
     throw InputError(path + ": an HDF5 file but not a froth snapshot (no 'format' attribute "
                      "equal to \"froth-snapshot\")");
   const int32_t version = r.attribute<int32_t>(root, "version");
-  if (version != kSnapshotVersion && version != 1)
+  if (version < 1 || version > kSnapshotVersion)
     throw InputError(path + ": froth snapshot format version " + std::to_string(version) +
                      " is not supported (this froth reads versions 1 to " +
                      std::to_string(kSnapshotVersion) + ")");
@@ -482,6 +485,15 @@ Froth read_direct(const std::string& path) {
   f.bubble_he = r.dataset<int32_t>("bubbles/first_halfedge", F);
   f.film_fresh_until = r.dataset<double>("films/fresh_until", E);
   f.bubble_sides_at_ell = r.dataset<int32_t>("bubbles/sides_at_ell", F);
+  if (version >= 3) {
+    f.row_time = r.attribute<double>(root, "row_time");
+    f.bubble_row_area = r.dataset<double>("bubbles/row_area", F);
+    if (!std::isfinite(f.row_time) || f.row_time < -1.0) r.damaged("row_time must be finite, -1 for none");
+    for (double a : f.bubble_row_area)
+      if (!std::isfinite(a) || a < 0.0) r.damaged("bubbles/row_area must hold finite areas, 0 for none");
+  } else {
+    f.bubble_row_area.assign(F, 0.0);  // nothing tracked
+  }
   f.he_origin.resize(2 * E);
   f.he_bubble.resize(2 * E);
   for (size_t e = 0; e < E; ++e) {

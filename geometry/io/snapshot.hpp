@@ -9,7 +9,9 @@
 namespace froth {
 
 // Version 2 added the sheared box (attributes tilt and strain); version 1 reads as untilted.
-constexpr int kSnapshotVersion = 2;
+// Version 3 added the areas tracked from the last series row (bubbles/row_area, attribute
+// row_time); versions 1 and 2 read with none tracked.
+constexpr int kSnapshotVersion = 3;
 
 // Writes atomically (PATH.tmp, fsync, rename; atomic_file.hpp): an existing file at path is
 // replaced only by a complete one. With verify, the written file is read back and compared

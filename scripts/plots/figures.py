@@ -232,14 +232,19 @@ def main():
     made.append(save(fig, out, "structure"))
 
     # The rates by side number: of the gas (against von Neumann's law and its angle-corrected
-    # form) and of the area, each on its own axis.
+    # form) and of the area, each on its own axis; the area's both as the model's rate at the
+    # rows and as the areas' change between rows (over the same untouched bubbles).
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.4))
     errorbar(axs[0], n, c["dndt"], c["dndt_err"], label="measured <dN/dt>_n", **per_n)
     axs[0].plot(n, c["dndt_von_neumann"], "k-", label="von Neumann D sigma (pi/3)(n-6)")
     errorbar(axs[0], n, c["dndt_angle"], c["dndt_angle_err"], fmt="x", label="angle-corrected", **per_n)
     axs[0].set_ylabel("<dN/dt>_n (gas per unit time)")
     axs[0].legend(fontsize=7)
-    errorbar(axs[1], n, c["dadt"], c["dadt_err"], fmt="s", color="C2", **per_n)
+    errorbar(axs[1], n, c["dadt"], c["dadt_err"], fmt="s", color="C2", label="instantaneous, at the rows", **per_n)
+    if "dadt_track" in c:
+        errorbar(axs[1], n, c["dadt_track"], c["dadt_track_err"], fmt="x", color="C3",
+                 label="along the trajectory, between rows", **per_n)
+        axs[1].legend(fontsize=7)
     axs[1].set_ylabel("<dA/dt>_n (area per unit time)")
     for ax in axs:
         ax.axhline(0, color="0.6", lw=0.8)

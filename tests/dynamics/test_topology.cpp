@@ -564,7 +564,8 @@ std::string image(const Froth& f) {
   put(&f.next_bubble_id, sizeof f.next_bubble_id);
   vec(f.x), vec(f.y), vec(f.vertex_he), vec(f.he_origin), vec(f.he_next), vec(f.he_bubble);
   vec(f.kappa), vec(f.gas), vec(f.bubble_he), vec(f.bubble_id), vec(f.bubble_sides_at_ell);
-  vec(f.film_fresh_until);
+  vec(f.film_fresh_until), vec(f.bubble_row_area);
+  put(&f.row_time, sizeof f.row_time);
   for (const auto& [k, v] : f.meta) s += k + "=" + v + ";";
   return s;
 }

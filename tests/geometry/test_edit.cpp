@@ -24,7 +24,7 @@ std::string image(const Froth& f) {
   };
   add(f.x), add(f.y), add(f.vertex_he), add(f.he_origin), add(f.he_next), add(f.he_bubble);
   add(f.kappa), add(f.gas), add(f.bubble_he), add(f.bubble_id), add(f.bubble_sides_at_ell);
-  add(f.film_fresh_until);
+  add(f.film_fresh_until), add(f.bubble_row_area);
   return s;
 }
 

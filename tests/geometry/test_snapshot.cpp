@@ -40,6 +40,8 @@ TEST(Snapshot, RoundTripIsLossless) {
   test::curve_films(f, 0.2, 3);
   f.time = 123.456789012345678;
   f.meta["note"] = "round trip";
+  f.row_time = 120.0625;
+  for (int32_t b = 0; b < f.num_bubbles(); b += 2) f.bubble_row_area[b] = bubble_area(f, b) * (1.0 + 1e-9 * b);
   write_snapshot(f, dir.file("a.h5"));
   const Froth g = read_snapshot(dir.file("a.h5"));
   EXPECT_EQ(g.box.Lx, f.box.Lx);
@@ -55,6 +57,8 @@ TEST(Snapshot, RoundTripIsLossless) {
   EXPECT_EQ(g.bubble_he, f.bubble_he);
   EXPECT_EQ(g.bubble_id, f.bubble_id);
   EXPECT_EQ(g.next_bubble_id, f.next_bubble_id);
+  EXPECT_EQ(g.row_time, f.row_time);
+  EXPECT_EQ(g.bubble_row_area, f.bubble_row_area);
   EXPECT_EQ(g.meta, f.meta);
   write_snapshot(g, dir.file("b.h5"));
   EXPECT_EQ(bytes(dir.file("a.h5")), bytes(dir.file("b.h5")));
@@ -171,6 +175,40 @@ TEST(Snapshot, AShearedFrothKeepsItsTiltAndAVersionOneFileReadsUntilted) {
   EXPECT_THROW(read_snapshot(dir.file("v2.h5")), InputError);
 }
 
+// Version 3 added the areas tracked from the last series row (structure.csv's dadt_track):
+// a version-2 file reads with none tracked, and a damaged row_area is refused by name.
+TEST(Snapshot, AVersionTwoFileReadsWithNoBubbleTrackedAndBadTrackedAreasAreRefused) {
+  ScratchDir dir("snap_v2");
+  Froth u = test::random_froth(100, 4);
+  u.row_time = 5.0;
+  u.bubble_row_area.assign(u.num_bubbles(), 1.0);
+  write_snapshot(u, dir.file("v2.h5"));
+  {
+    const hid_t file = H5Fopen(dir.file("v2.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Adelete(file, "row_time");
+    H5Ldelete(file, "bubbles/row_area", H5P_DEFAULT);
+    const int32_t two = 2;
+    const hid_t a = H5Aopen(file, "version", H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_INT32, &two);
+    H5Aclose(a);
+    H5Fclose(file);
+  }
+  const Froth v = read_snapshot(dir.file("v2.h5"));
+  EXPECT_EQ(v.row_time, -1.0);
+  EXPECT_EQ(v.bubble_row_area, std::vector<double>(u.num_bubbles(), 0.0));
+  EXPECT_EQ(v.x, u.x);
+  for (double bad : {-1.0, std::nan("")}) {
+    u.bubble_row_area[3] = bad;
+    write_snapshot(u, dir.file("bad.h5"));
+    try {
+      read_snapshot(dir.file("bad.h5"));
+      ADD_FAILURE() << "a row area of " << bad << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("bubbles/row_area"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Snapshot, VariableLengthStringsAndNumericParametersRead) {
   ScratchDir dir("snap_vlen");
   Froth f0 = test::random_froth(50, 2);
@@ -272,6 +310,7 @@ TEST(Snapshot, ClaimedSizesAreBoundedBeforeAllocating) {
     claim_unwritten(file, "bubbles/gas", F, H5T_IEEE_F64LE);
     claim_unwritten(file, "bubbles/first_halfedge", F, H5T_STD_I32LE);
     claim_unwritten(file, "bubbles/sides_at_ell", F, H5T_STD_I32LE);
+    claim_unwritten(file, "bubbles/row_area", F, H5T_IEEE_F64LE);
     H5Fclose(file);
   }
   EXPECT_LT(std::filesystem::file_size(dir.file("f.h5")), 200'000u);
