@@ -600,6 +600,14 @@ std::vector<int32_t> RateEvaluator::small_bubbles() const {
   return scan_blocks(bubble_flag_, kSmall, kSumBlock, bubble_counts_.size(),
                      [&](size_t blk) { return bubble_counts_[blk].small > 0; });
 }
+void RateEvaluator::recorded(const Froth& f, int32_t b) {
+  const int32_t blk = b / kSumBlock, end = std::min(f.num_bubbles(), (blk + 1) * kSumBlock);
+  double least = std::numeric_limits<double>::infinity();
+  for (int32_t k = blk * kSumBlock; k < end; ++k)
+    if (f.bubble_sides_at_ell[k] == 0) least = std::min(least, area_[k]);
+  bubble_counts_[static_cast<size_t>(blk)].unrecorded_min = least;
+}
+
 std::vector<int32_t> RateEvaluator::unrecorded_below(const Froth& f, double ell2) const {
   std::vector<int32_t> out;
   const int32_t F = std::min(f.num_bubbles(), static_cast<int32_t>(area_.size()));

@@ -150,6 +150,9 @@ class RateEvaluator final : public CompactionListener {
   // recording a side number only raises that smallest area, and every other change to it
   // (an area, a compaction move) re-evaluates the block.
   std::vector<int32_t> unrecorded_below(const Froth& f, double ell2) const;
+  // Bubble b's side number at ell^2 was just recorded: its block's least unrecorded area
+  // again, as an evaluation would find it now.
+  void recorded(const Froth& f, int32_t b);
   std::vector<int32_t> envelope_films() const;
   std::vector<int32_t> failing_films() const;    // beyond a semicircle, or not finite
   std::vector<int32_t> failing_bubbles() const;  // bad area or gas

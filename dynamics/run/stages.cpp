@@ -287,8 +287,10 @@ void write_row(RunContext& ctx) {
 // Side numbers of the bubbles whose area has first fallen below ell^2 (the T2_n statistics of
 // MODEL.md §5), on the state of the last evaluation.
 void record_sides_at_ell(RunContext& ctx) {
-  for (int32_t b : ctx.evaluator.unrecorded_below(ctx.froth, ctx.ell2_now()))
+  for (int32_t b : ctx.evaluator.unrecorded_below(ctx.froth, ctx.ell2_now())) {
     ctx.froth.bubble_sides_at_ell[b] = ctx.evaluator.sides()[b];
+    ctx.evaluator.recorded(ctx.froth, b);
+  }
 }
 }  // namespace
 

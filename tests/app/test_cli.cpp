@@ -269,7 +269,7 @@ TEST(Cli, DamagedAttributeHeaderIsAMessageNotACrash) {
     // by default): root attributes written first, in their order, then the groups copied.
     const hid_t src = H5Fopen(mine.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     const hid_t dst = H5Fcreate(old.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    for (const char* name : {"format", "version", "Lx", "Ly", "tilt", "strain", "time", "next_bubble_id"}) {
+    for (const char* name : {"format", "version", "Lx", "Ly", "tilt", "strain", "time", "next_bubble_id", "row_time"}) {
       const hid_t a = H5Aopen(src, name, H5P_DEFAULT);
       const hid_t type = H5Aget_type(a), space = H5Screate(H5S_SCALAR);
       std::vector<char> buf(H5Tget_size(type));
