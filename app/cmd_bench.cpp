@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -236,27 +237,64 @@ EnsembleCase parse_case(const std::string& spec, const char* option) {
   return c;
 }
 
-// What is compared at the end of each sample (its summary.json): the four observables of the
-// issue, then the share of T2s that were three-sided bubbles, the macroscopic T1s (all four
-// bubbles above ell^2: the paper's R_T1) and all T1s (with those on bubbles below ell^2, a count
-// that depends on the resolution rc).
+// The end of a sample: its summary.json, and from the last row of its structure.csv p(n) and
+// |<Delta_theta_5>| (NaN where the table or the class is missing).
+struct SampleEnd {
+  RunSummary s;
+  std::map<int, double> p;
+  double dtheta5 = NAN;
+};
+SampleEnd read_end(const fs::path& dir, const RunSummary& s) {
+  SampleEnd end{s, {}, NAN};
+  using C = StructureCsv;
+  const CsvTable t = CsvTable::read(dir / run_file::kStructure, false);
+  if (t.header.empty() || t.rows.empty()) return end;
+  const size_t cr = t.find(C::schema(), C::row), cn = t.find(C::schema(), C::n), cp = t.find(C::schema(), C::p),
+               cd = t.find(C::schema(), C::dtheta);
+  const double last = t.number(t.rows.size() - 1, cr);
+  for (size_t r = t.rows.size(); r-- > 0 && t.number(r, cr) == last;) {
+    const int n = static_cast<int>(t.number(r, cn));
+    end.p[n] = t.number(r, cp);
+    if (n == 5) end.dtheta5 = std::fabs(t.number(r, cd));
+  }
+  return end;
+}
+
+// What is compared at the end of each sample: the four observables of the issue, p(n) for
+// n = 4-8, the share of T2s of each class (the side number at ell^2), the macroscopic T1s (all
+// four bubbles above ell^2: the paper's R_T1), all T1s (with those on bubbles below ell^2, a
+// count that depends on the resolution rc) and |<Delta_theta_5>|.
 struct Observable {
   const char* name;
-  double (*of)(const RunSummary&);
+  double (*of)(const SampleEnd&);
 };
-double t2_triangle_share(const RunSummary& s) {
+double t2_share(const RunSummary& s, Counter c) {
   const double t2 = static_cast<double>(s.counts[Counter::T2_3] + s.counts[Counter::T2_4] +
                                         s.counts[Counter::T2_5] + s.counts[Counter::T2Other]);
-  return t2 > 0.0 ? static_cast<double>(s.counts[Counter::T2_3]) / t2 : NAN;
+  return t2 > 0.0 ? static_cast<double>(s.counts[c]) / t2 : NAN;
+}
+template <int n>
+double p_of(const SampleEnd& e) {
+  if (e.p.empty()) return NAN;
+  const auto it = e.p.find(n);
+  return it == e.p.end() ? 0.0 : it->second;
 }
 const Observable kObservables[] = {
-    {"bubbles", [](const RunSummary& s) { return static_cast<double>(s.bubbles); }},
-    {"mean_area", [](const RunSummary& s) { return s.mean_area; }},
-    {"energy_ratio", [](const RunSummary& s) { return s.energy_ratio; }},
-    {"mu2", [](const RunSummary& s) { return s.mu2; }},
-    {"t2_triangle_share", t2_triangle_share},
-    {"t1_macro", [](const RunSummary& s) { return static_cast<double>(s.counts[Counter::T1Macro]); }},
-    {"t1_total", [](const RunSummary& s) { return static_cast<double>(s.counts[Counter::T1Total]); }},
+    {"bubbles", [](const SampleEnd& e) { return static_cast<double>(e.s.bubbles); }},
+    {"mean_area", [](const SampleEnd& e) { return e.s.mean_area; }},
+    {"energy_ratio", [](const SampleEnd& e) { return e.s.energy_ratio; }},
+    {"mu2", [](const SampleEnd& e) { return e.s.mu2; }},
+    {"p4", p_of<4>},
+    {"p5", p_of<5>},
+    {"p6", p_of<6>},
+    {"p7", p_of<7>},
+    {"p8", p_of<8>},
+    {"t2_triangle_share", [](const SampleEnd& e) { return t2_share(e.s, Counter::T2_3); }},
+    {"t2_4_share", [](const SampleEnd& e) { return t2_share(e.s, Counter::T2_4); }},
+    {"t2_5_share", [](const SampleEnd& e) { return t2_share(e.s, Counter::T2_5); }},
+    {"t1_macro", [](const SampleEnd& e) { return static_cast<double>(e.s.counts[Counter::T1Macro]); }},
+    {"t1_total", [](const SampleEnd& e) { return static_cast<double>(e.s.counts[Counter::T1Total]); }},
+    {"dtheta5", [](const SampleEnd& e) { return e.dtheta5; }},
 };
 constexpr size_t kObservableCount = std::size(kObservables);
 
@@ -271,63 +309,95 @@ Estimate mean_error_of_finite(const std::vector<double>& x) {
 
 // The table: per case and observable the ensemble mean and its standard error, the paired
 // error against the reference (cases[0]) and the reference's noise floor; DIR/ensemble.csv and
-// its chart.
-void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64_t samples) {
+// its chart. With a converged limit (`half`: the index of the case that is the reference at
+// half its step), also per seed the first-order extrapolation of the reference to a vanishing
+// step, 2 x(dt / 2) - x(dt), and every case's paired error against it beside the reference's
+// own: a case is as accurate as the reference method where on every observable its |error| is
+// within the larger of the noise floor and the reference's |error|.
+void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64_t samples, int half) {
   const fs::path csv = dir / "ensemble.csv";
   std::ofstream table(csv.string() + ".tmp");
-  table << "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio\n";
-  std::vector<std::vector<double>> ref(kObservableCount);
+  table << "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio,"
+           "limit_error,limit_error_se,reference_limit_error,as_accurate\n";
+  const size_t S = static_cast<size_t>(samples);
+  std::vector<std::vector<std::vector<double>>> x(cases.size(), std::vector<std::vector<double>>(
+                                                                     kObservableCount, std::vector<double>(S, NAN)));
+  std::vector<std::vector<double>> cpu(cases.size());
+  std::vector<int> finished(cases.size(), 0);
+  for (size_t ci = 0; ci < cases.size(); ++ci)
+    for (int64_t k = 0; k < samples; ++k) {
+      const fs::path sample = dir / cases[ci].dir() / sample_name(k);
+      const std::optional<RunSummary> sum = read_summary(sample);
+      if (!sum || sum->status != kFinished) continue;
+      ++finished[ci];
+      cpu[ci].push_back(sum->cpu_s);
+      const SampleEnd end = read_end(sample, *sum);
+      for (size_t i = 0; i < kObservableCount; ++i) x[ci][i][static_cast<size_t>(k)] = kObservables[i].of(end);
+    }
+  // The limit per observable and seed (NaN without one).
+  std::vector<std::vector<double>> limit(kObservableCount, std::vector<double>(S, NAN));
+  if (half > 0)
+    for (size_t i = 0; i < kObservableCount; ++i)
+      for (size_t k = 0; k < S; ++k) limit[i][k] = 2.0 * x[static_cast<size_t>(half)][i][k] - x[0][i][k];
+  const auto paired = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> d(S);
+    for (size_t k = 0; k < S; ++k) d[k] = a[k] - b[k];
+    return mean_error_of_finite(d);  // a seed missing in either is NaN here and left out
+  };
   std::printf("\n%-28s %8s %9s %7s", "case", "finished", "cpu_s", "speedup");
   for (const Observable& ob : kObservables) std::printf(" %9.9s", ob.name);
-  std::printf("  (error / noise floor)\n");
-  double ref_cpu = NAN;
+  std::printf(half > 0 ? "  (error against the limit / max(noise floor, the reference's own))\n"
+                       : "  (error / noise floor)\n");
+  const double ref_cpu = mean_error_of_finite(cpu[0]).value;
   for (size_t ci = 0; ci < cases.size(); ++ci) {
     const EnsembleCase& c = cases[ci];
-    std::vector<std::vector<double>> x(kObservableCount, std::vector<double>(static_cast<size_t>(samples), NAN));
-    std::vector<double> cpu;
-    int finished = 0;
-    for (int64_t k = 0; k < samples; ++k) {
-      const std::optional<RunSummary> sum = read_summary(dir / c.dir() / sample_name(k));
-      if (!sum || sum->status != kFinished) continue;
-      ++finished;
-      cpu.push_back(sum->cpu_s);
-      for (size_t i = 0; i < kObservableCount; ++i) x[i][static_cast<size_t>(k)] = kObservables[i].of(*sum);
-    }
-    if (ci == 0) ref = x;
-    const Estimate cs = mean_error_of_finite(cpu);
-    if (ci == 0) ref_cpu = cs.value;
-    std::printf("%-28s %5d/%-2lld %9.1f %7.2f", c.label().c_str(), finished, static_cast<long long>(samples), cs.value,
-                ref_cpu / cs.value);
+    const Estimate cs = mean_error_of_finite(cpu[ci]);
+    std::printf("%-28s %5d/%-2lld %9.1f %7.2f", c.label().c_str(), finished[ci], static_cast<long long>(samples),
+                cs.value, ref_cpu / cs.value);
     std::string outside;
     for (size_t i = 0; i < kObservableCount; ++i) {
-      const Estimate m = mean_error_of_finite(x[i]);
-      // Paired by seed: a seed that did not finish in either is NaN here and left out.
-      std::vector<double> d(static_cast<size_t>(samples));
-      for (size_t k = 0; k < d.size(); ++k) d[k] = x[i][k] - ref[i][k];
-      const Estimate e = mean_error_of_finite(d);
-      const double floor = mean_error_of_finite(ref[i]).error;
+      const Estimate m = mean_error_of_finite(x[ci][i]);
+      const Estimate e = paired(x[ci][i], x[0][i]);
+      const double floor = mean_error_of_finite(x[0][i]).error;
       const double ratio = std::fabs(e.value) / floor;
-      if (!(ratio <= 1.0) && ci > 0 && finished == samples) outside += std::string(outside.empty() ? "" : ", ") + kObservables[i].name;
-      char line[512];
-      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+      Estimate le{NAN, NAN, 0}, re{NAN, NAN, 0};
+      double shown = ratio;
+      bool accurate = ratio <= 1.0;
+      if (half > 0) {
+        le = paired(x[ci][i], limit[i]);
+        re = paired(x[0][i], limit[i]);
+        const double bound = std::max(floor, std::fabs(re.value));
+        shown = std::fabs(le.value) / bound;
+        accurate = shown <= 1.0;
+      }
+      if (!accurate && ci > 0 && finished[ci] == samples)
+        outside += std::string(outside.empty() ? "" : ", ") + kObservables[i].name;
+      char line[640];
+      std::snprintf(line, sizeof line,
+                    "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n",
                     c.label().c_str(), c.method.c_str(), c.level.c_str(), c.setting.c_str(),
-                    static_cast<long long>(samples), finished, cs.value, cs.error, kObservables[i].name, m.value, m.error,
-                    e.value, e.error, floor, ratio);
+                    static_cast<long long>(samples), finished[ci], cs.value, cs.error, kObservables[i].name, m.value,
+                    m.error, e.value, e.error, floor, ratio, le.value, le.error, re.value,
+                    half > 0 ? (accurate ? "1" : "0") : "");
       table << line;
-      std::printf(" %9.2f", ratio);
+      std::printf(" %9.2f", shown);
     }
-    std::printf("  %s\n", ci == 0                ? "reference"
-                           : finished < samples ? "failed samples"
-                           : outside.empty()    ? "within the floor"
-                                                : ("outside: " + outside).c_str());
+    const bool judged = ci > 0 || half > 0;
+    std::printf("  %s\n", !judged                 ? "reference"
+                           : finished[ci] < samples ? "failed samples"
+                           : outside.empty()        ? (half > 0 ? "as accurate" : "within the floor")
+                                                    : ("outside: " + outside).c_str());
   }
-  std::printf("(error: the mean over seeds of case - reference; noise floor: the standard error of the reference's mean)\n");
+  std::printf(half > 0 ? "(error: the mean over seeds of case - limit, the limit 2 x(dt/2) - x(dt) of the reference "
+                         "per seed; noise floor: the standard error of the reference's mean)\n"
+                       : "(error: the mean over seeds of case - reference; noise floor: the standard error of the "
+                         "reference's mean)\n");
   finish(table, csv, "plots/plot_ensemble.py", dir / "ensemble.png");
 }
 
 int ensemble_bench(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
                    int64_t samples, int jobs, const std::string& reference, std::vector<std::string> specs,
-                   bool force) {
+                   bool converged, bool force) {
   if (scene_path.empty()) throw InputError("bench ensemble: a scene file is required");
   if (out.empty()) throw InputError("bench ensemble: -o DIR is required");
   if (samples < 2 || samples > 10000) throw InputError("--samples must be between 2 and 10000 (a noise floor needs two)");
@@ -335,6 +405,25 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
   if (specs.empty()) specs = {"multirate:0.1", "multirate:0.2", "multirate:0.4", "multirate:0.2:equilibrated"};
   std::vector<EnsembleCase> cases = {parse_case(reference, "--reference")};
   for (const std::string& sp : specs) cases.push_back(parse_case(sp, "--case"));
+  // --converged: the reference at half its step too (a case of its own if not given), for the
+  // limit of a vanishing step.
+  int half = 0;
+  if (converged) {
+    const EnsembleCase& r = cases[0];
+    if (r.method == "adaptive")
+      throw InputError("--converged extrapolates a fixed step to 0; the reference '" + reference +
+                       "' is adaptive (its setting is a tolerance)");
+    for (size_t i = 1; i < cases.size() && !half; ++i)
+      if (cases[i].method == r.method && cases[i].level == r.level &&
+          std::fabs(cases[i].value - 0.5 * r.value) <= 1e-12 * r.value)
+        half = static_cast<int>(i);
+    if (!half) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.17g", 0.5 * r.value);
+      cases.push_back(parse_case(r.method + ":" + buf + ":" + r.level, "--converged"));
+      half = static_cast<int>(cases.size()) - 1;
+    }
+  }
   // Every case's scene is read before any sample runs: a bad case fails now, not in an hour.
   for (const EnsembleCase& c : cases) {
     std::vector<std::string> all = c.sets();
@@ -373,7 +462,7 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
     if (code != kOk) ++failed_cases;
   }
 
-  tabulate(dir, cases, samples);
+  tabulate(dir, cases, samples, half);
   return failed_cases ? kInvalid : kOk;
 }
 
@@ -452,6 +541,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   int64_t samples = 4;
   int jobs = 2;
   std::string reference = "euler:0.01";
+  bool converged = false;
   std::vector<std::string> specs;
   po::options_description o("bench options");
   o.add_options()
@@ -463,6 +553,8 @@ int cmd_bench(const std::vector<std::string>& args) {
       ("jobs,j", po::value<int>(&jobs), "ensemble: samples run at a time, one thread each (default 2)")
       ("reference", po::value<std::string>(&reference), "ensemble: the reference case (default euler:0.01)")
       ("case", po::value<std::vector<std::string>>(&specs), "ensemble: a case METHOD:STEP[:LEVEL] (repeatable)")
+      ("converged", po::bool_switch(&converged),
+       "ensemble: also the reference at half its step, and every case against their limit 2 x(dt/2) - x(dt)")
       ("set", po::value<std::vector<std::string>>(&sets), "override a scene key: section.key=value")
       ("force", po::bool_switch(&force), "replace an existing output directory");
   po::variables_map vm;
@@ -470,7 +562,7 @@ int cmd_bench(const std::vector<std::string>& args) {
              "usage: froth bench precision SCENE -o DIR [--t-tilde T] [--set key=value ...]\n"
              "       froth bench stability [SCENE] -o DIR [--set key=value ...]\n"
              "       froth bench ensemble SCENE -o DIR [--samples K] [--jobs J] [--reference M:STEP]\n"
-             "                            [--case METHOD:STEP[:LEVEL] ...] [--set key=value ...]\n"
+             "                            [--case METHOD:STEP[:LEVEL] ...] [--converged] [--set key=value ...]\n"
              "precision: euler, heun, adaptive and multirate over a range of steps (tolerances), and\n"
              "the straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
              "DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125) and\n"
@@ -483,13 +575,17 @@ int cmd_bench(const std::vector<std::string>& args) {
              "thread each, J at a time) run by the reference (default euler:0.01) and by each case\n"
              "(default multirate:0.1, multirate:0.2, multirate:0.4, multirate:0.2:equilibrated;\n"
              "adaptive:TOL sets its tolerances). At the end of each sample: N, mean area, E/E_hex,\n"
-             "mu2, the share of T2s that were triangles, the macroscopic and all T1s. A case's error\n"
-             "is its mean difference from the reference over the seeds, the noise floor the standard\n"
-             "error of the reference ensemble's mean; CPU seconds per sample. DIR/ensemble.csv and\n"
+             "mu2, p(4)-p(8), the shares of T2_3, T2_4 and T2_5, the macroscopic and all T1s,\n"
+             "|<Delta_theta_5>|. A case's error is its mean difference from the reference over the\n"
+             "seeds, the noise floor the standard error of the reference ensemble's mean; CPU seconds\n"
+             "per sample. --converged: the reference at half its step too, the limit 2 x(dt/2) - x(dt)\n"
+             "per seed, and each case's error against it beside the reference's own (as accurate:\n"
+             "within the larger of the floor and that on every observable). DIR/ensemble.csv and\n"
 "DIR/ensemble.png (scripts/plots/plot_ensemble.py). The same command again continues.\n"))
     return kOk;
   if (what == "stability") return stability(scene_path, out, sets, force);
-  if (what == "ensemble") return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, force);
+  if (what == "ensemble")
+    return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, converged, force);
   if (what != "precision")
     throw InputError("bench: the benchmarks are 'precision', 'stability' and 'ensemble' (got '" + what + "')");
   return precision(scene_path, out, sets, t_tilde, force);

@@ -17,8 +17,9 @@ plt = pyplot("plot_ensemble.py")
 import matplotlib.ticker
 
 LABELS = {"bubbles": "N", "mean_area": "mean area", "energy_ratio": "E / E_hex", "mu2": "mu2",
-          "t2_triangle_share": "share of T2s that are triangles", "t1_macro": "macroscopic T1s",
-          "t1_total": "all T1s"}
+          "t2_triangle_share": "share of T2s that are triangles", "t2_4_share": "share of T2_4",
+          "t2_5_share": "share of T2_5", "t1_macro": "macroscopic T1s", "t1_total": "all T1s",
+          "p4": "p(4)", "p5": "p(5)", "p6": "p(6)", "p7": "p(7)", "p8": "p(8)", "dtheta5": "|<Delta_theta_5>|"}
 
 
 def num(s):

@@ -1296,9 +1296,10 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
   EXPECT_EQ(r.status, 1) << r.err;  // the failed case
   const std::string table = slurp(dir.file("out/ensemble.csv"));
   EXPECT_EQ(table.substr(0, table.find('\n')),
-            "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio");
+            "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio,"
+            "limit_error,limit_error_se,reference_limit_error,as_accurate");
   const auto rows = csv_rows(table);
-  ASSERT_EQ(rows.size(), 4u * 7u);
+  ASSERT_EQ(rows.size(), 4u * 15u);
   EXPECT_EQ(slurp(dir.file("out/euler_0.01/ensemble.json")), slurp(dir.file("out/multirate_0.1/ensemble.json")));
   // Per case directory and observable, the values of the three samples.
   auto samples = [&](const std::string& d, const std::string& obs) {
@@ -1306,11 +1307,22 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
     for (int k = 0; k < 3; ++k) {
       const std::string j = slurp(dir.file("out/" + d + "/sample_00" + std::to_string(k) + "/summary.json"));
       EXPECT_GT(summary_value(j, "cpu_s"), 0.0);
-      if (obs == "t2_triangle_share") {
+      const std::map<std::string, std::string> share = {
+          {"t2_triangle_share", "t2_3"}, {"t2_4_share", "t2_4"}, {"t2_5_share", "t2_5"}};
+      if (share.count(obs)) {
         const double t2 = summary_value(j, "t2_3") + summary_value(j, "t2_4") + summary_value(j, "t2_5") +
                           summary_value(j, "t2_other");
         EXPECT_GT(t2, 5.0);
-        v.push_back(summary_value(j, "t2_3") / t2);
+        v.push_back(summary_value(j, share.at(obs)) / t2);
+      } else if (obs[0] == 'p' || obs == "dtheta5") {
+        // From the last row of the sample's structure.csv: p(n), |<Delta_theta_5>|.
+        const auto s = csv_rows(slurp(dir.file("out/" + d + "/sample_00" + std::to_string(k) + "/structure.csv")));
+        const std::string last = s.back()[0];
+        double x = 0.0;
+        for (const auto& row : s)
+          if (row[0] == last && row[3] == (obs == "dtheta5" ? "5" : obs.substr(1)))
+            x = obs == "dtheta5" ? std::fabs(std::stod(row[8])) : std::stod(row[5]);
+        v.push_back(x);
       } else {
         v.push_back(summary_value(j, obs));
       }
@@ -1326,7 +1338,7 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
   };
   auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)) + 5e-6 * std::fabs(b); };
   for (const auto& c : rows) {
-    ASSERT_EQ(c.size(), 15u);
+    ASSERT_GE(c.size(), 18u);  // as_accurate is empty without --converged (csv_rows drops a last empty cell)
     const std::string d = c[1] + "_" + c[3], obs = c[8];
     SCOPED_TRACE(d + " " + obs);
     if (c[3] == "0.5") {
@@ -1350,6 +1362,33 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
   EXPECT_EQ(bench(args, dir).status, 1);
   EXPECT_EQ(slurp(dir.file("out/multirate_0.1/sample_001/summary.json")), before);
   EXPECT_EQ(slurp(dir.file("out/ensemble.csv")), table);
+  // --converged: the limit 2 x(0.005) - x(0.01) per seed (euler:0.005 is already a case, so
+  // nothing runs), every case's error against it beside the reference's own, and the verdict.
+  EXPECT_EQ(bench(args + " --converged", dir).status, 1);
+  EXPECT_EQ(slurp(dir.file("out/multirate_0.1/sample_001/summary.json")), before);
+  const auto conv = csv_rows(slurp(dir.file("out/ensemble.csv")));
+  ASSERT_EQ(conv.size(), 4u * 15u);
+  int judged = 0;
+  for (const auto& c : conv) {
+    if (c[8] != "bubbles" || c[3] == "0.5") continue;
+    const std::string d = c[1] + "_" + c[3];
+    const std::vector<double> x = samples(d, "bubbles"), r0 = samples("euler_0.01", "bubbles"),
+                              h = samples("euler_0.005", "bubbles");
+    double le = 0.0, re = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      le += (x[k] - (2.0 * h[k] - r0[k])) / 3.0;
+      re += (r0[k] - (2.0 * h[k] - r0[k])) / 3.0;
+    }
+    EXPECT_NEAR(std::stod(c[15]), le, 1e-5 * std::max(1.0, std::fabs(le))) << d;
+    EXPECT_NEAR(std::stod(c[17]), re, 1e-5 * std::max(1.0, std::fabs(re))) << d;
+    const double floor = std::stod(c[13]);
+    EXPECT_EQ(c[18], std::fabs(le) <= std::max(floor, std::fabs(re)) ? "1" : "0") << d;
+    ++judged;
+  }
+  EXPECT_EQ(judged, 3);
+  EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("bad") + " --reference adaptive:1e-3 --converged",
+                  dir).status,
+            2);
   // Bad cases and sizes are refused before anything runs.
   for (const char* bad : {"--case multirate", "--case rk4:0.1", "--case euler:-1", "--case multirate:0.2:wobbly",
                           "--case heun:0.01:equilibrated", "--samples 1"}) {
