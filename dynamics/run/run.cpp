@@ -69,6 +69,7 @@ void step_until_end(RunContext& ctx) {
     stage::evaluate(ctx);
     timer.lap(Stage::Evaluate);
     if (ctx.audit_failed) break;
+    if (stage::retake_shorter(ctx)) continue;
     const stage::Screened c = stage::screen_contacts(ctx);
     timer.lap(Stage::Contacts);
     if (c == stage::Screened::Stop) break;

@@ -294,6 +294,14 @@ void record_sides_at_ell(RunContext& ctx) {
 }
 }  // namespace
 
+bool retake_shorter(RunContext& ctx) {
+  if (!ctx.evaluator.flags().failed() || !ctx.stepped || !ctx.integrator->adaptive()) return false;
+  if (!(ctx.last_dt > 1e-6 * ctx.params.dt)) return false;
+  step_back(ctx);
+  ctx.contact_step_cap = 0.25 * ctx.last_dt;
+  return true;
+}
+
 bool processes(RunContext& ctx) {
   // Before the step's processes: a bubble's area crossed ell^2 during the step, and a
   // trigger was reached at its end (multirate ends its step in the substep where a film falls

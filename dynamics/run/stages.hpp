@@ -27,6 +27,11 @@ enum class Screened { Go, Again, Stop };
 // Go: no contact; Again: a contact was handled on the froth before the step (evaluate again
 // on the new topology and step again); Stop: the run ends here.
 Screened screen_contacts(RunContext& ctx);
+// A method that chooses its steps (multirate, adaptive) whose last step made a state the model
+// cannot evaluate (a bubble of no area, a film beyond a semicircle) takes it back, to be taken
+// again at a quarter of its length; true if it did (evaluate again). A fixed-step method, or a
+// step already below 1e-6 of the scene's, is left to numerics().
+bool retake_shorter(RunContext& ctx);
 
 bool processes(RunContext& ctx);
 bool settle(RunContext& ctx);

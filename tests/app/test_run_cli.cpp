@@ -1043,6 +1043,28 @@ TEST(RunCli, ATriangleWhoseWallsTouchEveryTimeItsStepIsTakenAgainIsPinchedOff) {
   EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
 }
 
+TEST(RunCli, AMultirateStepThatEndsOnABubbleOfNoAreaIsTakenAgainShorter) {
+  // tests/data/needle_triangle_gamma_0625.h5: the universality sweep's gamma = 1/16 point
+  // (data/scenes/universality_2000.ini, seed 1058491835432894) at t~ = 3907.2, 496 bubbles.
+  // A needle triangle (two films of 21 between bubbles of 11000 and 15000, its area some 100)
+  // at multirate's 0.2: one slow step bulged its long walls into it past its whole area (-18),
+  // and the run stopped there with "bubbles with non-positive area" (13 steps from here). A
+  // method that chooses its steps now takes such a step back and again at a quarter of its
+  // length, as it does after contacts that keep coming back; the run goes on, valid.
+  ScratchDir dir("needle_gamma");
+  const std::string start = std::string(FROTH_SOURCE_DIR) + "/tests/data/needle_triangle_gamma_0625.h5";
+  std::ofstream(dir.file("s.ini")) << "[froth]\ninput = " << start << "\n[model]\ngamma = 0.0625\n"
+                                   << "[integrator]\nmethod = multirate\ndt = 0.2\nthreads = 1\n"
+                                   << "[stop]\nt_tilde = 1\nbubbles = 0\n[output]\nvalidate_steps = 1\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
+  EXPECT_EQ(summary.at("t_tilde").get<double>(), 1.0) << summary;
+  // Some step was shorter than the others: the one taken again.
+  EXPECT_LT(summary.at("dt_min").get<double>(), 0.2 * 0.26) << summary;
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
+}
+
 TEST(RunCli, AContactThatComesBackUnderALongStepIsSteppedPastShorter) {
   // tests/data/contact_loop_pe10.h5: the froth a sheared run of the Pe = 10 study stopped on
   // (821 bubbles, multirate at 0.2, t~ = 1728): two long films at a 34-degree corner of a
