@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdlib>
+#include <initializer_list>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -30,6 +31,19 @@ std::string error_of(const std::string& path) {
     return e.what();
   }
   return "";
+}
+
+// A snapshot made into one of an older format version: the root attributes and the datasets
+// that version did not have removed, its version number written.
+void as_older_version(const std::string& path, int32_t version, std::initializer_list<const char*> attributes,
+                      std::initializer_list<const char*> datasets) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  for (const char* a : attributes) H5Adelete(file, a);
+  for (const char* d : datasets) H5Ldelete(file, d, H5P_DEFAULT);
+  const hid_t a = H5Aopen(file, "version", H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_INT32, &version);
+  H5Aclose(a);
+  H5Fclose(file);
 }
 
 }  // namespace
@@ -151,21 +165,12 @@ TEST(Snapshot, AShearedFrothKeepsItsTiltAndAVersionOneFileReadsUntilted) {
   // Version 1 (before the sheared box): no tilt, no strain.
   Froth u = test::random_froth(100, 4);
   write_snapshot(u, dir.file("v1.h5"));
-  {
-    const hid_t file = H5Fopen(dir.file("v1.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    H5Adelete(file, "tilt");
-    H5Adelete(file, "strain");
-    const int32_t one = 1;
-    const hid_t a = H5Aopen(file, "version", H5P_DEFAULT);
-    H5Awrite(a, H5T_NATIVE_INT32, &one);
-    H5Aclose(a);
-    H5Fclose(file);
-  }
+  as_older_version(dir.file("v1.h5"), 1, {"tilt", "strain", "row_time"}, {"bubbles/row_area"});
   const Froth v = read_snapshot(dir.file("v1.h5"));
   EXPECT_EQ(v.box.tilt, 0.0);
   EXPECT_EQ(v.strain, 0.0);
   EXPECT_EQ(v.x, u.x);
-  // A version-2 file without its tilt is damaged, and says so.
+  // A file of version 2 or later without its tilt is damaged, and says so.
   write_snapshot(u, dir.file("v2.h5"));
   {
     const hid_t file = H5Fopen(dir.file("v2.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -183,16 +188,7 @@ TEST(Snapshot, AVersionTwoFileReadsWithNoBubbleTrackedAndBadTrackedAreasAreRefus
   u.row_time = 5.0;
   u.bubble_row_area.assign(u.num_bubbles(), 1.0);
   write_snapshot(u, dir.file("v2.h5"));
-  {
-    const hid_t file = H5Fopen(dir.file("v2.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    H5Adelete(file, "row_time");
-    H5Ldelete(file, "bubbles/row_area", H5P_DEFAULT);
-    const int32_t two = 2;
-    const hid_t a = H5Aopen(file, "version", H5P_DEFAULT);
-    H5Awrite(a, H5T_NATIVE_INT32, &two);
-    H5Aclose(a);
-    H5Fclose(file);
-  }
+  as_older_version(dir.file("v2.h5"), 2, {"row_time"}, {"bubbles/row_area"});
   const Froth v = read_snapshot(dir.file("v2.h5"));
   EXPECT_EQ(v.row_time, -1.0);
   EXPECT_EQ(v.bubble_row_area, std::vector<double>(u.num_bubbles(), 0.0));
