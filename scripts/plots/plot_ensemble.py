@@ -35,6 +35,10 @@ def main():
         sys.exit("no rows in " + sys.argv[1])
     ref_case = rows[0]["case"]
     observables = list(dict.fromkeys(r["observable"] for r in rows))
+    # --converged: errors against the limit of a vanishing step, the reference among the cases
+    # at its own error against it.
+    limit = any(math.isfinite(num(r.get("limit_error", ""))) for r in rows)
+    err_key, se_key = ("limit_error", "limit_error_se") if limit else ("error", "error_se")
     cols = 4
     nrows = (len(observables) + cols - 1) // cols
     fig, axes = plt.subplots(nrows, cols, figsize=(16, 4.0 * nrows), dpi=80, squeeze=False)
@@ -45,8 +49,8 @@ def main():
         ref = [r for r in rs if r["case"] == ref_case][0]
         floor = num(ref["floor"])
         ref_cpu = num(ref["cpu_s"])
-        cases = [r for r in rs if r["case"] != ref_case]
-        errs = [abs(num(r["error"])) for r in cases if math.isfinite(num(r["error"]))]
+        cases = [r for r in rs if r["case"] != ref_case or limit]
+        errs = [abs(num(r[err_key])) for r in cases if math.isfinite(num(r[err_key]))]
         tops = [e for e in errs + [floor] if math.isfinite(e) and e > 0]
         top = max(tops) * 3 if tops else 1.0
         bottom = min(tops) / 10 if tops else 1e-3
@@ -55,14 +59,14 @@ def main():
             series.setdefault((r["method"], r["level"]), []).append(r)
         for (method, level), group in series.items():
             group.sort(key=lambda r: num(r["setting"]))
-            ok = [r for r in group if r["finished"] == r["samples"] and math.isfinite(num(r["error"]))]
+            ok = [r for r in group if r["finished"] == r["samples"] and math.isfinite(num(r[err_key]))]
             bad = [r for r in group if r not in ok]
             style, tag = method_style(method, level)
             line = None
             if ok:
                 x = [num(r["cpu_s"]) for r in ok]
-                y = [max(abs(num(r["error"])), bottom) for r in ok]
-                e = [num(r["error_se"]) if math.isfinite(num(r["error_se"])) else 0.0 for r in ok]
+                y = [max(abs(num(r[err_key])), bottom) for r in ok]
+                e = [num(r[se_key]) if math.isfinite(num(r[se_key])) else 0.0 for r in ok]
                 lo = [min(ei, yi - bottom * 0.999) for ei, yi in zip(e, y)]
                 line = ax.errorbar(x, y, yerr=[lo, e], fmt=style, label=tag, markersize=5, capsize=2)[0]
                 for xi, yi, r in zip(x, y, ok):
@@ -74,7 +78,7 @@ def main():
                         label=None if ok else tag + " (failed samples)")
         if math.isfinite(floor) and floor > 0:
             ax.axhline(floor, color="k", linestyle="--", linewidth=1, label="noise floor")
-            if math.isfinite(ref_cpu):
+            if math.isfinite(ref_cpu) and not limit:
                 ax.plot([ref_cpu], [floor], "k*", markersize=11, label=f"reference ({ref_case}) at its floor")
         cpus = [num(r["cpu_s"]) for r in rs if math.isfinite(num(r["cpu_s"])) and num(r["cpu_s"]) > 0]
         ax.set_xscale("log")
@@ -95,9 +99,14 @@ def main():
     spare = len(observables) < nrows * cols
     (axes[-1][-1] if spare else axes[0][0]).legend(handles, labels, fontsize=8 if spare else 7,
                                                    loc="center" if spare else "best")
-    fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the reference {ref_case} "
-                 "(dashed: its noise floor; on the bottom edge: no difference)\n"
-                 "error bars: standard error of the paired difference from the reference", fontsize=11)
+    if limit:
+        fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the limit 2 x(dt/2) - x(dt) of "
+                     f"the reference {ref_case} (dashed: its noise floor; on the bottom edge: no difference)\n"
+                     "error bars: standard error of the paired difference from the limit", fontsize=11)
+    else:
+        fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the reference {ref_case} "
+                     "(dashed: its noise floor; on the bottom edge: no difference)\n"
+                     "error bars: standard error of the paired difference from the reference", fontsize=11)
     fig.tight_layout()
     fig.savefig(sys.argv[2])
 
