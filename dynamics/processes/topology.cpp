@@ -58,10 +58,11 @@ void add_event_bubble(const Froth& f, TopoEvent& ev, int32_t b) {
 
 void finish_event_sides(const Froth& f, const EditLog& log, size_t moves, TopoEvent* first, TopoEvent* last) {
   for (TopoEvent* ev = first; ev != last; ++ev) {
+    if (ev->finished) continue;
     ev->sides_after.clear();
     ev->index_after.clear();
     for (int32_t b : ev->index) {
-      for (size_t i = moves; i < log.moves.size() && b >= 0; ++i) {
+      for (size_t i = std::max(moves, ev->moves_at); i < log.moves.size() && b >= 0; ++i) {
         const EditLog::Move& m = log.moves[i];
         if (m.kind != Element::Bubble) continue;
         if (b == m.to) b = -1;  // removed (its slot takes the last bubble, or it was the last)
@@ -474,6 +475,7 @@ bool TopologyEngine::t2_pair(Froth& f, H hT, std::vector<TopoEvent>& events, std
 bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoEvent>& events,
                              std::string& why, int depth) {
   TopoEvent ev = t2_event(f, b);
+  ev.moves_at = edit_.log().moves.size();
   (void)ell2;
   if (ev.sides == 3) {
     // A triangle beside another triangle: the T2 of either leaves the other with two sides
@@ -512,7 +514,13 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
         std::vector<TopoEvent> inner;
         std::string w;
         if (t2_impl(f, nb, ell2, inner, w, depth + 1)) {
-          for (TopoEvent& x : inner) ++x.repair.triangle_first;
+          // The triangle's events end here: their sides after are the froth's now, before
+          // bubble b's own T2 changes its neighbours again.
+          finish_event_sides(f, edit_.log(), log.moves, inner.data(), inner.data() + inner.size());
+          for (TopoEvent& x : inner) {
+            ++x.repair.triangle_first;
+            x.finished = true;
+          }
           events.insert(events.end(), inner.begin(), inner.end());
           // Find the bubble again (ids moved in the compaction).
           for (int32_t k = 0; k < f.num_bubbles(); ++k) {

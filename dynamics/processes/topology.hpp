@@ -50,6 +50,12 @@ struct TopoEvent {
   std::vector<int32_t> sides_before, sides_after;
   std::vector<int32_t> index;        // their bubble indices before the process (internal)
   std::vector<int32_t> index_after;  // and after it, -1 for a bubble that vanished (internal)
+  // The compaction moves already in the edit log when `index` was taken (internal): a T2 retried
+  // after a neighbouring triangle's takes its indices after that triangle's removal. finished:
+  // sides_after and index_after are those right after this event (a T2 that a later one of the
+  // same process follows: the triangle that vanished first).
+  size_t moves_at = 0;
+  bool finished = false;
   bool macroscopic = false;          // T1: all four bubbles above ell^2
   Repair repair;                     // the rules that made it valid (none: !repair.any())
 };
@@ -57,8 +63,9 @@ struct TopoEvent {
 // Adds bubble b (its id, area, index and side number before the process) to event ev.
 void add_event_bubble(const Froth& f, TopoEvent& ev, int32_t b);
 // Fills the events' sides_after and index_after from the froth after the process, following
-// the bubbles through the compaction moves the process logged (from `moves` on; a removed
-// bubble has 0 sides and index -1).
+// the bubbles through the compaction moves the process logged (from `moves` on, or from the
+// event's own moves_at if later; a removed bubble has 0 sides and index -1). Events already
+// finished are left as they are.
 void finish_event_sides(const Froth& f, const EditLog& log, size_t moves, TopoEvent* first, TopoEvent* last);
 
 class TopologyEngine {

@@ -789,6 +789,60 @@ TEST(Topology, AFailedRetryAfterItsTriangleBringsTheTriangleBack) {
     EXPECT_EQ(ev[1].bubbles[0], id);
     EXPECT_EQ(f.num_bubbles(), 398);
     EXPECT_TRUE(validate(f).valid()) << problems(validate(f));
+    expect_side_bookkeeping(ev);
+  }
+}
+
+namespace {
+
+// Bubbles i and j of f trade places in the arrays (nothing else changes).
+void swap_bubbles(Froth& f, int32_t i, int32_t j) {
+  for (int32_t& b : f.he_bubble) b = b == i ? j : b == j ? i : b;
+  std::swap(f.gas[i], f.gas[j]);
+  std::swap(f.bubble_he[i], f.bubble_he[j]);
+  std::swap(f.bubble_id[i], f.bubble_id[j]);
+  std::swap(f.bubble_sides_at_ell[i], f.bubble_sides_at_ell[j]);
+  std::swap(f.bubble_row_area[i], f.bubble_row_area[j]);
+}
+
+}  // namespace
+
+TEST(Topology, ARetriedT2CountsTheNeighbourThatTookItsTrianglesPlace) {
+  // The retry of AFailedRetryAfterItsTriangleBringsTheTriangleBack, with one of b's other
+  // neighbours made the last bubble: the triangle's removal moves it into the triangle's slot,
+  // and b's event, taken after that removal, names it there. The sides after the process were
+  // read through every compaction move since the first event, the triangle's too, so that
+  // neighbour read as vanished (0 sides) and the side bookkeeping failed the process.
+  for (int n : {4, 5}) {
+    Froth f;
+    int32_t tri = -1, b = -1;
+    for (uint64_t seed = 1; seed <= 40 && b < 0; ++seed) {
+      f = test::random_froth(400, seed);
+      b = next_to_triangle(f, n, tri);
+    }
+    ASSERT_GE(b, 0) << n;
+    int32_t other = -1;
+    for (int32_t h = f.bubble_he[b], k = 0; k < f.sides(b) && other < 0; ++k, h = f.he_next[h])
+      if (f.he_bubble[h ^ 1] != tri) other = f.he_bubble[h ^ 1];
+    const int32_t last = f.num_bubbles() - 1;
+    ASSERT_NE(tri, last);
+    for (int32_t* x : {&b, &tri})
+      if (*x == last) *x = other;
+    swap_bubbles(f, other, last);
+    ASSERT_TRUE(validate(f).valid()) << problems(validate(f));
+    const int64_t id = f.bubble_id[b];
+    int tries = 0;
+    TopologyEngine topo(ModelParams{});
+    topo.set_veto_for_tests([&](EventKind k, int64_t bubble) {
+      return k == EventKind::T2 && bubble == id && tries++ < 4;
+    });
+    std::vector<TopoEvent> ev;
+    std::string why;
+    ASSERT_TRUE(topo.t2(f, b, 0.1, ev, why)) << why;
+    ASSERT_EQ(ev.size(), 2u);
+    for (size_t k = 1; k < ev[1].bubbles.size(); ++k) EXPECT_GT(ev[1].sides_after[k], 0) << n << " neighbour " << k;
+    expect_side_bookkeeping(ev);
+    EXPECT_TRUE(validate(f).valid()) << problems(validate(f));
   }
 }
 
