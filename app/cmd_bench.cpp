@@ -368,9 +368,12 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
         re = paired(x[0][i], limit[i]);
         const double bound = std::max(floor, std::fabs(re.value));
         shown = std::fabs(le.value) / bound;
-        accurate = shown <= 1.0;
+        accurate = shown <= 1.0 || (le.value == 0.0 && bound == 0.0);  // the same on every seed
       }
-      if (!accurate && ci > 0 && finished[ci] == samples)
+      // The reference and its half step make the limit: they are not judged by it (the
+      // reference's error is the bound itself, the half step's half of it).
+      const bool judged = ci > 0 && static_cast<int>(ci) != half;
+      if (!accurate && judged && finished[ci] == samples)
         outside += std::string(outside.empty() ? "" : ", ") + kObservables[i].name;
       char line[640];
       std::snprintf(line, sizeof line,
@@ -378,13 +381,13 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
                     c.label().c_str(), c.method.c_str(), c.level.c_str(), c.setting.c_str(),
                     static_cast<long long>(samples), finished[ci], cs.value, cs.error, kObservables[i].name, m.value,
                     m.error, e.value, e.error, floor, ratio, le.value, le.error, re.value,
-                    half > 0 ? (accurate ? "1" : "0") : "");
+                    half > 0 && judged ? (accurate ? "1" : "0") : "");
       table << line;
       std::printf(" %9.2f", shown);
     }
-    const bool judged = ci > 0 || half > 0;
-    std::printf("  %s\n", !judged                 ? "reference"
-                           : finished[ci] < samples ? "failed samples"
+    std::printf("  %s\n", ci == 0                      ? "reference"
+                           : static_cast<int>(ci) == half ? "the reference at half its step (the limit's)"
+                           : finished[ci] < samples       ? "failed samples"
                            : outside.empty()        ? (half > 0 ? "as accurate" : "within the floor")
                                                     : ("outside: " + outside).c_str());
   }
@@ -410,16 +413,22 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
   int half = 0;
   if (converged) {
     const EnsembleCase& r = cases[0];
-    if (r.method == "adaptive")
-      throw InputError("--converged extrapolates a fixed step to 0; the reference '" + reference +
-                       "' is adaptive (its setting is a tolerance)");
+    const MethodInfo* info = find_method(r.method);
+    if (info->adaptive || info->order != 1)
+      throw InputError("--converged extrapolates a first-order method's fixed step to 0 (2 x(dt/2) - x(dt)); "
+                       "the reference '" + reference + "' is not one (euler is)");
     for (size_t i = 1; i < cases.size() && !half; ++i)
       if (cases[i].method == r.method && cases[i].level == r.level &&
           std::fabs(cases[i].value - 0.5 * r.value) <= 1e-12 * r.value)
         half = static_cast<int>(i);
     if (!half) {
+      // The shortest form that reads back as the half (0.005, not 0.0050000000000000001): the
+      // case's directory is named by it, and a bench that ran it as --case finds it again.
       char buf[64];
-      std::snprintf(buf, sizeof buf, "%.17g", 0.5 * r.value);
+      for (int digits = 1; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, 0.5 * r.value);
+        if (std::strtod(buf, nullptr) == 0.5 * r.value) break;
+      }
       cases.push_back(parse_case(r.method + ":" + buf + ":" + r.level, "--converged"));
       half = static_cast<int>(cases.size()) - 1;
     }

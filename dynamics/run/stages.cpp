@@ -297,6 +297,9 @@ void record_sides_at_ell(RunContext& ctx) {
 bool retake_shorter(RunContext& ctx) {
   if (!ctx.evaluator.flags().failed() || !ctx.stepped || !ctx.integrator->adaptive()) return false;
   if (!(ctx.last_dt > 1e-6 * ctx.params.dt)) return false;
+  // Vertices at non-finite positions would leave non-finite motion paths in the contact
+  // screen (its budgets never exceeded again): numerics() stops the run there instead.
+  if (!ctx.evaluator.failing_vertices(ctx.froth).empty()) return false;
   step_back(ctx);
   ctx.contact_step_cap = 0.25 * ctx.last_dt;
   return true;

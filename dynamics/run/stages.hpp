@@ -29,8 +29,9 @@ enum class Screened { Go, Again, Stop };
 Screened screen_contacts(RunContext& ctx);
 // A method that chooses its steps (multirate, adaptive) whose last step made a state the model
 // cannot evaluate (a bubble of no area, a film beyond a semicircle) takes it back, to be taken
-// again at a quarter of its length; true if it did (evaluate again). A fixed-step method, or a
-// step already below 1e-6 of the scene's, is left to numerics().
+// again at a quarter of its length; true if it did (evaluate again). A fixed-step method, a
+// step already below 1e-6 of the scene's, or vertices at non-finite positions are left to
+// numerics().
 bool retake_shorter(RunContext& ctx);
 
 bool processes(RunContext& ctx);

@@ -1404,13 +1404,25 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
     EXPECT_NEAR(std::stod(c[15]), le, 1e-5 * std::max(1.0, std::fabs(le))) << d;
     EXPECT_NEAR(std::stod(c[17]), re, 1e-5 * std::max(1.0, std::fabs(re))) << d;
     const double floor = std::stod(c[13]);
-    EXPECT_EQ(c[18], std::fabs(le) <= std::max(floor, std::fabs(re)) ? "1" : "0") << d;
+    if (d == "multirate_0.1") {  // the reference and its half step make the limit: not judged
+      ASSERT_EQ(c.size(), 19u);
+      EXPECT_EQ(c[18], std::fabs(le) <= std::max(floor, std::fabs(re)) ? "1" : "0") << d;
+    } else {
+      EXPECT_EQ(c.size(), 18u) << d << ": no verdict";
+    }
     ++judged;
   }
   EXPECT_EQ(judged, 3);
-  EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("bad") + " --reference adaptive:1e-3 --converged",
+  // The half step added when not given is named in its shortest form (euler_0.005 is found).
+  EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("out") + " --samples 3 --case multirate:0.1 --converged",
                   dir).status,
-            2);
+            0);
+  EXPECT_EQ(slurp(dir.file("out/multirate_0.1/sample_001/summary.json")), before);
+  EXPECT_FALSE(fs::exists(dir.file("out/euler_0.0050000000000000001")));
+  for (const char* ref : {"adaptive:1e-3", "heun:0.01"})
+    EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("bad") + " --reference " + ref + " --converged",
+                    dir).status,
+              2) << ref;
   // Bad cases and sizes are refused before anything runs.
   for (const char* bad : {"--case multirate", "--case rk4:0.1", "--case euler:-1", "--case multirate:0.2:wobbly",
                           "--case heun:0.01:equilibrated", "--samples 1"}) {
