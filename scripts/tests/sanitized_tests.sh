@@ -19,5 +19,5 @@ cmake --build build/fuzz -j "$(nproc)" --target froth_tests froth >/dev/null
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/ubsan.supp
 export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp
-slow='^(RunCli|Cli|BenchCli|ShearCli|Ensemble|Integrators)\.|TheContactScreenMissesNothing(UnderShear|AtLargeStrainSteps)|SteadyShearOfARandomFroth|MatchesEuler|ForcedProcessesOnALargeFroth|ScreenFindsEveryContact|LocalCatchUp|Seed[0-9]+CutDown|SteppingWithAndWithoutSimd|ProcessesLeaveTheLocalRates|Determinism|ManySmallRandomFroths'
+slow='^(RunCli|Cli|BenchCli|ShearCli|Ensemble|Integrators|EveryMethod)\.|TheContactScreenMissesNothing(UnderShear|AtLargeStrainSteps)|SteadyShearOfARandomFroth|MatchesEuler|ForcedProcessesOnALargeFroth|ScreenFindsEveryContact|LocalCatchUp|Seed[0-9]+CutDown|SteppingWithAndWithoutSimd|ProcessesLeaveTheLocalRates|Determinism|ManySmallRandomFroths'
 ctest --test-dir build/fuzz -j "$(nproc)" --output-on-failure -E "$slow"
