@@ -141,8 +141,9 @@ std::map<int, RateAgreement> rate_agreement(const std::string& csv, double from,
 // |difference| is 1e-4 for Euler and Heun, 0.0027 for adaptive (n = 8), 0.0023 for multirate
 // at 0.2 (n = 4, 0.55% of its rate) and 1e-4 with every bubble's curvatures implicit. Without
 // the drift of the Laplace values in multirate's implicit step (integrator.drift = 0, the step
-// before) four-sided bubbles' was 0.011, and it fails here; over all bubbles, those just after
-// a process among them, it was up to 0.03 per class under multirate and adaptive. And the rates
+// before) four-sided bubbles' was 0.011, and it fails here. (Over all bubbles, those just after
+// a process among them, the issue that asked for this test saw 0.026 under multirate for n = 6
+// and 8.) And the rates
 // along the trajectory are the physics, not the method's: each method's within the same 1% of
 // forward Euler's (whose own at dt = 0.001 are within 1e-5 of those at 0.01).
 TEST(EveryMethod, MeasuresTheSameAreaRatesPerSideNumberInstantaneouslyAndAlongTheTrajectory) {
