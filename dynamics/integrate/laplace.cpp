@@ -44,7 +44,7 @@ int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std
   if (index_.size() != static_cast<size_t>(F)) index_.assign(F, -1);
   bubbles_.clear();
   for (int32_t b = 0; b < F; ++b)
-    if (area[b] > 0.0 && P[b] > 0.0 && g * P[b] / area[b] * bubble_slope_[b] > threshold) {
+    if (in_system(area[b], P[b], b, g, threshold)) {
       index_[b] = static_cast<int32_t>(bubbles_.size());
       bubbles_.push_back(b);
     }

@@ -43,6 +43,11 @@ class LaplaceSolve {
   void slopes(const Froth& f, const std::vector<double>* chords = nullptr);
   // Solves as above with the slopes of the last slopes(f) and the areas and pressures of the
   // evaluation `eval` of f; returns the number of bubbles in the system.
+  // Whether bubble b is in the system solve() takes (g a_b sum_b s above the threshold), with
+  // the slopes of the last slopes(f) and its area and pressure.
+  bool in_system(double area, double pressure, int32_t b, double g, double threshold) const {
+    return area > 0.0 && pressure > 0.0 && g * pressure / area * bubble_slope_[b] > threshold;
+  }
   int32_t solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c, double g,
                 double threshold, double c_outside, std::vector<double>& y,
                 const std::vector<double>* forcing = nullptr);

@@ -169,12 +169,11 @@ void MultirateEuler::laplace_drift(const Froth& f, const Rates& r, const RateEva
   const int32_t E = f.num_films(), F = f.num_bubbles();
   const std::vector<double>& area = eval.area();
   const std::vector<double>& P = eval.pressure();
-  const std::vector<double>& slope = laplace_.bubble_slope();
-  // Only the films of the implicit system use it (the bubbles LaplaceSolve::solve takes, by
-  // its own test), and they need dP/dt of those bubbles and of their neighbours: marks 2 and 1.
+  // Only the films of the implicit system use it (the bubbles LaplaceSolve::solve takes), and
+  // they need dP/dt of those bubbles and of their neighbours: marks 2 and 1.
   bubble_need_.assign(F, 0);
   for (int32_t b = 0; b < F; ++b)
-    if (area[b] > 0.0 && P[b] > 0.0 && hG * P[b] / area[b] * slope[b] > a_.stiff_threshold) bubble_need_[b] = 2;
+    if (laplace_.in_system(area[b], P[b], b, hG, a_.stiff_threshold)) bubble_need_[b] = 2;
   for (int32_t e = 0; e < E; ++e) {
     uint8_t& l = bubble_need_[f.he_bubble[2 * e]];
     uint8_t& rr = bubble_need_[f.he_bubble[2 * e + 1]];

@@ -59,7 +59,7 @@ struct RunContext {
   // The bubble (stable id) of the last of them and how many in a row were its (the pinch of
   // a triangle, triggers.hpp).
   int64_t contact_bubble = -1, contacts_of_bubble = 0;
-  double contact_step_cap = 0.0;      // > 0: the step retaken after repeated contacts is at most this
+  double step_cap = 0.0;  // > 0: the step retaken (repeated contacts, a state it could not evaluate) is at most this
   std::vector<double> back_x, back_y;  // step_back(): the positions it leaves (kept buffers)
   double last_dt = 0.0, t_before = 0.0;  // the last step: its size, the time before it
   double last_reach = 0.0;               // and how far its vertices went at most

@@ -147,7 +147,7 @@ bool handle_contact(RunContext& ctx, const Contact& c) {
   // longer than the films' curvature relaxation bulges flattened films back each time).
   if (ctx.integrator->adaptive() && ctx.contacts_without_step % kContactsBeforeShorterStep == 0 &&
       ctx.last_dt > 1e-9 * ctx.params.dt)
-    ctx.contact_step_cap = 0.25 * ctx.last_dt;
+    ctx.step_cap = 0.25 * ctx.last_dt;
   step_back(ctx);
   ctx.events.clear();
   std::string why;
@@ -301,17 +301,16 @@ bool retake_shorter(RunContext& ctx) {
   // screen (its budgets never exceeded again): numerics() stops the run there instead.
   if (!ctx.evaluator.failing_vertices(ctx.froth).empty()) return false;
   step_back(ctx);
-  ctx.contact_step_cap = 0.25 * ctx.last_dt;
+  ctx.step_cap = 0.25 * ctx.last_dt;
   return true;
 }
 
 bool processes(RunContext& ctx) {
   // Before the step's processes: a bubble's area crossed ell^2 during the step, and a
   // trigger was reached at its end (multirate ends its step in the substep where a film falls
-  // below rc), so the crossing came first. Taken after the processes, a bubble that crossed in
-  // the step whose T1 took one of its sides counted with one side fewer: a step of 0.2 called
-  // 0.6% of all vanishing bubbles triangles that were four-sided at ell^2 (the triangle bias
-  // of multirate's T2_3 share, +0.0048 at N0 = 1e4 over t~ 0-2000).
+  // below rc), so the crossing came first. After them, a bubble whose own T1 ended the step
+  // would be counted with the side that T1 took
+  // (EveryMethod.GivesTheSidesAtEll2OfABubbleWhoseT1EndsTheStepOfItsCrossing).
   if (ctx.evaluator.flags().newly_below_ell > 0) record_sides_at_ell(ctx);
   ctx.topology.begin_processes();
   const bool ok = process_all(ctx);
@@ -452,7 +451,7 @@ void advance(RunContext& ctx) {
   if (adaptive) {
     h = s.dt;
     if (ctx.model.shear.active()) h = std::min(h, ctx.model.shear.max_strain_step / shear_rate_bound(ctx));
-    if (ctx.contact_step_cap > 0.0) h = std::min(h, ctx.contact_step_cap);
+    if (ctx.step_cap > 0.0) h = std::min(h, ctx.step_cap);
     target = landing(ctx.params, ctx.model, s, h);
     if (std::isfinite(target)) h = target - s.t;
   }
