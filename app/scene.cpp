@@ -51,9 +51,9 @@ const std::vector<SceneKey>& scene_keys() {
       {"integrator.method", "euler", scene_member<&S::run, &R::integrator>(),
        "time integrator: euler (first order, the paper's), heun (second order, two rate "
        "evaluations a step), adaptive (Heun with its Euler step as error estimate: steps chosen to "
-       "meet the tolerances below), multirate (Euler at dt, with substeps only for the vertices of "
-       "short films; at dt = 0.2 about 5x cheaper than euler at 0.01 for the same ensemble N, "
-       "areas, energy and mu2 at N0 = 1e4, but more of the vanishing bubbles are triangles: docs/methods.md)"},
+       "meet the tolerances below), multirate (Euler at the slow step dt, with substeps only for the "
+       "clusters of short films and small bubbles, and the stiff curvatures linearly implicit; its "
+       "cost and its accuracy on ensemble observables against euler: docs/methods.md)"},
       {"integrator.dt", "0.01", scene_member<&S::run, &R::dt>(),
        "time step (adaptive: the first step; multirate: the slow step)"},
       {"integrator.rtol", "1e-3", scene_member<&S::run, &R::adaptive, &A::rtol>(),
@@ -67,7 +67,8 @@ const std::vector<SceneKey>& scene_keys() {
       {"integrator.max_shrink", "0.25", scene_member<&S::run, &R::adaptive, &A::max_shrink>(),
        "adaptive: no film shortens, no bubble loses gas, by more than this fraction in one step (so "
        "that no T1 or T2 trigger is stepped over)"},
-      {"integrator.dt_max", "10", scene_member<&S::run, &R::adaptive, &A::dt_max>(), "adaptive: largest step"},
+      {"integrator.dt_max", "10", scene_member<&S::run, &R::adaptive, &A::dt_max>(),
+       "adaptive: largest step; multirate with integrator.dt_area: largest slow step"},
       {"integrator.fast_factor", "3", scene_member<&S::run, &R::adaptive, &A::fast_factor>(),
        "multirate: films shorter than this times gamma sigma dt (now or by the step's end) are "
        "fast: their vertices take substeps"},
@@ -82,6 +83,15 @@ const std::vector<SceneKey>& scene_keys() {
        "multirate: the films of bubbles whose breathing mode's dt Gamma (P / A) sum dS/dkappa exceeds "
        "this take the linearly implicit curvature step (0.75: where forward Euler would be near its "
        "limit; 0: every bubble, forward Euler's accuracy at about 1.8x the cost of a step)"},
+      {"integrator.dt_area", "0", scene_member<&S::run, &R::adaptive, &A::dt_area>(),
+       "multirate: the mean bubble area at which the slow step is integrator.dt; where the froth's "
+       "mean area <A> is larger the slow step is dt sqrt(<A> / dt_area), at most integrator.dt_max, "
+       "so that it grows with the froth's lengths as it coarsens; 0: the slow step is always dt"},
+      {"integrator.trigger_wait", "0", scene_member<&S::run, &R::adaptive, &A::trigger_wait>(),
+       "multirate: 0: a step ends at the first substep where a film falls below rc or a bubble below "
+       "10 rc^2 (the process at once, the step cut short); 1: only the fast vertices and small bubbles "
+       "around it wait there, the rest goes on to the step's end, where the process comes (at most "
+       "one slow step late), so that a large froth's many triggers do not cut its steps"},
       // More threads than this are a typing error (libgomp crashes or runs out of memory on them).
       {"integrator.threads", "0", scene_member<&S::run, &R::threads>(), "OpenMP threads (0: all)", {0, 1024}},
       {"stop.t_tilde", "10000", scene_member<&S::run, &R::t_tilde_end>(),

@@ -92,6 +92,7 @@ void check_adaptive_params(const AdaptiveParams& a) {
   need(a.substep > 0.0 && a.substep <= 1.0, "integrator.substep must be in (0, 1]");
   need(a.stiff_threshold >= 0.0 && std::isfinite(a.stiff_threshold),
        "integrator.stiff_threshold must be a number >= 0");
+  need(a.dt_area >= 0.0 && std::isfinite(a.dt_area), "integrator.dt_area must be a number >= 0");
 }
 
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const AdaptiveParams& a,

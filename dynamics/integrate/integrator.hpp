@@ -60,6 +60,16 @@ struct AdaptiveParams {
   // multirate: the bubbles whose films take the implicit curvature step, those whose breathing
   // mode's h Gamma a_b sum s exceeds this (0: every bubble).
   double stiff_threshold = 0.75;
+  // multirate: the mean bubble area at which the slow step is integrator.dt; in a froth of
+  // larger mean area <A> it is dt sqrt(<A> / dt_area) (every length of the froth, so every
+  // relaxation time of its films, grows as sqrt(<A>)), at most dt_max. 0: always dt.
+  double dt_area = 0.0;
+  // multirate: false: a step ends at the first substep where a trigger of MODEL.md §4 is
+  // crossed (the process comes at once, the step is cut short); true: only the cluster of
+  // fast vertices and watched bubbles that crossed it waits there, the rest of the froth goes
+  // on to the end of the step, and the process comes at the step's end (at most one slow step
+  // late), so that the steps are not cut by a froth's many triggers.
+  bool trigger_wait = false;
 };
 // Throws InputError naming the key of the first unusable setting.
 void check_adaptive_params(const AdaptiveParams& a);

@@ -34,6 +34,12 @@ MultirateEuler::MultirateEuler(const AdaptiveParams& a, const ModelParams& m, do
 
 void MultirateEuler::step_back(Froth& f, const Rates&, double) { start_.restore(f); }
 
+double MultirateEuler::slow_step(const Froth& f) const {
+  if (!(a_.dt_area > 0.0) || f.num_bubbles() == 0) return dt_;
+  const double mean_area = f.box.area() / static_cast<double>(f.num_bubbles());
+  return mean_area > a_.dt_area ? std::max(dt_, std::min(a_.dt_max, dt_ * std::sqrt(mean_area / a_.dt_area))) : dt_;
+}
+
 StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, double dt) {
   start_.save(f);
   double h = dt;
@@ -43,7 +49,7 @@ StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval
       // The slow vertices moved by at most taken max |v|, each fast one by its path.
       const double reach = std::max(taken * eval.max_speed(), fast_reach_) * (1.0 + numerics::kReachMargin) +
                            numerics::kChordRounding * f.box.scale();
-      return {true, 0.0, dt_, taken, reach};
+      return {true, 0.0, slow_step(f), taken, reach};
     }
     start_.restore(f);
     h *= 0.25;
@@ -284,6 +290,114 @@ void MultirateEuler::watch_films(const Froth& f, const Try& t) {
     });
 }
 
+// The clusters of the substeps: union-find over the fast vertices (unit i) and the watched
+// bubbles (unit fast_.size() + w). Two fast vertices joined by a film read each other's
+// position; a watched bubble reads its fast vertices' positions and its films' state, and
+// they read its films' curvatures; two watched bubbles share a film's gas and curvature. What
+// else a cluster reads (the near vertices, the other films' curvatures) moves on its line
+// from the step's start. Per cluster its fast vertices, fast films, watched bubbles and their
+// films, the held films of its vertices, and the near vertices and films it reads, grouped in
+// the c_ lists (cluster k's part from clusters_[k] to clusters_[k + 1]).
+void MultirateEuler::build_clusters(const Froth& f, const Try& t) {
+  const int32_t nf = static_cast<int32_t>(fast_.size()), nw = static_cast<int32_t>(watched_.size());
+  uf_.resize(nf + nw);
+  for (int32_t i = 0; i < nf + nw; ++i) uf_[i] = i;
+  auto find = [&](int32_t i) {
+    while (uf_[i] != i) i = uf_[i] = uf_[uf_[i]];
+    return i;
+  };
+  auto join = [&](int32_t i, int32_t j) {
+    i = find(i);
+    j = find(j);
+    if (i != j) uf_[std::max(i, j)] = std::min(i, j);  // the root is the cluster's first unit
+  };
+  for (int32_t i = 0; i < nf; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int32_t o = fast_slot_[f.head(f.vertex_he[3 * fast_[i] + j])];
+      if (o >= 0) join(i, o);
+    }
+  for (int32_t w = 0; w < nw; ++w)
+    for_each_side(f, watched_[w], [&](int32_t k) {
+      const int32_t o = fast_slot_[f.he_origin[k]];
+      if (o >= 0) join(nf + w, o);
+      const int32_t other = watch_of_[f.he_bubble[k ^ 1]];
+      if (other >= 0) join(nf + w, nf + other);
+    });
+  // Cluster numbers in the order of their first units.
+  cluster_of_.resize(nf + nw);
+  int32_t n = 0;
+  for (int32_t i = 0; i < nf + nw; ++i) cluster_of_[i] = find(i) == i ? n++ : cluster_of_[find(i)];
+  clusters_.assign(n + 1, Cluster{});
+  // Counts, then starts, then the lists (each cluster's part in ascending order).
+  auto group = [&](std::vector<int32_t>& out, int32_t count, int32_t Cluster::*field, auto&& cluster) {
+    for (int32_t k = 0; k <= n; ++k) clusters_[k].*field = 0;
+    for (int32_t i = 0; i < count; ++i) ++(clusters_[cluster(i) + 1].*field);
+    for (int32_t k = 0; k < n; ++k) clusters_[k + 1].*field += clusters_[k].*field;
+    out.resize(count);
+    cursor_.resize(n);
+    for (int32_t k = 0; k < n; ++k) cursor_[k] = clusters_[k].*field;
+    for (int32_t i = 0; i < count; ++i) out[cursor_[cluster(i)]++] = i;
+  };
+  group(c_fast_, nf, &Cluster::fast, [&](int32_t i) { return cluster_of_[i]; });
+  group(c_watch_, nw, &Cluster::watched, [&](int32_t w) { return cluster_of_[nf + w]; });
+  group(c_ffilm_, static_cast<int32_t>(fast_films_.size()), &Cluster::fast_films,
+        [&](int32_t i) { return cluster_of_[fast_slot_[f.he_origin[2 * fast_films_[i]]]]; });
+  group(c_wfilm_, static_cast<int32_t>(wfilms_.size()), &Cluster::wfilms, [&](int32_t j) {
+    const int32_t e = wfilms_[j], wl = watch_of_[f.he_bubble[2 * e]];
+    return cluster_of_[nf + (wl >= 0 ? wl : watch_of_[f.he_bubble[2 * e + 1]])];
+  });
+  // The held films whose two vertices are fast (the others are not held in the substeps).
+  held_fast_.clear();
+  for (size_t i = 0; i < t.r.held.size(); ++i) {
+    const int32_t e = t.r.held[i];
+    if (fast_slot_[f.he_origin[2 * e]] >= 0 && fast_slot_[f.he_origin[2 * e + 1]] >= 0) held_fast_.push_back(static_cast<int32_t>(i));
+  }
+  group(c_held_, static_cast<int32_t>(held_fast_.size()), &Cluster::held,
+        [&](int32_t i) { return cluster_of_[fast_slot_[f.he_origin[2 * t.r.held[held_fast_[i]]]]]; });
+  // The near vertices and the films each cluster reads, listed once per cluster (a near
+  // vertex can be read by several; a film by one, as the unions above say).
+  const int32_t V = f.num_vertices(), E = f.num_films();
+  if (vertex_seen_.size() != static_cast<size_t>(V)) vertex_seen_.assign(V, -1);
+  if (film_seen_.size() != static_cast<size_t>(E)) film_seen_.assign(E, -1);
+  c_near_.clear();
+  c_nfilm_.clear();
+  for (int32_t k = 0; k < n; ++k) {
+    clusters_[k].near = static_cast<int32_t>(c_near_.size());
+    clusters_[k].near_films = static_cast<int32_t>(c_nfilm_.size());
+    auto read_film = [&](int32_t e) {
+      if (film_seen_[e] != k) {
+        film_seen_[e] = k;
+        c_nfilm_.push_back(e);
+      }
+    };
+    auto read_vertex = [&](int32_t v) {
+      if (vertex_mark_[v] != 1 && vertex_seen_[v] != k) {
+        vertex_seen_[v] = k;
+        c_near_.push_back(v);
+      }
+    };
+    for (int32_t q = clusters_[k].fast; q < clusters_[k + 1].fast; ++q)
+      for (int j = 0; j < 3; ++j) {
+        const int32_t he = f.vertex_he[3 * fast_[c_fast_[q]] + j];
+        read_film(Froth::film_of(he));
+        read_vertex(f.head(he));
+      }
+    for (int32_t q = clusters_[k].watched; q < clusters_[k + 1].watched; ++q)
+      for_each_side(f, watched_[c_watch_[q]], [&](int32_t he) {
+        read_film(Froth::film_of(he));
+        read_vertex(f.he_origin[he]);
+      });
+  }
+  clusters_[n].near = static_cast<int32_t>(c_near_.size());
+  clusters_[n].near_films = static_cast<int32_t>(c_nfilm_.size());
+  for (int32_t v : c_near_) vertex_seen_[v] = -1;
+  for (int32_t e : c_nfilm_) film_seen_[e] = -1;
+}
+
+// Each cluster takes its substeps from the step's start up to the bound (h, or the earliest
+// substep end where a trigger was crossed in a cluster before it); the clusters that went past
+// the final bound are taken again from the start up to it. False if a substep met a state the
+// model cannot evaluate.
 bool MultirateEuler::substeps(Froth& f, const Try& t, double& tau, bool& stop) {
   fast_path_.assign(fast_.size(), 0.0);
   fast_reach_ = 0.0;
@@ -293,43 +407,109 @@ bool MultirateEuler::substeps(Froth& f, const Try& t, double& tau, bool& stop) {
     tau = t.h;
     return true;
   }
-  for (int64_t sub = 0; tau < t.h; ++sub) {
-    if (sub > 1000000) return false;  // the fast films can no longer be followed
-    double lmin = std::numeric_limits<double>::infinity();
-    if (!fast_velocities(f, t, lmin)) return false;
-    // A watched bubble that has crossed the T2 area in the last substep ends the step here.
-    if (!measure_watched(f, t, stop)) return false;
-    if (stop) return true;
-    const double delta = substep_size(t, tau, lmin);
-    watched_films_substep(f, t, delta);
-    const bool last = delta >= t.h - tau;
-    move_fast(f, t, delta);
-    tau = last ? t.h : tau + delta;
-    ++stats_.substeps;
-    follow_slow(f, t, tau);
-    // Triggers crossed in this substep end the step here.
-    if (!fast_triggers(f, t, stop)) return false;
-    if (stop) return true;
+  build_clusters(f, t);
+  path0_.resize(fast_.size());
+  if (t.motion)
+    for (size_t i = 0; i < fast_.size(); ++i) path0_[i] = t.motion->path[fast_[i]];
+  const int32_t n = static_cast<int32_t>(clusters_.size()) - 1;
+  stats_.clusters = n;
+  reached_.resize(n);
+  double bound = t.h;
+  for (int32_t k = 0; k < n; ++k) {
+    bool s = false;
+    if (!cluster_substeps(f, t, k, bound, reached_[k], s)) return false;
+    if (!s) continue;
+    // integrator.trigger_wait: the cluster waits where it crossed the trigger, the others go
+    // on to the end of the step (its process then comes at most one slow step late).
+    if (a_.trigger_wait) {
+      ++stats_.waiting;
+      reached_[k] = t.h;
+    } else {
+      stop = true;
+      bound = std::min(bound, reached_[k]);
+    }
   }
+  for (int32_t k = 0; k < n; ++k)
+    if (reached_[k] > bound) {
+      restart_cluster(f, t, k);
+      bool s = false;
+      if (!cluster_substeps(f, t, k, bound, reached_[k], s)) return false;
+    }
+  tau = bound;
+  for (double p : fast_path_) fast_reach_ = std::max(fast_reach_, p);
   return true;
 }
 
-// The velocities of the fast vertices from their three films, and the shortest of those
-// films. False at a film of no length or beyond a semicircle.
-bool MultirateEuler::fast_velocities(const Froth& f, const Try& t, double& lmin) {
+// Cluster k back to the step's start: its fast vertices, their paths and their films' chords,
+// its watched bubbles' areas and gas, its watched films' gas and curvatures.
+void MultirateEuler::restart_cluster(Froth& f, const Try& t, int32_t k) {
+  const Box box = f.box;
+  const Cluster &c = clusters_[k], &next = clusters_[k + 1];
+  for (int32_t q = c.fast; q < next.fast; ++q) {
+    const int32_t i = c_fast_[q], v = fast_[i];
+    place(box, f, v, start_.x()[v], start_.y()[v]);
+    fast_path_[i] = 0.0;
+    if (t.motion) t.motion->path[v] = path0_[i];
+  }
+  for (int32_t q = c.fast_films; q < next.fast_films; ++q) fast_d_[c_ffilm_[q]] = chord0_[fast_films_[c_ffilm_[q]]];
+  for (int32_t q = c.watched; q < next.watched; ++q) {
+    const int32_t w = c_watch_[q];
+    watch_area_[w] = t.eval.area()[watched_[w]];
+    watch_gas_[w] = f.gas[watched_[w]];
+  }
+  for (int32_t q = c.wfilms; q < next.wfilms; ++q) {
+    const int32_t j = c_wfilm_[q];
+    wq_[j] = 0.0;
+    f.kappa[wfilms_[j]] = start_.kappa()[wfilms_[j]];
+  }
+}
+
+// Cluster k's substeps from the step's start up to bound, or to the end of the substep where
+// one of its triggers is crossed (stop); reached: the time it got to.
+bool MultirateEuler::cluster_substeps(Froth& f, const Try& t, int32_t k, double bound, double& reached, bool& stop) {
+  follow_slow(f, t, k, 0.0);
+  double tau = 0.0;
+  int64_t sub_count = 0;
+  for (int64_t sub = 0; tau < bound; ++sub, ++sub_count) {
+    if (sub > 1000000) return false;  // the fast films can no longer be followed
+    double lmin = std::numeric_limits<double>::infinity();
+    if (!fast_velocities(f, t, k, lmin)) return false;
+    // A watched bubble that has crossed the T2 area in the last substep ends the step here.
+    if (!measure_watched(f, t, k, stop)) return false;
+    if (stop) break;
+    const double delta = substep_size(t, k, bound - tau, lmin);
+    watched_films_substep(f, t, k, delta);
+    const bool last = delta >= bound - tau;
+    move_fast(f, t, k, delta);
+    tau = last ? bound : tau + delta;
+    ++stats_.substeps;
+    follow_slow(f, t, k, tau);
+    // Triggers crossed in this substep end the step here.
+    if (!fast_triggers(f, t, k, stop)) return false;
+    if (stop) break;
+  }
+  reached = tau;
+  stats_.most_substeps = std::max<int64_t>(stats_.most_substeps, sub_count);
+  return true;
+}
+
+// The velocities of cluster k's fast vertices from their three films, and the shortest of
+// those films. False at a film of no length or beyond a semicircle.
+bool MultirateEuler::fast_velocities(const Froth& f, const Try& t, int32_t k, double& lmin) {
   const Box box = f.box;
   const double gs = t.gs;
-  for (size_t i = 0; i < fast_.size(); ++i) {
-    const int32_t v = fast_[i];
+  const Cluster &c = clusters_[k], &next = clusters_[k + 1];
+  for (int32_t q = c.fast; q < next.fast; ++q) {
+    const int32_t i = c_fast_[q], v = fast_[i];
     double sx = 0.0, sy = 0.0;
     for (int j = 0; j < 3; ++j) {
-      const int32_t k = f.vertex_he[3 * v + j];
-      const Vec2 c = chord_in_box(box, f, k);
-      const double d = std::sqrt(dot(c, c));
-      const double x = 0.5 * f.kappa_of(k) * d;
+      const int32_t he = f.vertex_he[3 * v + j];
+      const Vec2 ch = chord_in_box(box, f, he);
+      const double d = std::sqrt(dot(ch, ch));
+      const double x = 0.5 * f.kappa_of(he) * d;
       if (!(d > 0.0) || !(std::fabs(x) <= 1.0)) return false;
       lmin = std::min(lmin, d);
-      const ArcTangents a = arc_tangents(c.x / d, c.y / d, x, arc_cos(x));
+      const ArcTangents a = arc_tangents(ch.x / d, ch.y / d, x, arc_cos(x));
       sx += a.ax;
       sy += a.ay;
     }
@@ -339,38 +519,38 @@ bool MultirateEuler::fast_velocities(const Froth& f, const Try& t, double& lmin)
   // model.t1 = microscopic: the films held at the step's start (hold.hpp) stay held while
   // they are short (both their vertices are fast: their chords are below the fast length).
   const double hold = kHoldLength * m_.rc;
-  hold_all(t.r.held.size(), gs, [&](size_t i) {
-    const int32_t e = t.r.held[i];
+  hold_all(static_cast<size_t>(next.held - c.held), gs, [&](size_t q) {
+    const int32_t e = t.r.held[held_fast_[c_held_[c.held + static_cast<int32_t>(q)]]];
     const int32_t iu = fast_slot_[f.he_origin[2 * e]], iv = fast_slot_[f.he_origin[2 * e + 1]];
-    if (iu < 0 || iv < 0) return 0.0;
-    const Vec2 c = chord_in_box(box, f, 2 * e);
-    return dot(c, c) < hold * hold ? hold_film(c.x, c.y, fvx_[iu], fvy_[iu], fvx_[iv], fvy_[iv]) : 0.0;
+    const Vec2 ch = chord_in_box(box, f, 2 * e);
+    return dot(ch, ch) < hold * hold ? hold_film(ch.x, ch.y, fvx_[iu], fvy_[iu], fvx_[iv], fvy_[iv]) : 0.0;
   });
   return true;
 }
 
-// The watched bubbles now: areas (the polygon of their chords plus the arcs' segments, as
-// the rate evaluation's bubble pass sums them), perimeters, the arc lengths of their films,
-// pressures. stop: one crossed the T2 area since the last substep. False at a film beyond a
-// semicircle or an area that is not positive (every bubble is still measured).
-bool MultirateEuler::measure_watched(const Froth& f, const Try& t, bool& stop) {
+// Cluster k's watched bubbles now: areas (the polygon of their chords plus the arcs'
+// segments, as the rate evaluation's bubble pass sums them), perimeters, the arc lengths of
+// their films, pressures. stop: one crossed the T2 area since the last substep. False at a
+// film beyond a semicircle or an area that is not positive (every bubble is still measured).
+bool MultirateEuler::measure_watched(const Froth& f, const Try& t, int32_t k, bool& stop) {
   const Box box = f.box;
   const double t2_area = t.t2_area;
   bool ok = true;
-  for (size_t i = 0; i < watched_.size(); ++i) {
+  for (int32_t q = clusters_[k].watched; q < clusters_[k + 1].watched; ++q) {
+    const int32_t i = c_watch_[q];
     Vec2 p{0.0, 0.0};
     double twice_poly = 0.0, segments = 0.0, perim = 0.0;
-    for_each_side(f, watched_[i], [&](int32_t k) {
-      const Vec2 c = chord_in_box(box, f, k);
-      const Vec2 q = p + c;
-      twice_poly += cross(p, q);
-      const double d = std::sqrt(dot(c, c)), x = 0.5 * f.kappa_of(k) * d;
+    for_each_side(f, watched_[i], [&](int32_t he) {
+      const Vec2 c = chord_in_box(box, f, he);
+      const Vec2 pq = p + c;
+      twice_poly += cross(p, pq);
+      const double d = std::sqrt(dot(c, c)), x = 0.5 * f.kappa_of(he) * d;
       if (!(std::fabs(x) <= 1.0)) ok = false;
       const ArcMeasure arc = arc_measure(d, std::clamp(x, -1.0, 1.0));
       segments += arc.S;  // signed so that it adds to this bubble
-      ws_[wfilm_of_[Froth::film_of(k)]] = arc.s;
+      ws_[wfilm_of_[Froth::film_of(he)]] = arc.s;
       perim += arc.s;
-      p = q;
+      p = pq;
     });
     const double A = 0.5 * twice_poly + segments;
     if (!(A > 0.0)) ok = false;
@@ -382,27 +562,31 @@ bool MultirateEuler::measure_watched(const Froth& f, const Try& t, bool& stop) {
   return ok;
 }
 
-// The substep from tau: to the end of the step, at most substep l_min / (gamma sigma) where
-// there are fast films (l_min not below the fresh floor), and for each watched bubble at most
-// a substep's fraction of its way to the T2 area (at least of half that area) at the fastest
+// Cluster k's substep, of at most rest: at most substep l_min / (gamma sigma) where it has
+// fast films (l_min not below the fresh floor), and for each of its watched bubbles at most a
+// substep's fraction of its way to the T2 area (at least of half that area) at the fastest
 // its vertices can change its area, 3 gamma sigma times its perimeter.
-double MultirateEuler::substep_size(const Try& t, double tau, double lmin) const {
-  double delta = t.h - tau;
-  if (!fast_.empty()) delta = std::min(delta, a_.substep * std::max(lmin, t.floor) / t.gs);
-  for (size_t i = 0; i < watched_.size(); ++i)
+double MultirateEuler::substep_size(const Try& t, int32_t k, double rest, double lmin) const {
+  double delta = rest;
+  const Cluster &c = clusters_[k], &next = clusters_[k + 1];
+  if (next.fast > c.fast) delta = std::min(delta, a_.substep * std::max(lmin, t.floor) / t.gs);
+  for (int32_t q = c.watched; q < next.watched; ++q) {
+    const int32_t i = c_watch_[q];
     delta = std::min(delta, a_.substep * std::max(watch_area_[i] - t.t2_area, 0.5 * t.t2_area) /
                                 (3.0 * t.gs * watch_perim_[i]));
+  }
   return delta;
 }
 
-// The watched films' gas fluxes and curvature rates at the pressures now (the other side's at
-// the step's start unless it is watched too), an Euler substep of delta: each film's flux cut
-// as in the slow step where the gas is stiff at this substep, and its curvature's step where
-// Euler would be unstable.
-void MultirateEuler::watched_films_substep(Froth& f, const Try& t, double delta) {
+// Cluster k's watched films' gas fluxes and curvature rates at the pressures now (the other
+// side's at the step's start unless it is watched too), an Euler substep of delta: each film's
+// flux cut as in the slow step where the gas is stiff at this substep, and its curvature's
+// step where Euler would be unstable.
+void MultirateEuler::watched_films_substep(Froth& f, const Try& t, int32_t k, double delta) {
   const std::vector<double>& area = t.eval.area();
   const std::vector<double>& P0 = t.eval.pressure();
-  for (size_t j = 0; j < wfilms_.size(); ++j) {
+  for (int32_t q = clusters_[k].wfilms; q < clusters_[k + 1].wfilms; ++q) {
+    const int32_t j = c_wfilm_[q];
     const int32_t e = wfilms_[j], left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
     const int32_t wl = watch_of_[left], wr = watch_of_[right];
     const double Pl = wl >= 0 ? watch_P_[wl] : P0[left], Pr = wr >= 0 ? watch_P_[wr] : P0[right];
@@ -411,10 +595,10 @@ void MultirateEuler::watched_films_substep(Froth& f, const Try& t, double delta)
         return w >= 0 ? watch_perim_[w] / watch_area_[w] : (area[b] > 0.0 ? perimeter_[b] / area[b] : 0.0);
       };
       const double x = delta * m_.D * (stiffness(left, wl) + stiffness(right, wr));
-      const double q = delta * m_.D * ws_[j] * (Pr - Pl) / std::max(1.0, x);
-      wq_[j] += q;
-      if (wl >= 0) watch_gas_[wl] += q;
-      if (wr >= 0) watch_gas_[wr] -= q;
+      const double dq = delta * m_.D * ws_[j] * (Pr - Pl) / std::max(1.0, x);
+      wq_[j] += dq;
+      if (wl >= 0) watch_gas_[wl] += dq;
+      if (wr >= 0) watch_gas_[wr] -= dq;
     }
     if (t.watch_curv) {
       // Euler where it is stable; where the film's Gershgorin bound g (laplace.hpp) says it
@@ -428,41 +612,46 @@ void MultirateEuler::watched_films_substep(Froth& f, const Try& t, double delta)
   }
 }
 
-// The fast vertices' Euler substep of delta, their motion paths (the contact screen's, and
-// their own for the step's reach).
-void MultirateEuler::move_fast(Froth& f, const Try& t, double delta) {
+// Cluster k's fast vertices' Euler substep of delta, their motion paths (the contact
+// screen's, and their own for the step's reach).
+void MultirateEuler::move_fast(Froth& f, const Try& t, int32_t k, double delta) {
   const Box box = f.box;
   const MotionStep fast_step(delta, box);
-  for (size_t i = 0; i < fast_.size(); ++i) {
-    const int32_t v = fast_[i];
+  for (int32_t q = clusters_[k].fast; q < clusters_[k + 1].fast; ++q) {
+    const int32_t i = c_fast_[q], v = fast_[i];
     place(box, f, v, f.x[v] + delta * fvx_[i], f.y[v] + delta * fvy_[i]);
     if (t.motion) t.motion->path[v] += fast_step.travel(fvx_[i], fvy_[i]) + fast_step.rounding;
     fast_path_[i] += delta * std::sqrt(fvx_[i] * fvx_[i] + fvy_[i] * fvy_[i]);
-    fast_reach_ = std::max(fast_reach_, fast_path_[i]);
   }
 }
 
-// The near vertices and the near and fast films' curvatures at tau, on their lines from the
-// step's start (a watched film's curvature follows its own substeps instead).
-void MultirateEuler::follow_slow(Froth& f, const Try& t, double tau) {
+// The near vertices and the films cluster k reads, at tau on their lines from the step's
+// start (a watched film's curvature follows its own substeps instead).
+void MultirateEuler::follow_slow(Froth& f, const Try& t, int32_t k, double tau) {
   const std::vector<double>& x0 = start_.x();
   const std::vector<double>& y0 = start_.y();
   const std::vector<double>& kappa0 = start_.kappa();
   const Box box = f.box;
-  for (int32_t v : near_) place(box, f, v, x0[v] + tau * t.r.vx[v], y0[v] + tau * t.r.vy[v]);
+  const Cluster &c = clusters_[k], &next = clusters_[k + 1];
+  for (int32_t q = c.near; q < next.near; ++q) {
+    const int32_t v = c_near_[q];
+    place(box, f, v, x0[v] + tau * t.r.vx[v], y0[v] + tau * t.r.vy[v]);
+  }
   if (t.curv)
-    for (const std::vector<int32_t>* films : {&near_films_, &fast_films_})
-      for (int32_t e : *films)
-        if (!t.watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0[e] + tau * dk_[e];
+    for (int32_t q = c.near_films; q < next.near_films; ++q) {
+      const int32_t e = c_nfilm_[q];
+      if (!t.watch_curv || wfilm_of_[e] < 0) f.kappa[e] = kappa0[e] + tau * dk_[e];
+    }
 }
 
-// stop: a fast film fell below rc, or below the fresh floor, in the last substep. False at a
-// chord that is not finite (every film is still measured).
-bool MultirateEuler::fast_triggers(const Froth& f, const Try& t, bool& stop) {
+// stop: one of cluster k's fast films fell below rc, or below the fresh floor, in the last
+// substep. False at a chord that is not finite (every film is still measured).
+bool MultirateEuler::fast_triggers(const Froth& f, const Try& t, int32_t k, bool& stop) {
   const Box box = f.box;
   const double rc = t.rc, floor = t.floor;
   bool ok = true;
-  for (size_t i = 0; i < fast_films_.size(); ++i) {
+  for (int32_t q = clusters_[k].fast_films; q < clusters_[k + 1].fast_films; ++q) {
+    const int32_t i = c_ffilm_[q];
     const Vec2 c = chord_in_box(box, f, 2 * fast_films_[i]);
     const double d = std::sqrt(dot(c, c));
     if (!std::isfinite(d)) ok = false;

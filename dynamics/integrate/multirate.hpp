@@ -3,9 +3,12 @@
 // small or implicit steps. Each step of size dt (the slow step):
 //  - the films shorter than fast_factor gamma sigma dt now, or by the end of the step at
 //    their present rate, are fast, and so are their ends (the fast vertices); they take Euler
-//    substeps of at most substep l_min / (gamma sigma), l_min the shortest of their films
-//    then (not below the fresh-film floor rc / 4), with velocities from their three films,
-//    whose other ends and curvatures move on linearly from the start of the step;
+//    substeps with velocities from their three films, whose other ends and curvatures move on
+//    linearly from the start of the step. The fast vertices and the watched bubbles (below)
+//    fall into clusters that read one another's state in a substep; each cluster takes its
+//    own substeps, of at most substep l_min / (gamma sigma), l_min the shortest film of its
+//    fast vertices then (not below the fresh-film floor rc / 4), so that one film near rc
+//    makes only its own cluster take small substeps;
 //  - the slow vertices take one Euler step from the rates at the start;
 //  - the curvatures: the films of bubbles whose breathing mode Euler could not follow take a
 //    linearly implicit step together, the others Euler's (laplace.hpp); at the equilibrated
@@ -22,7 +25,7 @@
 // no trigger of MODEL.md §4 is stepped over. A substep that meets a film beyond a semicircle
 // or a non-finite value, or a step that would end with a film beyond a semicircle, is taken
 // again at a quarter. First order; with no fast film and no stiff or watched bubble it is
-// forward Euler. StepResult::error is 0 (no estimate); dt_next is always the slow step.
+// forward Euler. StepResult::error is 0 (no estimate); dt_next is the slow step (slow_step).
 #pragma once
 
 #include <cstdint>
@@ -38,11 +41,16 @@ class MultirateEuler final : public Integrator {
   // dt: the slow step (scene key integrator.dt), which every step tries again.
   MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt);
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
+  // The slow step at f: dt, or with integrator.dt_area > 0 and a mean area <A> above it,
+  // dt sqrt(<A> / dt_area) up to integrator.dt_max (dt_next of every step).
+  double slow_step(const Froth& f) const;
   // Exact: the state before the step is kept.
   void step_back(Froth& f, const Rates& start, double dt) override;
   // What the last accepted advance did (tests, reports).
   struct Stats {
     int64_t fast_vertices = 0, substeps = 0, watched = 0, stiff_bubbles = 0, solver_iterations = 0;
+    int64_t waiting = 0;  // integrator.trigger_wait: the clusters that waited at a trigger
+    int64_t clusters = 0, most_substeps = 0;  // the clusters, the most substeps one took
     bool stopped_early = false;
   };
   const Stats& stats() const { return stats_; }
@@ -76,16 +84,20 @@ class MultirateEuler final : public Integrator {
   // The watched bubbles' films and their state for the substeps.
   void watch_films(const Froth& f, const Try& t);
   // The substeps up to h or to the substep where a trigger is crossed (stop); tau: the time
-  // reached. False if a substep met a state the model cannot evaluate.
+  // reached. Each cluster of fast vertices and watched bubbles that read one another takes
+  // its own (multirate.cpp). False if a substep met a state the model cannot evaluate.
   bool substeps(Froth& f, const Try& t, double& tau, bool& stop);
-  // The parts of one substep.
-  bool fast_velocities(const Froth& f, const Try& t, double& lmin);
-  bool measure_watched(const Froth& f, const Try& t, bool& stop);
-  double substep_size(const Try& t, double tau, double lmin) const;
-  void watched_films_substep(Froth& f, const Try& t, double delta);
-  void move_fast(Froth& f, const Try& t, double delta);
-  void follow_slow(Froth& f, const Try& t, double tau);
-  bool fast_triggers(const Froth& f, const Try& t, bool& stop);
+  void build_clusters(const Froth& f, const Try& t);
+  bool cluster_substeps(Froth& f, const Try& t, int32_t k, double bound, double& reached, bool& stop);
+  void restart_cluster(Froth& f, const Try& t, int32_t k);
+  // The parts of one substep of cluster k.
+  bool fast_velocities(const Froth& f, const Try& t, int32_t k, double& lmin);
+  bool measure_watched(const Froth& f, const Try& t, int32_t k, bool& stop);
+  double substep_size(const Try& t, int32_t k, double rest, double lmin) const;
+  void watched_films_substep(Froth& f, const Try& t, int32_t k, double delta);
+  void move_fast(Froth& f, const Try& t, int32_t k, double delta);
+  void follow_slow(Froth& f, const Try& t, int32_t k, double tau);
+  bool fast_triggers(const Froth& f, const Try& t, int32_t k, bool& stop);
   // The slow part over tau: the slow vertices' Euler step and the motion paths, then every
   // curvature (false if a film could end beyond a semicircle), then the gas.
   void slow_vertices(Froth& f, const Try& t, double tau);
@@ -121,6 +133,18 @@ class MultirateEuler final : public Integrator {
   // step's start and its arc length now; per watched bubble its gas, perimeter and pressure.
   std::vector<double> wq_, wflux0_, ws_, watch_gas_, watch_perim_, watch_P_;
   double fast_reach_ = 0.0;  // the longest path of a fast vertex in the step
+  // The clusters: per cluster where its part of each grouped list starts (the next
+  // cluster's start ends it; one more entry ends the last). The c_ lists hold indices into
+  // fast_, fast_films_, watched_, wfilms_ and held_fast_, and c_near_ and c_nfilm_ vertices
+  // and films.
+  struct Cluster {
+    int32_t fast = 0, fast_films = 0, watched = 0, wfilms = 0, held = 0, near = 0, near_films = 0;
+  };
+  std::vector<Cluster> clusters_;
+  std::vector<int32_t> uf_, cluster_of_, cursor_, held_fast_;
+  std::vector<int32_t> c_fast_, c_ffilm_, c_watch_, c_wfilm_, c_held_, c_near_, c_nfilm_;
+  std::vector<int32_t> vertex_seen_, film_seen_;  // -1, or the cluster listing it now
+  std::vector<double> path0_, reached_;  // per fast vertex its motion path at the start; per cluster the time it reached
 };
 
 }  // namespace froth

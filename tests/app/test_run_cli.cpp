@@ -332,6 +332,20 @@ TEST(RunCli, ResumeWithTopologicalProcessesIsBitIdentical) {
   EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 60);
 }
 
+TEST(RunCli, AMultirateRunWithAGrowingStepAndWaitingTriggersResumesBitIdentically) {
+  // The same, under multirate with the slow step growing as sqrt(<A>) from dt = 0.2 at the
+  // initial mean area (integrator.dt_area) and the triggers waiting in their clusters for the
+  // step's end (integrator.trigger_wait): the step of a resumed run is the one the whole run
+  // takes (the checkpoint keeps it), so the series, the log and the froth are the same.
+  ScratchDir dir("run_resume_multirate_growing");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 100\nseed = 3\n[model]\nD = 1\n"
+                                      "[integrator]\nthreads = 1\nmethod = multirate\ndt = 0.2\ndt_area = 1000\n"
+                                      "trigger_wait = 1\n[stop]\nt_tilde = 0\nbubbles = 60\n"
+                                      "[output]\ncheckpoint_steps = 100\ncheckpoint_seconds = 0\n";
+  const std::string log = kill_resume_and_compare(dir);
+  EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 60);
+}
+
 TEST(RunCli, NumericalFailureStopsLoudlyWithADiagnosticSnapshot) {
   ScratchDir dir("run_fail");
   // A step far beyond the stability limit l_min / (gamma sigma) makes the vertex update blow up.

@@ -107,19 +107,22 @@ TEST(Physics, MultirateConservesAreaAndGasAsEulerDoes) {
   EXPECT_TRUE(validate(f).valid());
 }
 
-TEST(Physics, MultirateStopsAStepWhereATriggerIsReached) {
-  // Unrelaxed random froths (four seeds) offered slow steps of 1 until a film falls below rc
-  // or a bubble below 10 rc^2: the steps that see it coming stop at the substep where it
-  // crosses (shorter than offered), and it arrives just past the threshold. A substep moves a
-  // fast film's ends by at most 2 * 3 gamma sigma * substep * l (l >= rc), so the film ends
-  // above rc (1 - 3 substep) at least, and a watched bubble loses at most a substep's share
-  // of its way to 10 rc^2, of at least half that area: the film must arrive above rc / 2 and
-  // the bubble above half the T2 area. The trigger is met, not stepped over.
+// Unrelaxed random froths (four seeds) offered slow steps of 1 until a film falls below rc
+// or a bubble below 10 rc^2. A substep moves a fast film's ends by at most 2 * 3 gamma sigma *
+// substep * l (l >= rc), so the film ends above rc (1 - 3 substep) at least, and a watched
+// bubble loses at most a substep's share of its way to 10 rc^2, of at least half that area:
+// the film must arrive above rc / 2 and the bubble above half the T2 area. The trigger is met,
+// not stepped over. wait = false (integrator.trigger_wait = 0): the steps that see it coming
+// stop at the substep where it crosses (shorter than offered). wait = true: the step is the one
+// offered, and the cluster that crossed waits where it did.
+static void check_triggers_are_met(bool wait) {
+  AdaptiveParams a;
+  a.trigger_wait = wait;
   const ModelParams m;
   int films = 0, bubbles = 0;
   for (uint64_t seed : {12, 13, 14, 15}) {
     Froth f = test::random_froth(200, seed);
-    MultirateEuler method(AdaptiveParams{}, m, 1.0);
+    MultirateEuler method(a, m, 1.0);
     RateEvaluator eval(m);
     Rates r;
     bool triggered = false, stopped = false;
@@ -145,8 +148,14 @@ TEST(Physics, MultirateStopsAStepWhereATriggerIsReached) {
       const StepResult s = method.advance(f, r, eval, 1.0);
       ASSERT_TRUE(s.accepted);
       EXPECT_EQ(s.dt_next, 1.0);
-      stopped = stopped || method.stats().stopped_early;
-      EXPECT_EQ(method.stats().stopped_early, s.dt < 1.0);
+      if (wait) {
+        stopped = stopped || method.stats().waiting > 0;
+        EXPECT_EQ(s.dt, 1.0);
+        EXPECT_FALSE(method.stats().stopped_early);
+      } else {
+        stopped = stopped || method.stats().stopped_early;
+        EXPECT_EQ(method.stats().stopped_early, s.dt < 1.0);
+      }
       f.time += s.dt;
     }
     EXPECT_TRUE(triggered) << seed;
@@ -154,4 +163,55 @@ TEST(Physics, MultirateStopsAStepWhereATriggerIsReached) {
   }
   EXPECT_GT(films, 0);
   EXPECT_GT(bubbles, 0);
+}
+
+TEST(Physics, MultirateStopsAStepWhereATriggerIsReached) { check_triggers_are_met(false); }
+
+TEST(Physics, MultirateWithTriggerWaitTakesTheWholeStepAndHoldsATriggerWhereItIsReached) {
+  check_triggers_are_met(true);
+}
+
+TEST(Physics, MultirateSlowStepGrowsAsTheSquareRootOfTheMeanArea) {
+  // integrator.dt_area: the slow step is dt up to a mean area of dt_area, then dt sqrt(<A> /
+  // dt_area), at most dt_max; advance proposes it as the next step. Exact (a square root).
+  const ModelParams m;
+  Froth f = test::random_froth(200, 5);
+  const double mean_area = f.box.area() / f.num_bubbles();
+  AdaptiveParams a;
+  EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.2);  // dt_area = 0: always dt
+  a.dt_area = 4.0 * mean_area;
+  EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.2);  // below dt_area: dt
+  a.dt_area = 0.25 * mean_area;
+  EXPECT_DOUBLE_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.4);
+  a.dt_max = 0.3;
+  EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.3);
+  a.dt_max = 10.0;
+  MultirateEuler method(a, m, 0.01);
+  RateEvaluator eval(m);
+  Rates r;
+  eval.evaluate(f, r);
+  const StepResult s = method.advance(f, r, eval, 0.01);
+  ASSERT_TRUE(s.accepted);
+  EXPECT_DOUBLE_EQ(s.dt_next, 0.02);
+}
+
+TEST(Physics, MultirateClustersTakeTheirOwnSubsteps) {
+  // An unrelaxed random froth offered a slow step of 1 has many fast films, in many separate
+  // clusters: each takes the substeps its own shortest film needs, so the substeps of the
+  // step summed over its clusters stay well below what every cluster at the smallest substep
+  // would take (clusters x the most any cluster took), and one cluster at most takes the most.
+  const ModelParams m;
+  Froth f = test::random_froth(400, 21);
+  MultirateEuler method(AdaptiveParams{}, m, 1.0);
+  RateEvaluator eval(m);
+  Rates r;
+  eval.evaluate(f, r);
+  const StepResult s = method.advance(f, r, eval, 1.0);
+  ASSERT_TRUE(s.accepted);
+  const MultirateEuler::Stats& st = method.stats();
+  std::printf("%lld clusters, %lld substeps in all, at most %lld in one\n", static_cast<long long>(st.clusters),
+              static_cast<long long>(st.substeps), static_cast<long long>(st.most_substeps));
+  EXPECT_GT(st.clusters, 10);
+  EXPECT_GT(st.most_substeps, 2);
+  EXPECT_LT(st.substeps, st.clusters * st.most_substeps / 2);
 }
