@@ -219,8 +219,8 @@ void MultirateEuler::laplace_drift(const Froth& f, const Rates& r, const RateEva
 }
 
 // The watched bubbles: small enough that their area could reach the T2 trigger within the
-// step (every boundary point moves at most 3 gamma sigma). Their vertices and films are near,
-// and so are the films and other ends of the fast vertices' films.
+// step (their boundary moving at their fastest vertex's bound, below). Their vertices and
+// films are near, and so are the films and other ends of the fast vertices' films.
 void MultirateEuler::choose_watched(const Froth& f, const Try& t) {
   auto near_vertex = [&](int32_t v) {
     if (!vertex_mark_[v]) {
@@ -236,17 +236,33 @@ void MultirateEuler::choose_watched(const Froth& f, const Try& t) {
   };
   const std::vector<double>& area = t.eval.area();
   const int32_t F = f.num_bubbles();
+  const double most = 3.0 * t.gs;  // no vertex moves faster (three unit tensions)
   watched_.clear();
   watch_area_.clear();
-  for (int32_t b = 0; b < F; ++b)
-    if (area[b] < t.t2_area + 3.0 * t.gs * t.h * perimeter_[b] && area[b] >= t.t2_area) {
-      watched_.push_back(b);
-      watch_area_.push_back(area[b]);
-      for_each_side(f, b, [&](int32_t k) {
-        near_vertex(f.he_origin[k]);
-        near_film(Froth::film_of(k));
-      });
-    }
+  watch_speed_.clear();
+  watch_curv_rate_.clear();
+  for (int32_t b = 0; b < F; ++b) {
+    if (!(area[b] < t.t2_area + most * t.h * perimeter_[b] && area[b] >= t.t2_area)) continue;
+    // How fast its area can change in this step: its boundary moves no faster than its
+    // fastest vertex, a slow one on its line at its speed at the start and a fast one at
+    // most 3 gamma sigma; its films' segments change by dS/dkappa at their curvatures' rates.
+    double speed = 0.0, curv_rate = 0.0;
+    for_each_side(f, b, [&](int32_t k) {
+      const int32_t v = f.he_origin[k];
+      speed = std::max(speed, vertex_mark_[v] == 1 ? most : std::hypot(t.r.vx[v], t.r.vy[v]));
+      if (t.curv) curv_rate += laplace_.slope()[Froth::film_of(k)] * std::fabs(dk_[Froth::film_of(k)]);
+    });
+    speed = std::min(speed, most);
+    if (!(area[b] < t.t2_area + t.h * (speed * perimeter_[b] + curv_rate))) continue;
+    watched_.push_back(b);
+    watch_area_.push_back(area[b]);
+    watch_speed_.push_back(speed);
+    watch_curv_rate_.push_back(curv_rate);
+    for_each_side(f, b, [&](int32_t k) {
+      near_vertex(f.he_origin[k]);
+      near_film(Froth::film_of(k));
+    });
+  }
   for (int32_t v : fast_)
     for (int j = 0; j < 3; ++j) {
       const int32_t k = f.vertex_he[3 * v + j];
@@ -565,7 +581,8 @@ bool MultirateEuler::measure_watched(const Froth& f, const Try& t, int32_t k, bo
 // Cluster k's substep, of at most rest: at most substep l_min / (gamma sigma) where it has
 // fast films (l_min not below the fresh floor), and for each of its watched bubbles at most a
 // substep's fraction of its way to the T2 area (at least of half that area) at the fastest
-// its vertices can change its area, 3 gamma sigma times its perimeter.
+// its area can change: its fastest vertex's speed bound times its perimeter, plus its films'
+// segments at their curvatures' rates.
 double MultirateEuler::substep_size(const Try& t, int32_t k, double rest, double lmin) const {
   double delta = rest;
   const Cluster &c = clusters_[k], &next = clusters_[k + 1];
@@ -573,7 +590,7 @@ double MultirateEuler::substep_size(const Try& t, int32_t k, double rest, double
   for (int32_t q = c.watched; q < next.watched; ++q) {
     const int32_t i = c_watch_[q];
     delta = std::min(delta, a_.substep * std::max(watch_area_[i] - t.t2_area, 0.5 * t.t2_area) /
-                                (3.0 * t.gs * watch_perim_[i]));
+                                (watch_speed_[i] * watch_perim_[i] + watch_curv_rate_[i]));
   }
   return delta;
 }

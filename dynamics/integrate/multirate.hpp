@@ -126,6 +126,9 @@ class MultirateEuler final : public Integrator {
   // Per fast vertex its velocity in the substep and its path; per fast film its chord after
   // the last substep; per watched bubble its area then.
   std::vector<double> fvx_, fvy_, fast_d_, watch_area_, fast_path_;
+  // Per watched bubble the bound of its boundary's speed in the step and of its area's rate
+  // from its films' curvatures.
+  std::vector<double> watch_speed_, watch_curv_rate_;
   // The watched bubbles' films (wfilm_of_: per film its index, or -1) and their state in the
   // substeps; watch_of_: per bubble its index among the watched, or -1.
   std::vector<int32_t> wfilm_of_, wfilms_, watch_of_;

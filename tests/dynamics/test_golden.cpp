@@ -116,9 +116,9 @@ const Golden kGolden[] = {
     {"heun", CurvatureLevel::Straight, 0.01, 0xf920cf709a64e9e3, 0x6e312c9a87eec338},
     {"adaptive", CurvatureLevel::Dynamic, 0.01, 0x60a2c8ec2e4356d8, 0xb4babbe967baf05a},
     {"adaptive", CurvatureLevel::Straight, 0.01, 0xc2f8cf946ea6200f, 0xdc83a28c6e5afe91},
-    {"multirate", CurvatureLevel::Dynamic, 0.1, 0x6c73b2603cb66065, 0xad4f9bdf8883c8e1},
-    {"multirate", CurvatureLevel::Straight, 0.1, 0xe00b79d3d4fdc575, 0x7a106295be9a4291},
-    {"multirate", CurvatureLevel::Equilibrated, 0.1, 0xf96500247cf190f1, 0x82dc4dd5ef277e67},
+    {"multirate", CurvatureLevel::Dynamic, 0.1, 0x444a1c81f2ed8e30, 0xb1bc72c8013475cb},
+    {"multirate", CurvatureLevel::Straight, 0.1, 0xbee18f41fd675924, 0xb61792a591363d3f},
+    {"multirate", CurvatureLevel::Equilibrated, 0.1, 0x42c4847184dfa28b, 0x59948d03ace191bf},
 };
 
 class GoldenTrajectory : public testing::TestWithParam<Golden> {};
