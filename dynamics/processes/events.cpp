@@ -27,6 +27,7 @@ std::string repair_text(EventKind k, const Repair& r) {
   if (r.scale != 1.0) add(std::string("walls_") + scale);
   for (int i = 0; i < r.triangle_first; ++i) add("triangle_first");
   if (r.triangle_pair) add("triangle_pair");
+  if (r.at_vertex) add("at_vertex");
   return s;
 }
 

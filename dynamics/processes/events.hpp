@@ -31,7 +31,10 @@ struct Repair {
   double scale = 1.0;  // 1: curvatures untouched
   int triangle_first = 0;
   bool triangle_pair = false;  // T2: one of two adjacent triangles that vanished together
-  bool any() const { return short_film || other_split || scale != 1.0 || triangle_first > 0 || triangle_pair; }
+  bool at_vertex = false;      // T2: a triangle merged at one of its vertices, not its centroid
+  bool any() const {
+    return short_film || other_split || scale != 1.0 || triangle_first > 0 || triangle_pair || at_vertex;
+  }
 };
 
 // The log's repair column: empty for no repair.

@@ -311,7 +311,7 @@ bool TopologyEngine::t1_impl(Froth& f, int32_t e, double ell2, std::vector<TopoE
   return false;
 }
 
-bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& why) {
+bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& why, int merge_at) {
   const int32_t n = f.sides(b);
   const int64_t id = f.bubble_id[b];
   std::vector<H> hb(n);
@@ -340,7 +340,8 @@ bool TopologyEngine::try_t2(Froth& f, int32_t b, const Split& sp, std::string& w
       why = "bubble " + std::to_string(b) + " borders itself or one neighbour twice in a row";
       return false;
     }
-  const Vec2 m = bubble_centroid(f, b);
+  // The merged vertex at the bubble's centroid, or (repair at_vertex) at its vertex merge_at.
+  const Vec2 m = merge_at < 0 ? bubble_centroid(f, b) : f.pos(vk[merge_at]);
   // Ids: M = v_0, new vertices v_1..v_{n-3}, new films from the first n-3 own films; the
   // rest (two vertices, three films, the bubble) are removed afterwards.
   std::vector<int32_t> pool_v, pool_e, dead_v, dead_e;
@@ -505,6 +506,22 @@ bool TopologyEngine::t2_impl(Froth& f, int32_t b, double ell2, std::vector<TopoE
     if (i == 0) first_fail = fail;
     if (ev.sides == 3) break;  // a three-fold vertex has no other resolution
   }
+  // A triangle merged at one of its vertices instead of its centroid: the film that leaves
+  // that vertex keeps its end (beside strongly curved films the centroid's shift of an end
+  // can make two of them cross).
+  if (ev.sides == 3)
+    for (int k = 0; k < 3; ++k) {
+      std::string fail;
+      edit_.log().truncate(log);
+      if (try_t2(f, b, rules[0], fail, k)) {
+        ev.repair = split_repair(0);
+        ev.repair.at_vertex = true;
+        events.push_back(ev);
+        return true;
+      }
+      undo().rollback(f, entry);
+      edit_.log().truncate(log);
+    }
   // A neighbouring triangle would be left with two sides: it vanishes first.
   if (depth < 3) {
     H h = f.bubble_he[b];

@@ -16,6 +16,9 @@
 //      go, the two films between P and Q at the lens's ends become one (their mean
 //      curvature, else straight), P and Q lose three sides each. Both T2s are logged, the
 //      second triangle's gas lost with it like any vanishing bubble's.
+//   5. "at_vertex": a triangle whose merge at its centroid fails is merged at each of its
+//      vertices in turn (the film leaving that vertex keeps its end: beside strongly curved
+//      films the centroid's shift of an end can make two of them cross).
 // If nothing works the froth is left exactly as it was and the process reports why; the run
 // driver then stops with a diagnostic snapshot.
 //
@@ -160,7 +163,7 @@ class TopologyEngine {
   };
   std::array<Split, 4> repair_rules() const;
   bool try_t1(Froth& f, int32_t e, const Split& s, bool& reverted, std::string& why);
-  bool try_t2(Froth& f, int32_t b, const Split& s, std::string& why);
+  bool try_t2(Froth& f, int32_t b, const Split& s, std::string& why, int merge_at = -1);
   // Resolves the n-fold vertex M at m with spokes S (counter-clockwise) and faces Fc
   // (Fc[k] between S[k] and S[k+1]), taking new vertex and film ids from the pools. Returns
   // false if no admissible split exists. `first_pair` receives the first split's pair index.

@@ -16,6 +16,10 @@
 #                                            1000 steps (seeds 7001..7100); each run is then
 #                                            analysed (froth analyze: its side bookkeeping, and no
 #                                            macroscopic T1 in its log), failures in OUT/blocked.analyze
+#   scripts/studies/campaign.sh fast_early [FIRST LAST]  as early, with multirate at a slow step of 1 growing
+#                                            as sqrt(<A> / 1000) and triggers waiting in their
+#                                            clusters (docs/methods.md; seeds 10001..11000)
+#   scripts/studies/campaign.sh fast_full [FIRST LAST]   as full, with the same (seeds 11001..11050)
 #   scripts/studies/campaign.sh report [PART ...]    the table of each part: how the runs ended, events
 #
 # Environment: OUT (default runs/campaign), JOBS (runs at a time, default 2), FROTH (the
@@ -25,7 +29,8 @@
 #   seed status steps t_tilde bubbles t1 t1_contact flatten t1_reverted t2 repairs cpu_s reason
 # where status is the run's own (finished, failed, ...) and repairs counts the events whose
 # `repair` names a repair rule of the topological processes (other_split, short_film,
-# triangle_first; not the wall flattening of a contact T1, counted by the report apart).
+# triangle_first, triangle_pair, at_vertex; not the wall flattening of a contact T1, counted
+# by the report apart).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 part=${1:?usage: scripts/studies/campaign.sh early|full|big|report [FIRST LAST]}
@@ -37,7 +42,7 @@ mkdir -p "$OUT"
 if [[ $part == report ]]; then
   shift
   parts=("$@")
-  ((${#parts[@]})) || parts=(early full big shear_0.001 shear_0.01 shear_0.1)
+  ((${#parts[@]})) || parts=(early full big fast_early fast_full shear_0.001 shear_0.01 shear_0.1)
   for p in "${parts[@]}"; do
     [[ -f $OUT/$p.txt ]] || continue
     "$PY" scripts/studies/campaign_report.py "$OUT/$p.txt" "$OUT/$p"
@@ -59,6 +64,16 @@ case $part in
     first=7001 last=7100
     sets=(--set froth.bubbles=1000 --set model.t1=microscopic --set integrator.method=multirate
       --set integrator.dt=0.2 --set output.validate_steps=1000) ;;
+  fast_early | fast_full)
+    fast=(--set integrator.method=multirate --set integrator.dt=1 --set integrator.dt_area=1000
+      --set integrator.trigger_wait=1)
+    if [[ $part == fast_early ]]; then
+      first=10001 last=11000
+      sets=(--set froth.bubbles=1000 --set stop.t_tilde=100 --set output.validate_steps=100 "${fast[@]}")
+    else
+      first=11001 last=11050
+      sets=(--set froth.bubbles=1000 "${fast[@]}")
+    fi ;;
   *) echo "campaign: unknown part '$part'" >&2; exit 2 ;;
 esac
 first=${2:-$first}
@@ -95,7 +110,7 @@ one() {  # one seed: run (or resume), then append its line
     "$bin" analyze "$dir" --no-figures --force -o "$dir/analysis" >"$dir.analyze" 2>&1 ||
       echo "$seed $(tail -1 "$dir.analyze")" >>"$OUT/$part.analyze"
   fi
-  if [[ ($part == early || $part == shear_*) && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
+  if [[ ($part == early || $part == fast_early || $part == shear_*) && ${KEEP:-0} != 1 ]] && grep -q '"status": "finished"' "$dir/summary.json" 2>/dev/null; then
     rm -f "$dir"/*.h5 "$dir"/snapshots/*.h5
   fi
 }

@@ -10,7 +10,7 @@ import json
 import os
 import sys
 
-REPAIR_RULES = ("other_split", "short_film", "triangle_first", "triangle_pair")
+REPAIR_RULES = ("other_split", "short_film", "triangle_first", "triangle_pair", "at_vertex")
 
 
 def run_events(rundir):

@@ -15,6 +15,7 @@
 #include "geometry/bookkeeping.hpp"
 #include "geometry/errors.hpp"
 #include "geometry/exact/exact_checks.hpp"
+#include "geometry/io/snapshot.hpp"
 #include "geometry/validate.hpp"
 #include "support.hpp"
 
@@ -1112,4 +1113,26 @@ TEST(Topology, InterruptionIsSeenBetweenTheProcessesOfOneStep) {
   EXPECT_EQ(rec.checkpoints, 0);
   EXPECT_NE(r.reason.find("topological processes of step 0"), std::string::npos) << r.reason;
   EXPECT_TRUE(validate(f).valid());  // every process is whole
+}
+
+TEST(Topology, ATriangleBesideStronglyCurvedFilmsVanishesMergedAtOneOfItsVertices) {
+  // tests/data/t2_triangle_beside_curved_films.h5: a froth of 1000 bubbles at t~ 555 (multirate
+  // at a slow step of 2, seed 60 of N0 = 1000), where triangle 577 (sides 0.175, 0.169 and
+  // 0.0098, below rc: its T2_3) sits beside a bubble whose films of 37 and 29 are curved to
+  // 0.94 and 0.78 of a semicircle. Merged at its centroid, one of them (1278, from the
+  // triangle's vertex 466) moves its end by 0.06 and crosses the other (42, from a vertex 0.05
+  // from the triangle): the run stopped there under every method. Merged at one of its
+  // vertices instead it vanishes (repair at_vertex), and the froth is valid.
+  Froth f = read_snapshot(std::string(FROTH_SOURCE_DIR) + "/tests/data/t2_triangle_beside_curved_films.h5");
+  ASSERT_TRUE(validate(f).valid());
+  ASSERT_EQ(f.sides(577), 3);
+  const int64_t id = f.bubble_id[577];
+  std::vector<TopoEvent> ev;
+  ASSERT_NO_FATAL_FAILURE(process(f, Process::T2, 577, ev));
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, EventKind::T2);
+  EXPECT_EQ(ev[0].bubbles[0], id);
+  EXPECT_TRUE(ev[0].repair.at_vertex);
+  EXPECT_EQ(repair_text(ev[0].kind, ev[0].repair), "at_vertex");
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) EXPECT_NE(f.bubble_id[b], id);
 }
