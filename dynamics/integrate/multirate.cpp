@@ -435,14 +435,10 @@ bool MultirateEuler::substeps(Froth& f, const Try& t, double& tau, bool& stop) {
     bool s = false;
     if (!cluster_substeps(f, t, k, bound, reached_[k], s)) return false;
     if (!s) continue;
-    // integrator.trigger_wait: the cluster's vertices wait where it crossed the trigger, the
-    // others go on to the end of the step (its process then comes at most one slow step late).
+    // integrator.trigger_wait: the cluster waits where it crossed the trigger, the others go
+    // on to the end of the step (its process then comes at most one slow step late).
     if (a_.trigger_wait) {
-      // Its vertices wait; its watched films' gas and curvatures go on to the step's end at
-      // the pressures it reached (one substep of the rest, stable at any length: the flux
-      // cut and the curvature's diagonal step of watched_films_substep).
       ++stats_.waiting;
-      if (t.h > reached_[k]) watched_films_substep(f, t, k, t.h - reached_[k]);
       reached_[k] = t.h;
     } else {
       stop = true;
