@@ -2,7 +2,8 @@
 # Steps per unit t~ and CPU of two methods at growing froth sizes, over the same stretches:
 # t~ 0-10 from a fresh random froth (reference setting, mean area 1000), and t~ 100-110 of
 # the same froth coarsened to t~ = 100 by the second method. One thread. Writes
-# OUT/scaling.csv (size, stretch, method, steps, cpu_s, steps_per_t, speedup) and prints it.
+# OUT/scaling.csv (size, stretch, method, steps, cpu_s, steps_per_t, speedup; rows appended
+# to an existing table) and prints it.
 #
 #   scripts/studies/method_scaling.sh [-o OUT] [SIZE ...]   (default 1000 10000 100000 1000000)
 #
@@ -22,7 +23,7 @@ B=${B:---set integrator.method=multirate --set integrator.dt=1 --set integrator.
 THREADS=${THREADS:-1}
 mkdir -p "$out"
 csv=$out/scaling.csv
-echo "size,stretch,method,steps,cpu_s,steps_per_t,speedup" > "$csv"
+[[ -f $csv ]] || echo "size,stretch,method,steps,cpu_s,steps_per_t,speedup" > "$csv"
 common=(--set integrator.threads="$THREADS" --set stop.bubbles=0 --set output.checkpoint_seconds=0
   --set output.series_per_decade=2 --set output.series_first=1 --set output.validate_steps=0)
 # run NAME FROM_SNAPSHOT T_END SETS...: CPU seconds and steps of one run.
@@ -37,10 +38,14 @@ run() {
 }
 for n in "${sizes[@]}"; do
   [[ -f $out/g$n.h5 ]] || "$FROTH" generate --bubbles "$n" --seed 1 -o "$out/g$n.h5" > /dev/null
-  # The coarsened froth at t~ = 100 (method B), its clock restarted there.
-  [[ -f $out/c$n/final.h5 ]] || run "c$n" "$out/g$n.h5" 100 $B > /dev/null
   for stretch in 0-10 100-110; do
-    if [[ $stretch == 0-10 ]]; then input=$out/g$n.h5; else input=$out/c$n/final.h5; fi
+    if [[ $stretch == 0-10 ]]; then
+      input=$out/g$n.h5
+    else
+      # The coarsened froth at t~ = 100 (method B), its clock restarted there.
+      [[ -f $out/c$n/final.h5 ]] || run "c$n" "$out/g$n.h5" 100 $B > /dev/null
+      input=$out/c$n/final.h5
+    fi
     read -r sa ca < <(run "a_${n}_$stretch" "$input" 10 $A)
     read -r sb cb < <(run "b_${n}_$stretch" "$input" 10 $B)
     for m in a b; do
