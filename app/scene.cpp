@@ -89,9 +89,10 @@ const std::vector<SceneKey>& scene_keys() {
        "so that it grows with the froth's lengths as it coarsens; 0: the slow step is always dt"},
       {"integrator.trigger_wait", "0", scene_member<&S::run, &R::adaptive, &A::trigger_wait>(),
        "multirate: 0: a step ends at the first substep where a film falls below rc or a bubble below "
-       "10 rc^2 (the process at once, the step cut short); 1: only the fast vertices and small bubbles "
-       "around it wait there, the rest goes on to the step's end, where the process comes (at most "
-       "one slow step late), so that a large froth's many triggers do not cut its steps"},
+       "10 rc^2 (the process at once, the step cut short); 1: the fast vertices and watched small "
+       "bubbles of its cluster wait there, their slow neighbours and the rest go on to the step's end, "
+       "where the process comes (at most one slow step late), so that a large froth's many triggers "
+       "do not cut its steps"},
       // More threads than this are a typing error (libgomp crashes or runs out of memory on them).
       {"integrator.threads", "0", scene_member<&S::run, &R::threads>(), "OpenMP threads (0: all)", {0, 1024}},
       {"stop.t_tilde", "10000", scene_member<&S::run, &R::t_tilde_end>(),

@@ -65,10 +65,10 @@ struct AdaptiveParams {
   // relaxation time of its films, grows as sqrt(<A>)), at most dt_max. 0: always dt.
   double dt_area = 0.0;
   // multirate: false: a step ends at the first substep where a trigger of MODEL.md §4 is
-  // crossed (the process comes at once, the step is cut short); true: only the cluster of
-  // fast vertices and watched bubbles that crossed it waits there, the rest of the froth goes
-  // on to the end of the step, and the process comes at the step's end (at most one slow step
-  // late), so that the steps are not cut by a froth's many triggers.
+  // crossed (the process comes at once, the step is cut short); true: the fast vertices and
+  // watched films of the cluster that crossed it wait there, their slow neighbours and the
+  // rest of the froth go on to the end of the step, and the process comes at the step's end
+  // (at most one slow step late), so that the steps are not cut by a froth's many triggers.
   bool trigger_wait = false;
 };
 // Throws InputError naming the key of the first unusable setting.

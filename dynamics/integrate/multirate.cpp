@@ -430,10 +430,17 @@ bool MultirateEuler::substeps(Froth& f, const Try& t, double& tau, bool& stop) {
   const int32_t n = static_cast<int32_t>(clusters_.size()) - 1;
   stats_.clusters = n;
   reached_.resize(n);
-  double bound = t.h;
+  // A cluster that meets a state the model cannot evaluate fails the try only if that comes
+  // before the step's end (the earliest trigger of any cluster, found in any order); one past
+  // it is taken again to the end.
+  double bound = t.h, failed_at = std::numeric_limits<double>::infinity();
   for (int32_t k = 0; k < n; ++k) {
     bool s = false;
-    if (!cluster_substeps(f, t, k, bound, reached_[k], s)) return false;
+    if (!cluster_substeps(f, t, k, bound, reached_[k], s)) {
+      failed_at = std::min(failed_at, reached_[k]);
+      reached_[k] = std::numeric_limits<double>::infinity();
+      continue;
+    }
     if (!s) continue;
     // integrator.trigger_wait: the cluster waits where it crossed the trigger, the others go
     // on to the end of the step (its process then comes at most one slow step late).
@@ -445,6 +452,7 @@ bool MultirateEuler::substeps(Froth& f, const Try& t, double& tau, bool& stop) {
       bound = std::min(bound, reached_[k]);
     }
   }
+  if (failed_at <= bound) return false;
   for (int32_t k = 0; k < n; ++k)
     if (reached_[k] > bound) {
       restart_cluster(f, t, k);
@@ -486,7 +494,9 @@ bool MultirateEuler::cluster_substeps(Froth& f, const Try& t, int32_t k, double 
   follow_slow(f, t, k, 0.0);
   double tau = 0.0;
   int64_t sub_count = 0;
-  for (int64_t sub = 0; tau < bound; ++sub, ++sub_count) {
+  // reached: also where it failed (false).
+  reached = 0.0;
+  for (int64_t sub = 0; tau < bound; ++sub, ++sub_count, reached = tau) {
     if (sub > 1000000) return false;  // the fast films can no longer be followed
     double lmin = std::numeric_limits<double>::infinity();
     if (!fast_velocities(f, t, k, lmin)) return false;
@@ -501,7 +511,10 @@ bool MultirateEuler::cluster_substeps(Froth& f, const Try& t, int32_t k, double 
     ++stats_.substeps;
     follow_slow(f, t, k, tau);
     // Triggers crossed in this substep end the step here.
-    if (!fast_triggers(f, t, k, stop)) return false;
+    if (!fast_triggers(f, t, k, stop)) {
+      reached = tau;
+      return false;
+    }
     if (stop) break;
   }
   reached = tau;

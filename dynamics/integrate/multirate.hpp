@@ -22,9 +22,11 @@
 //    curvatures follow in the substeps.
 // The step stops at the end of the substep where a fast film falls below rc (or below the
 // fresh floor) or a watched bubble below 10 rc^2, with the slow part advanced to that time:
-// no trigger of MODEL.md §4 is stepped over. A substep that meets a film beyond a semicircle
-// or a non-finite value, or a step that would end with a film beyond a semicircle, is taken
-// again at a quarter. First order; with no fast film and no stiff or watched bubble it is
+// no trigger of MODEL.md §4 is stepped over. (With integrator.trigger_wait that cluster's
+// fast vertices and watched films wait there instead, while its slow neighbours and the rest
+// go on to the step's end, where the process comes.) A substep before the step's end that
+// meets a film beyond a semicircle or a non-finite value, or a step that would end with a
+// film beyond a semicircle, is taken again at a quarter. First order; with no fast film and no stiff or watched bubble it is
 // forward Euler. StepResult::error is 0 (no estimate); dt_next is the slow step (slow_step).
 #pragma once
 
