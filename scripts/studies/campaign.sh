@@ -22,10 +22,13 @@
 #   scripts/studies/campaign.sh fast_full [FIRST LAST]   as full, with the same (seeds 11001..11050)
 #   scripts/studies/campaign.sh report [PART ...]    the table of each part: how the runs ended, events
 #
-# Environment: OUT (default runs/campaign), JOBS (runs at a time, default 2), FROTH (the
-# binary; a copy is used so that a rebuild does not touch running jobs), KEEP=1 keeps the
-# snapshots of early runs that passed (by default only their logs are kept).
-# Each part writes OUT/PART.txt with the columns
+# Environment: OUT (default runs/campaign: the run directories), RESULTS (default
+# data/campaigns: the tables, kept in git so that a campaign longer than one machine's life
+# goes on from what is recorded), JOBS (runs at a time, default 2), FROTH (the binary; a copy
+# is used so that a rebuild does not touch running jobs), KEEP=1 keeps the snapshots of early
+# runs that passed (by default only their logs are kept).
+# Each part writes RESULTS/PART.txt; a line "# binary: ..." (the `froth --version` of the copy
+# that ran them) heads the lines of each binary, then one line per seed with the columns
 #   seed status steps t_tilde bubbles t1 t1_contact flatten t1_reverted t2 repairs cpu_s reason
 # where status is the run's own (finished, failed, ...) and repairs counts the events whose
 # `repair` names a repair rule of the topological processes (other_split, short_film,
@@ -35,17 +38,18 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 part=${1:?usage: scripts/studies/campaign.sh early|full|big|report [FIRST LAST]}
 OUT=${OUT:-runs/campaign}
+RESULTS=${RESULTS:-data/campaigns}
 JOBS=${JOBS:-2}
 PY=/usr/bin/python3
-mkdir -p "$OUT"
+mkdir -p "$OUT" "$RESULTS"
 
 if [[ $part == report ]]; then
   shift
   parts=("$@")
   ((${#parts[@]})) || parts=(early full big fast_early fast_full shear_0.001 shear_0.01 shear_0.1)
   for p in "${parts[@]}"; do
-    [[ -f $OUT/$p.txt ]] || continue
-    "$PY" scripts/studies/campaign_report.py "$OUT/$p.txt" "$OUT/$p"
+    [[ -f $RESULTS/$p.txt ]] || continue
+    "$PY" scripts/studies/campaign_report.py "$RESULTS/$p.txt" "$OUT/$p"
   done
   exit 0
 fi
@@ -88,8 +92,10 @@ if [[ ! -x $bin ]] || ! cmp -s "$FROTH" "$bin"; then
   fi
   cp "$FROTH" "$bin"
 fi
-results="$OUT/$part.txt"
+results="$RESULTS/$part.txt"
 touch "$results"
+version="# binary: $("$bin" --version)"
+[[ $(grep '^# binary: ' "$results" | tail -1) == "$version" ]] || echo "$version" >>"$results"
 
 one() {  # one seed: run (or resume), then append its line
   local seed=$1 dir="$OUT/$part/s$1"

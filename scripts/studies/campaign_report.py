@@ -64,34 +64,56 @@ def line(seed, rundir):
         t2, sum(repairs.values()), cpu_seconds(rundir), reason)
 
 
+LINE_COUNTS = ("T1 (all)", "contact T1", "flatten", "T1_reverted", "T2", "repairs")
+
+
 def report(results, partdir):
+    """The table of a part from its lines; the finer counts (T2 by side number, which repair
+    rule, which flattening) come from the run directories that are still there."""
     status = collections.Counter()
+    totals = collections.Counter()
+    reasons = collections.Counter()
     kinds = collections.Counter()
     repairs = collections.Counter()
     walls = collections.Counter()
+    binaries = []
     bad = []
     cpu = 0.0
     n = 0
+    with_dir = 0
     with open(results) as f:
         for text in f:
+            if text.startswith("# binary: "):
+                binaries.append(text[len("# binary: "):].strip())
+                continue
             cols = text.split(None, 12)
-            if len(cols) < 12:
+            if len(cols) < 12 or text.startswith("#"):
                 continue
             n += 1
             seed, st = cols[0], cols[1]
             status[st] += 1
+            reasons[cols[12].strip() if len(cols) > 12 else ""] += 1
             cpu += float(cols[11])
-            k, r, w = run_events(os.path.join(partdir, "s" + seed))
-            kinds.update(k)
-            repairs.update(r)
-            walls.update(w)
+            for name, value in zip(LINE_COUNTS, cols[5:11]):
+                totals[name] += int(value)
+            rundir = os.path.join(partdir, "s" + seed)
+            if os.path.exists(os.path.join(rundir, "events.csv")):
+                with_dir += 1
+                k, r, w = run_events(rundir)
+                kinds.update(k)
+                repairs.update(r)
+                walls.update(w)
             if st != "finished" or int(cols[10]) > 0:
                 bad.append(text.rstrip())
     print("## %s: %d runs" % (os.path.basename(results), n))
+    print("binaries: " + ("; ".join(binaries) or "not recorded"))
     print("endings: " + ", ".join("%s %d" % kv for kv in sorted(status.items())))
-    print("events: " + ", ".join("%s %d" % kv for kv in sorted(kinds.items())))
-    print("repair rules used: " + (", ".join("%s %d" % kv for kv in sorted(repairs.items())) or "none"))
-    print("wall and film flattenings in contact processes: " +
+    print("reasons: " + ", ".join("%s %d" % kv for kv in sorted(reasons.items())))
+    print("events: " + ", ".join("%s %d" % (k, totals[k]) for k in LINE_COUNTS))
+    print("from the %d run directories present:" % with_dir)
+    print("  events: " + (", ".join("%s %d" % kv for kv in sorted(kinds.items())) or "none"))
+    print("  repair rules used: " + (", ".join("%s %d" % kv for kv in sorted(repairs.items())) or "none"))
+    print("  wall and film flattenings in contact processes: " +
           (", ".join("%s %d" % kv for kv in sorted(walls.items())) or "none"))
     print("CPU time: %.0f s in all, %.1f s per run" % (cpu, cpu / max(n, 1)))
     for b in bad:
