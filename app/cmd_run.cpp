@@ -363,6 +363,7 @@ RunSummary summary_of(const RunResult& r, const RunState& state, const Scene& sc
   s.contact_bubbles = r.contact_bubble_checks;
   s.contact_exact_pairs = r.contact_exact_tests;
   s.contact_steps_taken_back = r.contact_travel_taken_back;
+  s.contact_retakes = r.contact_retakes;
   std::copy(std::begin(r.stage_seconds), std::end(r.stage_seconds), s.stage_seconds.begin());
   s.integrator = scene.run.integrator;
   s.dt = scene.run.dt;

@@ -201,7 +201,8 @@ const std::pair<const char*, int64_t RunSummary::*> kContactChecks[] = {
     {"after_processes", &RunSummary::contact_after_processes},
     {"bubbles", &RunSummary::contact_bubbles},
     {"exact_pairs", &RunSummary::contact_exact_pairs},
-    {"steps_taken_back", &RunSummary::contact_steps_taken_back}};
+    {"steps_taken_back", &RunSummary::contact_steps_taken_back},
+    {"retakes", &RunSummary::contact_retakes}};
 const std::pair<const char*, SummaryMember> kSummaryTail[] = {{"integrator", &RunSummary::integrator},
                                                               {"dt", &RunSummary::dt},
                                                               {"dt_min", &RunSummary::dt_min},

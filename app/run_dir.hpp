@@ -162,7 +162,7 @@ struct RunSummary {
   EventCounts counts;
   // The contact screen's work in this invocation (RunResult::contact_*).
   int64_t contact_full = 0, contact_after_processes = 0, contact_bubbles = 0, contact_exact_pairs = 0,
-          contact_steps_taken_back = 0;
+          contact_steps_taken_back = 0, contact_retakes = 0;
   std::array<double, RunResult::kStages> stage_seconds = nan_stages();  // by kStageNames
   std::string integrator;
   double dt = NAN;  // the scene's integrator.dt

@@ -291,21 +291,37 @@ bool ContactScreen::sized_for(const Froth& f) const {
 bool ContactScreen::recheck_todo(const Froth& f, Contact& c) {
   std::sort(todo_.begin(), todo_.end());
   todo_.erase(std::unique(todo_.begin(), todo_.end()), todo_.end());
+  more_.clear();
+  bool found = false;
   for (size_t i = 0; i < todo_.size(); ++i) {
     const int32_t b = todo_[i];
     ++stats_.bubble_checks;
-    const double B = bubble_budget(f, b, c);
+    Contact here;
+    const double B = bubble_budget(f, b, here);
     if (B < 0.0) {
-      // The ones checked hold (their limits set now); the rest, this one first, wait.
-      for (size_t j = 0; j < i; ++j) update_limits(f, todo_[j]);
-      pending_.assign(todo_.begin() + static_cast<std::ptrdiff_t>(i), todo_.end());
-      return true;
+      if (!collect_) {
+        // The ones checked hold (their limits set now); the rest, this one first, wait.
+        c = here;
+        for (size_t j = 0; j < i; ++j) update_limits(f, todo_[j]);
+        pending_.assign(todo_.begin() + static_cast<std::ptrdiff_t>(i), todo_.end());
+        return true;
+      }
+      if (found) {
+        more_.push_back(here);
+      } else {
+        c = here;
+        found = true;
+      }
+      pending_.push_back(b);  // ascending, as todo_ is
+      continue;
     }
     budget_[b] = B;
     mark_checked(f, b);
   }
-  for (int32_t b : todo_) update_limits(f, b);
-  return false;
+  // The bubbles in contact wait (their vertices' limits are set when they are checked again).
+  for (int32_t b : todo_)
+    if (!found || !std::binary_search(pending_.begin(), pending_.end(), b)) update_limits(f, b);
+  return found;
 }
 
 void ContactScreen::take_pending(const Froth& f) {

@@ -77,6 +77,15 @@ class ContactScreen final : public CompactionListener {
   bool update(const Froth& f, const RateEvaluator& eval, Contact& c);
   // Forces a full check at the next update (after the state was changed by hand).
   void invalidate() { stamp_ = 0; }
+  // collect(true): a recheck goes on past the first contact it finds, so that one update
+  // returns every contact of the step (the first in c, the others in more_contacts(), in the
+  // order found) and the driver handles them with one retake of the step, not one each: in
+  // a large froth a long step holds contacts in proportion to the bubbles. The bubbles in
+  // contact are checked again first at the next after_processes or update. A full check
+  // still stops at its first contact. Off (one contact per update) by default.
+  void collect(bool on) { collect_ = on; }
+  bool collecting() const { return collect_; }
+  const std::vector<Contact>& more_contacts() const { return more_; }
   // Catches up with the topological processes logged in `changes` (before the next step):
   // their compaction moves have permuted the screen's per-element data already (compacted,
   // as a listener of the TopologyEngine), the bubbles around their vertices are checked.
@@ -138,6 +147,8 @@ class ContactScreen final : public CompactionListener {
   // or after_processes (the contact is handled in between), so that a contact costs what it
   // touches rather than a check of the whole froth.
   std::vector<int32_t> pending_;
+  bool collect_ = false;
+  std::vector<Contact> more_;  // collect(true): the contacts after the first of the last recheck
   struct Side {
     Vec2 p, c;       // start in the bubble's frame, chord
     double d, H, K;  // chord length, sagitta envelope (distance), its ratio to d

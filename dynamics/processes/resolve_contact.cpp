@@ -46,7 +46,8 @@ bool flatten(Froth& f, TopologyEngine& topo, const Contact& c, std::vector<TopoE
 }
 
 bool resolve_contact(Froth& f, TopologyEngine& topo, ContactScreen& screen, const Contact& c,
-                     double ell2, std::vector<TopoEvent>& events, std::string& why, bool pinch) {
+                     double ell2, std::vector<TopoEvent>& events, std::string& why, bool pinch,
+                     std::vector<int32_t>* changed) {
   const bool flanking = !c.adjacent && c.between >= 0;
   // model.t1 = microscopic: a contact whose T1 would be macroscopic is cleared by flattening
   // its two films instead (the run stops, saying so, if that does not clear them).
@@ -86,6 +87,7 @@ bool resolve_contact(Froth& f, TopologyEngine& topo, ContactScreen& screen, cons
   // when it found the contact).
   Contact left;
   const bool touching = screen.after_processes(f, topo.changes(), left);
+  if (changed) changed->insert(changed->end(), topo.changes().vertices.begin(), topo.changes().vertices.end());
   topo.changes().clear();
   if (touching) {
     why = "contact: " + left.describe() + ", left after the contact " + c.describe() +

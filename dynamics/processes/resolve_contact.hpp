@@ -36,9 +36,11 @@ bool contact_has_process(const Contact& c);
 // topology engine's change log is cleared. False with `why` set (the whole message, naming the
 // contact) when the process fails or a contact is left after it: the run stops.
 // `pinch`: the contact's bubble has had kContactsBeforePinch contacts in a row without a step
-// (a triangle is then pinched off as its T2).
+// (a triangle is then pinched off as its T2). `changed`, if given, receives the vertices the
+// process moved or made (the engine's change log, before it is cleared).
 bool resolve_contact(Froth& f, TopologyEngine& topo, ContactScreen& screen, const Contact& c,
-                     double ell2, std::vector<TopoEvent>& events, std::string& why, bool pinch = false);
+                     double ell2, std::vector<TopoEvent>& events, std::string& why, bool pinch = false,
+                     std::vector<int32_t>* changed = nullptr);
 
 // The flatten of an adjacent contact: the two films' curvatures scaled down the ladder until
 // the local check around their ends passes. Appends the Flatten event; false (curvatures

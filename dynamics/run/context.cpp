@@ -50,6 +50,8 @@ RunContext::RunContext(Froth& f, const ModelParams& m, const RunParams& p, RunSt
   if (p.contacts) {
     evaluator.set_envelope(&screen.envelope_center(), screen.envelope_width());
     integrator->set_motion(&screen.motion());
+    // A method that retakes a step shorter takes long ones: every contact of a step at once.
+    screen.collect(integrator->adaptive());
     // The screen's bound on the affine flow needs the bubbles' heights (stages.cpp, shear_flow).
     if (m.shear.active()) evaluator.set_track_heights(true);
   }

@@ -59,6 +59,10 @@ struct RunContext {
   // The bubble (stable id) of the last of them and how many in a row were its (the pinch of
   // a triangle, triggers.hpp).
   int64_t contact_bubble = -1, contacts_of_bubble = 0;
+  // The same for the contacts handled together (resolve_contacts): each bubble of the last
+  // batch, with its contacts in a row; and scratch marks of the bubbles a batch touched.
+  std::vector<std::pair<int64_t, int64_t>> contact_rows;
+  std::vector<char> contact_touched;
   double step_cap = 0.0;  // > 0: the step retaken (repeated contacts, a state it could not evaluate) is at most this
   std::vector<double> back_x, back_y;  // step_back(): the positions it leaves (kept buffers)
   double last_dt = 0.0, t_before = 0.0;  // the last step: its size, the time before it

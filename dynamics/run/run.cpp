@@ -82,6 +82,7 @@ void step_until_end(RunContext& ctx) {
       ctx.contacts_without_step = 0;
       ctx.contact_bubble = -1;
       ctx.contacts_of_bubble = 0;
+      ctx.contact_rows.clear();
       ctx.step_cap = 0.0;
     }
     const bool processed_ok = stage::processes(ctx) && stage::settle(ctx);

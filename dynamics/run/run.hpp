@@ -129,6 +129,9 @@ struct RunResult {
   // taken back out of the budgets.
   int64_t contact_full_checks = 0, contact_local_checks = 0, contact_bubble_checks = 0,
           contact_exact_tests = 0, contact_travel_taken_back = 0;
+  // Steps taken back for contacts: one per screen that found any (a method of variable
+  // steps handles all of a step's contacts that are apart at once, ContactScreen::collect).
+  int64_t contact_retakes = 0;
   // Where this invocation's wall time went, by stage of the driver (kStageNames): the rate
   // evaluation at the start of each step, the contact screen (with the contacts it found,
   // each a step taken back and a process), the topological processes (with the re-evaluation

@@ -122,8 +122,60 @@ int32_t next_trigger(const RunContext& ctx, bool& is_t2) {
   return best;
 }
 
+// The contacts of one screen update (ContactScreen::collect), on the froth before the step:
+// c and then each further one whose bubble and its neighbours no process of this batch has
+// touched (a contact next to one handled may not come back when the step is taken again),
+// until a process removes a bubble (the ids of the rest would move). A contact left out is
+// found again by the step taken again. A bubble's contacts in a row count across batches,
+// for the pinch of a triangle (kContactsBeforePinch): a bubble with no contact in a batch
+// starts again at 0.
+bool resolve_contacts(RunContext& ctx, const Contact& c) {
+  Froth& f = ctx.froth;
+  std::vector<Contact> all{c};
+  all.insert(all.end(), ctx.screen.more_contacts().begin(), ctx.screen.more_contacts().end());
+  std::vector<std::pair<int64_t, int64_t>> counts;  // this batch's bubbles: contacts in a row
+  std::vector<char>& touched = ctx.contact_touched;
+  touched.assign(f.num_bubbles(), 0);
+  std::vector<int32_t> changed;
+  std::string why;
+  for (size_t k = 0; k < all.size(); ++k) {
+    const Contact& ck = all[k];
+    if (k > 0) {
+      if (!contact_has_process(ck)) continue;
+      bool near = touched[ck.bubble] != 0;
+      const int32_t h0 = f.bubble_he[ck.bubble];
+      for (int32_t h = h0; !near; h = f.he_next[h]) {
+        near = touched[f.he_bubble[Froth::twin(h)]] != 0;
+        if (f.he_next[h] == h0) break;
+      }
+      if (near) continue;
+    }
+    const int64_t id = f.bubble_id[ck.bubble];
+    int64_t row = 1;
+    for (const auto& [bid, n] : ctx.contact_rows)
+      if (bid == id) row = n + 1;
+    counts.emplace_back(id, row);
+    const int32_t bubbles = f.num_bubbles();
+    changed.clear();
+    if (!resolve_contact(f, ctx.topology, ctx.screen, ck, ctx.ell2_now(), ctx.events, why,
+                         row >= kContactsBeforePinch, &changed)) {
+      ctx.fail(why);
+      return false;
+    }
+    if (f.num_bubbles() != bubbles) break;
+    for (int32_t v : changed)
+      if (v >= 0 && v < f.num_vertices())
+        for (int j = 0; j < 3; ++j) touched[f.he_bubble[f.vertex_he[3 * v + j]]] = 1;
+  }
+  ctx.contact_rows = std::move(counts);
+  return true;
+}
+
 // A contact found in the state the last step made (resolve_contact.hpp): the step is taken
-// back, the contact's process done on the froth before it, the step then taken again.
+// back, the contact's process done on the froth before it, the step then taken again. With
+// more than one contact from the screen's update (a method of variable steps: collect), all
+// that are apart are handled before the step is taken again (resolve_contacts; alone, the
+// same process as without collecting).
 bool handle_contact(RunContext& ctx, const Contact& c) {
   if (!contact_has_process(c)) {
     ctx.fail("contact: " + c.describe() + "; froth has no process for this contact (a pinch-off)");
@@ -149,14 +201,19 @@ bool handle_contact(RunContext& ctx, const Contact& c) {
       ctx.last_dt > 1e-9 * ctx.params.dt)
     ctx.step_cap = 0.25 * ctx.last_dt;
   step_back(ctx);
+  ++ctx.result.contact_retakes;
   ctx.events.clear();
   std::string why;
-  const int64_t id = ctx.froth.bubble_id[c.bubble];
-  ctx.contacts_of_bubble = id == ctx.contact_bubble ? ctx.contacts_of_bubble + 1 : 1;
-  ctx.contact_bubble = id;
-  const bool pinch = ctx.contacts_of_bubble >= kContactsBeforePinch;
-  if (!resolve_contact(ctx.froth, ctx.topology, ctx.screen, c, ctx.ell2_now(), ctx.events, why, pinch)) {
-    ctx.fail(why);
+  if (!ctx.screen.collecting()) {
+    const int64_t id = ctx.froth.bubble_id[c.bubble];
+    ctx.contacts_of_bubble = id == ctx.contact_bubble ? ctx.contacts_of_bubble + 1 : 1;
+    ctx.contact_bubble = id;
+    const bool pinch = ctx.contacts_of_bubble >= kContactsBeforePinch;
+    if (!resolve_contact(ctx.froth, ctx.topology, ctx.screen, c, ctx.ell2_now(), ctx.events, why, pinch)) {
+      ctx.fail(why);
+      return false;
+    }
+  } else if (!resolve_contacts(ctx, c)) {
     return false;
   }
   if (!ctx.record(true)) return false;
@@ -405,6 +462,10 @@ bool end(RunContext& ctx, bool row_done) {
 bool checkpoint(RunContext& ctx) {
   const RunParams& p = ctx.params;
   RunState& s = ctx.state;
+  // Between a contact's process and the step taken again the run holds what no checkpoint
+  // keeps (the count of contacts, a shortened step, the bubbles the integrator substeps):
+  // a checkpoint, a budget's or a signal's stop waits for the step that passes the screen.
+  if (ctx.contacts_without_step > 0) return false;
   const bool budget = p.wall_seconds > 0.0 && seconds_since(ctx.started) >= p.wall_seconds;
   const bool interrupted = ctx.observer.interrupted();
   const bool due =

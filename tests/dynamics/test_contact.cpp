@@ -399,5 +399,79 @@ TEST(Contact, Seed65CutDownRunsOnThroughItsContact) {
   check_reproducer({65, 338, 1000, {"flatten:336;338;337"}});
 }
 
+// A cut-down froth (W = 150, as check_reproducer), repeated k x k in a box of
+// side k W: the Voronoi froth of its window's points and their copies, so that each copy is
+// the same froth as the cut-down one up to the rounding of its shifted coordinates.
+Froth repeated_cut_down(uint64_t seed, int32_t bubble, int k) {
+  const double W = 150.0;
+  const CutDown d = cut_down(seed, bubble, W);
+  std::vector<Vec2> pts;
+  const double L = 1000.0;
+  const std::vector<Vec2> all = random_points(1000, L, seed);
+  const Vec2 c = all[static_cast<size_t>(bubble)];
+  for (size_t i = 0; i < all.size(); ++i) {
+    double dx = all[i].x - c.x, dy = all[i].y - c.y;
+    dx -= L * std::round(dx / L);
+    dy -= L * std::round(dy / L);
+    if (std::fabs(dx) < W / 2 && std::fabs(dy) < W / 2)
+      for (int i1 = 0; i1 < k; ++i1)
+        for (int j1 = 0; j1 < k; ++j1) pts.push_back({dx + W / 2 + i1 * W, dy + W / 2 + j1 * W});
+  }
+  Froth f = voronoi_froth(k * W, pts);
+  fill_gas(f, 1.0);
+  EXPECT_EQ(f.num_bubbles(), k * k * d.froth.num_bubbles());
+  return f;
+}
+
+TEST(Contact, AMethodOfVariableStepsHandlesTheContactsOfAStepTogether) {
+  // In a large froth a long step holds many contacts, each of which took the whole step back
+  // and again: the cost of a step grew with the froth's size squared. Four copies of the
+  // cut-down froth of seed 103 side by side meet their contacts in the same steps. Multirate
+  // (a method of variable steps: the screen collects every contact of the step) takes each
+  // such step back once for all four copies, as often as for one copy alone, and handles
+  // four times the contacts; forward Euler, the paper's method, keeps its one contact per
+  // step taken back (its trajectories are the reference's). Full validation after every
+  // process and every 10 steps; a fresh screen audits every step.
+  test::ThreadCountGuard one_thread(1);
+  ModelParams m;  // the reference setting, as check_reproducer
+  m.D = 0.2;
+  m.rc = 0.01;
+  struct Counted {
+    RunResult r;
+    int64_t contacts = 0;  // contact T1s and flattens
+  };
+  auto run_one = [&](int k, const std::string& method, double dt, int64_t steps) {
+    Froth f = repeated_cut_down(103, 370, k);
+    RunParams p = reproducer_run(true, steps, true);
+    p.integrator = method;
+    p.dt = dt;
+    p.validate_steps = 10;
+    p.audit_contacts = true;
+    RunState s;
+    std::vector<int64_t> origin(static_cast<size_t>(f.num_bubbles()));
+    ContactLog log(origin);
+    Counted c;
+    c.r = run(f, m, p, s, log);
+    c.contacts = static_cast<int64_t>(log.events.size());
+    EXPECT_EQ(c.r.end, RunEnd::Finished) << method << " x" << k * k << ": " << c.r.reason;
+    EXPECT_TRUE(validate(f).valid());
+    return c;
+  };
+  const Counted one = run_one(1, "multirate", 0.2, 100), four = run_one(2, "multirate", 0.2, 100);
+  std::printf("multirate: one copy %lld contacts, %lld steps taken back; four copies %lld, %lld\n",
+              static_cast<long long>(one.contacts), static_cast<long long>(one.r.contact_retakes),
+              static_cast<long long>(four.contacts), static_cast<long long>(four.r.contact_retakes));
+  ASSERT_GT(one.contacts, 0);
+  EXPECT_EQ(four.contacts, 4 * one.contacts);
+  EXPECT_EQ(four.r.contact_retakes, one.r.contact_retakes);
+  const Counted e1 = run_one(1, "euler", 0.01, 1500), e4 = run_one(2, "euler", 0.01, 1500);
+  std::printf("euler: one copy %lld contacts, %lld steps taken back; four copies %lld, %lld\n",
+              static_cast<long long>(e1.contacts), static_cast<long long>(e1.r.contact_retakes),
+              static_cast<long long>(e4.contacts), static_cast<long long>(e4.r.contact_retakes));
+  ASSERT_GT(e1.contacts, 0);
+  EXPECT_EQ(e4.contacts, 4 * e1.contacts);
+  EXPECT_EQ(e4.r.contact_retakes, 4 * e1.r.contact_retakes);
+}
+
 }  // namespace
 }  // namespace froth
