@@ -47,6 +47,7 @@ struct RunContext {
   TopologyEngine topology;
   const Thresholds thresholds;
   std::vector<TopoEvent> events;  // of the process (or contact) under way
+  std::vector<TopoEvent> step_events;  // flattens on the state the step made, until it passes the screen
   RateEvaluator audit_evaluator;  // RunParams::audit_local_rates
   Rates audit_rates;
 

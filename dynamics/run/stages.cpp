@@ -309,11 +309,69 @@ void step_back(RunContext& ctx) {
   ctx.stepped = false;
 }
 
+// A method of variable steps (the screen collects) meets, at the end of its step, only
+// contacts of two films at a vertex touching again: their curvatures are scaled down the
+// ladder there, on the state the step made (flatten), when that clears them and every bubble
+// around, instead of taking the whole step back to flatten them before it. A step longer
+// than the films' curvature relaxation bulged films flattened before it back each time it
+// was taken again (kContactsBeforeShorterStep times, then a quarter step for the whole
+// froth), and such bubbles come in proportion to the froth's size. The flattens' events are
+// recorded with the step, once it passes the screen (a later contact that takes the step
+// back takes them back too). False, with the state as the step made it, if this does not
+// apply or does not clear the contacts.
+constexpr int kFlattensInPlace = 3;  // screens of one step that flatten in place; then the step goes back
+bool flatten_in_place(RunContext& ctx, const Contact& c) {
+  if (!ctx.screen.collecting() || !ctx.stepped) return false;
+  std::vector<Contact> all{c};
+  all.insert(all.end(), ctx.screen.more_contacts().begin(), ctx.screen.more_contacts().end());
+  for (const Contact& ck : all)
+    if (!ck.adjacent) return false;
+  Froth& f = ctx.froth;
+  std::vector<std::pair<int32_t, double>> k0;  // the curvatures the step made
+  std::vector<TopoEvent> events;
+  std::string why;
+  EditLog& ch = ctx.topology.changes();
+  auto restore = [&] {
+    for (auto it = k0.rbegin(); it != k0.rend(); ++it) f.kappa[it->first] = it->second;
+    ch.clear();
+  };
+  for (const Contact& ck : all) {
+    for (int32_t e : {ck.film_a, ck.film_b}) k0.emplace_back(e, f.kappa[e]);
+    if (!flatten(f, ctx.topology, ck, events, why)) {
+      restore();
+      return false;
+    }
+    for (int32_t e : {ck.film_a, ck.film_b})
+      for (int k = 0; k < 2; ++k) ch.vertices.push_back(f.he_origin[2 * e + k]);
+  }
+  Contact left;
+  const bool touching = ctx.screen.after_processes(f, ch, left);
+  if (touching) {  // back to the state the step made; the screen looks at it afresh
+    restore();
+    ctx.screen.invalidate();
+    return false;
+  }
+  ch.clear();
+  ctx.evaluator.set_ell2(ctx.ell2_now());
+  ctx.evaluator.evaluate(f, ctx.rates);
+  ctx.step_events.insert(ctx.step_events.end(), events.begin(), events.end());
+  return true;
+}
+
 Screened screen_contacts(RunContext& ctx) {
   if (!ctx.params.contacts || ctx.evaluator.flags().failed()) return Screened::Go;  // numerics() reports it
   Contact c;
-  if (ctx.screen.update(ctx.froth, ctx.evaluator, c))
-    return handle_contact(ctx, c) ? Screened::Again : Screened::Stop;
+  for (int in_place = 0; ctx.screen.update(ctx.froth, ctx.evaluator, c); ++in_place)
+    if (in_place >= kFlattensInPlace || !flatten_in_place(ctx, c)) {
+      ctx.step_events.clear();
+      return handle_contact(ctx, c) ? Screened::Again : Screened::Stop;
+    }
+  if (!ctx.step_events.empty()) {
+    ctx.events.swap(ctx.step_events);
+    ctx.step_events.clear();
+    if (!ctx.record(true)) return Screened::Stop;
+    if (ctx.params.validate_processes && !ctx.check("after a contact process")) return Screened::Stop;
+  }
   if (ctx.params.audit_contacts) {
     ContactScreen fresh;
     Contact missed;

@@ -402,7 +402,7 @@ TEST(Contact, Seed65CutDownRunsOnThroughItsContact) {
 // A cut-down froth (W = 150, as check_reproducer), repeated k x k in a box of
 // side k W: the Voronoi froth of its window's points and their copies, so that each copy is
 // the same froth as the cut-down one up to the rounding of its shifted coordinates.
-Froth repeated_cut_down(uint64_t seed, int32_t bubble, int k) {
+Froth repeated_cut_down(uint64_t seed, int32_t bubble, int k = 1) {
   const double W = 150.0;
   const CutDown d = cut_down(seed, bubble, W);
   std::vector<Vec2> pts;
@@ -471,6 +471,43 @@ TEST(Contact, AMethodOfVariableStepsHandlesTheContactsOfAStepTogether) {
   ASSERT_GT(e1.contacts, 0);
   EXPECT_EQ(e4.contacts, 4 * e1.contacts);
   EXPECT_EQ(e4.r.contact_retakes, 4 * e1.r.contact_retakes);
+}
+
+TEST(Contact, FilmsThatALongStepBulgesBackAreFlattenedWhereTheStepLeftThem) {
+  // Seed 62's cut-down froth (Seed62CutDownRunsOnThroughItsContacts): after two contact T1s
+  // in bubble 829 two of its walls at one vertex close on each other again and again. At
+  // multirate's slow step of 1, longer than the films' curvature relaxation, flattening them
+  // on the froth before the step did not last: the step taken again bulged them back, every
+  // time. Multirate now flattens such films on the state its step made when that clears them,
+  // and takes the step back only for the rest. Full validation after every process and every
+  // 10 steps; a fresh screen audits every step.
+  test::ThreadCountGuard one_thread(1);
+  ModelParams m;  // the reference setting, as check_reproducer
+  m.D = 0.2;
+  m.rc = 0.01;
+  Froth f = repeated_cut_down(62, 829);
+  RunParams p = reproducer_run(true, 50, true);
+  p.integrator = "multirate";
+  p.dt = 1.0;
+  p.validate_steps = 10;
+  p.audit_contacts = true;
+  RunState s;
+  std::vector<int64_t> origin(static_cast<size_t>(f.num_bubbles()));
+  ContactLog log(origin);
+  const RunResult r = run(f, m, p, s, log);
+  int64_t t1s = 0, flattens = 0;
+  for (const std::string& e : log.events) (e.rfind("contact:", 0) == 0 ? t1s : flattens) += 1;
+  std::printf("%lld contact T1s, %lld flattens, %lld steps taken back in %lld steps\n",
+              static_cast<long long>(t1s), static_cast<long long>(flattens),
+              static_cast<long long>(r.contact_retakes), static_cast<long long>(r.step));
+  EXPECT_EQ(r.end, RunEnd::Finished) << r.reason;
+  EXPECT_TRUE(validate(f).valid());
+  // Measured: 2 contact T1s and 7 flattens, the step taken back for the T1s only. Before, 166
+  // flattens in these 50 steps, the step taken back for each.
+  EXPECT_GE(t1s, 1);
+  EXPECT_GE(flattens, 1);
+  EXPECT_EQ(r.contact_retakes, t1s);
+  EXPECT_LT(flattens, 20);
 }
 
 }  // namespace
