@@ -457,20 +457,19 @@ TEST(Contact, AMethodOfVariableStepsHandlesTheContactsOfAStepTogether) {
     EXPECT_TRUE(validate(f).valid());
     return c;
   };
-  const Counted one = run_one(1, "multirate", 0.2, 100), four = run_one(2, "multirate", 0.2, 100);
-  std::printf("multirate: one copy %lld contacts, %lld steps taken back; four copies %lld, %lld\n",
-              static_cast<long long>(one.contacts), static_cast<long long>(one.r.contact_retakes),
-              static_cast<long long>(four.contacts), static_cast<long long>(four.r.contact_retakes));
-  ASSERT_GT(one.contacts, 0);
-  EXPECT_EQ(four.contacts, 4 * one.contacts);
-  EXPECT_EQ(four.r.contact_retakes, one.r.contact_retakes);
-  const Counted e1 = run_one(1, "euler", 0.01, 1500), e4 = run_one(2, "euler", 0.01, 1500);
-  std::printf("euler: one copy %lld contacts, %lld steps taken back; four copies %lld, %lld\n",
-              static_cast<long long>(e1.contacts), static_cast<long long>(e1.r.contact_retakes),
-              static_cast<long long>(e4.contacts), static_cast<long long>(e4.r.contact_retakes));
-  ASSERT_GT(e1.contacts, 0);
-  EXPECT_EQ(e4.contacts, 4 * e1.contacts);
-  EXPECT_EQ(e4.r.contact_retakes, 4 * e1.r.contact_retakes);
+  // One copy and four of the same run: four times the contacts; the steps taken back once
+  // for all four (collected) or once for each copy's contacts.
+  auto compare = [&](const std::string& method, double dt, int64_t steps, bool collected) {
+    const Counted one = run_one(1, method, dt, steps), four = run_one(2, method, dt, steps);
+    std::printf("%s: one copy %lld contacts, %lld steps taken back; four copies %lld, %lld\n", method.c_str(),
+                static_cast<long long>(one.contacts), static_cast<long long>(one.r.contact_retakes),
+                static_cast<long long>(four.contacts), static_cast<long long>(four.r.contact_retakes));
+    ASSERT_GT(one.contacts, 0) << method;
+    EXPECT_EQ(four.contacts, 4 * one.contacts) << method;
+    EXPECT_EQ(four.r.contact_retakes, (collected ? 1 : 4) * one.r.contact_retakes) << method;
+  };
+  compare("multirate", 0.2, 100, true);
+  compare("euler", 0.01, 1500, false);
 }
 
 TEST(Contact, FilmsThatALongStepBulgesBackAreFlattenedWhereTheStepLeftThem) {
