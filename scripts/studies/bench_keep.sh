@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Keeps the ends of a `froth bench ensemble` in git, so that a bench of many CPU hours outlives
+# the machine it runs on.
+#
+#   scripts/studies/bench_keep.sh save BENCH DATA      copy the finished samples' ends into DATA
+#   scripts/studies/bench_keep.sh restore DATA BENCH   put them back into a bench directory
+#
+# What is kept is what the bench's table reads (app/cmd_bench.cpp: read_summary, read_end):
+# each finished sample's summary.json, scene.ini and the last row of its structure.csv (the
+# header and the lines of its last `row`), with each case's scene.ini and ensemble.json and the
+# bench's marker. That is a few kB a sample. After `restore`, the same `froth bench ensemble`
+# command counts the restored samples as finished and runs only the others; their other files
+# (snapshots, time series, events) are not kept. A sample that has not finished is not saved.
+set -euo pipefail
+
+usage() {
+  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' >&2
+  exit 2
+}
+(($# == 3)) || usage
+what=$1 from=${2%/} to=${3%/}
+[[ $what == save || $what == restore ]] || usage
+[[ -d $from ]] || { echo "bench_keep: $from is not a directory" >&2; exit 2; }
+[[ -f $from/bench_ensemble.txt ]] ||
+  { echo "bench_keep: $from holds no bench (no bench_ensemble.txt)" >&2; exit 2; }
+if [[ -e $to && $(realpath "$to") == $(realpath "$from") ]]; then
+  echo "bench_keep: $from and $to are the same directory" >&2
+  exit 2
+fi
+if [[ -e $to && ! -f $to/bench_ensemble.txt ]] && [[ -n $(ls -A "$to" 2>/dev/null) ]]; then
+  echo "bench_keep: $to exists and holds no bench; use another directory" >&2
+  exit 2
+fi
+
+mkdir -p "$to"
+cp "$from/bench_ensemble.txt" "$to/"
+kept=0
+for case_dir in "$from"/*/; do
+  case_dir=${case_dir%/}
+  [[ -f $case_dir/ensemble.json ]] || continue
+  name=$(basename "$case_dir")
+  if [[ $what == restore && -f $to/$name/ensemble.json ]] && ! cmp -s "$case_dir/scene.ini" "$to/$name/scene.ini"; then
+    echo "bench_keep: $to/$name holds an ensemble of another scene; not restored" >&2
+    exit 1
+  fi
+  mkdir -p "$to/$name"
+  cp "$case_dir/scene.ini" "$case_dir/ensemble.json" "$to/$name/"
+  for s in "$case_dir"/*/; do
+    s=${s%/}
+    [[ -f $s/summary.json ]] && grep -q '"status": "finished"' "$s/summary.json" || continue
+    d="$to/$name/$(basename "$s")"
+    # On restore a sample that is there (finished or running) is left as it is.
+    [[ $what == restore && -e $d ]] && continue
+    mkdir -p "$d"
+    cp "$s/summary.json" "$s/scene.ini" "$d/"
+    if [[ -f $s/structure.csv ]]; then
+      awk -F, 'NR == 1 { print; next } { rows[NR] = $0; key[NR] = $1; last = $1 }
+               END { for (i = 2; i <= NR; ++i) if (key[i] == last) print rows[i] }' \
+        "$s/structure.csv" >"$d/structure.csv"
+    fi
+    kept=$((kept + 1))
+  done
+done
+echo "bench_keep: $what: $kept finished samples from $from to $to" >&2
