@@ -84,9 +84,10 @@ const std::vector<SceneKey>& scene_keys() {
        "this take the linearly implicit curvature step (0.75: where forward Euler would be near its "
        "limit; 0: every bubble, forward Euler's accuracy at about 1.8x the cost of a step)"},
       {"integrator.dt_area", "0", scene_member<&S::run, &R::adaptive, &A::dt_area>(),
-       "multirate: the mean bubble area at which the slow step is integrator.dt; where the froth's "
-       "mean area <A> is larger the slow step is dt sqrt(<A> / dt_area), at most integrator.dt_max, "
-       "so that it grows with the froth's lengths as it coarsens; 0: the slow step is always dt"},
+       "multirate: the mean bubble area at which the slow step is integrator.dt; at the froth's "
+       "mean area <A> the slow step is dt sqrt(<A> / dt_area) (above dt_area at most integrator.dt_max, "
+       "below it shorter), so that it follows the froth's lengths as it coarsens; 0: the slow step "
+       "is always dt"},
       {"integrator.trigger_wait", "0", scene_member<&S::run, &R::adaptive, &A::trigger_wait>(),
        "multirate: 0: a step ends at the first substep where a film falls below rc or a bubble below "
        "10 rc^2 (the process at once, the step cut short); 1: the fast vertices and watched small "

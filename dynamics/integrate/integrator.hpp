@@ -61,8 +61,8 @@ struct AdaptiveParams {
   // mode's h Gamma a_b sum s exceeds this (0: every bubble).
   double stiff_threshold = 0.75;
   // multirate: the mean bubble area at which the slow step is integrator.dt; in a froth of
-  // larger mean area <A> it is dt sqrt(<A> / dt_area) (every length of the froth, so every
-  // relaxation time of its films, grows as sqrt(<A>)), at most dt_max. 0: always dt.
+  // mean area <A> it is dt sqrt(<A> / dt_area) (every length of the froth, so every
+  // relaxation time of its films, goes as sqrt(<A>)), at most dt_max. 0: always dt.
   double dt_area = 0.0;
   // multirate: false: a step ends at the first substep where a trigger of MODEL.md §4 is
   // crossed (the process comes at once, the step is cut short); true: the fast vertices and
@@ -126,6 +126,8 @@ class Integrator {
   // now is from where the screen last saw it. False (nothing changed) if this method cannot;
   // the caller then counts the way back as travel instead.
   virtual bool take_back_motion(const Froth& /*f*/, const Rates& /*start*/, double /*dt*/) { return false; }
+  // The first step of a run from f at the scene's step dt (a resume takes its checkpoint's).
+  virtual double first_step(const Froth& /*f*/, double dt) const { return dt; }
   // The method's row of the table.
   const MethodInfo& info() const { return *info_; }
   std::string name() const { return info_->name; }

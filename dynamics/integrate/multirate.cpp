@@ -37,7 +37,14 @@ void MultirateEuler::step_back(Froth& f, const Rates&, double) { start_.restore(
 double MultirateEuler::slow_step(const Froth& f) const {
   if (!(a_.dt_area > 0.0) || f.num_bubbles() == 0) return dt_;
   const double mean_area = f.box.area() / static_cast<double>(f.num_bubbles());
-  return mean_area > a_.dt_area ? std::max(dt_, std::min(a_.dt_max, dt_ * std::sqrt(mean_area / a_.dt_area))) : dt_;
+  if (mean_area > a_.dt_area) return std::max(dt_, std::min(a_.dt_max, dt_ * std::sqrt(mean_area / a_.dt_area)));
+  // Below dt_area: a froth of smaller bubbles has shorter films that relax faster, and a slow
+  // step kept at dt took them too far (a froth of mean area 10 at dt 1 and dt_area 1000
+  // coarsened to 187 bubbles where forward Euler at 0.01 has 104: RunCli.
+  // AMultirateSlowStepFollowsAFrothOfSmallBubbles). A froth generated at dt_area is within
+  // rounding of it (box area / N): it takes dt itself, as before.
+  if (mean_area >= a_.dt_area * (1.0 - 1e-12)) return dt_;
+  return dt_ * std::sqrt(mean_area / a_.dt_area);
 }
 
 StepResult MultirateEuler::advance(Froth& f, const Rates& r, RateEvaluator& eval, double dt) {

@@ -30,6 +30,7 @@
 // forward Euler. StepResult::error is 0 (no estimate); dt_next is the slow step (slow_step).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -43,9 +44,12 @@ class MultirateEuler final : public Integrator {
   // dt: the slow step (scene key integrator.dt), which every step tries again.
   MultirateEuler(const AdaptiveParams& a, const ModelParams& m, double dt);
   StepResult advance(Froth& f, const Rates& start, RateEvaluator& eval, double dt) override;
-  // The slow step at f: dt, or with integrator.dt_area > 0 and a mean area <A> above it,
-  // dt sqrt(<A> / dt_area) up to integrator.dt_max (dt_next of every step).
+  // The slow step at f: dt, or with integrator.dt_area > 0, dt sqrt(<A> / dt_area) at the
+  // froth's mean area <A>: above dt_area up to integrator.dt_max, below it down with the
+  // froth's lengths (a froth within rounding of dt_area takes dt itself). dt_next of every
+  // step, and the first step of a run.
   double slow_step(const Froth& f) const;
+  double first_step(const Froth& f, double dt) const override { return std::min(dt, slow_step(f)); }
   // Exact: the state before the step is kept.
   void step_back(Froth& f, const Rates& start, double dt) override;
   // What the last accepted advance did (tests, reports).

@@ -46,7 +46,7 @@ RunContext::RunContext(Froth& f, const ModelParams& m, const RunParams& p, RunSt
   topology.listen(&evaluator);
   topology.listen(&screen);
   state.t = f.time;
-  if (!(state.dt > 0.0)) state.dt = p.dt;
+  if (!(state.dt > 0.0)) state.dt = integrator->first_step(f, p.dt);
   if (p.contacts) {
     evaluator.set_envelope(&screen.envelope_center(), screen.envelope_width());
     integrator->set_motion(&screen.motion());

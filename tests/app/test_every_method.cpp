@@ -176,8 +176,9 @@ TEST(EveryMethod, MeasuresTheSameAreaRatesPerSideNumberInstantaneouslyAndAlongTh
       EXPECT_GT(x.rows, 150) << m.name << " n = " << n;
       EXPECT_LT(std::fabs(x.diff), tolerance(n) + 3.0 * x.diff_se)
           << m.name << " n = " << n << ": instantaneous - trajectory " << x.diff << " +- " << x.diff_se;
-      if (!reference.empty())
+      if (!reference.empty()) {
         EXPECT_NEAR(x.track, reference.at(n).track, tolerance(n)) << m.name << " n = " << n << ": along the trajectory";
+      }
       std::printf("%-38s n = %d  trajectory %.5f  instantaneous - trajectory %+.5f +- %.5f\n", m.name, n, x.track,
                   x.diff, x.diff_se);
     }

@@ -1057,6 +1057,27 @@ TEST(RunCli, ATriangleWhoseWallsTouchEveryTimeItsStepIsTakenAgainIsPinchedOff) {
   EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
 }
 
+TEST(RunCli, AMultirateSlowStepFollowsAFrothOfSmallBubbles) {
+  // 200 fresh random bubbles of mean area 10 (the froth of the test above) coarsened to t~ =
+  // 20 by multirate at dt = 1 and dt_area = 1000: the slow step is dt sqrt(<A> / dt_area),
+  // 0.1 at the first step, growing with <A> as bubbles vanish. Measured on this seed: forward
+  // Euler at 0.01 ends with 104 bubbles, multirate at a fixed 0.05 and 0.1 with 104, at 0.2
+  // with 109, and at the fixed 1 the slow step was before (dt_area only raised it) with 187.
+  // So no step is longer than the slow step at the end's <A> (to rounding), and N is within 3
+  // of Euler's: nearer than the 5 that a step of 0.2 is off by.
+  ScratchDir dir("small_bubbles");
+  std::ofstream(dir.file("s.ini")) << "[froth]\nbubbles = 200\nmean-area = 10\nseed = 2\n[model]\nD = 1\nrc = 0.005\n"
+                                      "[integrator]\nthreads = 1\nmethod = multirate\ndt = 1\ndt_area = 1000\n"
+                                      "trigger_wait = 1\n[stop]\nt_tilde = 20\nbubbles = 0\n[output]\nvalidate_steps = 1\n";
+  const Result r = run(dir.file("s.ini") + " -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const froth::cli::RunSummary s = *froth::cli::read_summary(dir.file("out"));
+  EXPECT_EQ(s.reason, "reached the end time");
+  EXPECT_LE(s.dt_max, std::sqrt(s.mean_area / 1000.0) * (1.0 + 1e-9));
+  EXPECT_NEAR(static_cast<double>(s.bubbles), 104.0, 3.0);
+  EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
+}
+
 TEST(RunCli, AMultirateStepThatEndsOnABubbleOfNoAreaIsTakenAgainShorter) {
   // tests/data/needle_triangle_gamma_0625.h5: the universality sweep's gamma = 1/16 point
   // (data/scenes/universality_2000.ini, seed 1058491835432894) at t~ = 3907.2, 496 bubbles.

@@ -172,17 +172,22 @@ TEST(Physics, MultirateWithTriggerWaitTakesTheWholeStepAndHoldsATriggerWhereItIs
 }
 
 TEST(Physics, MultirateSlowStepGrowsAsTheSquareRootOfTheMeanArea) {
-  // integrator.dt_area: the slow step is dt up to a mean area of dt_area, then dt sqrt(<A> /
-  // dt_area), at most dt_max; advance proposes it as the next step. Exact (a square root).
+  // integrator.dt_area: the slow step is dt sqrt(<A> / dt_area) (dt at a mean area of
+  // dt_area), at most dt_max; advance proposes it as the next step, and a run takes it from
+  // its first step when it is below dt. Exact (a square root of a power of two's ratio).
   const ModelParams m;
   Froth f = test::random_froth(200, 5);
   const double mean_area = f.box.area() / f.num_bubbles();
   AdaptiveParams a;
   EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.2);  // dt_area = 0: always dt
   a.dt_area = 4.0 * mean_area;
-  EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.2);  // below dt_area: dt
+  EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.1);  // below dt_area: shorter
+  EXPECT_EQ(MultirateEuler(a, m, 0.2).first_step(f, 0.2), 0.1);
+  a.dt_area = mean_area * (1.0 + 1e-15);  // within rounding of the mean area: dt itself
+  EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.2);
   a.dt_area = 0.25 * mean_area;
   EXPECT_DOUBLE_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.4);
+  EXPECT_EQ(MultirateEuler(a, m, 0.2).first_step(f, 0.2), 0.2);  // above: it grows from dt
   a.dt_max = 0.3;
   EXPECT_EQ(MultirateEuler(a, m, 0.2).slow_step(f), 0.3);
   a.dt_max = 10.0;
