@@ -80,9 +80,10 @@ const std::vector<SceneKey>& scene_keys() {
        "their Laplace values over the step (so that they stay where the model's relaxation keeps "
        "them); 0: it does not (froth before this key)"},
       {"integrator.stiff_threshold", "0.75", scene_member<&S::run, &R::adaptive, &A::stiff_threshold>(),
-       "multirate: the films of bubbles whose breathing mode's dt Gamma (P / A) sum dS/dkappa exceeds "
-       "this take the linearly implicit curvature step (0.75: where forward Euler would be near its "
-       "limit; 0: every bubble, forward Euler's accuracy at about 1.8x the cost of a step)"},
+       "multirate: once one bubble's breathing mode has dt Gamma (P / A) sum dS/dkappa above this, "
+       "every film takes the linearly implicit curvature step (0.75: where forward Euler would be "
+       "near its limit; below it on every bubble, the curvatures take forward Euler's step; 0: the "
+       "implicit step always, at about 1.8x the cost of a step where no bubble is stiff)"},
       {"integrator.dt_area", "0", scene_member<&S::run, &R::adaptive, &A::dt_area>(),
        "multirate: the mean bubble area at which the slow step is integrator.dt; at the froth's "
        "mean area <A> the slow step is dt sqrt(<A> / dt_area) (above dt_area at most integrator.dt_max, "

@@ -32,6 +32,17 @@ void LaplaceSolve::slopes(const Froth& f, const std::vector<double>* chords) {
   }
 }
 
+void LaplaceSolve::select(const Froth& f, const RateEvaluator& eval, double g, double threshold) {
+  const int32_t F = f.num_bubbles();
+  const std::vector<double>& area = eval.area();
+  const std::vector<double>& P = eval.pressure();
+  member_.assign(F, 0);
+  bool any = false;
+  for (int32_t b = 0; b < F && !any; ++b) any = stiff(area[b], P[b], b, g, threshold);
+  if (!any) return;
+  for (int32_t b = 0; b < F; ++b) member_[b] = stiff(area[b], P[b], b, g, 0.0) ? 1 : 0;
+}
+
 int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c,
                             double g, double threshold, double c_outside, std::vector<double>& y,
                             const std::vector<double>* forcing) {
@@ -43,8 +54,9 @@ int32_t LaplaceSolve::solve(const Froth& f, const RateEvaluator& eval, const std
     for (double& v : y) v /= c_outside;
   if (index_.size() != static_cast<size_t>(F)) index_.assign(F, -1);
   bubbles_.clear();
+  select(f, eval, g, threshold);
   for (int32_t b = 0; b < F; ++b)
-    if (in_system(area[b], P[b], b, g, threshold)) {
+    if (member_[b]) {
       index_[b] = static_cast<int32_t>(bubbles_.size());
       bubbles_.push_back(b);
     }

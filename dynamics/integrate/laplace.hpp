@@ -10,9 +10,16 @@
 // 1000 (a_b sum s ~ 4, growing like sqrt(A) as the froth coarsens) and 100 and more on a
 // needle bubble's long walls.
 //
-// solve() finds y with (c I + g U Da U^T S) y = f, for the bubbles whose g a_b sum_b s exceeds
-// a threshold (the others' responses are left out; the films of none of them get
-// y = f / c_outside). With
+// solve() finds y with (c I + g U Da U^T S) y = f over every bubble once one of them is stiff
+// (g a_b sum_b s above a threshold), and over none while none is (then every film gets y =
+// f / c_outside). A system of the stiff bubbles alone left a film between one of them and a
+// bubble outside relaxing toward a Laplace value whose outside side moved with multirate's
+// drift (its pressure's rate at fixed curvatures) but did not answer the film's own change:
+// at multirate's slow step of 1.6 on the ensemble bench's froths of t~ = 2000, the small
+// bubbles next to stiff large ones were 0.75% too large at 1-2 ell^2, 2.4% at 0.5-1 ell^2
+// (with the watched films' substeps, multirate.cpp), and the share of triangles among the
+// T2s 0.0015 above the model's limit (docs/methods.md). Taking in the stiff bubbles'
+// neighbours as well only moved such films one bubble out. With
 // q = Da U^T S y (the pressure responses) the system reduces exactly (Woodbury) to one over
 // those bubbles,
 //   (c / a_b) q_b + g sum_{films f of b} s_f (q_b - q_other(f)) = (U^T S f)_b,
@@ -43,11 +50,15 @@ class LaplaceSolve {
   void slopes(const Froth& f, const std::vector<double>* chords = nullptr);
   // Solves as above with the slopes of the last slopes(f) and the areas and pressures of the
   // evaluation `eval` of f; returns the number of bubbles in the system.
-  // Whether bubble b is in the system solve() takes (g a_b sum_b s above the threshold), with
-  // the slopes of the last slopes(f) and its area and pressure.
-  bool in_system(double area, double pressure, int32_t b, double g, double threshold) const {
+  // Whether bubble b is stiff (g a_b sum_b s above the threshold), with the slopes of the last
+  // slopes(f) and its area and pressure.
+  bool stiff(double area, double pressure, int32_t b, double g, double threshold) const {
     return area > 0.0 && pressure > 0.0 && g * pressure / area * bubble_slope_[b] > threshold;
   }
+  // The bubbles of the system solve() takes with these g and threshold: every one with a
+  // positive area, pressure and slope once one is stiff, else none; then member(b).
+  void select(const Froth& f, const RateEvaluator& eval, double g, double threshold);
+  bool member(int32_t b) const { return member_[b] != 0; }
   int32_t solve(const Froth& f, const RateEvaluator& eval, const std::vector<double>& rhs, double c, double g,
                 double threshold, double c_outside, std::vector<double>& y,
                 const std::vector<double>* forcing = nullptr);
@@ -60,6 +71,7 @@ class LaplaceSolve {
  private:
   std::vector<double> slope_, bubble_slope_;
   std::vector<int32_t> index_, bubbles_, row_, col_;
+  std::vector<uint8_t> member_;
   std::vector<double> rhs_, q_, res_, z_, p_, Ap_, diag_, inv_diag_, weight_;
   int64_t iterations_ = 0;
   double tolerance_ = 1e-4;

@@ -80,6 +80,7 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   stats_ = {};
   choose_fast(f, t);
   if (t.curv) curvature_steps(f, r, eval, h);
+  pressure_rates(f, t);
   choose_watched(f, t);
   watch_films(f, t);
   double tau = 0.0;
@@ -185,8 +186,9 @@ void MultirateEuler::laplace_drift(const Froth& f, const Rates& r, const RateEva
   // Only the films of the implicit system use it (the bubbles LaplaceSolve::solve takes), and
   // they need dP/dt of those bubbles and of their neighbours: marks 2 and 1.
   bubble_need_.assign(F, 0);
+  laplace_.select(f, eval, hG, a_.stiff_threshold);
   for (int32_t b = 0; b < F; ++b)
-    if (laplace_.in_system(area[b], P[b], b, hG, a_.stiff_threshold)) bubble_need_[b] = 2;
+    if (laplace_.member(b)) bubble_need_[b] = 2;
   for (int32_t e = 0; e < E; ++e) {
     uint8_t& l = bubble_need_[f.he_bubble[2 * e]];
     uint8_t& rr = bubble_need_[f.he_bubble[2 * e + 1]];
@@ -223,6 +225,29 @@ void MultirateEuler::laplace_drift(const Froth& f, const Rates& r, const RateEva
                         : 0.0;
   drift_.resize(E);
   for (int32_t e = 0; e < E; ++e) drift_[e] = hG * (area_rate_[f.he_bubble[2 * e]] - area_rate_[f.he_bubble[2 * e + 1]]);
+}
+
+// Every bubble's pressure rate over the slow step: its rate at fixed curvatures (the drift's,
+// where the implicit system computed it) and what its films' curvature rates of the step do
+// to its area, dP_b/dt = -(P_b / A_b) sum_f U_fb s_f dkappa_f/dt. The watched films' substeps
+// read their unwatched side's pressure along it: frozen at the step's start, a large bubble
+// next to a watched one was answered by the implicit step but not by that film, and its area
+// could swing by a fifth from step to step.
+void MultirateEuler::pressure_rates(const Froth& f, const Try& t) {
+  const int32_t E = f.num_films(), F = f.num_bubbles();
+  prate_.assign(F, 0.0);
+  if (!t.watch_curv) return;  // (dk_ is not a rate under the equilibrated rule)
+  const std::vector<double>& area = t.eval.area();
+  const std::vector<double>& P = t.eval.pressure();
+  const std::vector<double>& s = laplace_.slope();
+  for (int32_t e = 0; e < E; ++e) {
+    const double v = s[e] * dk_[e];
+    prate_[f.he_bubble[2 * e]] += v;
+    prate_[f.he_bubble[2 * e + 1]] -= v;
+  }
+  const bool drift = a_.drift && area_rate_.size() == static_cast<size_t>(F);
+  for (int32_t b = 0; b < F; ++b)
+    prate_[b] = area[b] > 0.0 ? (drift ? area_rate_[b] : 0.0) - P[b] / area[b] * prate_[b] : 0.0;
 }
 
 // The watched bubbles: small enough that their area could reach the T2 trigger within the
@@ -511,7 +536,7 @@ bool MultirateEuler::cluster_substeps(Froth& f, const Try& t, int32_t k, double 
     if (!measure_watched(f, t, k, stop)) return false;
     if (stop) break;
     const double delta = substep_size(t, k, bound - tau, lmin);
-    watched_films_substep(f, t, k, delta);
+    watched_films_substep(f, t, k, tau, delta);
     const bool last = delta >= bound - tau;
     move_fast(f, t, k, delta);
     tau = last ? bound : tau + delta;
@@ -616,17 +641,21 @@ double MultirateEuler::substep_size(const Try& t, int32_t k, double rest, double
 }
 
 // Cluster k's watched films' gas fluxes and curvature rates at the pressures now (the other
-// side's at the step's start unless it is watched too), an Euler substep of delta: each film's
+// side's, unless it is watched too, along the slow step's solution: pressure_rates), an Euler
+// substep of delta from tau: each film's
 // flux cut as in the slow step where the gas is stiff at this substep, and its curvature's
 // step where Euler would be unstable.
-void MultirateEuler::watched_films_substep(Froth& f, const Try& t, int32_t k, double delta) {
+void MultirateEuler::watched_films_substep(Froth& f, const Try& t, int32_t k, double tau, double delta) {
   const std::vector<double>& area = t.eval.area();
   const std::vector<double>& P0 = t.eval.pressure();
+  // An unwatched side's pressure along the slow step's solution, at the substep's middle.
+  const double mid = tau + 0.5 * delta;
+  auto outside = [&](int32_t b) { return P0[b] + (static_cast<size_t>(b) < prate_.size() ? mid * prate_[b] : 0.0); };
   for (int32_t q = clusters_[k].wfilms; q < clusters_[k + 1].wfilms; ++q) {
     const int32_t j = c_wfilm_[q];
     const int32_t e = wfilms_[j], left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
     const int32_t wl = watch_of_[left], wr = watch_of_[right];
-    const double Pl = wl >= 0 ? watch_P_[wl] : P0[left], Pr = wr >= 0 ? watch_P_[wr] : P0[right];
+    const double Pl = wl >= 0 ? watch_P_[wl] : outside(left), Pr = wr >= 0 ? watch_P_[wr] : outside(right);
     if (t.gas) {
       auto stiffness = [&](int32_t b, int32_t w) {
         return w >= 0 ? watch_perim_[w] / watch_area_[w] : (area[b] > 0.0 ? perimeter_[b] / area[b] : 0.0);
@@ -640,9 +669,15 @@ void MultirateEuler::watched_films_substep(Froth& f, const Try& t, int32_t k, do
     if (t.watch_curv) {
       // Euler where it is stable; where the film's Gershgorin bound g (laplace.hpp) says it
       // is not (the long walls of a small needle bubble), the diagonal linearly implicit step.
+      // Only a watched bubble's pressure answers its films within the substeps (the other
+      // side's follows the slow step's solution, given), so only watched bubbles make g.
+      // With the other side's a_b sum_b s in it too (a large bubble's is large), a watched
+      // film next to a large bubble was slowed as if that bubble answered it, and a small
+      // bubble's films lagged its rising pressure
+      // (RunCli.AMultirateStepShrinksSmallBubblesAsForwardEulerDoes).
       const std::vector<double>& bs = laplace_.bubble_slope();
-      const double g = (wl >= 0 ? watch_P_[wl] / watch_area_[wl] : (area[left] > 0.0 ? P0[left] / area[left] : 0.0)) * bs[left] +
-                       (wr >= 0 ? watch_P_[wr] / watch_area_[wr] : (area[right] > 0.0 ? P0[right] / area[right] : 0.0)) * bs[right];
+      const double g = (wl >= 0 ? watch_P_[wl] / watch_area_[wl] * bs[left] : 0.0) +
+                       (wr >= 0 ? watch_P_[wr] / watch_area_[wr] * bs[right] : 0.0);
       const double dG = delta * m_.Gamma;
       f.kappa[e] += dG * (Pl - Pr - m_.sigma * f.kappa[e]) / std::max(1.0, dG * (m_.sigma + g));
     }

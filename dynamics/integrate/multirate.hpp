@@ -100,7 +100,8 @@ class MultirateEuler final : public Integrator {
   bool fast_velocities(const Froth& f, const Try& t, int32_t k, double& lmin);
   bool measure_watched(const Froth& f, const Try& t, int32_t k, bool& stop);
   double substep_size(const Try& t, int32_t k, double rest, double lmin) const;
-  void watched_films_substep(Froth& f, const Try& t, int32_t k, double delta);
+  void watched_films_substep(Froth& f, const Try& t, int32_t k, double tau, double delta);
+  void pressure_rates(const Froth& f, const Try& t);
   void move_fast(Froth& f, const Try& t, int32_t k, double delta);
   void follow_slow(Froth& f, const Try& t, int32_t k, double tau);
   bool fast_triggers(const Froth& f, const Try& t, int32_t k, bool& stop);
@@ -121,7 +122,7 @@ class MultirateEuler final : public Integrator {
   // Per film its chord at the step's start, per bubble the bound of its perimeter (pi / 2
   // times its chords'; in the slow gas step its stiffness instead), per film dk_ (the
   // curvature step per unit time).
-  std::vector<double> chord0_, perimeter_, dk_, drift_, area_rate_;
+  std::vector<double> chord0_, perimeter_, dk_, drift_, area_rate_, prate_;
   std::vector<uint8_t> bubble_need_;  // laplace_drift: 2 in the implicit system, 1 beside it
   // The fast vertices and films, the near ones, the watched bubbles.
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;

@@ -23,6 +23,7 @@
 #include "app/run_dir.hpp"
 #include "dynamics/processes/triggers.hpp"
 #include "geometry/io/snapshot.hpp"
+#include "geometry/stats.hpp"
 #include "geometry/validate.hpp"
 #include "support.hpp"
 
@@ -1076,6 +1077,61 @@ TEST(RunCli, AMultirateSlowStepFollowsAFrothOfSmallBubbles) {
   EXPECT_LE(s.dt_max, std::sqrt(s.mean_area / 1000.0) * (1.0 + 1e-9));
   EXPECT_NEAR(static_cast<double>(s.bubbles), 104.0, 3.0);
   EXPECT_TRUE(froth::validate(froth::read_snapshot(dir.file("out/final.h5"))).valid());
+}
+
+TEST(RunCli, AMultirateStepShrinksSmallBubblesAsForwardEulerDoes) {
+  // tests/data/coarsened_1186.h5: 2500 random bubbles of mean area 1000 (seed 11) coarsened
+  // by multirate (dt 1, dt_area 1000, trigger_wait) to t~ = 1500, 1186 bubbles of mean area
+  // 2108, where the slow step is 1.45. From it, forward Euler at the paper's step and that
+  // multirate run 100 t~; every 0.5 t~ the bubbles between 1 and 16 ell^2 are matched by id,
+  // and the median of multirate's area over Euler's is taken per band of area / ell^2 (Euler
+  // at 0.01 is within 0.02% of Euler at 0.002 in every band, measured on the ensemble bench's
+  // froths at t~ = 2000). Before, a film between a stiff bubble and a small one left out of
+  // the implicit curvature system relaxed toward a Laplace value that drifted with the small
+  // bubble's pressure at fixed curvatures but did not answer the film's own change, and a
+  // watched film's substeps were slowed by its large neighbour's breathing rate, though that
+  // neighbour's pressure does not change in the substeps. The medians were -10.6%, -4.1%,
+  // -3.2% and -1.6% in the bands 1-2, 2-4, 4-8 and 8-16 ell^2 (on the bench's froths of t~ =
+  // 2000 the small bubbles were too large instead, and the share of triangles among the T2s
+  // was 0.0032 above the model's limit: docs/methods.md). Now +3.9%, +0.46%, +0.16% and
+  // 0.01%. The bounds, 6%, 1.5%, 1% and 0.5%, lie between: the old errors are 1.8-3.2 times
+  // them, the new at most 0.65 times.
+  ScratchDir dir("small_bubbles_shrink");
+  const std::string start = std::string(FROTH_SOURCE_DIR) + "/tests/data/coarsened_1186.h5";
+  auto scene = [&](const std::string& name, const std::string& integrator) {
+    std::ofstream(dir.file(name + ".ini")) << "[froth]\ninput = " << start << "\n[integrator]\nthreads = 1\n" << integrator
+                                           << "[stop]\nt_tilde = 100\nbubbles = 0\n[output]\nseries_interval = 1000\n"
+                                           << "snapshot_every = 0.5\n";
+    const Result r = run(dir.file(name + ".ini") + " -o " + dir.file(name), dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+  };
+  scene("euler", "method = euler\ndt = 0.01\n");
+  scene("multirate", "method = multirate\ndt = 1\ndt_area = 1000\ntrigger_wait = 1\n");
+  const std::vector<double> bands = {1, 2, 4, 8, 16};
+  std::vector<std::vector<double>> ratio(bands.size() - 1);
+  for (const auto& entry : std::filesystem::directory_iterator(dir.file("euler/snapshots"))) {
+    const froth::Froth a = froth::read_snapshot(entry.path().string());
+    const froth::Froth b = froth::read_snapshot(dir.file("multirate/snapshots/" + entry.path().filename().string()));
+    const double ell2 = froth::vanishing_area(0.01, a.box.area(), a.num_bubbles());
+    std::map<int64_t, double> area_b;
+    for (int32_t k = 0; k < b.num_bubbles(); ++k) area_b[b.bubble_id[k]] = froth::bubble_area(b, k);
+    for (int32_t k = 0; k < a.num_bubbles(); ++k) {
+      const double A = froth::bubble_area(a, k), x = A / ell2;
+      const auto it = area_b.find(a.bubble_id[k]);
+      if (it == area_b.end() || x < bands.front() || x >= bands.back()) continue;
+      const size_t i = static_cast<size_t>(std::upper_bound(bands.begin(), bands.end(), x) - bands.begin()) - 1;
+      ratio[i].push_back(it->second / A);
+    }
+  }
+  for (size_t i = 0; i + 1 < bands.size(); ++i) {
+    std::vector<double>& r = ratio[i];
+    ASSERT_GT(r.size(), 10u) << "band " << bands[i];
+    std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+    const double median = r[r.size() / 2];
+    std::printf("%g-%g ell^2: %zu bubble-rows, multirate / euler median %.5f\n", bands[i], bands[i + 1], r.size(), median);
+    const double bound[] = {0.06, 0.015, 0.01, 0.005};
+    EXPECT_NEAR(median, 1.0, bound[i]) << "band " << bands[i] << "-" << bands[i + 1] << " ell^2";
+  }
 }
 
 TEST(RunCli, AMultirateStepThatEndsOnABubbleOfNoAreaIsTakenAgainShorter) {

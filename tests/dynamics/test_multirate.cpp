@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dynamics/convergence.hpp"
+#include "dynamics/integrate/laplace.hpp"
 #include "dynamics/integrate/multirate.hpp"
 #include "dynamics/stepper.hpp"
 #include "geometry/validate.hpp"
@@ -83,6 +84,42 @@ TEST(Physics, MultirateCurvaturesStayStableWhereEulerCannot) {
   // Forward Euler at the same step fails within the same time.
   Froth g = start;
   EXPECT_THROW(test::euler_steps(g, m, 2.0, 40), std::runtime_error);
+}
+
+TEST(Physics, TheImplicitCurvatureSystemHoldsEveryBubbleOnceOneIsStiff) {
+  // A film between a stiff bubble and one outside the system relaxed toward a Laplace value
+  // whose outside side drifted without answering the film (laplace.hpp): so the system is
+  // every bubble once one is stiff, and none while none is (forward Euler's curvatures).
+  // The threshold is put between the stiffest bubble's g a_b sum_b s and the next one's.
+  const ModelParams m;
+  Froth f = test::random_froth(60, 5, 6);
+  RateEvaluator eval(m);
+  Rates r;
+  eval.evaluate(f, r);
+  LaplaceSolve laplace;
+  laplace.slopes(f);
+  const double g = 0.5;
+  std::vector<double> stiffness;
+  for (int32_t b = 0; b < f.num_bubbles(); ++b)
+    stiffness.push_back(g * eval.pressure()[b] / eval.area()[b] * laplace.bubble_slope()[b]);
+  std::vector<double> sorted = stiffness;
+  std::sort(sorted.rbegin(), sorted.rend());
+  ASSERT_GT(sorted[0], sorted[1]);
+  const double threshold = 0.5 * (sorted[0] + sorted[1]);
+  laplace.select(f, eval, g, threshold);
+  int32_t stiff = 0, members = 0;
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) {
+    stiff += laplace.stiff(eval.area()[b], eval.pressure()[b], b, g, threshold) ? 1 : 0;
+    members += laplace.member(b) ? 1 : 0;
+  }
+  EXPECT_EQ(stiff, 1);
+  EXPECT_EQ(members, f.num_bubbles());
+  laplace.select(f, eval, g, 2.0 * sorted[0]);
+  for (int32_t b = 0; b < f.num_bubbles(); ++b) EXPECT_FALSE(laplace.member(b)) << b;
+  // And the solve takes that system: every bubble, or none.
+  std::vector<double> y;
+  EXPECT_EQ(laplace.solve(f, eval, r.dkappa, 1.0 + g * m.sigma, g, threshold, 1.0, y), f.num_bubbles());
+  EXPECT_EQ(laplace.solve(f, eval, r.dkappa, 1.0 + g * m.sigma, g, 2.0 * sorted[0], 1.0, y), 0);
 }
 
 TEST(Physics, MultirateConservesAreaAndGasAsEulerDoes) {
