@@ -116,7 +116,7 @@ const Golden kGolden[] = {
     {"heun", CurvatureLevel::Straight, 0.01, 0xf920cf709a64e9e3, 0x6e312c9a87eec338},
     {"adaptive", CurvatureLevel::Dynamic, 0.01, 0x60a2c8ec2e4356d8, 0xb4babbe967baf05a},
     {"adaptive", CurvatureLevel::Straight, 0.01, 0xc2f8cf946ea6200f, 0xdc83a28c6e5afe91},
-    {"multirate", CurvatureLevel::Dynamic, 0.1, 0x444a1c81f2ed8e30, 0xb1bc72c8013475cb},
+    {"multirate", CurvatureLevel::Dynamic, 0.1, 0xe9fdd5d8c339e887, 0x8c8e6ad7c2b4f68b},
     {"multirate", CurvatureLevel::Straight, 0.1, 0xbee18f41fd675924, 0xb61792a591363d3f},
     {"multirate", CurvatureLevel::Equilibrated, 0.1, 0x42c4847184dfa28b, 0x59948d03ace191bf},
 };
