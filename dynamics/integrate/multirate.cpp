@@ -80,7 +80,6 @@ bool MultirateEuler::attempt(Froth& f, const Rates& r, const RateEvaluator& eval
   stats_ = {};
   choose_fast(f, t);
   if (t.curv) curvature_steps(f, r, eval, h);
-  pressure_rates(f, t);
   choose_watched(f, t);
   watch_films(f, t);
   double tau = 0.0;
@@ -227,27 +226,26 @@ void MultirateEuler::laplace_drift(const Froth& f, const Rates& r, const RateEva
   for (int32_t e = 0; e < E; ++e) drift_[e] = hG * (area_rate_[f.he_bubble[2 * e]] - area_rate_[f.he_bubble[2 * e + 1]]);
 }
 
-// Every bubble's pressure rate over the slow step: its rate at fixed curvatures (the drift's,
+// Bubble b's pressure rate over the slow step: its rate at fixed curvatures (the drift's,
 // where the implicit system computed it) and what its films' curvature rates of the step do
-// to its area, dP_b/dt = -(P_b / A_b) sum_f U_fb s_f dkappa_f/dt. The watched films' substeps
-// read their unwatched side's pressure along it: frozen at the step's start, a large bubble
-// next to a watched one was answered by the implicit step but not by that film, and its area
-// could swing by a fifth from step to step.
-void MultirateEuler::pressure_rates(const Froth& f, const Try& t) {
-  const int32_t E = f.num_films(), F = f.num_bubbles();
-  prate_.assign(F, 0.0);
-  if (!t.watch_curv) return;  // (dk_ is not a rate under the equilibrated rule)
-  const std::vector<double>& area = t.eval.area();
-  const std::vector<double>& P = t.eval.pressure();
+// to its area, dP_b/dt = -(P_b / A_b) sum_f U_fb s_f dkappa_f/dt (summed in film order). The
+// watched films' substeps read their unwatched side's pressure along it: frozen at the step's
+// start, a large bubble next to a watched one was answered by the implicit step but not by
+// that film, and its area could swing by a fifth from step to step.
+double MultirateEuler::pressure_rate(const Froth& f, const Try& t, int32_t b) {
+  const double area = t.eval.area()[b];
+  if (!t.watch_curv || !(area > 0.0)) return 0.0;  // (dk_ is not a rate under the equilibrated rule)
   const std::vector<double>& s = laplace_.slope();
-  for (int32_t e = 0; e < E; ++e) {
-    const double v = s[e] * dk_[e];
-    prate_[f.he_bubble[2 * e]] += v;
-    prate_[f.he_bubble[2 * e + 1]] -= v;
-  }
-  const bool drift = a_.drift && area_rate_.size() == static_cast<size_t>(F);
-  for (int32_t b = 0; b < F; ++b)
-    prate_[b] = area[b] > 0.0 ? (drift ? area_rate_[b] : 0.0) - P[b] / area[b] * prate_[b] : 0.0;
+  side_terms_.clear();
+  for_each_side(f, b, [&](int32_t k) {
+    const int32_t e = Froth::film_of(k);
+    side_terms_.push_back({e, (k & 1 ? -1.0 : 1.0) * (s[e] * dk_[e])});
+  });
+  std::sort(side_terms_.begin(), side_terms_.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  double sum = 0.0;
+  for (const auto& term : side_terms_) sum += term.second;
+  const bool drift = a_.drift && area_rate_.size() == static_cast<size_t>(f.num_bubbles());
+  return (drift ? area_rate_[b] : 0.0) - t.eval.pressure()[b] / area * sum;
 }
 
 // The watched bubbles: small enough that their area could reach the T2 trigger within the
@@ -318,6 +316,7 @@ void MultirateEuler::watch_films(const Froth& f, const Try& t) {
   wq_.clear();
   wflux0_.clear();
   ws_.clear();
+  wrate_.clear();
   watch_gas_.resize(watched_.size());
   watch_perim_.resize(watched_.size());
   watch_P_.resize(watched_.size());
@@ -335,6 +334,10 @@ void MultirateEuler::watch_films(const Froth& f, const Try& t) {
       const double s = t.eval.arc_length(e);
       ws_.push_back(s);
       wflux0_.push_back(t.gas ? m_.D * s * (P0[f.he_bubble[2 * e + 1]] - P0[f.he_bubble[2 * e]]) : 0.0);
+      for (int side = 0; side < 2; ++side) {
+        const int32_t other = f.he_bubble[2 * e + side];
+        wrate_.push_back(watch_of_[other] >= 0 ? 0.0 : pressure_rate(f, t, other));
+      }
     });
 }
 
@@ -641,7 +644,7 @@ double MultirateEuler::substep_size(const Try& t, int32_t k, double rest, double
 }
 
 // Cluster k's watched films' gas fluxes and curvature rates at the pressures now (the other
-// side's, unless it is watched too, along the slow step's solution: pressure_rates), an Euler
+// side's, unless it is watched too, along the slow step's solution: pressure_rate), an Euler
 // substep of delta from tau: each film's
 // flux cut as in the slow step where the gas is stiff at this substep, and its curvature's
 // step where Euler would be unstable.
@@ -650,12 +653,12 @@ void MultirateEuler::watched_films_substep(Froth& f, const Try& t, int32_t k, do
   const std::vector<double>& P0 = t.eval.pressure();
   // An unwatched side's pressure along the slow step's solution, at the substep's middle.
   const double mid = tau + 0.5 * delta;
-  auto outside = [&](int32_t b) { return P0[b] + (static_cast<size_t>(b) < prate_.size() ? mid * prate_[b] : 0.0); };
   for (int32_t q = clusters_[k].wfilms; q < clusters_[k + 1].wfilms; ++q) {
     const int32_t j = c_wfilm_[q];
     const int32_t e = wfilms_[j], left = f.he_bubble[2 * e], right = f.he_bubble[2 * e + 1];
     const int32_t wl = watch_of_[left], wr = watch_of_[right];
-    const double Pl = wl >= 0 ? watch_P_[wl] : outside(left), Pr = wr >= 0 ? watch_P_[wr] : outside(right);
+    const double Pl = wl >= 0 ? watch_P_[wl] : P0[left] + mid * wrate_[2 * j];
+    const double Pr = wr >= 0 ? watch_P_[wr] : P0[right] + mid * wrate_[2 * j + 1];
     if (t.gas) {
       auto stiffness = [&](int32_t b, int32_t w) {
         return w >= 0 ? watch_perim_[w] / watch_area_[w] : (area[b] > 0.0 ? perimeter_[b] / area[b] : 0.0);

@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "dynamics/integrate/integrator.hpp"
@@ -101,7 +102,7 @@ class MultirateEuler final : public Integrator {
   bool measure_watched(const Froth& f, const Try& t, int32_t k, bool& stop);
   double substep_size(const Try& t, int32_t k, double rest, double lmin) const;
   void watched_films_substep(Froth& f, const Try& t, int32_t k, double tau, double delta);
-  void pressure_rates(const Froth& f, const Try& t);
+  double pressure_rate(const Froth& f, const Try& t, int32_t b);
   void move_fast(Froth& f, const Try& t, int32_t k, double delta);
   void follow_slow(Froth& f, const Try& t, int32_t k, double tau);
   bool fast_triggers(const Froth& f, const Try& t, int32_t k, bool& stop);
@@ -122,7 +123,7 @@ class MultirateEuler final : public Integrator {
   // Per film its chord at the step's start, per bubble the bound of its perimeter (pi / 2
   // times its chords'; in the slow gas step its stiffness instead), per film dk_ (the
   // curvature step per unit time).
-  std::vector<double> chord0_, perimeter_, dk_, drift_, area_rate_, prate_;
+  std::vector<double> chord0_, perimeter_, dk_, drift_, area_rate_;
   std::vector<uint8_t> bubble_need_;  // laplace_drift: 2 in the implicit system, 1 beside it
   // The fast vertices and films, the near ones, the watched bubbles.
   std::vector<int32_t> fast_, near_, fast_films_, near_films_, watched_;
@@ -142,6 +143,10 @@ class MultirateEuler final : public Integrator {
   // Per watched film the gas it moved in the substeps (to its left bubble), its flux at the
   // step's start and its arc length now; per watched bubble its gas, perimeter and pressure.
   std::vector<double> wq_, wflux0_, ws_, watch_gas_, watch_perim_, watch_P_;
+  // Per watched film its left and right bubble's pressure rate over the step (0 for a watched
+  // side), and pressure_rate's buffer of one bubble's film terms.
+  std::vector<double> wrate_;
+  std::vector<std::pair<int32_t, double>> side_terms_;
   double fast_reach_ = 0.0;  // the longest path of a fast vertex in the step
   // The clusters: per cluster where its part of each grouped list starts (the next
   // cluster's start ends it; one more entry ends the last). The c_ lists hold indices into
