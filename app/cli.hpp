@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/scaling.hpp"
+
 namespace froth::cli {
 
 namespace po = boost::program_options;
@@ -85,6 +87,10 @@ std::string sbatch_directives(const std::string& name, const std::string& array,
 // or "bubbles=N1:N2" (N from N1 down to N2). Sets by to "t", "area" or "bubbles"; an InputError
 // for anything else.
 void parse_window(const std::string& text, std::string& by, double& lo, double& hi);
+
+// A run directory's time series, structure table and (events = false: not) its event log, as
+// froth analyze reads them; InputError for a malformed table.
+Sample read_sample(const std::filesystem::path& dir, bool events = true);
 
 int cmd_generate(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);

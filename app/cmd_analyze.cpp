@@ -33,11 +33,10 @@
 #include "geometry/shear.hpp"
 
 namespace froth::cli {
-namespace {
 
 namespace fs = std::filesystem;
 
-Sample read_sample(const fs::path& dir) {
+Sample read_sample(const fs::path& dir, bool events) {
   Sample s;
   s.name = dir.string();
   {
@@ -77,7 +76,7 @@ Sample read_sample(const fs::path& dir) {
                              maybe(r, ctr)});
     }
   }
-  {
+  if (events) {
     using C = EventsCsv;
     const CsvSchema& k = C::schema();
     const CsvTable t = CsvTable::read(dir / run_file::kEvents, false);
@@ -118,6 +117,8 @@ Sample read_sample(const fs::path& dir) {
   }
   return s;
 }
+
+namespace {
 
 // The run directories a path stands for: an ensemble's samples, or one run.
 std::vector<fs::path> run_dirs(const fs::path& p) {

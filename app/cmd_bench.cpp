@@ -21,6 +21,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "app/cli.hpp"
@@ -237,14 +238,45 @@ EnsembleCase parse_case(const std::string& spec, const char* option) {
   return c;
 }
 
+// --window bubbles=N1:N2 or area=R1:R2: the state observables as each sample's means over
+// its own rows from N1 bubbles down to N2 (<A>/A0 from R1 to R2), as froth analyze takes them,
+// where the samples' end is too few bubbles to measure a state (a full run to 50 bubbles).
+struct BenchWindow {
+  std::string by, text;  // by empty: none, the samples' end
+  double lo = NAN, hi = NAN;
+};
+
 // The end of a sample: its summary.json, and from the last row of its structure.csv p(n) and
-// |<Delta_theta_5>| (NaN where the table or the class is missing).
+// |<Delta_theta_5>| (NaN where the table or the class is missing). With a window, the state's
+// values over it instead (E/E_hex, mu2, p(n), |<Delta_theta_5>|) and the t~ at which the sample
+// entered and left it.
 struct SampleEnd {
   RunSummary s;
   std::map<int, double> p;
   double dtheta5 = NAN;
+  bool windowed = false;
+  double from = NAN, to = NAN, energy_ratio = NAN, mu2 = NAN;
 };
-SampleEnd read_end(const fs::path& dir, const RunSummary& s) {
+SampleEnd read_window(const fs::path& dir, const RunSummary& s, const BenchWindow& w) {
+  SampleEnd end{s, {}, NAN};
+  end.windowed = true;
+  const Sample sample = read_sample(dir, /*events=*/false);
+  try {
+    std::tie(end.from, end.to) =
+        window_in_time({sample}, w.by == "area" ? WindowBy::AreaRatio : WindowBy::Bubbles, w.lo, w.hi);
+  } catch (const InputError& e) {  // it ended before the window did: its state values are left out
+    std::fprintf(stderr, "bench ensemble: %s\n", e.what());
+    return end;
+  }
+  const ScalingValues v = scaling_values({sample}, end.from, end.to);
+  end.energy_ratio = v.energy_ratio.value;
+  end.mu2 = v.mu2.value;
+  for (const auto& [n, e] : v.p) end.p[n] = e.value;
+  if (const auto it = v.dtheta.find(5); it != v.dtheta.end()) end.dtheta5 = std::fabs(it->second.value);
+  return end;
+}
+SampleEnd read_end(const fs::path& dir, const RunSummary& s, const BenchWindow& w) {
+  if (!w.by.empty()) return read_window(dir, s, w);
   SampleEnd end{s, {}, NAN};
   using C = StructureCsv;
   const CsvTable t = CsvTable::read(dir / run_file::kStructure, false);
@@ -263,7 +295,10 @@ SampleEnd read_end(const fs::path& dir, const RunSummary& s) {
 // What is compared at the end of each sample: the four observables of the issue, p(n) for
 // n = 4-8, the share of T2s of each class (the side number at ell^2), the macroscopic T1s (all
 // four bubbles above ell^2: the paper's R_T1), all T1s (with those on bubbles below ell^2, a
-// count that depends on the resolution rc) and |<Delta_theta_5>|.
+// count that depends on the resolution rc) and |<Delta_theta_5>|. With a window, N and the
+// mean area are fixed by it: their place is taken by the t~ at which the sample entered and
+// left it (N(t~) at those two N), and E/E_hex, mu2, p(n) and |<Delta_theta_5>| are its means
+// over the window; the counts of processes stay the whole run's.
 struct Observable {
   const char* name;
   double (*of)(const SampleEnd&);
@@ -282,8 +317,8 @@ double p_of(const SampleEnd& e) {
 const Observable kObservables[] = {
     {"bubbles", [](const SampleEnd& e) { return static_cast<double>(e.s.bubbles); }},
     {"mean_area", [](const SampleEnd& e) { return e.s.mean_area; }},
-    {"energy_ratio", [](const SampleEnd& e) { return e.s.energy_ratio; }},
-    {"mu2", [](const SampleEnd& e) { return e.s.mu2; }},
+    {"energy_ratio", [](const SampleEnd& e) { return e.windowed ? e.energy_ratio : e.s.energy_ratio; }},
+    {"mu2", [](const SampleEnd& e) { return e.windowed ? e.mu2 : e.s.mu2; }},
     {"p4", p_of<4>},
     {"p5", p_of<5>},
     {"p6", p_of<6>},
@@ -297,6 +332,12 @@ const Observable kObservables[] = {
     {"dtheta5", [](const SampleEnd& e) { return e.dtheta5; }},
 };
 constexpr size_t kObservableCount = std::size(kObservables);
+// The first two, bubbles and mean_area, under a window.
+const Observable kWindowTimes[] = {
+    {"t_window_start", [](const SampleEnd& e) { return e.from; }},
+    {"t_window_end", [](const SampleEnd& e) { return e.to; }},
+};
+const Observable& observable(size_t i, bool windowed) { return windowed && i < 2 ? kWindowTimes[i] : kObservables[i]; }
 
 // The ensemble mean and its standard error (analysis/estimators.hpp) of the values that are
 // there: a sample that did not finish, or a share with no T2 in it, is NaN and left out.
@@ -314,11 +355,13 @@ Estimate mean_error_of_finite(const std::vector<double>& x) {
 // step, 2 x(dt / 2) - x(dt), and every case's paired error against it beside the reference's
 // own: a case is as accurate as the reference method where on every observable its |error| is
 // within the larger of the noise floor and the reference's |error|.
-void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64_t samples, int half) {
+void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64_t samples, int half,
+              const BenchWindow& window) {
+  const bool windowed = !window.by.empty();
   const fs::path csv = dir / "ensemble.csv";
   std::ofstream table(csv.string() + ".tmp");
   table << "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio,"
-           "limit_error,limit_error_se,reference_limit_error,as_accurate\n";
+           "limit_error,limit_error_se,reference_limit_error,as_accurate,window\n";
   const size_t S = static_cast<size_t>(samples);
   std::vector<std::vector<std::vector<double>>> x(cases.size(), std::vector<std::vector<double>>(
                                                                      kObservableCount, std::vector<double>(S, NAN)));
@@ -331,8 +374,8 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
       if (!sum || sum->status != kFinished) continue;
       ++finished[ci];
       cpu[ci].push_back(sum->cpu_s);
-      const SampleEnd end = read_end(sample, *sum);
-      for (size_t i = 0; i < kObservableCount; ++i) x[ci][i][static_cast<size_t>(k)] = kObservables[i].of(end);
+      const SampleEnd end = read_end(sample, *sum, window);
+      for (size_t i = 0; i < kObservableCount; ++i) x[ci][i][static_cast<size_t>(k)] = observable(i, windowed).of(end);
     }
   // The limit per observable and seed (NaN without one).
   std::vector<std::vector<double>> limit(kObservableCount, std::vector<double>(S, NAN));
@@ -345,7 +388,7 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
     return mean_error_of_finite(d);  // a seed missing in either is NaN here and left out
   };
   std::printf("\n%-28s %8s %9s %7s", "case", "finished", "cpu_s", "speedup");
-  for (const Observable& ob : kObservables) std::printf(" %9.9s", ob.name);
+  for (size_t i = 0; i < kObservableCount; ++i) std::printf(" %9.9s", observable(i, windowed).name);
   std::printf(half > 0 ? "  (error against the limit / max(noise floor, the reference's own))\n"
                        : "  (error / noise floor)\n");
   const double ref_cpu = mean_error_of_finite(cpu[0]).value;
@@ -374,14 +417,14 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
       // reference's error is the bound itself, the half step's half of it).
       const bool judged = ci > 0 && static_cast<int>(ci) != half;
       if (!accurate && judged && finished[ci] == samples)
-        outside += std::string(outside.empty() ? "" : ", ") + kObservables[i].name;
+        outside += std::string(outside.empty() ? "" : ", ") + observable(i, windowed).name;
       char line[640];
       std::snprintf(line, sizeof line,
-                    "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n",
+                    "%s,%s,%s,%s,%lld,%d,%.6g,%.6g,%s,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n",
                     c.label().c_str(), c.method.c_str(), c.level.c_str(), c.setting.c_str(),
-                    static_cast<long long>(samples), finished[ci], cs.value, cs.error, kObservables[i].name, m.value,
-                    m.error, e.value, e.error, floor, ratio, le.value, le.error, re.value,
-                    half > 0 && judged ? (accurate ? "1" : "0") : "");
+                    static_cast<long long>(samples), finished[ci], cs.value, cs.error, observable(i, windowed).name,
+                    m.value, m.error, e.value, e.error, floor, ratio, le.value, le.error, re.value,
+                    half > 0 && judged ? (accurate ? "1" : "0") : "", windowed ? window.text.c_str() : "end");
       table << line;
       std::printf(" %9.2f", shown);
     }
@@ -391,6 +434,10 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
                            : outside.empty()        ? (half > 0 ? "as accurate" : "within the floor")
                                                     : ("outside: " + outside).c_str());
   }
+  if (windowed)
+    std::printf("(E/E_hex, mu2, p(n), dtheta5: each sample's means over its window %s; t_window_start, "
+                "t_window_end: the t~ at which it entered and left it; the T1 and T2 counts: the whole run)\n",
+                window.text.c_str());
   std::printf(half > 0 ? "(error: the mean over seeds of case - limit, the limit 2 x(dt/2) - x(dt) of the reference "
                          "per seed; noise floor: the standard error of the reference's mean)\n"
                        : "(error: the mean over seeds of case - reference; noise floor: the standard error of the "
@@ -400,7 +447,15 @@ void tabulate(const fs::path& dir, const std::vector<EnsembleCase>& cases, int64
 
 int ensemble_bench(const std::string& scene_path, const std::string& out, const std::vector<std::string>& sets,
                    int64_t samples, int jobs, const std::string& reference, std::vector<std::string> specs,
-                   bool converged, bool force) {
+                   bool converged, bool force, const std::string& window_text) {
+  BenchWindow window;
+  if (!window_text.empty()) {
+    parse_window(window_text, window.by, window.lo, window.hi);
+    if (window.by == "t")
+      throw InputError("--window " + window_text + ": the ensemble bench's window is by the froth's state (bubbles=N1:N2 "
+                       "or area=R1:R2); for a time, end the samples there (stop.t_tilde)");
+    window.text = window_text;
+  }
   if (scene_path.empty()) throw InputError("bench ensemble: a scene file is required");
   if (out.empty()) throw InputError("bench ensemble: -o DIR is required");
   if (samples < 2 || samples > 10000) throw InputError("--samples must be between 2 and 10000 (a noise floor needs two)");
@@ -471,7 +526,7 @@ int ensemble_bench(const std::string& scene_path, const std::string& out, const 
     if (code != kOk) ++failed_cases;
   }
 
-  tabulate(dir, cases, samples, half);
+  tabulate(dir, cases, samples, half, window);
   return failed_cases ? kInvalid : kOk;
 }
 
@@ -552,6 +607,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   std::string reference = "euler:0.01";
   bool converged = false;
   std::vector<std::string> specs;
+  std::string window;
   po::options_description o("bench options");
   o.add_options()
       ("what", po::value<std::string>(&what), "precision, stability or ensemble")
@@ -564,6 +620,9 @@ int cmd_bench(const std::vector<std::string>& args) {
       ("case", po::value<std::vector<std::string>>(&specs), "ensemble: a case METHOD:STEP[:LEVEL] (repeatable)")
       ("converged", po::bool_switch(&converged),
        "ensemble: also the reference at half its step, and every case against their limit 2 x(dt/2) - x(dt)")
+      ("window", po::value<std::string>(&window),
+       "ensemble: the state observables over each sample's window bubbles=N1:N2 (N from N1 down to N2) or "
+       "area=R1:R2 (<A>/A0), not at its end; N and the mean area give way to the t~ of its two ends")
       ("set", po::value<std::vector<std::string>>(&sets), "override a scene key: section.key=value")
       ("force", po::bool_switch(&force), "replace an existing output directory");
   po::variables_map vm;
@@ -571,7 +630,8 @@ int cmd_bench(const std::vector<std::string>& args) {
              "usage: froth bench precision SCENE -o DIR [--t-tilde T] [--set key=value ...]\n"
              "       froth bench stability [SCENE] -o DIR [--set key=value ...]\n"
              "       froth bench ensemble SCENE -o DIR [--samples K] [--jobs J] [--reference M:STEP]\n"
-             "                            [--case METHOD:STEP[:LEVEL] ...] [--converged] [--set key=value ...]\n"
+             "                            [--case METHOD:STEP[:LEVEL] ...] [--converged] [--window bubbles=N1:N2]\n"
+             "                            [--set key=value ...]\n"
              "precision: euler, heun, adaptive and multirate over a range of steps (tolerances), and\n"
              "the straight and equilibrated levels, from the scene's froth to t~ = T on one thread;\n"
              "DIR/precision.csv (CPU seconds and the errors at T against Heun at dt = 0.00125) and\n"
@@ -589,12 +649,16 @@ int cmd_bench(const std::vector<std::string>& args) {
              "seeds, the noise floor the standard error of the reference ensemble's mean; CPU seconds\n"
              "per sample. --converged: the reference at half its step too, the limit 2 x(dt/2) - x(dt)\n"
              "per seed, and each case's error against it beside the reference's own (as accurate:\n"
-             "within the larger of the floor and that on every observable). DIR/ensemble.csv and\n"
+             "within the larger of the floor and that on every observable). --window bubbles=N1:N2\n"
+             "(or area=R1:R2): E/E_hex, mu2, p(n) and |<Delta_theta_5>| as each sample's means over its\n"
+             "rows from N1 bubbles down to N2, and in place of N and the mean area the t~ at which it\n"
+             "reached N1 and N2 (for full runs, whose end is too few bubbles). DIR/ensemble.csv and\n"
 "DIR/ensemble.png (scripts/plots/plot_ensemble.py). The same command again continues.\n"))
     return kOk;
+  if (!window.empty() && what != "ensemble") throw InputError("--window is the ensemble bench's (bench ensemble)");
   if (what == "stability") return stability(scene_path, out, sets, force);
   if (what == "ensemble")
-    return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, converged, force);
+    return ensemble_bench(scene_path, out, sets, samples, jobs, reference, specs, converged, force, window);
   if (what != "precision")
     throw InputError("bench: the benchmarks are 'precision', 'stability' and 'ensemble' (got '" + what + "')");
   return precision(scene_path, out, sets, t_tilde, force);

@@ -19,7 +19,8 @@ import matplotlib.ticker
 LABELS = {"bubbles": "N", "mean_area": "mean area", "energy_ratio": "E / E_hex", "mu2": "mu2",
           "t2_triangle_share": "share of T2s that are triangles", "t2_4_share": "share of T2_4",
           "t2_5_share": "share of T2_5", "t1_macro": "macroscopic T1s", "t1_total": "all T1s",
-          "p4": "p(4)", "p5": "p(5)", "p6": "p(6)", "p7": "p(7)", "p8": "p(8)", "dtheta5": "|<Delta_theta_5>|"}
+          "p4": "p(4)", "p5": "p(5)", "p6": "p(6)", "p7": "p(7)", "p8": "p(8)", "dtheta5": "|<Delta_theta_5>|",
+          "t_window_start": "t~ entering the window", "t_window_end": "t~ leaving the window"}
 
 
 def num(s):
@@ -38,6 +39,9 @@ def main():
     # --converged: errors against the limit of a vanishing step, the reference among the cases
     # at its own error against it.
     limit = any(math.isfinite(num(r.get("limit_error", ""))) for r in rows)
+    # --window: the state's observables over each sample's window, the counts over whole runs.
+    window = rows[0].get("window") or "end"
+    where = "at the end" if window == "end" else f"over the window {window} (process counts: whole runs)"
     err_key, se_key = ("limit_error", "limit_error_se") if limit else ("error", "error_se")
     cols = 4
     nrows = (len(observables) + cols - 1) // cols
@@ -100,11 +104,11 @@ def main():
     (axes[-1][-1] if spare else axes[0][0]).legend(handles, labels, fontsize=8 if spare else 7,
                                                    loc="center" if spare else "best")
     if limit:
-        fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the limit 2 x(dt/2) - x(dt) of "
+        fig.suptitle(f"ensemble observables {where}, {samples} seeds, against the limit 2 x(dt/2) - x(dt) of "
                      f"the reference {ref_case} (dashed: its noise floor; on the bottom edge: no difference)\n"
                      "error bars: standard error of the paired difference from the limit", fontsize=11)
     else:
-        fig.suptitle(f"ensemble observables at the end, {samples} seeds, against the reference {ref_case} "
+        fig.suptitle(f"ensemble observables {where}, {samples} seeds, against the reference {ref_case} "
                      "(dashed: its noise floor; on the bottom edge: no difference)\n"
                      "error bars: standard error of the paired difference from the reference", fontsize=11)
     fig.tight_layout()

@@ -5,12 +5,15 @@
 #   scripts/studies/bench_keep.sh save BENCH DATA      copy the finished samples' ends into DATA
 #   scripts/studies/bench_keep.sh restore DATA BENCH   put them back into a bench directory
 #
-# What is kept is what the bench's table reads (app/cmd_bench.cpp: read_summary, read_end):
-# each finished sample's summary.json, scene.ini and the last row of its structure.csv (the
-# header and the lines of its last `row`), with each case's scene.ini and ensemble.json and the
-# bench's marker. That is a few kB a sample. After `restore`, the same `froth bench ensemble`
-# command counts the restored samples as finished and runs only the others; their other files
-# (snapshots, time series, events) are not kept. A sample that has not finished is not saved.
+# What is kept is what the bench's table reads (app/cmd_bench.cpp: read_summary, read_end,
+# read_window): each finished sample's summary.json and scene.ini, and its timeseries.csv and
+# structure.csv compressed (timeseries.csv.gz, structure.csv.gz: what --window reads), with
+# each case's scene.ini and ensemble.json and the bench's marker: of the order of 100 kB a
+# sample of a full run. After `restore`, the same `froth bench ensemble` command counts the
+# restored samples as finished and runs only the others; their other files (snapshots,
+# events) are not kept. A sample that has not finished is not saved. (Samples saved before
+# the tables were kept whole hold the last row of structure.csv only; `restore` puts that
+# back, which is enough for the table without --window.)
 set -euo pipefail
 
 usage() {
@@ -53,11 +56,15 @@ for case_dir in "$from"/*/; do
     [[ $what == restore && -e $d ]] && continue
     mkdir -p "$d"
     cp "$s/summary.json" "$s/scene.ini" "$d/"
-    if [[ -f $s/structure.csv ]]; then
-      awk -F, 'NR == 1 { print; next } { rows[NR] = $0; key[NR] = $1; last = $1 }
-               END { for (i = 2; i <= NR; ++i) if (key[i] == last) print rows[i] }' \
-        "$s/structure.csv" >"$d/structure.csv"
-    fi
+    for table in timeseries.csv structure.csv; do
+      if [[ $what == save && -f $s/$table ]]; then
+        gzip -9n <"$s/$table" >"$d/$table.gz"
+      elif [[ $what == restore && -f $s/$table.gz ]]; then
+        gzip -dc "$s/$table.gz" >"$d/$table"
+      elif [[ -f $s/$table ]]; then  # a sample saved with the last row of its structure.csv
+        cp "$s/$table" "$d/$table"
+      fi
+    done
     kept=$((kept + 1))
   done
 done

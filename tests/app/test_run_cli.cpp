@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -1410,7 +1411,7 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
   const std::string table = slurp(dir.file("out/ensemble.csv"));
   EXPECT_EQ(table.substr(0, table.find('\n')),
             "case,method,level,setting,samples,finished,cpu_s,cpu_se,observable,mean,se,error,error_se,floor,ratio,"
-            "limit_error,limit_error_se,reference_limit_error,as_accurate");
+            "limit_error,limit_error_se,reference_limit_error,as_accurate,window");
   const auto rows = csv_rows(table);
   ASSERT_EQ(rows.size(), 4u * 15u);
   EXPECT_EQ(slurp(dir.file("out/euler_0.01/ensemble.json")), slurp(dir.file("out/multirate_0.1/ensemble.json")));
@@ -1451,7 +1452,9 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
   };
   auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)) + 5e-6 * std::fabs(b); };
   for (const auto& c : rows) {
-    ASSERT_GE(c.size(), 18u);  // as_accurate is empty without --converged (csv_rows drops a last empty cell)
+    ASSERT_EQ(c.size(), 20u);  // as_accurate is empty without --converged
+    EXPECT_EQ(c[18], "");
+    EXPECT_EQ(c[19], "end");  // no --window: the samples' ends
     const std::string d = c[1] + "_" + c[3], obs = c[8];
     SCOPED_TRACE(d + " " + obs);
     if (c[3] == "0.5") {
@@ -1495,11 +1498,11 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
     EXPECT_NEAR(std::stod(c[15]), le, 1e-5 * std::max(1.0, std::fabs(le))) << d;
     EXPECT_NEAR(std::stod(c[17]), re, 1e-5 * std::max(1.0, std::fabs(re))) << d;
     const double floor = std::stod(c[13]);
+    ASSERT_EQ(c.size(), 20u);
     if (d == "multirate_0.1") {  // the reference and its half step make the limit: not judged
-      ASSERT_EQ(c.size(), 19u);
       EXPECT_EQ(c[18], std::fabs(le) <= std::max(floor, std::fabs(re)) ? "1" : "0") << d;
     } else {
-      EXPECT_EQ(c.size(), 18u) << d << ": no verdict";
+      EXPECT_EQ(c[18], "") << d << ": no verdict";
     }
     ++judged;
   }
@@ -1514,6 +1517,54 @@ TEST(BenchCli, TheEnsembleBenchComparesEveryCaseWithTheReferenceOnTheSameSeeds) 
     EXPECT_EQ(bench("ensemble " + dir.file("s.ini") + " -o " + dir.file("bad") + " --reference " + ref + " --converged",
                     dir).status,
               2) << ref;
+  // --window bubbles=58:51: E/E_hex, mu2, p(n) and |<Delta_theta_5>| as each sample's means
+  // over its rows from 58 bubbles down to 51, as froth analyze takes them from that sample
+  // alone, and in place of N and the mean area the t~ of the window's two ends; nothing runs
+  // again, and the process counts are the whole runs'.
+  EXPECT_EQ(bench(args + " --window bubbles=58:51", dir).status, 1);
+  EXPECT_EQ(slurp(dir.file("out/multirate_0.1/sample_001/summary.json")), before);
+  const auto win = csv_rows(slurp(dir.file("out/ensemble.csv")));
+  ASSERT_EQ(win.size(), 4u * 15u);
+  std::map<std::string, std::vector<nlohmann::json>> analysed;  // per case, each sample's analysis
+  int checked = 0;
+  for (const auto& c : win) {
+    ASSERT_EQ(c.size(), 20u);
+    EXPECT_EQ(c[19], "bubbles=58:51");
+    EXPECT_NE(c[8], "bubbles");
+    EXPECT_NE(c[8], "mean_area");
+    const std::string d = c[1] + "_" + c[3], obs = c[8];
+    if (c[3] == "0.5") continue;
+    SCOPED_TRACE(d + " " + obs);
+    if (!analysed.count(d))
+      for (int k = 0; k < 3; ++k) {
+        const std::string sample = dir.file("out/" + d + "/sample_00" + std::to_string(k)),
+                          an = dir.file("an_" + d + std::to_string(k));
+        ASSERT_EQ(command("analyze", sample + " --window bubbles=58:51 --no-figures -o " + an, dir).status, 0);
+        analysed[d].push_back(nlohmann::json::parse(slurp(an + "/analysis.json")));
+      }
+    const std::map<std::string, std::function<double(const nlohmann::json&)>> of = {
+        {"t_window_start", [](const nlohmann::json& a) { return a.at("window").at("from").get<double>(); }},
+        {"t_window_end", [](const nlohmann::json& a) { return a.at("window").at("to").get<double>(); }},
+        {"energy_ratio", [](const nlohmann::json& a) { return a.at("energy_ratio").at("value").get<double>(); }},
+        {"mu2", [](const nlohmann::json& a) { return a.at("mu2").at("value").get<double>(); }},
+        {"p5", [](const nlohmann::json& a) { return a.at("p").at("5").at("value").get<double>(); }},
+        {"dtheta5", [](const nlohmann::json& a) { return std::fabs(a.at("dtheta").at("5").at("value").get<double>()); }}};
+    if (!of.count(obs)) {
+      if (obs == "t2_4_share" || obs == "t1_total") {  // the whole runs', as without a window
+        const auto same = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r[1] == c[1] && r[3] == c[3] && r[8] == obs; });
+        ASSERT_NE(same, rows.end());
+        EXPECT_EQ((*same)[9], c[9]);
+      }
+      continue;
+    }
+    std::vector<double> x;
+    for (const nlohmann::json& a : analysed.at(d)) x.push_back(of.at(obs)(a));
+    EXPECT_TRUE(close(std::stod(c[9]), mean(x))) << c[9] << " " << mean(x);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3 * 6);
+  EXPECT_EQ(bench(args + " --window t=1:2", dir).status, 2);  // a time window: end the samples there
+  EXPECT_EQ(bench(args + " --window bubbles=40:58", dir).status, 2);
   // Bad cases and sizes are refused before anything runs.
   for (const char* bad : {"--case multirate", "--case rk4:0.1", "--case euler:-1", "--case multirate:0.2:wobbly",
                           "--case heun:0.01:equilibrated", "--samples 1"}) {
