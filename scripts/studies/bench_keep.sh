@@ -59,6 +59,7 @@ for case_dir in "$from"/*/; do
     for table in timeseries.csv structure.csv; do
       if [[ $what == save && -f $s/$table ]]; then
         gzip -9n <"$s/$table" >"$d/$table.gz"
+        rm -f "$d/$table"  # the last row an earlier save kept
       elif [[ $what == restore && -f $s/$table.gz ]]; then
         gzip -dc "$s/$table.gz" >"$d/$table"
       elif [[ -f $s/$table ]]; then  # a sample saved with the last row of its structure.csv
