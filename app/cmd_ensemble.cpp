@@ -313,6 +313,40 @@ void run_samples(const fs::path& dir, uint64_t base, int jobs, Tally& t) {
   if (progress.tty()) std::cerr << '\n';
 }
 
+// The keys whose values differ between two resolved scenes (resolved_ini's text: [section]
+// lines, then key = value), as "section.key (A there, B here)", the first three and how many
+// more; a key in one text only counts as differing.
+std::string differing_keys(const std::string& there, const std::string& here) {
+  const auto parse = [](const std::string& text) {
+    std::map<std::string, std::string> out;
+    std::istringstream in(text);
+    std::string section;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      if (line[0] == '[') {
+        section = line.substr(1, line.find(']') - 1);
+        continue;
+      }
+      const size_t eq = line.find(" = ");
+      if (eq != std::string::npos) out[section + "." + line.substr(0, eq)] = line.substr(eq + 3);
+    }
+    return out;
+  };
+  const auto a = parse(there), b = parse(here);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : a)
+    if (!b.count(k) || b.at(k) != v) keys.push_back(k);
+  for (const auto& [k, v] : b)
+    if (!a.count(k)) keys.push_back(k);
+  std::string out;
+  for (size_t i = 0; i < keys.size() && i < 3; ++i) {
+    const auto value = [&](const auto& m) { return m.count(keys[i]) ? m.at(keys[i]) : std::string("none"); };
+    out += (i ? ", " : "") + keys[i] + " (" + value(a) + " there, " + value(b) + " here)";
+  }
+  if (keys.size() > 3) out += " and " + std::to_string(keys.size() - 3) + " more";
+  return out;
+}
+
 // The ensemble directory for the scene: refused if it holds something else or another scene's
 // ensemble. Unless this is one task of a Slurm array (which shares DIR with the others), its
 // scene.ini and ensemble.json are written, under DIR's lock (held by `lock`).
@@ -320,9 +354,9 @@ void prepare_dir(const fs::path& dir, const Scene& scene, int64_t samples, bool 
   const std::string resolved = resolved_ini(scene);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(dir.string() + " exists and is not a directory");
   if (fs::exists(dir / kEnsembleRecord)) {
-    if (read_text(dir / run_file::kScene) != resolved)
-      throw InputError(dir.string() + " holds an ensemble of another scene (its scene.ini differs); "
-                       "use another -o, or the same scene and --set values");
+    if (const std::string there = read_text(dir / run_file::kScene); there != resolved)
+      throw InputError(dir.string() + " holds an ensemble of another scene (its scene.ini differs: " +
+                       differing_keys(there, resolved) + "); use another -o, or the same scene and --set values");
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
     throw InputError(dir.string() + " exists and is not an ensemble directory; use another -o");
   }

@@ -730,6 +730,7 @@ TEST(Ensemble, RunsEverySampleWithItsOwnRecordedSeed) {
   const Result other = ensemble(dir.file("other.ini") + " --samples 3 -o " + dir.file("ens"), dir);
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("another scene"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("model.Gamma (0.5 there, 0.7 here)"), std::string::npos) << other.err;
   EXPECT_EQ(slurp(dir.file("ens/ensemble.json")), before);
 }
 
